@@ -1,0 +1,5 @@
+add_library(sparring_controllers STATIC
+  placeholder.cpp
+)
+target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen)

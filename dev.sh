@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Sparring's one entry point: set up (Debian packages), build, run or test.
+#   ./dev.sh run [ARGS]   build, then run the main job (ARGS go to it)
+#   ./dev.sh test         build and run every test, also under ASan+UBSan
+#   ./dev.sh setup        only install what is missing
+#   ./dev.sh build        only build (Release-like, in build/)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(cmake ninja-build g++ pkg-config libode-dev libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev)
+JOBS=${JOBS:-$(nproc)}
+
+setup() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "dev.sh: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+}
+
+build() {  # build DIR [cmake args...]
+  local dir=$1; shift
+  cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
+  cmake --build "$dir" -j "$JOBS"
+}
+
+case "${1:-}" in
+  setup) setup ;;
+  build) setup; build build -DCMAKE_BUILD_TYPE=RelWithDebInfo ;;
+  run)
+    shift
+    setup
+    build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    if (($#)); then exec ./build/game/sparring-bench "$@"; fi
+    exec ./build/game/sparring-bench scene --seconds 20
+    ;;
+  test)
+    setup
+    build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    (cd build && ctest --output-on-failure -j "$JOBS")
+    echo "dev.sh: again with AddressSanitizer + UndefinedBehaviorSanitizer"
+    build build-sanitize -DCMAKE_BUILD_TYPE=Debug -DSPARRING_SANITIZE=ON
+    (cd build-sanitize && ctest --output-on-failure -j "$JOBS")
+    ;;
+  *)
+    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    exit 2
+    ;;
+esac

@@ -1,0 +1,124 @@
+#pragma once
+// A physics world built from a SceneDef: ODE bodies, geoms and joints for every
+// character, P-controlled joint motors, contacts with a per-step report, and exact
+// capture/restore. Time advances only through step(), by the scene's fixed step.
+//
+// A World is used by one thread at a time; clone() gives independent copies for
+// worker threads (each with its own solver RNG state, see ode_runtime.h).
+#include <ode/ode.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "engine/contact.h"
+#include "engine/scene_def.h"
+#include "engine/world_state.h"
+
+namespace sparring {
+
+class World {
+ public:
+  explicit World(SceneDef def);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  // A new world from the same definition, in this world's exact state.
+  std::unique_ptr<World> clone() const;
+
+  const SceneDef& def() const { return def_; }
+  double timestep() const { return def_.timestep; }
+  uint64_t stepCount() const { return stepCount_; }
+  double time() const { return static_cast<double>(stepCount_) * def_.timestep; }
+  int characterCount() const { return static_cast<int>(characters_.size()); }
+  const CharacterDef& character(int c) const { return def_.characters[c].def; }
+  int dofCount(int c) const { return characters_[c].dofCount; }
+  int bodyCount() const { return static_cast<int>(bodies_.size()); }
+
+  // Actuation: one target angle per DOF (radians), clamped to the joint limits. The
+  // P-controller turns targets into motor speeds each step.
+  void setTargets(int c, std::span<const double> targets);
+  std::span<const double> targets(int c) const;
+
+  void step();
+
+  // Observation (world frame). Angles follow the convention in joint_angles.h.
+  void jointAngles(int c, std::span<double> angles, std::span<double> rates) const;
+  Eigen::Vector3d bonePosition(int c, int bone) const;
+  Eigen::Matrix3d boneRotation(int c, int bone) const;
+  Eigen::Vector3d boneLinearVelocity(int c, int bone) const;
+  Eigen::Vector3d boneAngularVelocity(int c, int bone) const;
+  Eigen::Vector3d effectorPosition(int c, int effector) const;
+  Eigen::Vector3d effectorVelocity(int c, int effector) const;
+  Eigen::Vector3d centerOfMass(int c) const;
+  Eigen::Vector3d centerOfMassVelocity(int c) const;
+
+  // Contacts created during the last step, with the impulses the solver applied.
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  int droppedContacts() const { return droppedContacts_; }
+
+  void capture(WorldState& out) const;
+  WorldState capture() const;
+  void restore(const WorldState& s);  // throws std::invalid_argument on a mismatched state
+  uint64_t stateHash() const { return hashState(capture()); }
+
+  // Cheaper planning models may run fewer solver iterations than the match.
+  void setSolverIterations(int iterations);
+  int solverIterations() const { return solverIterations_; }
+
+  // Raw ODE handles, for renderers and the raw-ODE baseline benchmark.
+  dWorldID odeWorld() const { return world_; }
+  dSpaceID odeSpace() const { return space_; }
+  dJointGroupID odeContactGroup() const { return contactGroup_; }
+  dBodyID odeBody(int c, int bone) const { return bodies_[characters_[c].firstBody + bone]; }
+  dGeomID odeGeom(int c, int bone) const { return geoms_[characters_[c].firstBody + bone]; }
+
+  static constexpr int kMaxContacts = 512;
+
+ private:
+  struct RuntimeJoint {
+    JointType type;
+    dJointID joint = nullptr;
+    dJointID motor = nullptr;  // ball joints: an AMotor in user mode
+    int parentBody = -1, childBody = -1, firstDof = 0, dofCount = 0;
+    double gain = 0, maxSpeed = 0;
+    Eigen::Matrix3d frame;         // ball: joint frame E in the parent's local frame
+    Eigen::Matrix3d restRelative;  // ball: parent^T child at rest
+  };
+  struct RuntimeCharacter {
+    int firstBody = 0, boneCount = 0, firstDof = 0, dofCount = 0, firstJoint = 0, jointCount = 0;
+  };
+
+  void build();
+  void buildCharacter(int c);
+  void applyMotors();
+  double motorSpeed(const RuntimeJoint& j, int dof, double angle) const;
+  void readJoint(const RuntimeJoint& j, double* angles, double* rates) const;
+  static void nearCallback(void* self, dGeomID g1, dGeomID g2);
+  void collide(dGeomID g1, dGeomID g2);
+  void finishContactReport();
+
+  SceneDef def_;
+  dWorldID world_ = nullptr;
+  dThreadingImplementationID threading_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contactGroup_ = nullptr;
+  dGeomID groundGeom_ = nullptr;
+  std::vector<RuntimeCharacter> characters_;
+  std::vector<dBodyID> bodies_;
+  std::vector<dGeomID> geoms_;
+  std::vector<int> bodyCharacter_;   // body index -> character
+  std::vector<RuntimeJoint> joints_;
+  std::vector<double> targets_, lo_, hi_;
+  std::vector<Contact> contacts_;
+  std::vector<dJointFeedback> feedback_;
+  dContactGeom contactScratch_[16];
+  int droppedContacts_ = 0;
+  int solverIterations_ = 20;
+  uint64_t stepCount_ = 0;
+  uint32_t solverSeed_ = 0;
+};
+
+}  // namespace sparring

@@ -1,0 +1,26 @@
+// sparring-bench: headless benchmarks for the engine, the optimizers and the controller.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "engine/asset_error.h"
+#include "game/apps/bench_physics.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sparring-bench: headless benchmarks of Sparring's physics, optimizers and controllers"};
+  app.require_subcommand(1);
+  sparring::bench::addPhysicsCommand(app);
+  sparring::bench::addSceneCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const sparring::AssetError& e) {
+    std::fprintf(stderr, "sparring-bench: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sparring-bench: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,223 @@
+// Actuation, observation and contacts of the World.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "engine/joint_angles.h"
+#include "engine/observation.h"
+#include "engine/world.h"
+#include "test_scenes.h"
+
+using namespace sparring;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+namespace {
+void stepFor(World& w, double seconds) {
+  const int steps = static_cast<int>(std::lround(seconds / w.timestep()));
+  for (int i = 0; i < steps; ++i) w.step();
+}
+std::vector<double> anglesOf(const World& w, int c) {
+  std::vector<double> a(w.dofCount(c)), r(w.dofCount(c));
+  w.jointAngles(c, a, r);
+  return a;
+}
+}  // namespace
+
+TEST_CASE("the boxer holds its ready pose under gravity", "[world][actuation]") {
+  World w(test::ringScene());
+  stepFor(w, 1.0);
+  const auto angles = anglesOf(w, 0);
+  const auto& ready = w.character(0).readyPose;
+  for (size_t d = 0; d < ready.size(); ++d) {
+    INFO("DOF " << w.character(0).dofNames()[d]);
+    CHECK(std::abs(angles[d] - ready[d]) < 3 * kDeg);
+  }
+  // The guard puts the hands in front of the chest, at about chin height.
+  CharacterObservation o;
+  observeCharacter(w, 0, o);
+  const int hand = w.character(0).effectorIndex("hand_l");
+  CHECK(o.localEffectorPositions[hand].x() > 0.15);
+  CHECK(o.localEffectorPositions[hand].z() > 0.4);  // relative to the pelvis
+}
+
+TEST_CASE("P-controlled joints reach their targets and observed angles use the target convention",
+          "[world][actuation]") {
+  World w(singleCharacterScene(loadCharacter(assetPath("characters/boxer.json"))));
+  const CharacterDef& boxer = w.character(0);
+  std::vector<double> targets = boxer.readyPose;
+  const int shoulder = boxer.firstDofOfJoint(boxer.jointIndex("shoulder_l"));
+  const int elbow = boxer.firstDofOfJoint(boxer.jointIndex("elbow_l"));
+  targets[shoulder + 0] = 80 * kDeg;   // raise the arm forward
+  targets[shoulder + 1] = 20 * kDeg;   // and out
+  targets[shoulder + 2] = -30 * kDeg;  // twisted
+  targets[elbow] = 30 * kDeg;
+  w.setTargets(0, targets);
+  stepFor(w, 1.5);
+  // QuickStep's iterative solution leaves a small jitter around the target; judge
+  // the settled pose by its mean over half a second.
+  std::vector<double> angles(boxer.dofCount(), 0.0);
+  const int window = 30;
+  for (int i = 0; i < window; ++i) {
+    w.step();
+    const auto now = anglesOf(w, 0);
+    for (size_t d = 0; d < now.size(); ++d) angles[d] += now[d] / window;
+  }
+  CHECK(angles[shoulder + 0] == Approx(targets[shoulder + 0]).margin(2 * kDeg));
+  CHECK(angles[shoulder + 1] == Approx(targets[shoulder + 1]).margin(2 * kDeg));
+  CHECK(angles[shoulder + 2] == Approx(targets[shoulder + 2]).margin(2 * kDeg));
+  CHECK(angles[elbow] == Approx(targets[elbow]).margin(2 * kDeg));
+  // Positive shoulder flexion means forward: the left hand is well in front and high.
+  const Eigen::Vector3d hand = w.effectorPosition(0, boxer.effectorIndex("hand_l"));
+  CHECK(hand.x() > 0.45);
+  CHECK(hand.z() > 1.4);
+}
+
+TEST_CASE("targets are clamped to the joint limits and the limits hold", "[world][actuation]") {
+  World w(test::ringScene());
+  const CharacterDef& boxer = w.character(0);
+  std::vector<double> targets(boxer.dofCount(), 10.0);  // far beyond every upper limit
+  w.setTargets(0, targets);
+  int dof = 0;
+  for (const auto& j : boxer.joints)
+    for (const auto& d : j.dofs) CHECK(w.targets(0)[dof++] == d.hi);
+  stepFor(w, 1.0);
+  const auto angles = anglesOf(w, 0);
+  dof = 0;
+  for (const auto& j : boxer.joints)
+    for (const auto& d : j.dofs) {
+      INFO(boxer.dofNames()[dof]);
+      CHECK(angles[dof] <= d.hi + 4 * kDeg);
+      CHECK(angles[dof] >= d.lo - 4 * kDeg);
+      ++dof;
+    }
+  CHECK_THROWS_AS(w.setTargets(0, std::vector<double>(3, 0.0)), std::invalid_argument);
+}
+
+TEST_CASE("ball-joint angle rates are the derivatives of the angles", "[observation]") {
+  const Eigen::Matrix3d E = Eigen::AngleAxisd(0.4, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d parent = Eigen::AngleAxisd(-0.9, Eigen::Vector3d(1, 0, 2).normalized()).toRotationMatrix();
+  auto rotationAt = [&](double t) {
+    const Eigen::Matrix3d M = (Eigen::AngleAxisd(0.5 + 1.5 * t, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(-0.3 + 0.7 * t, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(1.0 - 2.0 * t, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+    return Eigen::Matrix3d(parent * E * M * E.transpose());  // the child, rest relative rotation = I
+  };
+  const double h = 1e-6;
+  const Eigen::Matrix3d W = (rotationAt(h) - rotationAt(-h)) / (2 * h) * rotationAt(0).transpose();
+  const Eigen::Vector3d omega(W(2, 1), W(0, 2), W(1, 0));  // world angular velocity of the child
+  const auto angles = ballJointAngles(parent, rotationAt(0), E, Eigen::Matrix3d::Identity());
+  const Eigen::Vector3d rates = ballJointRates(angles, omega);
+  CHECK(rates[0] == Approx(1.5).margin(1e-6));
+  CHECK(rates[1] == Approx(0.7).margin(1e-6));
+  CHECK(rates[2] == Approx(-2.0).margin(1e-6));
+}
+
+TEST_CASE("observed joint rates agree with the motion of a stepped world", "[world][observation]") {
+  World w(singleCharacterScene(loadCharacter(assetPath("characters/boxer.json"))));
+  std::vector<double> targets = w.character(0).readyPose;
+  const int shoulder = w.character(0).firstDofOfJoint(w.character(0).jointIndex("shoulder_r"));
+  targets[shoulder] = 70 * kDeg;
+  targets[shoulder + 2] = 30 * kDeg;
+  w.setTargets(0, targets);
+  stepFor(w, 0.3);
+  std::vector<double> a0(16), r0(16), a1(16), r1(16);
+  w.jointAngles(0, a0, r0);
+  w.step();
+  w.jointAngles(0, a1, r1);
+  for (int d : {0, 2}) {
+    const double finiteDifference = (a1[shoulder + d] - a0[shoulder + d]) / w.timestep();
+    INFO("DOF " << d << " rates " << r0[shoulder + d] << " -> " << r1[shoulder + d] << ", finite difference "
+                << finiteDifference);
+    // Semi-implicit Euler: the step moves the angle by (nearly) the new rate.
+    CHECK(finiteDifference == Approx(r1[shoulder + d]).margin(0.05 * std::abs(r1[shoulder + d]) + 0.02));
+  }
+}
+
+TEST_CASE("the Euler decomposition inverts a known rotation", "[observation]") {
+  const Eigen::Matrix3d E = Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d D = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(-0.5, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  const Eigen::Matrix3d parent = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  auto a = ballJointAngles(parent, parent * D, E, Eigen::Matrix3d::Identity());
+  CHECK(a.angle[0] == Approx(0.3));
+  CHECK(a.angle[1] == Approx(-0.5));
+  CHECK(a.angle[2] == Approx(1.1));
+  CHECK((a.axis[0] - parent.col(0)).norm() < 1e-12);
+  CHECK((a.axis[2] - parent * D.col(2)).norm() < 1e-12);  // the last axis is fixed in the child
+}
+
+TEST_CASE("a falling sphere reports its ground contact with impulse and approach speed", "[world][contacts]") {
+  SceneDef scene = singleCharacterScene(test::sphereCharacter(0.1, 2.0), {0, 0, 0.6});
+  World w(scene);
+  // Free fall from 0.5 m above touching: about 3.1 m/s at impact.
+  const Contact* first = nullptr;
+  double speedBefore = 0;
+  for (int i = 0; i < 120 && !first; ++i) {
+    speedBefore = -w.boneLinearVelocity(0, 0).z();
+    w.step();
+    if (!w.contacts().empty()) first = &w.contacts().front();
+  }
+  REQUIRE(first != nullptr);
+  CHECK(first->a.character == 0);
+  CHECK(first->a.bone == 0);
+  CHECK(first->b.isGround());
+  CHECK(first->normal.z() == Approx(1.0));
+  CHECK(first->approachSpeed == Approx(speedBefore).epsilon(0.05));
+  CHECK(first->approachSpeed == Approx(std::sqrt(2 * 9.81 * 0.5)).epsilon(0.1));
+  CHECK(first->normalImpulse > 0.5 * 2.0 * speedBefore);  // the impact stops the sphere
+
+  stepFor(w, 1.0);  // at rest: the ground carries the weight
+  double impulse = 0;
+  for (const auto& c : w.contacts()) impulse += c.normalImpulse;
+  CHECK(impulse == Approx(2.0 * 9.81 * w.timestep()).epsilon(0.05));
+  CHECK(w.bonePosition(0, 0).z() == Approx(0.1).margin(0.005));
+}
+
+TEST_CASE("contacts between characters name both sides", "[world][contacts]") {
+  SceneDef scene = singleCharacterScene(test::sphereCharacter(0.1, 1.0), {0, 0, 1});
+  scene.characters.push_back({"other", test::sphereCharacter(0.1, 1.0), {0.5, 0, 1}, 0});
+  scene.gravity = {0, 0, 0};
+  World w(scene);
+  dBodySetLinearVel(w.odeBody(0, 0), 3, 0, 0);  // throw the first at the second
+  bool touched = false;
+  for (int i = 0; i < 60 && !touched; ++i) {
+    w.step();
+    for (const auto& c : w.contacts()) {
+      touched = true;
+      CHECK(c.a.character == 0);  // the lower body index is side a
+      CHECK(c.b.character == 1);
+      CHECK(c.normal.x() == Approx(-1.0).margin(1e-6));  // from b into a
+      CHECK(c.approachSpeed == Approx(3.0).epsilon(0.02));
+    }
+  }
+  CHECK(touched);
+}
+
+TEST_CASE("self-collision follows the character's rules", "[world][contacts]") {
+  for (bool selfCollide : {false, true}) {
+    World w(singleCharacterScene(test::foldingChain(selfCollide)));
+    // Fold both hinges fully so the tip swings up into the root.
+    w.setTargets(0, std::vector<double>{170 * kDeg, 170 * kDeg});
+    bool selfContact = false;
+    for (int i = 0; i < 240; ++i) {
+      w.step();
+      for (const auto& c : w.contacts()) selfContact = selfContact || (c.a.character == 0 && c.b.character == 0);
+    }
+    INFO("self_collision.default = " << selfCollide);
+    CHECK(selfContact == selfCollide);
+  }
+}
+
+TEST_CASE("a free-root character falls and lands on its feet", "[world]") {
+  World w(loadScene(assetPath("scenes/field.json")));
+  stepFor(w, 2.0);
+  CharacterObservation o;
+  observeCharacter(w, 0, o);
+  CHECK(o.centerOfMass.z() > 0.2);
+  CHECK(o.centerOfMass.z() < 0.5);
+  bool feetOnGround = false;
+  for (const auto& c : w.contacts()) feetOnGround = feetOnGround || c.b.isGround();
+  CHECK(feetOnGround);
+}
