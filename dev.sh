@@ -45,7 +45,7 @@ case "${1:-}" in
     build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
     (cd build && ctest --output-on-failure -j "$JOBS")
     echo "dev.sh: again with AddressSanitizer + UndefinedBehaviorSanitizer"
-    build build-sanitize -DCMAKE_BUILD_TYPE=Debug -DSPARRING_SANITIZE=ON
+    build build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPARRING_SANITIZE=ON
     (cd build-sanitize && ctest --output-on-failure -j "$JOBS")
     ;;
   *)

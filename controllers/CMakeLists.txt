@@ -1,5 +1,10 @@
 add_library(sparring_controllers STATIC
-  placeholder.cpp
+  optimizer.cpp
+  cmaes.cpp
+  lmmaes.cpp
+  predictive_sampling.cpp
+  minimize.cpp
+  test_functions.cpp
 )
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen)

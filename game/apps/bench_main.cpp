@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "engine/asset_error.h"
+#include "game/apps/bench_optimize.h"
 #include "game/apps/bench_physics.h"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   sparring::bench::addPhysicsCommand(app);
   sparring::bench::addSceneCommand(app);
+  sparring::bench::addOptimizeCommand(app);
+  sparring::bench::addOverheadCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,146 @@
+#include "controllers/cmaes.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sparring {
+
+CmaEs::CmaEs(int n, const OptimizerOptions& options) : Optimizer(n, options), eigen_(n) {
+  const int lambda = lambda_;
+  mu_ = lambda / 2;
+  Eigen::VectorXd raw(lambda);
+  for (int i = 0; i < lambda; ++i) raw[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);
+  const double sumPos = raw.head(mu_).sum();
+  muEff_ = sumPos * sumPos / raw.head(mu_).squaredNorm();
+
+  cSigma_ = (muEff_ + 2) / (n + muEff_ + 5);
+  dSigma_ = 1 + 2 * std::max(0.0, std::sqrt((muEff_ - 1) / (n + 1)) - 1) + cSigma_;
+  cc_ = (4 + muEff_ / n) / (n + 4 + 2 * muEff_ / n);
+  const double alphaCov = 2;
+  c1_ = alphaCov / ((n + 1.3) * (n + 1.3) + muEff_);
+  cmu_ = std::min(1 - c1_, alphaCov * (muEff_ - 2 + 1 / muEff_) / ((n + 2) * (n + 2) + alphaCov * muEff_ / 2));
+  chiN_ = std::sqrt(n) * (1 - 1.0 / (4 * n) + 1.0 / (21.0 * n * n));
+
+  weights_ = Eigen::VectorXd::Zero(lambda);
+  weights_.head(mu_) = raw.head(mu_) / sumPos;
+  if (options.activeCovariance && lambda - mu_ > 0) {
+    const auto neg = raw.tail(lambda - mu_);
+    const double sumNeg = -neg.sum();
+    const double muEffNeg = sumNeg * sumNeg / neg.squaredNorm();
+    const double alphaMu = 1 + c1_ / cmu_;
+    const double alphaMuEff = 1 + 2 * muEffNeg / (muEff_ + 2);
+    const double alphaPosDef = (1 - c1_ - cmu_) / (n * cmu_);
+    weights_.tail(lambda - mu_) = std::min({alphaMu, alphaMuEff, alphaPosDef}) * neg / sumNeg;
+  }
+  sumWeights_ = weights_.sum();
+  decompositionGap_ = options.eigenGapMultiplier * lambda / ((c1_ + cmu_) * n * 10);
+
+  Z_.resize(n, lambda);
+  rotated_.resize(n);
+  Y_.resize(n, lambda);
+  Yw_.resize(n, lambda);
+  yw_.resize(n);
+  tmp_.resize(n);
+  doReset(Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n));
+}
+
+void CmaEs::doReset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas) {
+  // Per-coordinate sigmas: sigma = their geometric scale, C = diag((s_i / sigma)^2).
+  sigma_ = std::exp(sigmas.array().log().mean());
+  mean_ = mean;
+  oldMean_ = mean;
+  ps_ = Eigen::VectorXd::Zero(n_);
+  pc_ = Eigen::VectorXd::Zero(n_);
+  D_ = sigmas / sigma_;
+  C_ = D_.array().square().matrix().asDiagonal();
+  B_ = Eigen::MatrixXd::Identity(n_, n_);
+  BD_ = D_.asDiagonal();
+  evaluationsAtDecomposition_ = evaluationsSeen_ = 0;
+}
+
+void CmaEs::sample(Eigen::MatrixXd& population) {
+  for (int k = 0; k < lambda_; ++k)
+    for (int i = 0; i < n_; ++i) Z_(i, k) = standardNormal();
+  Y_.noalias() = BD_ * Z_;
+  population = (sigma_ * Y_).colwise() + mean_;
+}
+
+void CmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi& ranking) {
+  const double maxMahalanobis = std::sqrt(static_cast<double>(n_)) + 2.0 * n_ / (n_ + 2);
+  // Steps of the candidates as evaluated, in rank order; injected or repaired ones clipped.
+  for (int r = 0; r < lambda_; ++r) {
+    const int k = ranking[r];
+    auto y = Yw_.col(r);
+    y = (population_.col(k) - mean_) / sigma_;
+    if (injected()[k]) {
+      const double norm = mahalanobisNorm(y);
+      if (norm > maxMahalanobis) y *= maxMahalanobis / norm;
+    }
+  }
+  yw_.noalias() = Yw_.leftCols(mu_) * weights_.head(mu_);
+  oldMean_ = mean_;
+  mean_ += sigma_ * yw_;
+
+  whiten(yw_, tmp_);
+  ps_ = (1 - cSigma_) * ps_ + std::sqrt(cSigma_ * (2 - cSigma_) * muEff_) * tmp_;
+  const double psNorm = ps_.norm();
+  const double g = static_cast<double>(generation() + 1);
+  const bool hSigma = psNorm / std::sqrt(1 - std::pow(1 - cSigma_, 2 * g)) < (1.4 + 2.0 / (n_ + 1)) * chiN_;
+  pc_ = (1 - cc_) * pc_;
+  if (hSigma) pc_ += std::sqrt(cc_ * (2 - cc_) * muEff_) * yw_;
+
+  // Rank-mu with weights w°: negative weights rescaled by n / |C^-1/2 y|^2.
+  const double deltaH = hSigma ? 0 : cc_ * (2 - cc_);
+  C_ *= 1 + c1_ * deltaH - c1_ - cmu_ * sumWeights_;
+  C_.noalias() += c1_ * pc_ * pc_.transpose();
+  for (int r = 0; r < lambda_; ++r) {
+    double wr = weights_[r];
+    if (wr == 0) continue;
+    auto y = Yw_.col(r);
+    if (wr < 0) {
+      const double m = mahalanobisNorm(y);
+      wr *= n_ / std::max(m * m, 1e-300);
+    }
+    C_.noalias() += (cmu_ * wr) * y * y.transpose();
+  }
+
+  sigma_ *= std::exp(std::min(1.0, (cSigma_ / dSigma_) * (psNorm / chiN_ - 1)));
+
+  evaluationsSeen_ += lambda_;
+  if (evaluationsSeen_ - evaluationsAtDecomposition_ >= decompositionGap_) decompose();
+}
+
+void CmaEs::decompose() {
+  evaluationsAtDecomposition_ = evaluationsSeen_;
+  C_.triangularView<Eigen::StrictlyLower>() = C_.transpose();  // enforce symmetry
+  eigen_.compute(C_);
+  B_ = eigen_.eigenvectors();
+  D_ = eigen_.eigenvalues().cwiseMax(1e-300).cwiseSqrt();
+  BD_ = B_ * D_.asDiagonal();
+}
+
+void CmaEs::whiten(const Eigen::VectorXd& y, Eigen::VectorXd& out) {
+  // C^-1/2 y = B D^-1 B^T y, in O(n^2) without forming C^-1/2.
+  rotated_.noalias() = B_.transpose() * y;
+  rotated_.array() /= D_.array();
+  out.noalias() = B_ * rotated_;
+}
+
+double CmaEs::mahalanobisNorm(const Eigen::Ref<const Eigen::VectorXd>& y) {
+  rotated_.noalias() = B_.transpose() * y;
+  return (rotated_.array() / D_.array()).matrix().norm();
+}
+
+double CmaEs::conditionNumber() const {
+  const double dmax = D_.maxCoeff(), dmin = D_.minCoeff();
+  return dmax * dmax / (dmin * dmin);
+}
+
+StopReason CmaEs::checkStop() const {
+  if (conditionNumber() > options_.maxCondition) return StopReason::Condition;
+  const double maxStep = sigma_ * std::max(pc_.cwiseAbs().maxCoeff(), C_.diagonal().cwiseSqrt().maxCoeff());
+  if (maxStep < options_.tolX) return StopReason::TolX;
+  return StopReason::None;
+}
+
+}  // namespace sparring
