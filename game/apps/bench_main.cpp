@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   sparring::bench::addPhysicsCommand(app);
   sparring::bench::addSceneCommand(app);
+  sparring::bench::addRatesCommand(app);
   sparring::bench::addOptimizeCommand(app);
   sparring::bench::addOverheadCommand(app);
   try {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "engine/reference_motion.h"
 #include "engine/world.h"
@@ -163,7 +164,74 @@ void runScene(const SceneOptions& o) {
   }
 }
 
+struct RatesOptions {
+  std::string scene = "scenes/ring.json";
+  std::vector<double> rates{30, 60, 120, 240};
+  double reference = 960;
+  int starts = 8;
+};
+
+// Hand positions after one 0.6 s rollout of the reference motion, per start state.
+std::vector<Eigen::Vector3d> rolloutHands(const SceneDef& base, double hz, const std::vector<WorldState>& starts,
+                                          double* usPerStep) {
+  SceneDef def = base;
+  def.timestep = 1.0 / hz;
+  World w(def);
+  std::vector<Eigen::Vector3d> hands;
+  const int steps = static_cast<int>(0.6 * hz + 0.5);
+  double spent = 0;
+  for (const WorldState& s : starts) {
+    WorldState start = s;
+    start.stepCount = 0;  // the reference motion is a function of simulated time
+    w.restore(start);
+    const double startTime = s.stepCount * base.timestep;
+    auto t0 = Clock::now();
+    // A controller-like command: from a moving state, go to the ready pose.
+    for (int c = 0; c < w.characterCount(); ++c) w.setTargets(c, w.character(c).readyPose);
+    (void)startTime;
+    for (int i = 0; i < steps; ++i) w.step();
+    spent += secondsSince(t0);
+    for (int c = 0; c < w.characterCount(); ++c)
+      for (int e = 0; e < 2 && e < static_cast<int>(w.character(c).effectors.size()); ++e)
+        hands.push_back(w.effectorPosition(c, e));
+  }
+  *usPerStep = 1e6 * spent / (steps * starts.size());
+  return hands;
+}
+
+void runRates(const RatesOptions& o) {
+  const SceneDef base = loadScene(assetPath(o.scene));
+  World w(base);
+  std::vector<WorldState> starts;
+  for (int k = 0; k < o.starts; ++k) {
+    for (int i = 0; i < 45; ++i) stepReferenceMotion(w);
+    starts.push_back(w.capture());
+  }
+  double refCost = 0;
+  const auto reference = rolloutHands(base, o.reference, starts, &refCost);
+  std::printf("0.6 s rollouts to the ready pose from %d moving states; hand error vs %.0f Hz at the horizon\n",
+              o.starts, o.reference);
+  std::printf("%8s %12s %16s %16s\n", "rate Hz", "us/step", "ms/0.6s rollout", "median err cm");
+  for (double hz : o.rates) {
+    double cost = 0;
+    const auto hands = rolloutHands(base, hz, starts, &cost);
+    std::vector<double> err;
+    for (size_t i = 0; i < hands.size(); ++i) err.push_back((hands[i] - reference[i]).norm() * 100);
+    std::printf("%8.0f %12.1f %16.2f %16.2f\n", hz, cost, cost * 0.6 * hz / 1000, median(err));
+  }
+}
+
 }  // namespace
+
+void addRatesCommand(CLI::App& app) {
+  auto o = std::make_shared<RatesOptions>();
+  auto* cmd = app.add_subcommand("rates", "Accuracy and cost of 0.6 s rollouts (to the ready pose) at several physics rates");
+  cmd->add_option("--scene", o->scene, "Scene, relative to the asset directory")->capture_default_str();
+  cmd->add_option("--rates", o->rates, "Rates to compare (Hz)")->capture_default_str();
+  cmd->add_option("--reference", o->reference, "Reference rate (Hz)")->capture_default_str();
+  cmd->add_option("--starts", o->starts, "Start states")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->callback([o] { runRates(*o); });
+}
 
 void addPhysicsCommand(CLI::App& app) {
   auto o = std::make_shared<PhysicsOptions>();
