@@ -250,9 +250,7 @@ double CharacterDef::totalMass() const {
 CharacterDef parseCharacter(const std::string& text, const std::string& source) {
   nlohmann::json json = JsonField::parseDocument(text, source);
   JsonField doc(json, source, "");
-  doc.requireObject();
-  if (doc["format"].string() != "sparring-character") doc["format"].fail("expected \"sparring-character\"");
-  if (doc["version"].integer() != 1) doc["version"].fail("unsupported version (this build reads version 1)");
+  doc.requireFormat("sparring-character");
   doc.allowOnlyKeys({"format", "version", "name", "root", "bones", "joints", "effectors", "ready_pose_deg",
                      "self_collision", "description"});
 

@@ -53,6 +53,12 @@ void JsonField::allowOnlyKeys(std::initializer_list<const char*> keys) const {
   }
 }
 
+void JsonField::requireFormat(const char* format) const {
+  requireObject();
+  if ((*this)["format"].string() != format) (*this)["format"].fail(std::string("expected \"") + format + "\"");
+  if ((*this)["version"].integer() != 1) (*this)["version"].fail("unsupported version (this build reads version 1)");
+}
+
 bool JsonField::has(const char* key) const { return node_->is_object() && node_->contains(key); }
 
 JsonField JsonField::operator[](const char* key) const {

@@ -29,6 +29,9 @@ class JsonField {
 
   [[noreturn]] void fail(const std::string& problem) const;
 
+  // A document's "format" tag and "version" (this build reads version 1).
+  void requireFormat(const char* format) const;
+
   // Object access.
   void requireObject() const;
   void allowOnlyKeys(std::initializer_list<const char*> keys) const;

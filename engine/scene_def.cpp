@@ -17,9 +17,7 @@ int SceneDef::characterIndex(const std::string& name) const {
 SceneDef parseScene(const std::string& text, const std::string& source, const std::string& baseDir) {
   nlohmann::json json = JsonField::parseDocument(text, source);
   JsonField doc(json, source, "");
-  doc.requireObject();
-  if (doc["format"].string() != "sparring-scene") doc["format"].fail("expected \"sparring-scene\"");
-  if (doc["version"].integer() != 1) doc["version"].fail("unsupported version (this build reads version 1)");
+  doc.requireFormat("sparring-scene");
   doc.allowOnlyKeys({"format", "version", "description", "gravity", "rate_hz", "solver", "ground", "contact",
                      "characters"});
 
