@@ -5,6 +5,11 @@ add_library(sparring_controllers STATIC
   predictive_sampling.cpp
   minimize.cpp
   test_functions.cpp
+  target_spline.cpp
+  hits.cpp
+  rollout_pool.cpp
+  boxer_settings.cpp
+  boxer_controller.cpp
 )
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen)
+target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

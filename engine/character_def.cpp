@@ -114,10 +114,12 @@ JointDef parseJoint(const CharacterDef& c, const JsonField& f) {
     if (pair.size() != 2) limits[d].fail("expected [min, max]");
     DofDef dof{pair[0].number() * kDeg, pair[1].number() * kDeg, torques[d]};
     if (dof.lo > dof.hi) limits[d].fail("min is greater than max");
-    if (dof.lo < -180 * kDeg || dof.hi > 180 * kDeg) limits[d].fail("limits must lie within [-180, 180] degrees");
-    // The middle angle of an intrinsic Euler decomposition is singular at +-90 deg.
-    if (j.type == JointType::Ball && d == 1 && (dof.lo <= -89 * kDeg || dof.hi >= 89 * kDeg))
-      limits[d].fail("the middle DOF of a ball joint must stay within (-89, 89) degrees");
+    // Angles wrap at +-180: a stop closer than 10 degrees to it can be overrun into the wrap.
+    if (dof.lo < -170 * kDeg || dof.hi > 170 * kDeg) limits[d].fail("limits must lie within [-170, 170] degrees");
+    // The middle angle of an intrinsic Euler decomposition is singular at +-90 deg, and
+    // near it the first and last axes almost align: keep well away.
+    if (j.type == JointType::Ball && d == 1 && (dof.lo < -80 * kDeg || dof.hi > 80 * kDeg))
+      limits[d].fail("the middle DOF of a ball joint must stay within [-80, 80] degrees");
     j.dofs.push_back(dof);
   }
   j.gain = f["gain"].positiveNumber();

@@ -9,7 +9,7 @@
 // rest pose. Positive angles rotate the child positively (right-hand rule) about the
 // world axes returned below, which are also the axes the joint's motors and stops act
 // on, so observed angles, commanded targets and joint limits share one convention.
-// a1 must stay within (-90, 90) degrees (the decomposition is singular there).
+// a1 is kept within [-80, 80] degrees by the loader (the decomposition is singular at 90).
 #include <Eigen/Core>
 
 namespace sparring {

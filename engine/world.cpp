@@ -25,7 +25,11 @@ void setOdeRotation(dBodyID body, const Eigen::Quaterniond& q) {
   dBodySetQuaternion(body, dq);
 }
 
-dReal param(int base, int axis) { return static_cast<dReal>(base + dParamGroup * axis); }
+int param(int base, int axis) { return base + dParamGroup * axis; }
+
+// Joint stops correct most of a violation within a step, so fast swings cannot
+// carry a joint far past its limit.
+constexpr double kStopErp = 0.8;
 
 }  // namespace
 
@@ -142,6 +146,7 @@ void World::buildCharacter(int c) {
         dJointSetHingeParam(rj.joint, dParamLoStop, jd.dofs[0].lo);
         dJointSetHingeParam(rj.joint, dParamHiStop, jd.dofs[0].hi);
         dJointSetHingeParam(rj.joint, dParamFMax, jd.dofs[0].maxTorque);
+        dJointSetHingeParam(rj.joint, dParamStopERP, kStopErp);
         break;
       case JointType::Universal:
         // Child first (angles of the child relative to the parent); ODE's axis 1 is
@@ -156,6 +161,7 @@ void World::buildCharacter(int c) {
           dJointSetUniversalParam(rj.joint, param(dParamLoStop, odeAxis), jd.dofs[d].lo);
           dJointSetUniversalParam(rj.joint, param(dParamHiStop, odeAxis), jd.dofs[d].hi);
           dJointSetUniversalParam(rj.joint, param(dParamFMax, odeAxis), jd.dofs[d].maxTorque);
+          dJointSetUniversalParam(rj.joint, param(dParamStopERP, odeAxis), kStopErp);
         }
         break;
       case JointType::Ball: {
@@ -180,6 +186,7 @@ void World::buildCharacter(int c) {
           dJointSetAMotorParam(rj.motor, param(dParamLoStop, d), jd.dofs[d].lo);
           dJointSetAMotorParam(rj.motor, param(dParamHiStop, d), jd.dofs[d].hi);
           dJointSetAMotorParam(rj.motor, param(dParamFMax, d), jd.dofs[d].maxTorque);
+          dJointSetAMotorParam(rj.motor, param(dParamStopERP, d), kStopErp);
         }
         break;
       }
@@ -270,10 +277,17 @@ void World::applyMotors() {
       case JointType::Ball: {
         dBodyID p = bodies_[j.parentBody], c = bodies_[j.childBody];
         auto a = ballJointAngles(toEigen(dBodyGetRotation(p)), toEigen(dBodyGetRotation(c)), j.frame, j.restRelative);
+        // The motors hold the relative angular velocity's projections on the (not
+        // orthogonal) Euler axes; ask for v = G r, G their Gram matrix, so that the Euler
+        // angle rates are exactly the P-controller's r.
+        double r[3];
+        for (int d = 0; d < 3; ++d) r[d] = motorSpeed(j, d, a.angle[d]);
+        const double s = a.axis[0].dot(a.axis[2]);  // a1 is orthogonal to a0 and a2
+        const double v[3] = {r[0] + s * r[2], r[1], r[2] + s * r[0]};
         for (int d = 0; d < 3; ++d) {
           dJointSetAMotorAxis(j.motor, d, 0, a.axis[d].x(), a.axis[d].y(), a.axis[d].z());
           dJointSetAMotorAngle(j.motor, d, a.angle[d]);  // for the stops
-          dJointSetAMotorParam(j.motor, param(dParamVel, d), motorSpeed(j, d, a.angle[d]));
+          dJointSetAMotorParam(j.motor, param(dParamVel, d), v[d]);
         }
         break;
       }

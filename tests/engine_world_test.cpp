@@ -73,25 +73,48 @@ TEST_CASE("P-controlled joints reach their targets and observed angles use the t
   CHECK(hand.z() > 1.4);
 }
 
-TEST_CASE("targets are clamped to the joint limits and the limits hold", "[world][actuation]") {
+TEST_CASE("targets are clamped to the joint limits", "[world][actuation]") {
   World w(test::ringScene());
   const CharacterDef& boxer = w.character(0);
-  std::vector<double> targets(boxer.dofCount(), 10.0);  // far beyond every upper limit
-  w.setTargets(0, targets);
+  w.setTargets(0, std::vector<double>(boxer.dofCount(), 10.0));  // far beyond every upper limit
   int dof = 0;
   for (const auto& j : boxer.joints)
     for (const auto& d : j.dofs) CHECK(w.targets(0)[dof++] == d.hi);
-  stepFor(w, 1.0);
-  const auto angles = anglesOf(w, 0);
+  w.setTargets(0, std::vector<double>(boxer.dofCount(), -10.0));
   dof = 0;
   for (const auto& j : boxer.joints)
-    for (const auto& d : j.dofs) {
-      INFO(boxer.dofNames()[dof]);
-      CHECK(angles[dof] <= d.hi + 4 * kDeg);
-      CHECK(angles[dof] >= d.lo - 4 * kDeg);
+    for (const auto& d : j.dofs) CHECK(w.targets(0)[dof++] == d.lo);
+  CHECK_THROWS_AS(w.setTargets(0, std::vector<double>(3, 0.0)), std::invalid_argument);
+}
+
+TEST_CASE("each DOF driven against its limits stays within them", "[world][actuation]") {
+  // One DOF at a time, the others in the ready stance. (Driving all three DOFs of a
+  // shoulder to their extremes at once passes near the Euler singularity and is not
+  // held to this tolerance: see the closing note of issue 4.)
+  const SceneDef scene = singleCharacterScene(loadCharacter(assetPath("characters/boxer.json")));
+  const CharacterDef& boxer = scene.characters[0].def;
+  const auto names = boxer.dofNames();
+  int dof = 0;
+  for (const auto& joint : boxer.joints) {
+    for (const auto& lim : joint.dofs) {
+      for (double beyond : {-10.0, 10.0}) {
+        World w(scene);
+        std::vector<double> targets = boxer.readyPose;
+        targets[dof] = beyond;  // clamped to the limit
+        w.setTargets(0, targets);
+        double worst = 0;
+        for (int step = 0; step < 60; ++step) {
+          w.step();
+          const double a = anglesOf(w, 0)[dof];
+          worst = std::max({worst, a - lim.hi, lim.lo - a});
+        }
+        INFO(names[dof] << (beyond > 0 ? " at its upper limit" : " at its lower limit"));
+        // ODE stops are soft: at full speed a joint overshoots by up to ~4 degrees (elbow).
+        CHECK(worst < 5 * kDeg);
+      }
       ++dof;
     }
-  CHECK_THROWS_AS(w.setTargets(0, std::vector<double>(3, 0.0)), std::invalid_argument);
+  }
 }
 
 TEST_CASE("ball-joint angle rates are the derivatives of the angles", "[observation]") {

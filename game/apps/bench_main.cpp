@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "engine/asset_error.h"
+#include "game/apps/bench_control.h"
 #include "game/apps/bench_optimize.h"
 #include "game/apps/bench_physics.h"
 
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   sparring::bench::addRatesCommand(app);
   sparring::bench::addOptimizeCommand(app);
   sparring::bench::addOverheadCommand(app);
+  sparring::bench::addControlCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

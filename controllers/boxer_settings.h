@@ -1,0 +1,57 @@
+#pragma once
+// The boxer controller's settings (assets/controllers/boxer.json) and the damage rule
+// it shares with the match (assets/rules/match.json).
+#include <string>
+#include <vector>
+
+#include "controllers/hits.h"
+#include "controllers/optimizer.h"
+#include "engine/character_def.h"
+
+namespace sparring {
+
+struct CostWeights {
+  double pose = 1.0;                   // sum of w_d (angle - ready)^2 / dofs
+  std::vector<double> poseDof;         // per-DOF weights (filled for the character; default 1)
+  double move = 30.0;                  // |hand - target|^2
+  double guard = 30.0;                 // both hands to the guard points
+  double punchDistance = 30.0;         // |hand - target|^2 until the hit
+  double punchMiss = 10.0;             // once per rollout without a damaging hit
+  double effort = 0.2;                 // sum of (target change per tick)^2
+};
+
+struct PlanningModel {
+  double rateHz = 60;                  // physics rate inside rollouts
+  int solverIterations = 20;
+};
+
+struct ControllerSettings {
+  double horizon = 0.6;                // s
+  double tickHz = 30;
+  OptimizerKind optimizer = OptimizerKind::CmaEs;
+  int population = 15;
+  double sigma = 0.25;                 // rad, initial step size each tick
+  double eigenGapMultiplier = 10;      // CMA-ES lazy decomposition (see optimizer.h)
+  double seedPreviousFraction = 0.3;   // of the first generation, around the shifted previous best
+  double seedReadyFraction = 0.1;      // around the ready stance
+  double seedNoise = 0.05;             // rad, spread of the seeded candidates
+  int evaluationsPerTick = 60;         // budget (0: no limit, the deadline decides)
+  double deadlineSeconds = 0;          // wall-clock budget per tick (0: none)
+  double opponentPlanSeconds = 0.15;   // then the opponent is assumed to hold its pose
+  // Planning counts a punch as landed at punchMargin x the damage threshold, so that
+  // small differences between plan and execution still leave it above the threshold.
+  double punchMargin = 1.3;
+  PlanningModel planning;
+  CostWeights costs;
+  Eigen::Vector3d guardOffset{0.17, 0.08, -0.05};  // from the head, character frame; y mirrored per hand
+  std::vector<std::string> hands{"hand_l", "hand_r"};
+  DamageRule damage;
+  uint64_t seed = 1;
+};
+
+// Throws AssetError naming the file and field on any problem.
+ControllerSettings loadControllerSettings(const std::string& path, const CharacterDef& character);
+DamageRule loadDamageRule(const std::string& matchRulesPath);
+ControllerSettings defaultControllerSettings(const CharacterDef& character);
+
+}  // namespace sparring

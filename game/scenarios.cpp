@@ -1,0 +1,267 @@
+#include "game/scenarios.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "game/ai_commander.h"
+#include "game/local_match.h"
+
+namespace sparring {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double medianOf(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+double percentileOf(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+// Tick statistics of one controller across a scenario.
+struct TickLog {
+  std::vector<double> ms;
+  long evaluations = 0;
+  void add(const TickStats& s) {
+    ms.push_back(s.wallSeconds * 1e3);
+    evaluations += s.evaluations;
+  }
+  void into(ScenarioResult& r) const {
+    r.evaluationsPerTick = ms.empty() ? 0 : double(evaluations) / ms.size();
+    r.tickMsP50 = percentileOf(ms, 0.5);
+    r.tickMsP99 = percentileOf(ms, 0.99);
+  }
+};
+
+ControllerSettings effective(const ScenarioConfig& c) {
+  ControllerSettings s = c.settings;
+  if (c.speed > 0) applyGameSpeed(s, c.speed);
+  return s;
+}
+
+// The ring after half a second in the ready stance: guards up, at rest.
+WorldState settledState(LocalMatch& m) {
+  m.setPassive(0, true);
+  m.setPassive(1, true);
+  for (int i = 0; i < 15; ++i) m.tick();
+  return m.world().capture();
+}
+
+void startTrial(LocalMatch& m, const WorldState& start) { m.restore(start); }
+
+int handBone(const World& w, int c, int hand) {
+  return w.character(c).effectors[w.character(c).effectorIndex(hand == 0 ? "hand_l" : "hand_r")].bone;
+}
+
+}  // namespace
+
+void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProcess) {
+  s.deadlineSeconds = (1.0 / s.tickHz) / speed / std::max(1, controllersInProcess);
+  s.evaluationsPerTick = 0;
+}
+
+ScenarioResult runReach(const ScenarioConfig& c) {
+  const ControllerSettings s = effective(c);
+  LocalMatch m(c.scene, s, s, c.threads);
+  const WorldState start = settledState(m);
+  m.setPassive(0, false);
+  std::mt19937_64 rng(c.seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const CharacterDef& red = m.world().character(0);
+  ScenarioResult r;
+  r.name = "reach";
+  TickLog log;
+  std::vector<double> times;
+  for (int trial = 0; trial < c.trials; ++trial) {
+    const int hand = trial % 2;
+    const JointDef& shoulder = red.joints[red.jointIndex(hand == 0 ? "shoulder_l" : "shoulder_r")];
+    // A point 0.3-0.55 m from the shoulder, in front, not inside the own body or the opponent.
+    Eigen::Vector3d target;
+    for (;;) {
+      Eigen::Vector3d d(u(rng) * 0.8 + 0.2, (u(rng) - 0.5) * 1.4, (u(rng) - 0.5) * 1.4);
+      target = shoulder.anchor + (0.3 + 0.25 * u(rng)) * d.normalized();
+      const double side = hand == 0 ? target.y() : -target.y();
+      if (target.x() > 0.2 && target.x() < 0.55 && target.z() > 1.05 && target.z() < 1.8 && side > -0.05) break;
+    }
+    startTrial(m, start);
+    m.setCommand(0, BoxerCommand::moveHand(hand, target));
+    const int effector = red.effectorIndex(hand == 0 ? "hand_l" : "hand_r");
+    for (int t = 0; t < 30; ++t) {
+      m.tick();
+      log.add(m.controller(0).stats());
+      if ((m.world().effectorPosition(0, effector) - target).norm() < 0.05) {
+        ++r.successes;
+        times.push_back(m.world().time() - start.stepCount * m.world().timestep());
+        break;
+      }
+    }
+    ++r.trials;
+  }
+  r.medianTime = medianOf(times);
+  log.into(r);
+  return r;
+}
+
+ScenarioResult runPunch(const ScenarioConfig& c) {
+  const ControllerSettings s = effective(c);
+  LocalMatch m(c.scene, s, s, c.threads);
+  const WorldState start = settledState(m);
+  m.setPassive(0, false);
+  std::mt19937_64 rng(c.seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  const CharacterDef& blue = m.world().character(1);
+  ScenarioResult r;
+  r.name = "punch";
+  TickLog log;
+  std::vector<double> times, momentum;
+  int head = 0;
+  for (int trial = 0; trial < c.trials; ++trial) {
+    const int hand = trial % 2;
+    const bool toHead = u(rng) < 0.5;
+    head += toHead;
+    startTrial(m, start);
+    m.setCommand(0, BoxerCommand::punch(hand, blue.boneIndex(toHead ? "head" : "torso")));
+    const int bone = handBone(m.world(), 0, hand);
+    for (int t = 0; t < 45; ++t) {
+      bool landed = false;
+      for (const Hit& h : m.tick()) {
+        if (h.attacker == 0 && h.handBone == bone) {
+          landed = true;
+          momentum.push_back(h.momentum);
+        }
+      }
+      log.add(m.controller(0).stats());
+      if (landed) {
+        ++r.successes;
+        times.push_back(m.world().time() - start.stepCount * m.world().timestep());
+        break;
+      }
+    }
+    ++r.trials;
+  }
+  r.medianTime = medianOf(times);
+  r.extra["head_targets"] = head;
+  r.extra["median_hit_momentum"] = medianOf(momentum);
+  log.into(r);
+  return r;
+}
+
+ScenarioResult runGuard(const ScenarioConfig& c) {
+  // Blue follows a script of commands: punch red's head, alternating hands. Red either
+  // guards (its controller, commanded to guard) or holds the ready stance (baseline).
+  const ControllerSettings s = effective(c);
+  LocalMatch m(c.scene, s, s, c.threads);
+  const WorldState start = settledState(m);
+  const int redHead = m.world().character(0).boneIndex("head");
+  ScenarioResult r;
+  r.name = "guard";
+  TickLog log;
+  int hitsUnguarded = 0, hitsGuarded = 0;
+  for (int trial = 0; trial < c.trials; ++trial) {
+    for (bool guarded : {false, true}) {
+      startTrial(m, start);
+      m.setPassive(0, !guarded);
+      m.setPassive(1, false);
+      m.setCommand(0, BoxerCommand::guard());
+      m.setCommand(1, BoxerCommand::punch(trial % 2, redHead));
+      bool headHit = false;
+      for (int t = 0; t < 36 && !headHit; ++t) {
+        for (const Hit& h : m.tick())
+          if (h.attacker == 1 && h.region == HitRegion::Head) headHit = true;
+        if (guarded) log.add(m.controller(0).stats());
+      }
+      (guarded ? hitsGuarded : hitsUnguarded) += headHit;
+    }
+    ++r.trials;
+  }
+  r.successes = r.trials - hitsGuarded;
+  r.extra["head_hits_guarded"] = hitsGuarded;
+  r.extra["head_hits_ready_stance"] = hitsUnguarded;
+  log.into(r);
+  return r;
+}
+
+ScenarioResult runDuel(const ScenarioConfig& c) {
+  const ControllerSettings s = effective(c);
+  ControllerSettings blueSettings = s;
+  blueSettings.seed = s.seed + 7;
+  LocalMatch m(c.scene, s, blueSettings, c.threads);
+  settledState(m);
+  m.setPassive(0, false);
+  m.setPassive(1, false);
+  AiCommander ai[2] = {AiCommander(0, c.seed, 0.8), AiCommander(1, c.seed + 1, 0.8)};
+  ScenarioResult r;
+  r.name = "duel";
+  TickLog log;
+  const long ticks = std::lround(c.duelSeconds / m.tickSeconds());
+  std::map<std::string, double> commands;
+  for (long t = 0; t < ticks; ++t) {
+    for (int b = 0; b < 2; ++b) {
+      const BoxerCommand cmd = ai[b].decide(m.world(), m.tickSeconds());
+      m.setCommand(b, cmd);
+      commands[std::string(b == 0 ? "red_" : "blue_") + commandName(cmd.type) + "_ticks"] += 1;
+    }
+    m.tick();
+    log.add(m.controller(0).stats());
+  }
+  r.trials = 1;
+  r.extra["red_hits"] = m.hits().count(0);
+  r.extra["blue_hits"] = m.hits().count(1);
+  r.extra["seconds"] = c.duelSeconds;
+  for (auto& [k, v] : commands) r.extra[k] = v;
+  r.successes = (m.hits().count(0) + m.hits().count(1)) > 0;
+  log.into(r);
+  return r;
+}
+
+ScenarioResult runThroughput(const ScenarioConfig& c) {
+  const ControllerSettings s = effective(c);
+  LocalMatch m(c.scene, s, s, c.threads);
+  settledState(m);
+  m.setPassive(0, false);
+  m.setPassive(1, true);
+  const int blueHead = m.world().character(1).boneIndex("head");
+  ScenarioResult r;
+  r.name = "throughput";
+  TickLog log;
+  const int ticks = std::max(30, c.trials * 3);
+  double controllerSeconds = 0;
+  const auto t0 = Clock::now();
+  for (int t = 0; t < ticks; ++t) {
+    m.setCommand(0, (t / 30) % 2 ? BoxerCommand::guard() : BoxerCommand::punch(t / 60 % 2, blueHead));
+    m.tick();
+    log.add(m.controller(0).stats());
+    controllerSeconds += m.controller(0).stats().wallSeconds;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  // Raw physics in the same run: the planning model's world stepping on its own.
+  SceneDef planning = c.scene;
+  planning.timestep = 1.0 / s.planning.rateHz;
+  planning.solver.iterations = s.planning.solverIterations;
+  World raw(planning);
+  const int steps = 3000;
+  const auto t1 = Clock::now();
+  for (int i = 0; i < steps; ++i) raw.step();
+  const double rawSeconds = std::chrono::duration<double>(Clock::now() - t1).count();
+  log.into(r);
+  r.trials = ticks;
+  r.extra["rollouts_per_s"] = log.evaluations / controllerSeconds;
+  r.extra["control_ticks_per_s"] = ticks / wall;
+  r.extra["raw_physics_steps_per_s"] = steps / rawSeconds;
+  const double rolloutSteps = s.horizon * s.planning.rateHz;
+  r.extra["rollout_steps_per_s"] = r.extra["rollouts_per_s"] * rolloutSteps;
+  // Rollout physics against raw stepping: threads x raw rate is the ceiling.
+  r.extra["rollout_overhead_vs_raw"] =
+      (c.threads * r.extra["raw_physics_steps_per_s"]) / r.extra["rollout_steps_per_s"] - 1;
+  return r;
+}
+
+}  // namespace sparring

@@ -1,0 +1,43 @@
+#pragma once
+// Controller benchmark scenarios with fixed seeds, shared by `sparring-bench` and
+// the tests (which run them at small budgets and assert on the outcomes).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "controllers/boxer_settings.h"
+#include "engine/scene_def.h"
+
+namespace sparring {
+
+struct ScenarioConfig {
+  SceneDef scene;                 // two boxers (the ring)
+  ControllerSettings settings;    // budget, optimizer, planning model...
+  int threads = 2;
+  int trials = 20;
+  uint64_t seed = 1;
+  double speed = 0;               // > 0: per-tick deadline from the game speed (see applyGameSpeed)
+  double duelSeconds = 60;
+};
+
+// At game speed s a control tick gets (1 / tick_hz) / s of wall time; with both
+// boxers' controllers in one process each gets half of it.
+void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProcess = 2);
+
+struct ScenarioResult {
+  std::string name;
+  int trials = 0, successes = 0;
+  double medianTime = 0;                  // seconds of simulated time to success (successful trials)
+  double evaluationsPerTick = 0;          // mean
+  double tickMsP50 = 0, tickMsP99 = 0;    // controller wall time per tick
+  std::map<std::string, double> extra;    // scenario-specific figures
+  double successRate() const { return trials ? double(successes) / trials : 0; }
+};
+
+ScenarioResult runReach(const ScenarioConfig& c);      // hand within 5 cm within 1 s
+ScenarioResult runPunch(const ScenarioConfig& c);      // damaging hit on a passive opponent within 1.5 s
+ScenarioResult runGuard(const ScenarioConfig& c);      // scripted punches blocked (vs. a ready stance)
+ScenarioResult runDuel(const ScenarioConfig& c);       // AI commander vs AI commander
+ScenarioResult runThroughput(const ScenarioConfig& c); // rollouts/s, ticks/s, raw steps/s
+
+}  // namespace sparring

@@ -1,0 +1,278 @@
+// The boxer's model-predictive controller: action splines, seeding, costs,
+// thread-count invariance, the AI commander and small runs of the bench scenarios.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "controllers/boxer_controller.h"
+#include "engine/asset_error.h"
+#include "engine/json_fields.h"
+#include "game/ai_commander.h"
+#include "game/scenarios.h"
+#include "test_scenes.h"
+
+using namespace sparring;
+
+namespace {
+ControllerSettings boxerSettings(const SceneDef& scene) {
+  return loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+}
+
+TargetPlan randomPlan(int dofs, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  TargetPlan p = holdPlan(std::vector<double>(dofs, 0.0), 6);
+  for (auto& v : p.previous) v = u(rng);
+  for (auto& v : p.origin) v = u(rng);
+  for (int i = 0; i < p.knots.size(); ++i) p.knots[i] = u(rng);
+  p.phase = 2;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("plans pass through their knots and are clamped to the joint limits", "[controller][spline]") {
+  TargetPlan p = randomPlan(3, 1);
+  p.phase = 0;
+  std::vector<double> lo(3, -10), hi(3, 10), out(3);
+  for (int k = 1; k <= 3; ++k) {
+    evaluatePlan(p, 6.0 * k, lo, hi, out);
+    for (int d = 0; d < 3; ++d) CHECK(out[d] == Approx(p.knots[(k - 1) * 3 + d]));
+  }
+  evaluatePlan(p, 0, lo, hi, out);
+  for (int d = 0; d < 3; ++d) CHECK(out[d] == Approx(p.origin[d]));  // continuous with what executes now
+  evaluatePlan(p, 100, lo, hi, out);                                  // past the horizon: settles on the last knot
+  for (int d = 0; d < 3; ++d) CHECK(out[d] == Approx(p.knots[6 + d]));
+  // Clamped: a knot far above the limit never yields a target above it.
+  p.knots[0] = 50;
+  std::vector<double> tight(3, 0.5), tightLo(3, -0.5);
+  for (double t = 0; t <= 18; t += 0.5) {
+    evaluatePlan(p, t, tightLo, tight, out);
+    for (double v : out) CHECK(std::abs(v) <= 0.5);
+  }
+}
+
+TEST_CASE("shifting a plan by a tick keeps the curve bit for bit", "[controller][spline]") {
+  TargetPlan p = randomPlan(5, 2);
+  std::vector<double> lo(5, -10), hi(5, 10), a(5), b(5);
+  TargetPlan shifted = p;
+  for (int s = 1; s <= 14; ++s) {  // across two knot roll-overs
+    shifted = shiftPlan(shifted);
+    for (int k = 0; k <= 18 - s; ++k) {
+      evaluatePlan(p, k + s, lo, hi, a);
+      evaluatePlan(shifted, k, lo, hi, b);
+      for (int d = 0; d < 5; ++d) REQUIRE(a[d] == b[d]);
+    }
+  }
+  CHECK(shifted.phase == (2 + 14) % 6);
+}
+
+TEST_CASE("a tick never does worse than continuing the previous plan", "[controller]") {
+  SceneDef scene = test::ringScene();
+  World match(scene);
+  ControllerSettings s = boxerSettings(scene);
+  s.evaluationsPerTick = 30;
+  BoxerController ctl(scene, 0, s, 1);
+  ctl.setCommand(BoxerCommand::moveHand(0, {0.4, 0.2, 1.4}));
+  for (int t = 0; t < 6; ++t) {
+    const WorldState now = match.capture();
+    const TargetPlan continued = ctl.plan().empty() ? TargetPlan{} : shiftPlan(ctl.plan());
+    auto action = ctl.tick(now, {});
+    if (!continued.empty()) CHECK(ctl.stats().bestCost <= ctl.evaluate(now, {}, continued).cost());
+    CHECK(ctl.stats().evaluations == 30);
+    match.setTargets(0, std::vector<double>(action.begin(), action.end()));
+    match.step();
+    match.step();
+  }
+}
+
+TEST_CASE("the chosen plan's prediction is what the match then does", "[controller]") {
+  SceneDef scene = test::ringScene();
+  World match(scene);
+  ControllerSettings s = boxerSettings(scene);
+  s.evaluationsPerTick = 30;
+  BoxerController ctl(scene, 0, s, 2);
+  ctl.setCommand(BoxerCommand::punch(1, scene.characters[1].def.boneIndex("head")));
+  for (int t = 0; t < 8; ++t) {
+    const WorldState now = match.capture();
+    auto action = ctl.tick(now, {});
+    std::vector<Eigen::Vector3d> path;
+    ctl.evaluate(now, {}, ctl.plan(), 0, &path);
+    match.setTargets(0, std::vector<double>(action.begin(), action.end()));
+    match.step();
+    match.step();
+    REQUIRE((match.effectorPosition(0, 1) - path[0]).norm() == 0.0);
+  }
+}
+
+TEST_CASE("cost terms respond to the command on hand-made states", "[controller][costs]") {
+  SceneDef scene = test::ringScene();
+  World w(scene);
+  for (int i = 0; i < 30; ++i) w.step();  // settle in the ready stance
+  const WorldState now = w.capture();
+  ControllerSettings s = boxerSettings(scene);
+  BoxerController ctl(scene, 0, s, 1);
+  const TargetPlan hold = holdPlan(w.targets(0), 6);
+  const Eigen::Vector3d hand = w.effectorPosition(0, 0);
+
+  ctl.setCommand(BoxerCommand::ready());
+  const auto ready = ctl.evaluate(now, {}, hold);
+  CHECK(ready.terms.move == 0);
+  CHECK(ready.terms.punch == 0);
+  CHECK(ready.terms.effort < 1e-20);  // holding: no target changes
+  CHECK(ready.terms.pose < 0.05);  // already in the ready stance
+
+  ctl.setCommand(BoxerCommand::moveHand(0, hand));
+  const double near = ctl.evaluate(now, {}, hold).terms.move;
+  ctl.setCommand(BoxerCommand::moveHand(0, hand + Eigen::Vector3d(0, 0, 0.3)));
+  const double far = ctl.evaluate(now, {}, hold).terms.move;
+  CHECK(far == Approx(18 * s.costs.move * 0.09).epsilon(0.1));  // 18 states, 0.3 m away
+  CHECK(near < far / 50);
+
+  ctl.setCommand(BoxerCommand::punch(0, scene.characters[1].def.boneIndex("head")));
+  const auto punch = ctl.evaluate(now, {}, hold);
+  CHECK_FALSE(punch.hit);
+  CHECK(punch.terms.punch > s.costs.punchMiss * 0.5);  // the miss penalty
+
+  ctl.setCommand(BoxerCommand::guard());
+  CHECK(ctl.evaluate(now, {}, hold).terms.guard > 0);
+}
+
+TEST_CASE("chosen actions are identical at 1, 2 and 4 threads", "[controller][determinism]") {
+  SceneDef scene = test::ringScene();
+  ControllerSettings s = boxerSettings(scene);
+  s.evaluationsPerTick = 45;
+  std::vector<std::vector<double>> reference;
+  for (int threads : {1, 2, 4}) {
+    World match(scene);
+    BoxerController ctl(scene, 0, s, threads);
+    ctl.setCommand(BoxerCommand::punch(0, scene.characters[1].def.boneIndex("head")));
+    std::vector<std::vector<double>> actions;
+    for (int t = 0; t < 6; ++t) {
+      auto a = ctl.tick(match.capture(), {});
+      actions.emplace_back(a.begin(), a.end());
+      match.setTargets(0, actions.back());
+      match.step();
+      match.step();
+    }
+    if (reference.empty()) reference = actions;
+    INFO(threads << " threads");
+    CHECK(actions == reference);
+  }
+}
+
+TEST_CASE("a wall-clock deadline returns the best so far", "[controller]") {
+  SceneDef scene = test::ringScene();
+  ControllerSettings s = boxerSettings(scene);
+  s.evaluationsPerTick = 0;
+  s.deadlineSeconds = 0.002;
+  BoxerController ctl(scene, 0, s, 1);
+  World w(scene);
+  auto a = ctl.tick(w.capture(), {});
+  CHECK(a.size() == 16);
+  CHECK(ctl.stats().deadlineReached);
+  CHECK(ctl.stats().evaluations >= 1);
+  CHECK(ctl.stats().wallSeconds < 1.0);
+}
+
+TEST_CASE("broken controller settings name the field", "[controller][settings]") {
+  const CharacterDef boxer = loadCharacter(assetPath("characters/boxer.json"));
+  auto doc = nlohmann::json::parse(JsonField::readFile(assetPath("controllers/boxer.json")));
+  const std::string path = "/tmp/sparring-test-controller.json";
+  auto check = [&](const nlohmann::json& d, const std::string& expected) {
+    std::ofstream(path) << d.dump();
+    // match_rules resolves relative to the settings file: point it at the shipped rules.
+    CHECK_THROWS_WITH(loadControllerSettings(path, boxer), Catch::Contains(expected));
+  };
+  doc["match_rules"] = assetPath("rules/match.json");
+  auto d = doc;
+  d["population"] = 2;
+  check(d, "population: must be between 4 and 4096");
+  d = doc;
+  d["costs"]["pose_joint_weights"]["knee"] = 1;
+  check(d, "costs.pose_joint_weights.knee: no joint named 'knee'");
+  d = doc;
+  d["optimizer"] = "adam";
+  check(d, "optimizer: unknown optimizer 'adam'");
+  d = doc;
+  d["match_rules"] = "/nonexistent/rules.json";
+  check(d, "match_rules: file not found");
+  d = doc;
+  d["seeding"]["previous_best"] = 0.8;
+  d["seeding"]["ready"] = 0.5;
+  check(d, "seeding: previous_best + ready must not exceed 1");
+}
+
+TEST_CASE("the AI commander is seeded and punches an opponent in reach", "[ai]") {
+  SceneDef scene = test::ringScene();
+  World w(scene);
+  AiCommander a(0, 5, 0.8), b(0, 5, 0.8);
+  bool punched = false;
+  for (int t = 0; t < 90; ++t) {
+    const BoxerCommand ca = a.decide(w, 1.0 / 30), cb = b.decide(w, 1.0 / 30);
+    REQUIRE(ca.type == cb.type);
+    REQUIRE(ca.targetBone == cb.targetBone);
+    punched = punched || ca.type == CommandType::Punch;
+  }
+  CHECK(punched);
+}
+
+TEST_CASE("the AI commander guards against an incoming punch", "[ai]") {
+  SceneDef scene = test::ringScene();
+  World w(scene);
+  for (int i = 0; i < 30; ++i) w.step();  // guards up
+  // Blue's left hand flies at red's head.
+  const Eigen::Vector3d head = w.bonePosition(0, w.character(0).boneIndex("head"));
+  const int hand = w.character(1).effectors[w.character(1).effectorIndex("hand_l")].bone;
+  const Eigen::Vector3d v = (head - w.bonePosition(1, hand)).normalized() * 5.0;
+  dBodySetLinearVel(w.odeBody(1, hand), v.x(), v.y(), v.z());
+  int guards = 0;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    AiCommander ai(0, seed, 1.0);
+    guards += ai.decide(w, 1.0 / 30).type == CommandType::Guard;
+  }
+  CHECK(guards >= 7);
+}
+
+TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[scenarios]") {
+  ScenarioConfig c;
+  c.scene = test::ringScene();
+  c.settings = boxerSettings(c.scene);
+  c.settings.evaluationsPerTick = 30;
+  c.threads = 2;
+  c.trials = 2;
+  SECTION("reach") {
+    auto r = runReach(c);
+    CHECK(r.trials == 2);
+    CHECK(r.successes >= 1);
+    CHECK(r.medianTime > 0);
+    CHECK(r.medianTime <= 1.0);
+    CHECK(r.evaluationsPerTick == Approx(30));
+  }
+  SECTION("punch") {
+    auto r = runPunch(c);
+    CHECK(r.successes >= 1);
+    CHECK(r.extra.at("median_hit_momentum") >= c.settings.damage.minMomentum);
+  }
+  SECTION("guard") {
+    c.trials = 1;
+    auto r = runGuard(c);
+    CHECK(r.trials == 1);
+    CHECK(r.extra.count("head_hits_ready_stance"));
+  }
+  SECTION("duel") {
+    c.duelSeconds = 2;
+    auto r = runDuel(c);
+    CHECK(r.extra.at("red_hits") >= 0);
+    double redTicks = 0;
+    for (const auto& [key, value] : r.extra)
+      if (key.rfind("red_", 0) == 0 && key.size() > 6 && key.substr(key.size() - 6) == "_ticks") redTicks += value;
+    CHECK(redTicks == 60);  // one command per tick for 2 s
+  }
+  SECTION("throughput") {
+    c.trials = 10;
+    auto r = runThroughput(c);
+    CHECK(r.extra.at("rollouts_per_s") > 0);
+    CHECK(r.extra.at("raw_physics_steps_per_s") > r.extra.at("rollouts_per_s"));
+  }
+}
