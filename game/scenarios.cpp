@@ -242,25 +242,44 @@ ScenarioResult runThroughput(const ScenarioConfig& c) {
     controllerSeconds += m.controller(0).stats().wallSeconds;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  // Raw physics in the same run: the planning model's world stepping on its own.
-  SceneDef planning = c.scene;
-  planning.timestep = 1.0 / s.planning.rateHz;
-  planning.solver.iterations = s.planning.solverIterations;
-  World raw(planning);
-  const int steps = 3000;
-  const auto t1 = Clock::now();
-  for (int i = 0; i < steps; ++i) raw.step();
-  const double rawSeconds = std::chrono::duration<double>(Clock::now() - t1).count();
   log.into(r);
   r.trials = ticks;
   r.extra["rollouts_per_s"] = log.evaluations / controllerSeconds;
   r.extra["control_ticks_per_s"] = ticks / wall;
-  r.extra["raw_physics_steps_per_s"] = steps / rawSeconds;
-  const double rolloutSteps = s.horizon * s.planning.rateHz;
-  r.extra["rollout_steps_per_s"] = r.extra["rollouts_per_s"] * rolloutSteps;
-  // Rollout physics against raw stepping: threads x raw rate is the ceiling.
-  r.extra["rollout_overhead_vs_raw"] =
-      (c.threads * r.extra["raw_physics_steps_per_s"]) / r.extra["rollout_steps_per_s"] - 1;
+
+  // Rollout overhead: the same rollouts (this state, the last plan) with costs and
+  // hit checks, against just their physics (restore, set targets, step), in one run.
+  BoxerController& ctl = m.controller(0);
+  const WorldState now = m.world().capture();
+  const TargetPlan plan = ctl.plan();
+  SceneDef planning = c.scene;
+  planning.timestep = 1.0 / s.planning.rateHz;
+  planning.solver.iterations = s.planning.solverIterations;
+  World physics(planning);
+  const int stepsPerTick = std::max(1, static_cast<int>(std::lround(s.planning.rateHz / s.tickHz)));
+  std::vector<double> targets(physics.dofCount(0));
+  std::vector<double> full, bare;
+  for (int rep = 0; rep < 15; ++rep) {
+    auto a = Clock::now();
+    for (int i = 0; i < 10; ++i) ctl.evaluate(now, {}, plan);
+    full.push_back(std::chrono::duration<double>(Clock::now() - a).count() / 10);
+    a = Clock::now();
+    for (int i = 0; i < 10; ++i) {
+      physics.restore(now);
+      for (int k = 1; k <= plan.horizonTicks(); ++k) {
+        evaluatePlan(plan, k, ctl.lowerLimits(), ctl.upperLimits(), targets);
+        physics.setTargets(0, targets);
+        for (int st = 0; st < stepsPerTick; ++st) physics.step();
+      }
+    }
+    bare.push_back(std::chrono::duration<double>(Clock::now() - a).count() / 10);
+  }
+  const double rolloutSeconds = medianOf(full), physicsSeconds = medianOf(bare);
+  const double steps = plan.horizonTicks() * stepsPerTick;
+  r.extra["rollout_us"] = rolloutSeconds * 1e6;
+  r.extra["rollout_physics_us"] = physicsSeconds * 1e6;
+  r.extra["rollout_overhead_vs_its_physics"] = rolloutSeconds / physicsSeconds - 1;
+  r.extra["physics_steps_per_s"] = steps / physicsSeconds;
   return r;
 }
 

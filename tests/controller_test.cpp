@@ -273,6 +273,8 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
     c.trials = 10;
     auto r = runThroughput(c);
     CHECK(r.extra.at("rollouts_per_s") > 0);
-    CHECK(r.extra.at("raw_physics_steps_per_s") > r.extra.at("rollouts_per_s"));
+    CHECK(r.extra.at("rollout_us") > 0);
+    CHECK(r.extra.at("rollout_physics_us") > 0);
+    CHECK(r.extra.at("rollout_overhead_vs_its_physics") > -0.5);  // physics is most of a rollout
   }
 }

@@ -85,9 +85,11 @@ void print(const ScenarioResult& r, const ScenarioConfig& c) {
   } else if (r.name == "throughput") {
     std::printf("  %-28s %10.0f\n", "rollouts/s", r.extra.at("rollouts_per_s"));
     std::printf("  %-28s %10.1f\n", "control ticks/s", r.extra.at("control_ticks_per_s"));
-    std::printf("  %-28s %10.0f\n", "raw physics steps/s", r.extra.at("raw_physics_steps_per_s"));
-    std::printf("  %-28s %10.0f\n", "rollout physics steps/s", r.extra.at("rollout_steps_per_s"));
-    std::printf("  %-28s %9.1f %%\n", "rollout overhead vs raw", 100 * r.extra.at("rollout_overhead_vs_raw"));
+    std::printf("  %-28s %10.0f us\n", "one rollout", r.extra.at("rollout_us"));
+    std::printf("  %-28s %10.0f us  (%.0f steps/s)\n", "its physics alone", r.extra.at("rollout_physics_us"),
+                r.extra.at("physics_steps_per_s"));
+    std::printf("  %-28s %9.1f %%  (goal <= 10 %%; World::step vs raw ODE: sparring-bench physics)\n",
+                "rollout overhead", 100 * r.extra.at("rollout_overhead_vs_its_physics"));
   } else {
     std::printf("  success %d/%d = %.0f %%, median time %.2f s\n", r.successes, r.trials, 100 * r.successRate(),
                 r.medianTime);
