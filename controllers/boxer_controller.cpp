@@ -201,7 +201,11 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
     shifted = shiftPlan(plan_);
   }
 
-  optimizer_->reset(shifted.knots, settings_.sigma, /*clearBest=*/true);  // costs of other ticks do not compare
+  // Costs of other ticks do not compare: the best-so-far is always cleared.
+  const bool warm = settings_.keepDistribution && !plan_.empty() && optimizer_->sigma() > 0.25 * settings_.sigma &&
+                    optimizer_->sigma() < settings_.sigma;
+  if (warm) optimizer_->recenter(shifted.knots);
+  else optimizer_->reset(shifted.knots, settings_.sigma, /*clearBest=*/true);
   stats_ = TickStats{};
   const int lambda = optimizer_->populationSize();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.deadlineSeconds));

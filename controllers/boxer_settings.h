@@ -31,6 +31,9 @@ struct ControllerSettings {
   OptimizerKind optimizer = OptimizerKind::CmaEs;
   int population = 15;
   double sigma = 0.25;                 // rad, initial step size each tick
+  // Keep the optimizer's learned distribution from tick to tick (recentred on the
+  // shifted plan), with sigma kept within [sigma / 4, sigma]; false: restart each tick.
+  bool keepDistribution = false;
   double eigenGapMultiplier = 10;      // CMA-ES lazy decomposition (see optimizer.h)
   double seedPreviousFraction = 0.3;   // of the first generation, around the shifted previous best
   double seedReadyFraction = 0.1;      // around the ready stance

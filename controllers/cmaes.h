@@ -23,6 +23,7 @@ class CmaEs final : public Optimizer {
 
  protected:
   void doReset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas) override;
+  void doRecenter(const Eigen::VectorXd& mean) override { mean_ = mean; }
   void sample(Eigen::MatrixXd& population) override;
   void update(const Eigen::VectorXd& fitness, const Eigen::VectorXi& ranking) override;
   StopReason checkStop() const override;

@@ -85,6 +85,18 @@ void Optimizer::reset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas
   asked_ = false;
 }
 
+void Optimizer::recenter(const Eigen::VectorXd& mean) {
+  if (mean.size() != n_) throw std::invalid_argument("recenter: wrong dimension");
+  Eigen::VectorXd m = mean;
+  if (bounded()) clipToBounds(m);
+  doRecenter(m);
+  bestFitness_ = std::numeric_limits<double>::infinity();
+  best_ = m;
+  recentBest_.setConstant(std::numeric_limits<double>::infinity());
+  stop_ = StopReason::None;
+  asked_ = false;
+}
+
 void Optimizer::clipToBounds(Eigen::Ref<Eigen::VectorXd> x) const {
   x = x.cwiseMax(lower_).cwiseMin(upper_);
 }

@@ -54,6 +54,11 @@ class Optimizer {
   void reset(const Eigen::VectorXd& mean, double sigma, bool clearBest = false);
   void reset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas, bool clearBest = false);
 
+  // Move the search to a new mean but keep what it has learned (CMA-ES: covariance,
+  // step size, paths); forgets the best-so-far. Optimizers without such state reset
+  // with their current sigma. For rolling-horizon use.
+  void recenter(const Eigen::VectorXd& mean);
+
   const Eigen::MatrixXd& ask();                       // n x lambda
   void inject(int column, const Eigen::VectorXd& x);  // replace a candidate of the current ask()
   void tell(const Eigen::VectorXd& fitness);          // one value per column
@@ -72,6 +77,7 @@ class Optimizer {
 
  protected:
   virtual void doReset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas) = 0;
+  virtual void doRecenter(const Eigen::VectorXd& mean) { doReset(mean, Eigen::VectorXd::Constant(n_, sigma())); }
   virtual void sample(Eigen::MatrixXd& population) = 0;  // fill all columns
   // ranking[i]: column of the i-th best. injected[k]: column k did not come from sample().
   virtual void update(const Eigen::VectorXd& fitness, const Eigen::VectorXi& ranking) = 0;
