@@ -61,6 +61,40 @@ int handBone(const World& w, int c, int hand) {
   return w.character(c).effectors[w.character(c).effectorIndex(hand == 0 ? "hand_l" : "hand_r")].bone;
 }
 
+// Red's controller against a passive blue, trial after trial from the settled ring.
+struct SoloTrials {
+  LocalMatch match;
+  WorldState start;
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> uniform{0, 1};
+  ScenarioResult result;
+  TickLog log;
+  std::vector<double> times;
+
+  SoloTrials(const ScenarioConfig& c, const char* name)
+      : match(c.scene, effective(c), effective(c), c.threads), rng(c.seed) {
+    start = settledState(match);
+    match.setPassive(0, false);
+    result.name = name;
+  }
+  void begin() { match.restore(start); }
+  // One control tick of the trial, logged.
+  const std::vector<Hit>& tick() {
+    const auto& landed = match.tick();
+    log.add(match.controller(0).stats());
+    return landed;
+  }
+  void succeed() {
+    ++result.successes;
+    times.push_back(match.world().time() - start.stepCount * match.world().timestep());
+  }
+  ScenarioResult finish() {
+    result.medianTime = medianOf(times);
+    log.into(result);
+    return result;
+  }
+};
+
 }  // namespace
 
 void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProcess) {
@@ -69,89 +103,62 @@ void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProces
 }
 
 ScenarioResult runReach(const ScenarioConfig& c) {
-  const ControllerSettings s = effective(c);
-  LocalMatch m(c.scene, s, s, c.threads);
-  const WorldState start = settledState(m);
-  m.setPassive(0, false);
-  std::mt19937_64 rng(c.seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  const CharacterDef& red = m.world().character(0);
-  ScenarioResult r;
-  r.name = "reach";
-  TickLog log;
-  std::vector<double> times;
+  SoloTrials t(c, "reach");
+  const CharacterDef& red = t.match.world().character(0);
+  auto u = [&] { return t.uniform(t.rng); };
   for (int trial = 0; trial < c.trials; ++trial) {
     const int hand = trial % 2;
     const JointDef& shoulder = red.joints[red.jointIndex(hand == 0 ? "shoulder_l" : "shoulder_r")];
     // A point 0.3-0.55 m from the shoulder, in front, not inside the own body or the opponent.
     Eigen::Vector3d target;
     for (;;) {
-      Eigen::Vector3d d(u(rng) * 0.8 + 0.2, (u(rng) - 0.5) * 1.4, (u(rng) - 0.5) * 1.4);
-      target = shoulder.anchor + (0.3 + 0.25 * u(rng)) * d.normalized();
+      Eigen::Vector3d d(u() * 0.8 + 0.2, (u() - 0.5) * 1.4, (u() - 0.5) * 1.4);
+      target = shoulder.anchor + (0.3 + 0.25 * u()) * d.normalized();
       const double side = hand == 0 ? target.y() : -target.y();
       if (target.x() > 0.2 && target.x() < 0.55 && target.z() > 1.05 && target.z() < 1.8 && side > -0.05) break;
     }
-    startTrial(m, start);
-    m.setCommand(0, BoxerCommand::moveHand(hand, target));
+    t.begin();
+    t.match.setCommand(0, BoxerCommand::moveHand(hand, target));
     const int effector = red.effectorIndex(hand == 0 ? "hand_l" : "hand_r");
-    for (int t = 0; t < 30; ++t) {
-      m.tick();
-      log.add(m.controller(0).stats());
-      if ((m.world().effectorPosition(0, effector) - target).norm() < 0.05) {
-        ++r.successes;
-        times.push_back(m.world().time() - start.stepCount * m.world().timestep());
+    for (int tick = 0; tick < 30; ++tick) {
+      t.tick();
+      if ((t.match.world().effectorPosition(0, effector) - target).norm() < 0.05) {
+        t.succeed();
         break;
       }
     }
-    ++r.trials;
+    ++t.result.trials;
   }
-  r.medianTime = medianOf(times);
-  log.into(r);
-  return r;
+  return t.finish();
 }
 
 ScenarioResult runPunch(const ScenarioConfig& c) {
-  const ControllerSettings s = effective(c);
-  LocalMatch m(c.scene, s, s, c.threads);
-  const WorldState start = settledState(m);
-  m.setPassive(0, false);
-  std::mt19937_64 rng(c.seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  const CharacterDef& blue = m.world().character(1);
-  ScenarioResult r;
-  r.name = "punch";
-  TickLog log;
-  std::vector<double> times, momentum;
+  SoloTrials t(c, "punch");
+  const CharacterDef& blue = t.match.world().character(1);
+  std::vector<double> momentum;
   int head = 0;
   for (int trial = 0; trial < c.trials; ++trial) {
     const int hand = trial % 2;
-    const bool toHead = u(rng) < 0.5;
+    const bool toHead = t.uniform(t.rng) < 0.5;
     head += toHead;
-    startTrial(m, start);
-    m.setCommand(0, BoxerCommand::punch(hand, blue.boneIndex(toHead ? "head" : "torso")));
-    const int bone = handBone(m.world(), 0, hand);
-    for (int t = 0; t < 45; ++t) {
-      bool landed = false;
-      for (const Hit& h : m.tick()) {
-        if (h.attacker == 0 && h.handBone == bone) {
+    t.begin();
+    t.match.setCommand(0, BoxerCommand::punch(hand, blue.boneIndex(toHead ? "head" : "torso")));
+    const int bone = handBone(t.match.world(), 0, hand);
+    bool landed = false;
+    for (int tick = 0; tick < 45 && !landed; ++tick) {
+      for (const Hit& h : t.tick()) {
+        if (h.attacker == 0 && h.handBone == bone && !landed) {
           landed = true;
           momentum.push_back(h.momentum);
         }
       }
-      log.add(m.controller(0).stats());
-      if (landed) {
-        ++r.successes;
-        times.push_back(m.world().time() - start.stepCount * m.world().timestep());
-        break;
-      }
     }
-    ++r.trials;
+    if (landed) t.succeed();
+    ++t.result.trials;
   }
-  r.medianTime = medianOf(times);
-  r.extra["head_targets"] = head;
-  r.extra["median_hit_momentum"] = medianOf(momentum);
-  log.into(r);
-  return r;
+  t.result.extra["head_targets"] = head;
+  t.result.extra["median_hit_momentum"] = medianOf(momentum);
+  return t.finish();
 }
 
 ScenarioResult runGuard(const ScenarioConfig& c) {
