@@ -24,6 +24,7 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Random's ziggurat normal distribution
 find_package(Threads REQUIRED)
 
 add_subdirectory(engine)

@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(cmake ninja-build g++ pkg-config libode-dev libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev)
+PACKAGES=(cmake ninja-build g++ pkg-config libode-dev libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libboost-dev)
 JOBS=${JOBS:-$(nproc)}
 
 setup() {

@@ -12,4 +12,4 @@ add_library(sparring_controllers STATIC
   boxer_controller.cpp
 )
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

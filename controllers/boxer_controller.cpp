@@ -212,12 +212,13 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
   const bool useDeadline = settings_.deadlineSeconds > 0;
   RolloutResult best;
   double bestCost = std::numeric_limits<double>::infinity();
+  bestKnots_ = shifted.knots;
   for (;;) {
     const Eigen::MatrixXd& pop = optimizer_->ask();
     if (stats_.generations == 0) seedFirstGeneration(shifted);
     std::atomic<bool> late{false};
     pool_->run(lambda, [&](int k, int worker) {
-      // Anytime: past the deadline, the rest of the generation is skipped (column 0,
+      // Anytime: past the deadline the rest of the generation is skipped (column 0,
       // the continued plan, is always evaluated first by worker 0).
       if (useDeadline && k > 0 && Clock::now() > deadline) {
         late = true;
@@ -231,19 +232,25 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
     for (int k = 0; k < lambda; ++k) {
       if (!std::isfinite(fitness_[k])) continue;
       ++evaluated;
-      if (fitness_[k] < bestCost) bestCost = fitness_[k], best = results_[k];
+      if (fitness_[k] < bestCost) bestCost = fitness_[k], best = results_[k], bestKnots_ = pop.col(k);
     }
-    optimizer_->tell(fitness_);
     stats_.evaluations += evaluated;
     ++stats_.generations;
-    if (late || (useDeadline && Clock::now() > deadline)) {
+    // A generation cut short by the deadline is not told: unevaluated candidates
+    // would enter the update as if ranked.
+    if (late) {
+      stats_.deadlineReached = true;
+      break;
+    }
+    optimizer_->tell(fitness_);
+    if (useDeadline && Clock::now() > deadline) {
       stats_.deadlineReached = true;
       break;
     }
     if (settings_.evaluationsPerTick > 0 && stats_.evaluations + lambda > settings_.evaluationsPerTick) break;
   }
   plan_ = shifted;
-  plan_.knots = optimizer_->best();
+  plan_.knots = bestKnots_;
   action_.resize(dofs_);
   evaluatePlan(plan_, 1, lo_, hi_, action_);
   stats_.bestCost = bestCost;

@@ -103,10 +103,11 @@ class BoxerController {
   Eigen::VectorXd fitness_;
   std::vector<RolloutResult> results_;
   TargetPlan plan_;
+  Eigen::VectorXd bestKnots_;  // best evaluated candidate of this tick
   std::vector<double> action_;
   TickStats stats_;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  boost::random::normal_distribution<double> normal_{0.0, 1.0};
 };
 
 }  // namespace sparring

@@ -36,6 +36,7 @@ CmaEs::CmaEs(int n, const OptimizerOptions& options) : Optimizer(n, options), ei
   decompositionGap_ = options.eigenGapMultiplier * lambda / ((c1_ + cmu_) * n * 10);
 
   Z_.resize(n, lambda);
+  scaled_.resize(n, lambda);
   rotated_.resize(n);
   Y_.resize(n, lambda);
   Yw_.resize(n, lambda);
@@ -61,7 +62,9 @@ void CmaEs::doReset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas) 
 void CmaEs::sample(Eigen::MatrixXd& population) {
   for (int k = 0; k < lambda_; ++k)
     for (int i = 0; i < n_; ++i) Z_(i, k) = standardNormal();
-  Y_.noalias() = BD_ * Z_;
+  // For small n the coefficient-based product beats the blocked GEMM (no packing).
+  if (n_ <= 64) Y_.noalias() = BD_.lazyProduct(Z_);
+  else Y_.noalias() = BD_ * Z_;
   population = (sigma_ * Y_).colwise() + mean_;
 }
 
@@ -91,18 +94,21 @@ void CmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi& ra
 
   // Rank-mu with weights w°: negative weights rescaled by n / |C^-1/2 y|^2.
   const double deltaH = hSigma ? 0 : cc_ * (2 - cc_);
+  // Only C's lower triangle is maintained (the eigensolver reads just that): the
+  // rank-mu update is one symmetric rank-k update of the sqrt(w)-scaled steps.
   C_ *= 1 + c1_ * deltaH - c1_ - cmu_ * sumWeights_;
-  C_.noalias() += c1_ * pc_ * pc_.transpose();
+  C_.selfadjointView<Eigen::Lower>().rankUpdate(pc_, c1_);
   for (int r = 0; r < lambda_; ++r) {
     double wr = weights_[r];
-    if (wr == 0) continue;
-    auto y = Yw_.col(r);
     if (wr < 0) {
-      const double m = mahalanobisNorm(y);
+      const double m = mahalanobisNorm(Yw_.col(r));
       wr *= n_ / std::max(m * m, 1e-300);
     }
-    C_.noalias() += (cmu_ * wr) * y * y.transpose();
+    scaled_.col(r) = std::sqrt(std::abs(wr)) * Yw_.col(r);
   }
+  C_.selfadjointView<Eigen::Lower>().rankUpdate(scaled_.leftCols(mu_), cmu_);
+  if (lambda_ > mu_ && weights_[lambda_ - 1] < 0)
+    C_.selfadjointView<Eigen::Lower>().rankUpdate(scaled_.rightCols(lambda_ - mu_), -cmu_);
 
   sigma_ *= std::exp(std::min(1.0, (cSigma_ / dSigma_) * (psNorm / chiN_ - 1)));
 
@@ -112,8 +118,7 @@ void CmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi& ra
 
 void CmaEs::decompose() {
   evaluationsAtDecomposition_ = evaluationsSeen_;
-  C_.triangularView<Eigen::StrictlyLower>() = C_.transpose();  // enforce symmetry
-  eigen_.compute(C_);
+  eigen_.compute(C_);  // reads the lower triangle
   B_ = eigen_.eigenvectors();
   D_ = eigen_.eigenvalues().cwiseMax(1e-300).cwiseSqrt();
   BD_ = B_ * D_.asDiagonal();

@@ -17,7 +17,7 @@ class CmaEs final : public Optimizer {
 
   const Eigen::VectorXd& mean() const override { return mean_; }
   double sigma() const override { return sigma_; }
-  const Eigen::MatrixXd& covariance() const { return C_; }
+  Eigen::MatrixXd covariance() const { return C_.selfadjointView<Eigen::Lower>(); }
   double conditionNumber() const;
   double muEff() const { return muEff_; }
 
@@ -39,7 +39,7 @@ class CmaEs final : public Optimizer {
   double sigma_ = 1;
   Eigen::VectorXd mean_, ps_, pc_, D_;
   Eigen::MatrixXd C_, B_, BD_;
-  Eigen::MatrixXd Z_, Y_, Yw_;  // scratch: standard normals, steps, weighted steps
+  Eigen::MatrixXd Z_, Y_, Yw_, scaled_;  // scratch: normals, steps, ranked steps, sqrt(w) * ranked steps
   Eigen::VectorXd yw_, tmp_, oldMean_, rotated_;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
   long evaluationsAtDecomposition_ = 0, evaluationsSeen_ = 0;

@@ -7,6 +7,7 @@
 // them and calls tell() with their fitness. No heap allocation per generation; the
 // RNG is owned and seeded; the best-so-far is always available (anytime use).
 #include <Eigen/Core>
+#include <boost/random/normal_distribution.hpp>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -101,7 +102,7 @@ class Optimizer {
   bool asked_ = false;
   StopReason stop_ = StopReason::None;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  boost::random::normal_distribution<double> normal_{0.0, 1.0};  // ziggurat: ~2x std's polar method
 };
 
 int defaultPopulationSize(int n);
