@@ -38,7 +38,7 @@ case "${1:-}" in
     setup
     build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
     if (($#)); then exec ./build/game/sparring-bench "$@"; fi
-    exec ./build/game/sparring-bench scene --seconds 20
+    exec ./build/game/sparring-bench match
     ;;
   test)
     setup

@@ -5,6 +5,7 @@
 
 #include "engine/asset_error.h"
 #include "game/apps/bench_control.h"
+#include "game/apps/bench_match.h"
 #include "game/apps/bench_optimize.h"
 #include "game/apps/bench_physics.h"
 
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   sparring::bench::addOptimizeCommand(app);
   sparring::bench::addOverheadCommand(app);
   sparring::bench::addControlCommands(app);
+  sparring::bench::addMatchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
