@@ -72,6 +72,12 @@ class BoxerController {
   const TickStats& stats() const { return stats_; }
   const ControllerSettings& settings() const { return settings_; }
   void setSettings(const ControllerSettings& s);  // live tuning; rebuilds the optimizer
+  // The per-tick budget only (keeps the optimizer's state): the game sets the deadline
+  // from the wall time a tick gets.
+  void setBudget(int evaluationsPerTick, double deadlineSeconds) {
+    settings_.evaluationsPerTick = evaluationsPerTick;
+    settings_.deadlineSeconds = deadlineSeconds;
+  }
   void forgetPlan() { plan_ = TargetPlan{}; }
 
   // One rollout (used by tick(), tests and analysis tools). Also returns, when

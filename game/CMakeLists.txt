@@ -18,3 +18,20 @@ add_executable(sparring-bench
 )
 target_compile_definitions(sparring-bench PRIVATE SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The client: the only target that links GL, GLFW and Dear ImGui.
+option(SPARRING_CLIENT "Build the sparring game client (needs GLFW, Dear ImGui, OpenGL)" ON)
+if(SPARRING_CLIENT)
+  pkg_check_modules(CLIENT_LIBS REQUIRED IMPORTED_TARGET imgui glfw3 gl)
+  find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+  add_executable(sparring
+    client/client_main.cpp
+    client/renderer.cpp
+    client/picking.cpp
+    client/game_session.cpp
+    client/input_script.cpp
+    client/stb_image_write.cpp
+  )
+  target_include_directories(sparring PRIVATE ${GLM_INCLUDE_DIR})
+  target_link_libraries(sparring PRIVATE sparring_game PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
+endif()

@@ -17,6 +17,7 @@ class LocalMatch {
 
   World& world() { return *world_; }
   BoxerController& controller(int c) { return *controllers_[c]; }
+  const BoxerController& controller(int c) const { return *controllers_[c]; }
   void setCommand(int c, const BoxerCommand& command) { controllers_[c]->setCommand(command); }
   // Passive boxers hold their current targets instead of planning.
   void setPassive(int c, bool passive) { passive_[c] = passive; }

@@ -12,3 +12,11 @@ add_executable(sparring-tests
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(sparring-tests)
+
+if(SPARRING_CLIENT)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME client_under_xvfb_punches_and_draws
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_xvfb_test.py
+                   $<TARGET_FILE:sparring> ${CMAKE_CURRENT_SOURCE_DIR}/data/punch.script)
+  set_tests_properties(client_under_xvfb_punches_and_draws PROPERTIES TIMEOUT 900)
+endif()

@@ -1,0 +1,44 @@
+#include "game/client/input_script.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace sparring::client {
+
+std::vector<ScriptEvent> loadInputScript(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open input script");
+  std::vector<ScriptEvent> events;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    auto fail = [&](const std::string& problem) {
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": " + problem);
+    };
+    std::istringstream words(line);
+    ScriptEvent e;
+    if (!(words >> e.frame) || e.frame < 0) fail("expected a frame number first");
+    if (!(words >> e.type)) fail("expected an event after the frame number");
+    auto point = [&] {
+      if (!(words >> e.x >> e.y) || e.x < 0 || e.x > 1 || e.y < 0 || e.y > 1) fail("expected X Y within [0, 1]");
+    };
+    if (e.type == "down" || e.type == "up") {
+      if (!(words >> e.arg) || (e.arg != "left" && e.arg != "right")) fail("expected left or right");
+      if (e.type == "down") point();
+    } else if (e.type == "move") {
+      point();
+    } else if (e.type == "key") {
+      if (!(words >> e.arg)) fail("expected a key name");
+    } else if (e.type == "wheel") {
+      if (!(words >> e.x)) fail("expected a scroll amount");
+    } else {
+      fail("unknown event '" + e.type + "' (expected down, up, move, key or wheel)");
+    }
+    if (!events.empty() && e.frame < events.back().frame) fail("frames must not go backwards");
+    events.push_back(e);
+  }
+  return events;
+}
+
+}  // namespace sparring::client

@@ -1,0 +1,46 @@
+#pragma once
+// Draws a scene's bodies as lit, shaded shapes (OpenGL 3.3 core), plus the ring,
+// markers and lines. Bodies are drawn from two captured states interpolated, so
+// motion is smooth at the display rate whatever the simulation rate.
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/scene_def.h"
+#include "engine/world_state.h"
+#include "game/client/gl.h"
+
+namespace sparring::client {
+
+struct Mesh {
+  GLuint vao = 0, vbo = 0;
+  GLsizei count = 0;
+};
+
+class Renderer {
+ public:
+  // Throws std::runtime_error with the GL error log if shaders fail.
+  explicit Renderer(const SceneDef& scene);
+  ~Renderer();
+
+  void beginFrame(int width, int height, const glm::mat4& view, const glm::mat4& projection);
+  // alpha in [0, 1]: 0 draws `previous`, 1 draws `current`.
+  void drawScene(const WorldState& previous, const WorldState& current, double alpha);
+  void drawMarker(const glm::vec3& position, float radius, const glm::vec3& color);
+  void drawPath(const std::vector<glm::vec3>& points, const glm::vec3& color);
+
+  // Body world transform of the interpolated state (for picking).
+  static glm::mat4 bodyTransform(const BodyState& a, const BodyState& b, double alpha);
+
+ private:
+  void drawMesh(const Mesh& m, const glm::mat4& model, const glm::vec3& color, bool lit = true);
+
+  SceneDef scene_;
+  GLuint program_ = 0, lineVao_ = 0, lineVbo_ = 0;
+  GLint uModel_, uViewProj_, uColor_, uLit_;
+  Mesh sphere_, cylinder_, cube_;
+  glm::mat4 viewProj_{1.0f};
+  std::vector<glm::vec3> boneColors_;
+};
+
+}  // namespace sparring::client
