@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sparring's one entry point: set up (Debian packages), build, run or test.
-#   ./dev.sh run [ARGS]   build, then run the main job (ARGS go to it)
+#   ./dev.sh run [ARGS]   build, then start a practice match in the client (ARGS go to
+#                         sparring); without a display, the headless AI-vs-AI match
 #   ./dev.sh test         build and run every test, also under ASan+UBSan
 #   ./dev.sh setup        only install what is missing
 #   ./dev.sh build        only build (Release-like, in build/)
@@ -38,7 +39,8 @@ case "${1:-}" in
     shift
     setup
     build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
-    if (($#)); then exec ./build/game/sparring-bench "$@"; fi
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then exec ./build/game/sparring --practice "$@"; fi
+    echo "dev.sh: no display, so the headless AI-vs-AI match runs instead (the client needs a desktop or xvfb-run)"
     exec ./build/game/sparring-bench match
     ;;
   test)
@@ -50,7 +52,7 @@ case "${1:-}" in
     (cd build-sanitize && ctest --output-on-failure -j "$JOBS")
     ;;
   *)
-    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac

@@ -164,6 +164,7 @@ int main(int argc, char** argv) {
     size_t nextEvent = 0;
     long frame = 0;
     auto last = std::chrono::steady_clock::now();
+    const auto started = last;
     std::vector<double> frameSeconds;
     const int blueHead = scene.characters[1].def.boneIndex("head");
 
@@ -337,6 +338,17 @@ int main(int argc, char** argv) {
                         h.back().terms.guard, h.back().terms.punch, h.back().terms.effort);
             ImGui::PlotLines("evaluations", evals.data(), int(evals.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
             ImGui::PlotLines("best cost", cost.data(), int(cost.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
+            const char* termNames[5] = {"pose", "move", "guard", "punch", "effort"};
+            for (int term = 0; term < 5; ++term) {
+              std::vector<float> v;
+              for (const auto& r : h) {
+                const double t[5] = {r.terms.pose, r.terms.move, r.terms.guard, r.terms.punch, r.terms.effort};
+                v.push_back(float(t[term]));
+              }
+              ImGui::PlotLines(termNames[term], v.data(), int(v.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 30));
+            }
+            ImGui::Text("physics steps/s in rollouts: %.0f", h.back().ms > 0 ? 1000.0 * h.back().evaluations *
+                        session.controller(0).ticksPerHorizon() * 2 / h.back().ms : 0.0);
             ImGui::PlotLines("ms/tick", ms.data(), int(ms.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
           }
           ControllerSettings s = session.controller(0).settings();
@@ -350,10 +362,13 @@ int main(int argc, char** argv) {
           changed |= ImGui::SliderInt("population", &pop, 4, 64);
           float sigma = float(s.sigma * 180 / M_PI);
           changed |= ImGui::SliderFloat("sigma (deg)", &sigma, 1, 40);
+          float horizon = float(s.horizon);
+          changed |= ImGui::SliderFloat("horizon (s)", &horizon, 0.3f, 1.2f);
           if (changed) {
             s.costs.pose = w[0], s.costs.move = w[1], s.costs.punchDistance = w[2], s.costs.effort = w[3];
             s.population = pop;
             s.sigma = sigma * M_PI / 180;
+            s.horizon = horizon;
             session.controller(0).setSettings(s);
           }
           ImGui::End();
@@ -377,7 +392,8 @@ int main(int argc, char** argv) {
       nlohmann::json report = {{"frames", frame}, {"ticks", session.ticks()}, {"commands_received", commands},
                                {"red_punches_landed", session.punchesLanded(0)},
                                {"blue_punches_landed", session.punchesLanded(1)},
-                               {"median_frame_ms", medianFrame * 1e3}};
+                               {"median_frame_ms", medianFrame * 1e3},
+                               {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
       report["red_health"] = session.match().health(0);
       report["blue_health"] = session.match().health(1);
       std::ofstream(o.report) << report.dump(2) << "\n";
