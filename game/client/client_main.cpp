@@ -157,6 +157,8 @@ int main(int argc, char** argv) {
     Renderer renderer(scene);
     GameSession session(scene, settings, rules, o.difficulty, o.threads);
     session.setSpeed(o.speed);
+    const bool lockstep = o.frameTime > 0;  // scripted runs: the game advances with the frames
+    if (!lockstep) session.start();
     bool inMenu = !o.practice, showDebug = false, guardKey = false;
     double depth = 0.45, cameraYaw = 0.45, cameraDistance = 2.3, difficulty = o.difficulty;  // behind, above, a little to the side
     Pointer pointer;
@@ -243,6 +245,8 @@ int main(int argc, char** argv) {
       const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
       const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 50.0f);
 
+      const GameSession::View published = session.view();
+      const Match& match = published.match;
       // Commands from the pointer: a drag moves a hand on the target plane; onto
       // the opponent it is a punch there; a quick flick is a jab at the head.
       if (!inMenu) {
@@ -250,7 +254,7 @@ int main(int argc, char** argv) {
         for (int b = 0; b < 2; ++b) {
           if (!pointer.down[b]) continue;
           const Ray ray = cursorRay(pointer.x, pointer.y, fbw, fbh, view, proj);
-          if (auto hit = pickBone(ray, session.world(), 1)) command = BoxerCommand::punch(b, hit->bone, hit->localOffset);
+          if (auto hit = pickBone(ray, session.scene(), published.current, 1)) command = BoxerCommand::punch(b, hit->bone, hit->localOffset);
           else command = BoxerCommand::moveHand(b, planePoint(ray, depth));
         }
         static bool wasDown[2] = {false, false};
@@ -265,15 +269,15 @@ int main(int argc, char** argv) {
         if (command.type == CommandType::MoveHand) tutorial.moved = true;
         if (command.type == CommandType::Guard) tutorial.guarded = true;
         session.setHumanCommand(command);
-        session.update(o.frameTime > 0 ? o.frameTime : std::min(wall, 0.1));
-        if (session.punchesLanded(0) > 0) tutorial.punched = true;
+        if (lockstep) session.update(o.frameTime);
+        if (match.punchesLanded(0) > 0) tutorial.punched = true;
       }
 
       renderer.beginFrame(fbw, fbh, view, proj);
-      renderer.drawScene(session.previousState(), session.currentState(), session.alpha());
-      const BoxerCommand& cmd = session.humanCommand();
+      renderer.drawScene(published.previous, published.current, published.alpha);
+      const BoxerCommand cmd = session.humanCommand();
       if (!inMenu && cmd.type != CommandType::Ready) {
-        const auto& path = session.predictedHandPath();
+        const auto& path = published.path;
         std::vector<glm::vec3> points;
         for (const auto& p : path) points.emplace_back(p.x(), p.y(), p.z());
         renderer.drawPath(points, {1.0f, 0.85f, 0.2f});
@@ -284,7 +288,6 @@ int main(int argc, char** argv) {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      const Match& match = session.match();
       if (inMenu) {
         ImGui::SetNextWindowPos(ImVec2(fbw * 0.5f, fbh * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
         ImGui::Begin("Sparring", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
@@ -312,7 +315,7 @@ int main(int argc, char** argv) {
         ImGui::ProgressBar(float(match.health(1) / rules.health), ImVec2(260, 0));
         ImGui::Text("Round %d/%d  %.0f s   speed %.2fx%s%s", match.round(), rules.rounds, match.roundTimeLeft(),
                     session.speed(), session.paused() ? "  PAUSED" : "",
-                    session.starved() ? "  controller starved" : "");
+                    published.starved ? "  controller starved" : "");
         ImGui::Text("Command: %s", commandName(cmd.type));
         if (match.over())
           ImGui::Text("%s  (R: rematch)", match.winner() < 0 ? "Draw" : match.winner() == 0 ? "You win!" : "Blue wins");
@@ -329,7 +332,7 @@ int main(int argc, char** argv) {
         }
         if (showDebug) {
           ImGui::Begin("Controller (F1)");
-          const auto& h = session.history();
+          const auto h = session.history();
           std::vector<float> evals, cost, ms;
           for (const auto& r : h) evals.push_back(float(r.evaluations)), cost.push_back(float(r.bestCost)), ms.push_back(float(r.ms));
           if (!h.empty()) {
@@ -348,10 +351,10 @@ int main(int argc, char** argv) {
               ImGui::PlotLines(termNames[term], v.data(), int(v.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 30));
             }
             ImGui::Text("physics steps/s in rollouts: %.0f", h.back().ms > 0 ? 1000.0 * h.back().evaluations *
-                        session.controller(0).ticksPerHorizon() * 2 / h.back().ms : 0.0);
+                        session.ticksPerHorizon() * 2 / h.back().ms : 0.0);
             ImGui::PlotLines("ms/tick", ms.data(), int(ms.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
           }
-          ControllerSettings s = session.controller(0).settings();
+          ControllerSettings s = session.humanSettings();
           bool changed = false;
           float w[4] = {float(s.costs.pose), float(s.costs.move), float(s.costs.punchDistance), float(s.costs.effort)};
           changed |= ImGui::SliderFloat("pose weight", &w[0], 0, 10);
@@ -369,7 +372,7 @@ int main(int argc, char** argv) {
             s.population = pop;
             s.sigma = sigma * M_PI / 180;
             s.horizon = horizon;
-            session.controller(0).setSettings(s);
+            session.setHumanSettings(s);
           }
           ImGui::End();
         }
@@ -390,12 +393,12 @@ int main(int argc, char** argv) {
       std::sort(frameSeconds.begin(), frameSeconds.end());
       const double medianFrame = frameSeconds.empty() ? 0 : frameSeconds[frameSeconds.size() / 2];
       nlohmann::json report = {{"frames", frame}, {"ticks", session.ticks()}, {"commands_received", commands},
-                               {"red_punches_landed", session.punchesLanded(0)},
-                               {"blue_punches_landed", session.punchesLanded(1)},
+                               {"red_punches_landed", session.view().match.punchesLanded(0)},
+                               {"blue_punches_landed", session.view().match.punchesLanded(1)},
                                {"median_frame_ms", medianFrame * 1e3},
                                {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
-      report["red_health"] = session.match().health(0);
-      report["blue_health"] = session.match().health(1);
+      report["red_health"] = session.view().match.health(0);
+      report["blue_health"] = session.view().match.health(1);
       std::ofstream(o.report) << report.dump(2) << "\n";
     }
     saveConfig(o, session.speed(), difficulty);

@@ -6,8 +6,8 @@ namespace sparring::client {
 
 GameSession::GameSession(const SceneDef& scene, const ControllerSettings& settings, const MatchRules& rules,
                          double difficulty, int threads)
-    : local_(scene, settings, settings, threads), match_(rules), ai_(kAi, settings.seed + 17, difficulty),
-      settings_(settings) {
+    : scene_(scene), local_(scene, settings, settings, threads), match_(rules), ai_(kAi, settings.seed + 17, difficulty),
+      settings_(settings), pendingSettings_(settings), published_(rules) {
   // Open with both guards up: half a second in the ready stance.
   local_.setPassive(0, true);
   local_.setPassive(1, true);
@@ -15,45 +15,131 @@ GameSession::GameSession(const SceneDef& scene, const ControllerSettings& settin
   local_.setPassive(0, false);
   local_.setPassive(1, false);
   opening_ = local_.world().capture();
-  restart();
+  ticksPerHorizon_ = local_.controller(kHuman).ticksPerHorizon();
+  restartPending_ = true;
+  applyPending();
 }
 
-void GameSession::restart() {
-  local_.restore(opening_);
-  match_.rematch();
-  previous_ = current_ = opening_;
-  accumulator_ = 0;
-  alpha_ = 1;
-  path_.clear();
-  history_.clear();
+GameSession::~GameSession() {
+  quit_ = true;
+  if (thread_.joinable()) thread_.join();
 }
+
+void GameSession::restart() { restartPending_ = true; }
 
 void GameSession::setHumanCommand(const BoxerCommand& c) {
-  const BoxerCommand& now = local_.controller(kHuman).command();
+  std::lock_guard lock(mutex_);
+  const BoxerCommand& now = pending_;
   const bool changed = c.type != now.type || c.hand != now.hand || c.targetBone != now.targetBone ||
                        (c.point - now.point).norm() > 1e-9;
-  local_.setCommand(kHuman, c);
+  pending_ = c;
   if (changed) received_.push_back(c);
 }
 
+BoxerCommand GameSession::humanCommand() const {
+  std::lock_guard lock(mutex_);
+  return pending_;
+}
+
+std::vector<BoxerCommand> GameSession::commandsReceived() const {
+  std::lock_guard lock(mutex_);
+  return received_;
+}
+
+std::deque<GameSession::TickRecord> GameSession::history() const {
+  std::lock_guard lock(mutex_);
+  return history_;
+}
+
+ControllerSettings GameSession::humanSettings() const {
+  std::lock_guard lock(mutex_);
+  return pendingSettings_;
+}
+
+void GameSession::setHumanSettings(const ControllerSettings& s) {
+  std::lock_guard lock(mutex_);
+  pendingSettings_ = s;
+  settingsPending_ = true;
+}
+
+GameSession::View GameSession::view() const {
+  std::lock_guard lock(mutex_);
+  View v{previous_, current_, alpha_, published_, path_, !history_.empty() && history_.back().starved};
+  if (thread_.joinable()) {
+    // Threaded: how far the next tick is, from the wall clock.
+    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastTick_).count();
+    v.alpha = std::clamp(since * speed_ / local_.tickSeconds(), 0.0, 1.0);
+  }
+  return v;
+}
+
+// Simulation side: take what the render side asked for since the last tick.
+void GameSession::applyPending() {
+  if (restartPending_.exchange(false)) {
+    local_.restore(opening_);
+    match_.rematch();
+    std::lock_guard lock(mutex_);
+    previous_ = current_ = opening_;
+    published_ = match_;
+    accumulator_ = 0;
+    alpha_ = 1;
+    path_.clear();
+    history_.clear();
+  }
+  std::lock_guard lock(mutex_);
+  local_.setCommand(kHuman, pending_);
+  if (settingsPending_) {
+    local_.controller(kHuman).setSettings(pendingSettings_);
+    ticksPerHorizon_ = local_.controller(kHuman).ticksPerHorizon();
+    settingsPending_ = false;
+  }
+}
+
+void GameSession::start() {
+  lastTick_ = std::chrono::steady_clock::now();
+  thread_ = std::thread([this] { loop(); });
+}
+
+void GameSession::loop() {
+  using Clock = std::chrono::steady_clock;
+  while (!quit_) {
+    const double due = local_.tickSeconds() / speed_;
+    const auto next = lastTick_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due));
+    if (paused_ || Clock::now() < next) {
+      if (paused_) lastTick_ = Clock::now();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    // Behind by more than a tick (slow machine): slow the game rather than spiral.
+    lastTick_ = std::max(next, Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due)));
+    tick();
+  }
+}
+
 void GameSession::tick() {
+  applyPending();
   // The wall time one tick gets at this speed, shared by the two controllers.
   const double tickWall = local_.tickSeconds() / speed_;
   for (int c = 0; c < 2; ++c) local_.controller(c).setBudget(0, std::clamp(0.4 * tickWall, 0.002, 0.25));
   local_.setCommand(kAi, match_.over() ? BoxerCommand::ready() : ai_.decide(local_.world(), local_.tickSeconds()));
-  previous_ = current_;
   for (const Hit& h : local_.tick()) match_.onHit(h);
   match_.advance(local_.tickSeconds());
-  current_ = local_.world().capture();
-  ++ticks_;
-
+  WorldState state = local_.world().capture();
   BoxerController& human = local_.controller(kHuman);
   const TickStats& st = human.stats();
+  // The commanded hand's predicted path (one more rollout of the chosen plan).
+  std::vector<Eigen::Vector3d> path;
+  human.evaluate(state, {}, shiftPlan(human.plan()), 0, &path);
+  ++ticks_;
+
+  std::lock_guard lock(mutex_);
+  previous_ = std::move(current_);
+  current_ = std::move(state);
+  published_ = match_;
+  path_ = std::move(path);
   history_.push_back({st.evaluations, st.bestCost, st.wallSeconds * 1e3, st.bestTerms,
                       st.deadlineReached && st.generations <= 1});
   if (history_.size() > 300) history_.pop_front();
-  // The commanded hand's predicted path (one more rollout of the chosen plan).
-  human.evaluate(current_, {}, shiftPlan(human.plan()), 0, &path_);
 }
 
 int GameSession::update(double wallSeconds) {
@@ -67,6 +153,7 @@ int GameSession::update(double wallSeconds) {
     ++ran;
   }
   if (accumulator_ >= dt) accumulator_ = 0;  // behind: slow down rather than spiral
+  std::lock_guard lock(mutex_);
   alpha_ = std::clamp(accumulator_ / dt, 0.0, 1.0);
   return ran;
 }

@@ -2,8 +2,17 @@
 // A practice match as the client runs it: the human commands red, the AI commander
 // blue; ticks are paced by wall time at the chosen game speed, and each controller's
 // per-tick deadline follows the wall time a tick gets. No GL here.
+//
+// Two ways to run it: update() from the render loop (lockstep, for scripted runs), or
+// start() a simulation thread, so that planning never blocks drawing. Either way the
+// render side reads only published copies (states, match, path, history) through the
+// accessors below, which lock; the live World stays with the simulation.
+#include <atomic>
+#include <chrono>
 #include <deque>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 #include "game/ai_commander.h"
@@ -22,24 +31,32 @@ class GameSession {
   // Advance by wall seconds; runs the ticks that are due (at most 2, so a slow
   // machine slows the game instead of spiralling). Returns the ticks run.
   int update(double wallSeconds);
+  void start();  // simulate on a thread of its own from now on
+  ~GameSession();
   void setSpeed(double speed) { speed_ = speed; }
   double speed() const { return speed_; }
   void setPaused(bool p) { paused_ = p; }
   bool paused() const { return paused_; }
-  void restart();  // rematch from the opening state
+  void restart();  // rematch from the opening state (applied before the next tick)
 
   void setHumanCommand(const BoxerCommand& c);
-  const BoxerCommand& humanCommand() const { return local_.controller(kHuman).command(); }
-  const std::vector<BoxerCommand>& commandsReceived() const { return received_; }
+  BoxerCommand humanCommand() const;
+  std::vector<BoxerCommand> commandsReceived() const;
 
-  // For rendering: the last two tick states and how far between them we are.
-  const WorldState& previousState() const { return previous_; }
-  const WorldState& currentState() const { return current_; }
-  double alpha() const { return alpha_; }
-  const World& world() { return local_.world(); }
-  const Match& match() const { return match_; }
-  BoxerController& controller(int c) { return local_.controller(c); }
-  const std::vector<Eigen::Vector3d>& predictedHandPath() const { return path_; }
+  // Published for rendering: the last two tick states and how far between them.
+  struct View {
+    WorldState previous, current;
+    double alpha = 1;
+    Match match{MatchRules{}};
+    std::vector<Eigen::Vector3d> path;
+    bool starved = false;
+  };
+  View view() const;
+  const SceneDef& scene() const { return scene_; }
+  // Live tuning from the debug panel, applied before the next tick.
+  ControllerSettings humanSettings() const;
+  void setHumanSettings(const ControllerSettings& s);
+  int ticksPerHorizon() const { return ticksPerHorizon_; }
 
   // Debug history (one entry per tick).
   struct TickRecord {
@@ -48,27 +65,38 @@ class GameSession {
     CostTerms terms;
     bool starved;
   };
-  const std::deque<TickRecord>& history() const { return history_; }
-  bool starved() const { return !history_.empty() && history_.back().starved; }
+  std::deque<TickRecord> history() const;
   long ticks() const { return ticks_; }
-  int punchesLanded(int c) const { return match_.punchesLanded(c); }
 
   static constexpr int kHuman = 0, kAi = 1;
 
  private:
   void tick();
+  void applyPending();
+  void loop();
 
+  SceneDef scene_;
   LocalMatch local_;
   Match match_;
   AiCommander ai_;
   ControllerSettings settings_;
   WorldState opening_, previous_, current_;
-  double speed_ = 0.5, accumulator_ = 0, alpha_ = 1;
-  bool paused_ = false;
-  long ticks_ = 0;
+  std::atomic<double> speed_{0.5};
+  std::atomic<bool> paused_{false}, quit_{false}, restartPending_{false};
+  std::atomic<long> ticks_{0};
+  double accumulator_ = 0;
+  int ticksPerHorizon_ = 18;
+  std::chrono::steady_clock::time_point lastTick_;
+  std::thread thread_;
+  mutable std::mutex mutex_;  // guards what follows
+  double alpha_ = 1;
+  BoxerCommand pending_;
+  bool settingsPending_ = false;
+  ControllerSettings pendingSettings_;
   std::vector<BoxerCommand> received_;
   std::vector<Eigen::Vector3d> path_;
   std::deque<TickRecord> history_;
+  Match published_{MatchRules{}};
 };
 
 }  // namespace sparring::client

@@ -23,13 +23,15 @@ Eigen::Vector3d planePoint(const Ray& ray, double depth) {
   return ray.origin + std::max(0.0, t) * ray.direction;
 }
 
-std::optional<Pick> pickBone(const Ray& ray, const World& world, int character) {
-  const CharacterDef& cd = world.character(character);
+namespace {
+template <typename PoseOf>
+std::optional<Pick> pickBones(const Ray& ray, const CharacterDef& cd, PoseOf poseOf) {
   std::optional<Pick> best;
   for (int b = 0; b < static_cast<int>(cd.bones.size()); ++b) {
     const ShapeDef& s = cd.bones[b].shape;
-    const Eigen::Vector3d c = world.bonePosition(character, b);
-    const Eigen::Matrix3d R = world.boneRotation(character, b);
+    Eigen::Vector3d c;
+    Eigen::Matrix3d R;
+    poseOf(b, c, R);
     double radius = s.radius, half = 0;
     Eigen::Vector3d axis = R.col(2);
     if (s.type == ShapeType::Capsule) half = s.length / 2;
@@ -60,6 +62,27 @@ std::optional<Pick> pickBone(const Ray& ray, const World& world, int character) 
     best = p;
   }
   return best;
+}
+}  // namespace
+
+std::optional<Pick> pickBone(const Ray& ray, const World& world, int character) {
+  return pickBones(ray, world.character(character), [&](int b, Eigen::Vector3d& c, Eigen::Matrix3d& R) {
+    c = world.bonePosition(character, b);
+    R = world.boneRotation(character, b);
+  });
+}
+
+std::optional<Pick> pickBone(const Ray& ray, const SceneDef& scene, const WorldState& state, int character) {
+  size_t first = 0;
+  for (int c = 0; c < character; ++c) first += scene.characters[c].def.bones.size();
+  const CharacterDef& cd = scene.characters[character].def;
+  if (state.bodies.size() < first + cd.bones.size()) return std::nullopt;
+  return pickBones(ray, cd, [&](int b, Eigen::Vector3d& c, Eigen::Matrix3d& R) {
+    const BodyState& s = state.bodies[first + b];
+    c = {s.position[0], s.position[1], s.position[2]};
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) R(r, k) = s.rotation[r * 4 + k];
+  });
 }
 
 }  // namespace sparring::client

@@ -28,5 +28,7 @@ struct Pick {
 // The nearest bone of `character` the ray touches (its capsule, sphere or box, as
 // the bounding capsule along its longest axis).
 std::optional<Pick> pickBone(const Ray& ray, const World& world, int character);
+// The same from a captured state of the scene (the render side never reads the live World).
+std::optional<Pick> pickBone(const Ray& ray, const SceneDef& scene, const WorldState& state, int character);
 
 }  // namespace sparring::client
