@@ -16,6 +16,7 @@ GameSession::GameSession(const SceneDef& scene, const ControllerSettings& settin
   local_.setPassive(1, false);
   opening_ = local_.world().capture();
   ticksPerHorizon_ = local_.controller(kHuman).ticksPerHorizon();
+  tickSeconds_ = local_.tickSeconds();
   restartPending_ = true;
   applyPending();
 }
@@ -68,7 +69,7 @@ GameSession::View GameSession::view() const {
   if (thread_.joinable()) {
     // Threaded: how far the next tick is, from the wall clock.
     const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastTick_).count();
-    v.alpha = std::clamp(since * speed_ / local_.tickSeconds(), 0.0, 1.0);
+    v.alpha = std::clamp(since * speed_ / tickSeconds_, 0.0, 1.0);
   }
   return v;
 }
@@ -103,7 +104,7 @@ void GameSession::start() {
 void GameSession::loop() {
   using Clock = std::chrono::steady_clock;
   while (!quit_) {
-    const double due = local_.tickSeconds() / speed_;
+    const double due = tickSeconds_ / speed_;
     const auto next = lastTick_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due));
     if (paused_ || Clock::now() < next) {
       if (paused_) lastTick_ = Clock::now();
