@@ -107,12 +107,18 @@ void GameSession::loop() {
     const double due = tickSeconds_ / speed_;
     const auto next = lastTick_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due));
     if (paused_ || Clock::now() < next) {
-      if (paused_) lastTick_ = Clock::now();
+      if (paused_) {
+        std::lock_guard lock(mutex_);  // view() reads lastTick_
+        lastTick_ = Clock::now();
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
     }
-    // Behind by more than a tick (slow machine): slow the game rather than spiral.
-    lastTick_ = std::max(next, Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due)));
+    {
+      // Behind by more than a tick (slow machine): slow the game rather than spiral.
+      std::lock_guard lock(mutex_);
+      lastTick_ = std::max(next, Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due)));
+    }
     tick();
   }
 }

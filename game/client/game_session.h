@@ -87,9 +87,9 @@ class GameSession {
   double accumulator_ = 0;
   int ticksPerHorizon_ = 18;
   double tickSeconds_ = 1.0 / 30;  // fixed at construction: read by both threads
-  std::chrono::steady_clock::time_point lastTick_;
   std::thread thread_;
   mutable std::mutex mutex_;  // guards what follows
+  std::chrono::steady_clock::time_point lastTick_;
   double alpha_ = 1;
   BoxerCommand pending_;
   bool settingsPending_ = false;
