@@ -9,6 +9,7 @@
 #include "engine/asset_error.h"
 #include "engine/json_fields.h"
 #include "game/ai_commander.h"
+#include "game/local_match.h"
 #include "game/scenarios.h"
 #include "test_scenes.h"
 
@@ -276,5 +277,26 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
     CHECK(r.extra.at("rollout_us") > 0);
     CHECK(r.extra.at("rollout_physics_us") > 0);
     CHECK(r.extra.at("rollout_overhead_vs_its_physics") > -0.5);  // physics is most of a rollout
+  }
+}
+
+TEST_CASE("after a rewind the same hand can score again", "[controller][scenarios]") {
+  // Regression: punch tracking kept the previous trial's contact times across
+  // LocalMatch::restore, so a hand that had scored could not score again.
+  SceneDef scene = test::ringScene();
+  ControllerSettings s = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+  s.evaluationsPerTick = 30;
+  LocalMatch m(scene, s, s, 2);
+  m.setPassive(1, true);
+  const WorldState start = m.world().capture();
+  const int head = scene.characters[1].def.boneIndex("head");
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    m.restore(start);
+    m.setCommand(0, BoxerCommand::punch(0, head));
+    bool landed = false;
+    for (int t = 0; t < 45 && !landed; ++t)
+      for (const Hit& h : m.tick()) landed = landed || h.attacker == 0;
+    INFO("attempt " << attempt);
+    CHECK(landed);
   }
 }
