@@ -28,6 +28,8 @@ BoxerController::BoxerController(const SceneDef& scene, int self, ControllerSett
   for (const auto& j : me.joints)
     for (const auto& d : j.dofs) lo_.push_back(d.lo), hi_.push_back(d.hi);
   ready_ = me.readyPose;
+  for (const auto& j : scene.characters[opponent_].def.joints)
+    for (const auto& d : j.dofs) oppLo_.push_back(d.lo), oppHi_.push_back(d.hi);
   for (int h = 0; h < 2; ++h) {
     hand_[h] = me.effectorIndex(settings_.hands[h]);
     if (hand_[h] < 0) throw std::invalid_argument("character has no effector '" + settings_.hands[h] + "'");
@@ -100,14 +102,7 @@ RolloutResult BoxerController::rollout(World& w, const WorldState& now, const Op
     auto executing = w.targets(self_);
     previous.assign(executing.begin(), executing.end());
   }
-  const int oppDofs = w.dofCount(opponent_);
-  opp.resize(oppDofs);
-  std::vector<double> oppLo, oppHi;
-  if (!opponent.plan.empty()) {
-    // Opponent limits: the same for identical characters; clamp to its own anyway.
-    for (const auto& j : w.character(opponent_).joints)
-      for (const auto& d : j.dofs) oppLo.push_back(d.lo), oppHi.push_back(d.hi);
-  }
+  opp.resize(oppLo_.size());
   const CostWeights& c = settings_.costs;
   const int hand = command_.hand == 1 ? 1 : 0;
   const int handBone = w.character(self_).effectors[hand_[hand]].bone;
@@ -117,7 +112,7 @@ RolloutResult BoxerController::rollout(World& w, const WorldState& now, const Op
     evaluatePlan(plan, knots, k, lo_, hi_, own);
     w.setTargets(self_, own);
     if (!opponent.plan.empty()) {
-      evaluatePlan(opponent.plan, opponent.ageTicks + std::min(k, opponentPlanTicks_), oppLo, oppHi, opp);
+      evaluatePlan(opponent.plan, opponent.ageTicks + std::min(k, opponentPlanTicks_), oppLo_, oppHi_, opp);
       w.setTargets(opponent_, opp);
     }
     for (int s = 0; s < stepsPerTick_; ++s) {

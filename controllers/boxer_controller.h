@@ -100,6 +100,7 @@ class BoxerController {
   ControllerSettings settings_;
   int dofs_, ticks_, stepsPerTick_, knotTicks_, opponentPlanTicks_;
   std::vector<double> lo_, hi_, ready_;
+  std::vector<double> oppLo_, oppHi_;  // the opponent's joint limits, for its plan
   int hand_[2], head_;
   BoxerCommand command_;
   std::vector<std::unique_ptr<World>> workers_;

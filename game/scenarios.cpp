@@ -7,24 +7,13 @@
 
 #include "game/ai_commander.h"
 #include "game/local_match.h"
+#include "game/stats.h"
 
 namespace sparring {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double medianOf(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
-double percentileOf(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
-}
 
 // Tick statistics of one controller across a scenario.
 struct TickLog {
@@ -36,8 +25,8 @@ struct TickLog {
   }
   void into(ScenarioResult& r) const {
     r.evaluationsPerTick = ms.empty() ? 0 : double(evaluations) / ms.size();
-    r.tickMsP50 = percentileOf(ms, 0.5);
-    r.tickMsP99 = percentileOf(ms, 0.99);
+    r.tickMsP50 = percentile(ms, 0.5);
+    r.tickMsP99 = percentile(ms, 0.99);
   }
 };
 
@@ -89,7 +78,7 @@ struct SoloTrials {
     times.push_back(match.world().time() - start.stepCount * match.world().timestep());
   }
   ScenarioResult finish() {
-    result.medianTime = medianOf(times);
+    result.medianTime = median(times);
     log.into(result);
     return result;
   }
@@ -157,7 +146,7 @@ ScenarioResult runPunch(const ScenarioConfig& c) {
     ++t.result.trials;
   }
   t.result.extra["head_targets"] = head;
-  t.result.extra["median_hit_momentum"] = medianOf(momentum);
+  t.result.extra["median_hit_momentum"] = median(momentum);
   return t.finish();
 }
 
@@ -281,7 +270,7 @@ ScenarioResult runThroughput(const ScenarioConfig& c) {
     }
     bare.push_back(std::chrono::duration<double>(Clock::now() - a).count() / 10);
   }
-  const double rolloutSeconds = medianOf(full), physicsSeconds = medianOf(bare);
+  const double rolloutSeconds = median(full), physicsSeconds = median(bare);
   const double steps = plan.horizonTicks() * stepsPerTick;
   r.extra["rollout_us"] = rolloutSeconds * 1e6;
   r.extra["rollout_physics_us"] = physicsSeconds * 1e6;

@@ -181,14 +181,10 @@ std::vector<Eigen::Vector3d> rolloutHands(const SceneDef& base, double hz, const
   const int steps = static_cast<int>(0.6 * hz + 0.5);
   double spent = 0;
   for (const WorldState& s : starts) {
-    WorldState start = s;
-    start.stepCount = 0;  // the reference motion is a function of simulated time
-    w.restore(start);
-    const double startTime = s.stepCount * base.timestep;
+    w.restore(s);
     auto t0 = Clock::now();
     // A controller-like command: from a moving state, go to the ready pose.
     for (int c = 0; c < w.characterCount(); ++c) w.setTargets(c, w.character(c).readyPose);
-    (void)startTime;
     for (int i = 0; i < steps; ++i) w.step();
     spent += secondsSince(t0);
     for (int c = 0; c < w.characterCount(); ++c)

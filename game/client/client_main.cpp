@@ -23,6 +23,7 @@
 #include "game/client/input_script.h"
 #include "game/client/picking.h"
 #include "game/client/renderer.h"
+#include "game/stats.h"
 
 using namespace sparring;
 using namespace sparring::client;
@@ -178,8 +179,6 @@ int main(int argc, char** argv) {
       const double wall = std::chrono::duration<double>(now - last).count();
       last = now;
       frameSeconds.push_back(wall);
-      const double gameClock = frame * (o.frameTime > 0 ? o.frameTime : 0);
-      (void)gameClock;
 
       // Input: scripted events for this frame, or the live mouse and keyboard.
       std::vector<std::string> keys;
@@ -390,8 +389,7 @@ int main(int argc, char** argv) {
     if (!o.report.empty()) {
       nlohmann::json commands = nlohmann::json::array();
       for (const auto& c : session.commandsReceived()) commands.push_back(commandName(c.type));
-      std::sort(frameSeconds.begin(), frameSeconds.end());
-      const double medianFrame = frameSeconds.empty() ? 0 : frameSeconds[frameSeconds.size() / 2];
+      const double medianFrame = median(frameSeconds);
       nlohmann::json report = {{"frames", frame}, {"ticks", session.ticks()}, {"commands_received", commands},
                                {"red_punches_landed", session.view().match.punchesLanded(0)},
                                {"blue_punches_landed", session.view().match.punchesLanded(1)},

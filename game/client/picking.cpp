@@ -65,13 +65,6 @@ std::optional<Pick> pickBones(const Ray& ray, const CharacterDef& cd, PoseOf pos
 }
 }  // namespace
 
-std::optional<Pick> pickBone(const Ray& ray, const World& world, int character) {
-  return pickBones(ray, world.character(character), [&](int b, Eigen::Vector3d& c, Eigen::Matrix3d& R) {
-    c = world.bonePosition(character, b);
-    R = world.boneRotation(character, b);
-  });
-}
-
 std::optional<Pick> pickBone(const Ray& ray, const SceneDef& scene, const WorldState& state, int character) {
   size_t first = 0;
   for (int c = 0; c < character; ++c) first += scene.characters[c].def.bones.size();

@@ -5,7 +5,8 @@
 #include <glm/glm.hpp>
 #include <optional>
 
-#include "engine/world.h"
+#include "engine/scene_def.h"
+#include "engine/world_state.h"
 
 namespace sparring::client {
 
@@ -26,9 +27,8 @@ struct Pick {
 };
 
 // The nearest bone of `character` the ray touches (its capsule, sphere or box, as
-// the bounding capsule along its longest axis).
-std::optional<Pick> pickBone(const Ray& ray, const World& world, int character);
-// The same from a captured state of the scene (the render side never reads the live World).
+// the bounding capsule along its longest axis), in a captured state of the scene:
+// the render side never reads the live World.
 std::optional<Pick> pickBone(const Ray& ray, const SceneDef& scene, const WorldState& state, int character);
 
 }  // namespace sparring::client
