@@ -62,9 +62,7 @@ void CmaEs::doReset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas) 
 void CmaEs::sample(Eigen::MatrixXd& population) {
   for (int k = 0; k < lambda_; ++k)
     for (int i = 0; i < n_; ++i) Z_(i, k) = standardNormal();
-  // For small n the coefficient-based product beats the blocked GEMM (no packing).
-  if (n_ <= 64) Y_.noalias() = BD_.lazyProduct(Z_);
-  else Y_.noalias() = BD_ * Z_;
+  Y_.noalias() = BD_ * Z_;
   population = (sigma_ * Y_).colwise() + mean_;
 }
 

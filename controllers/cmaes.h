@@ -2,9 +2,9 @@
 // CMA-ES with the defaults of Hansen, "The CMA Evolution Strategy: A Tutorial"
 // (arXiv:1604.00772): log weights, cumulative step-size adaptation with the h_sigma
 // stall, rank-one and rank-mu covariance updates, optional active CMA (negative
-// weights), and a lazy eigendecomposition of C (every lambda / ((c1 + cmu) n 10)
-// evaluations, the tutorial's schedule, times OptimizerOptions::eigenGapMultiplier). Injected and repaired candidates have their
-// steps clipped to Mahalanobis norm sqrt(n) + 2n/(n+2) before they enter the update.
+// weights), and a lazy eigendecomposition of C (the tutorial's schedule of every
+// lambda / ((c1 + cmu) n 10) evaluations, times OptimizerOptions::eigenGapMultiplier).
+// Injected and repaired candidates have their steps clipped to Mahalanobis norm sqrt(n) + 2n/(n+2) before they enter the update.
 #include <Eigen/Eigenvalues>
 
 #include "controllers/optimizer.h"

@@ -37,8 +37,11 @@ struct OptimizerOptions {
   double tolX = 1e-12;              // all coordinate step sizes below this
   double maxCondition = 1e14;       // CMA-ES: condition number of C
   // CMA-ES: the eigendecomposition of C runs every multiplier * lambda / ((c1 + cmu) n 10)
-  // evaluations; 1 is the tutorial's schedule, larger is cheaper and slightly less exact.
-  double eigenGapMultiplier = 1.0;
+  // evaluations; 1 is the tutorial's (and pycma's) schedule. At n = 48 that is every
+  // generation and the O(n^3) eigensolve is 85 % of the optimizer's time; 20 decomposes
+  // every ~7 generations for at most ~4 % more evaluations on the test functions
+  // (`sparring-bench optimize --eigen-gap 1` vs the default; figures in the #3 note).
+  double eigenGapMultiplier = 20.0;
   // Predictive sampling: keep sigma fixed (the nominal moves, the noise does not).
 };
 

@@ -19,7 +19,7 @@ struct OptimizeOptions {
   double target = 1e-8, sigma = 0.5;
   long maxEvals = 0;
   bool active = false;
-  double eigenGap = 1.0;
+  double eigenGap = OptimizerOptions{}.eigenGapMultiplier;
 };
 
 void runOptimize(const OptimizeOptions& o) {
@@ -68,7 +68,7 @@ void runOptimize(const OptimizeOptions& o) {
 }
 
 struct OverheadOptions {
-  double eigenGap = 1.0;
+  double eigenGap = OptimizerOptions{}.eigenGapMultiplier;
   std::vector<int> dims{16, 48, 200, 1000};
   int repeats = 5;
   bool pycma = false;
