@@ -5,9 +5,15 @@ add_library(sparring_game STATIC
   local_match.cpp
   scenarios.cpp
   match_rules.cpp
+  match_simulation.cpp
+  net/net_common.cpp
+  net/match_server.cpp
+  net/net_player.cpp
+  net/net_match_runner.cpp
 )
 target_include_directories(sparring_game PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sparring_game PUBLIC sparring_controllers sparring_engine PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sparring_game PUBLIC sparring_controllers sparring_net sparring_engine PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(sparring_game PRIVATE SPARRING_VERSION="${PROJECT_VERSION}")
 
 add_executable(sparring-bench
   apps/bench_main.cpp
@@ -15,6 +21,7 @@ add_executable(sparring-bench
   apps/bench_optimize.cpp
   apps/bench_control.cpp
   apps/bench_match.cpp
+  apps/bench_net.cpp
 )
 target_compile_definitions(sparring-bench PRIVATE SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)

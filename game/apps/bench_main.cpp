@@ -6,6 +6,7 @@
 #include "engine/asset_error.h"
 #include "game/apps/bench_control.h"
 #include "game/apps/bench_match.h"
+#include "game/apps/bench_net.h"
 #include "game/apps/bench_optimize.h"
 #include "game/apps/bench_physics.h"
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   sparring::bench::addOverheadCommand(app);
   sparring::bench::addControlCommands(app);
   sparring::bench::addMatchCommand(app);
+  sparring::bench::addNetCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,482 @@
+#include "game/net/match_server.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace sparring {
+namespace {
+
+constexpr int kMaxTicksAhead = 90;   // inputs further ahead than 3 s are junk
+constexpr int kMaxCatchUpTicks = 3;  // per update; further behind, the schedule slips
+
+double cpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+std::vector<double> readyTargets(const World& w, int c) {
+  auto t = w.targets(c);
+  return {t.begin(), t.end()};
+}
+
+}  // namespace
+
+MatchServer::MatchServer(const SceneDef& scene, const MatchRules& rules, ServerOptions options, LogSink log)
+    : options_(std::move(options)), log_(std::move(log)), sim_(scene, rules) {
+  if (!(options_.gameSpeed > 0 && options_.gameSpeed <= 10))
+    throw std::invalid_argument("game speed must be in (0, 10], got " + std::to_string(options_.gameSpeed));
+  // Two players, the spectators, and spare slots so that junk connects cannot take
+  // the last free one while we wait to time them out.
+  const size_t peers = 2 + options_.maxSpectators + 64;
+  host_ = net::createServerHost(options_.bindAddress, options_.port, peers);
+  std::random_device rd;
+  tokenSeed_ = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(sim_.world(), c);
+  log_("listening on UDP port " + std::to_string(port()) + " (game " + gameVersion() + ", protocol " +
+       std::to_string(net::kProtocolVersion) + ", speed " + std::to_string(options_.gameSpeed) + ")");
+}
+
+MatchServer::~MatchServer() { shutdown(); }
+
+uint16_t MatchServer::port() const { return net::boundPort(host_.get()); }
+
+void MatchServer::shutdown() {
+  if (!host_) return;
+  for (auto& [p, peer] : peers_) enet_peer_disconnect(p, static_cast<uint32_t>(net::Reason::ServerShutdown));
+  enet_host_flush(host_.get());
+  host_.reset();
+}
+
+int MatchServer::playersConnected() const {
+  return (slots_[0].peer ? 1 : 0) + (slots_[1].peer ? 1 : 0);
+}
+
+int MatchServer::spectators() const {
+  int n = 0;
+  for (const auto& [p, peer] : peers_) n += peer.state == Peer::State::Spectator;
+  return n;
+}
+
+std::string MatchServer::who(ENetPeer* p) const {
+  auto it = peers_.find(p);
+  if (it == peers_.end()) return net::addressText(p->address);
+  const Peer& peer = it->second;
+  std::string s = peer.address;
+  if (!peer.name.empty()) s = "'" + peer.name + "' (" + s + ")";
+  if (peer.slot >= 0) s = (peer.slot == 0 ? "red " : "blue ") + s;
+  return s;
+}
+
+void MatchServer::update(double now) {
+  if (!host_) return;
+  lastNow_ = now;
+  service(now);
+  dropStalePeers(now);
+  if (phase_ == net::Phase::Running) runTicks(now);
+  if (phase_ == net::Phase::Over && now >= overUntil_) {
+    phase_ = net::Phase::Lobby;
+    sim_.rematch();
+    for (auto& s : slots_) {
+      s.ready = false;
+      s.inputs.clear();
+      s.plan = {};
+      s.newestInput = 0;
+    }
+    for (int c = 0; c < 2; ++c) {
+      slots_[c].held = readyTargets(sim_.world(), c);
+      // A slot whose player left during the match is free again.
+      if (!slots_[c].peer) {
+        slots_[c] = Slot{};
+        slots_[c].held = readyTargets(sim_.world(), c);
+      }
+    }
+    broadcastLobby();
+  }
+  enet_host_flush(host_.get());
+}
+
+void MatchServer::service(double now) {
+  ENetEvent e;
+  // Bounded, so that a flood cannot keep update() from returning.
+  for (int i = 0; i < 4096 && enet_host_service(host_.get(), &e, 0) > 0; ++i) {
+    switch (e.type) {
+      case ENET_EVENT_TYPE_CONNECT: onConnect(e.peer, now); break;
+      case ENET_EVENT_TYPE_DISCONNECT: onDisconnect(e.peer, now); break;
+      case ENET_EVENT_TYPE_RECEIVE:
+        onPacket(e.peer, e.packet, now);
+        enet_packet_destroy(e.packet);
+        break;
+      case ENET_EVENT_TYPE_NONE: break;
+    }
+  }
+}
+
+void MatchServer::onConnect(ENetPeer* p, double now) {
+  halfOpen_.erase(p);
+  net::configurePeer(p);
+  Peer peer;
+  peer.connectedAt = now;
+  peer.address = net::addressText(p->address);
+  peer.tokens = options_.packetsPerSecond;
+  peer.lastRefill = now;
+  peers_[p] = peer;
+}
+
+void MatchServer::onDisconnect(ENetPeer* p, double now) {
+  auto it = peers_.find(p);
+  if (it == peers_.end()) return;
+  const Peer peer = it->second;
+  peers_.erase(it);
+  if (peer.state == Peer::State::Handshake) return;
+  log_(std::string(peer.state == Peer::State::Player ? "player " : "spectator ") + (peer.name.empty() ? peer.address : "'" + peer.name + "' (" + peer.address + ")") + " left");
+  if (peer.slot < 0) return;
+  Slot& s = slots_[peer.slot];
+  s.peer = nullptr;
+  s.ready = false;
+  if (phase_ == net::Phase::Running) {
+    s.disconnectedAt = now;
+    log_("holding the " + std::string(peer.slot == 0 ? "red" : "blue") + " slot for " +
+         std::to_string(static_cast<int>(options_.reconnectGrace)) + " s for a reconnect");
+  } else {
+    s = Slot{};
+    s.held = readyTargets(sim_.world(), peer.slot);
+  }
+  broadcastLobby();
+}
+
+void MatchServer::onPacket(ENetPeer* p, const ENetPacket* packet, double now) {
+  ++stats_.packets;
+  auto it = peers_.find(p);
+  if (it == peers_.end()) return;
+  Peer& peer = it->second;
+  // Token bucket: packetsPerSecond sustained, two seconds' worth of burst.
+  peer.tokens = std::min(2 * options_.packetsPerSecond, peer.tokens + (now - peer.lastRefill) * options_.packetsPerSecond);
+  peer.lastRefill = now;
+  if (peer.tokens < 1) {
+    ++stats_.rateLimited;
+    if (++peer.dropped > 5 * options_.packetsPerSecond) kick(p, net::Reason::Flooding, "sent too many packets");
+    return;
+  }
+  peer.tokens -= 1;
+
+  std::string error;
+  auto message = net::decode({packet->data, packet->dataLength}, sim_.shape(), &error);
+  if (!message) {
+    ++stats_.malformed;
+    if (peer.state == Peer::State::Handshake) {
+      refuse(p, net::Reason::BadHandshake, "malformed handshake: " + error);
+    } else if (++peer.malformed > 50) {
+      kick(p, net::Reason::BadHandshake, "sent too many malformed packets (" + error + ")");
+    }
+    return;
+  }
+  if (peer.state == Peer::State::Handshake) {
+    if (auto* hello = std::get_if<net::Hello>(&*message)) {
+      onHello(p, peer, *hello);
+    } else {
+      ++stats_.unexpected;
+      refuse(p, net::Reason::BadHandshake, "the first message must be a Hello");
+    }
+    return;
+  }
+  if (peer.state != Peer::State::Player) {
+    ++stats_.unexpected;  // spectators only listen
+    return;
+  }
+  Slot& slot = slots_[peer.slot];
+  if (auto* ready = std::get_if<net::Ready>(&*message)) {
+    if (phase_ != net::Phase::Lobby) return;
+    slot.ready = ready->ready;
+    log_(who(p) + (slot.ready ? " is ready" : " is not ready"));
+    broadcastLobby();
+    if (slots_[0].ready && slots_[1].ready && slots_[0].peer && slots_[1].peer) startMatch(now);
+  } else if (auto* input = std::get_if<net::Input>(&*message)) {
+    if (phase_ == net::Phase::Running) onInput(slot, peer.slot, *input);
+  } else {
+    ++stats_.unexpected;
+  }
+}
+
+void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
+  if (hello.magic != net::kProtocolMagic || hello.protocol != net::kProtocolVersion) {
+    return refuse(p, net::Reason::ProtocolMismatch,
+                  "this server speaks protocol " + std::to_string(net::kProtocolVersion) + ", the client " +
+                      std::to_string(hello.protocol));
+  }
+  if (hello.gameVersion != gameVersion())
+    return refuse(p, net::Reason::GameMismatch,
+                  "this server runs Sparring " + std::string(gameVersion()) + ", the client " + hello.gameVersion);
+  if (hello.contentHash != options_.contentHash)
+    return refuse(p, net::Reason::ContentMismatch, "the scene or rules files differ from the server's");
+  peer.name = hello.name.empty() ? "player" : hello.name;
+
+  int slot = -1;
+  if (hello.role == net::Role::Player) {
+    for (int c = 0; c < 2 && slot < 0; ++c)  // reconnect to the slot this token owns
+      if (hello.reconnectToken && slots_[c].occupied && !slots_[c].peer && slots_[c].token == hello.reconnectToken)
+        slot = c;
+    if (slot < 0 && phase_ == net::Phase::Lobby)
+      for (int c = 0; c < 2 && slot < 0; ++c)
+        if (!slots_[c].occupied) slot = c;
+  }
+  if (slot < 0 && spectators() >= options_.maxSpectators)
+    return refuse(p, net::Reason::MatchFull,
+                  hello.role == net::Role::Player ? "both player slots are taken and the spectator seats are full"
+                                                  : "the spectator seats are full");
+  net::Welcome w;
+  w.slot = slot;
+  w.gameSpeed = options_.gameSpeed;
+  w.tickHz = static_cast<uint16_t>(std::lround(1.0 / sim_.tickSeconds()));
+  w.inputDelayTicks = static_cast<uint16_t>(options_.inputDelayTicks);
+  w.serverName = options_.name.substr(0, net::kMaxNameLength);
+  if (slot >= 0) {
+    Slot& s = slots_[slot];
+    const bool reconnect = s.occupied;
+    if (!reconnect) {
+      std::mt19937_64 rng(tokenSeed_ ^ (static_cast<uint64_t>(slot) << 40) ^ static_cast<uint64_t>(results_.size()));
+      tokenSeed_ = rng();
+      s.token = rng() | 1;
+      s.name = peer.name;
+      s.ready = false;
+    }
+    s.occupied = true;
+    s.peer = p;
+    peer.state = Peer::State::Player;
+    peer.slot = slot;
+    w.token = s.token;
+    log_(who(p) + (reconnect ? " reconnected" : " joined"));
+  } else {
+    peer.state = Peer::State::Spectator;
+    log_(who(p) + " joined as a spectator" + (hello.role == net::Role::Player ? " (the player slots are taken)" : ""));
+  }
+  send(p, net::kControlChannel, w);
+  broadcastLobby();
+}
+
+void MatchServer::onInput(Slot& slot, int c, const net::Input& input) {
+  const uint32_t now = sim_.tickCount();
+  const uint64_t last = static_cast<uint64_t>(input.firstTick) + input.actions.size() - 1;
+  if (last > static_cast<uint64_t>(now) + kMaxTicksAhead) {
+    ++stats_.inputsFuture;
+    return;
+  }
+  for (size_t i = 0; i < input.actions.size(); ++i) {
+    const uint32_t t = input.firstTick + static_cast<uint32_t>(i);
+    if (t < now) {
+      if (i + 1 == input.actions.size()) ++stats_.inputsStale;  // the newest is already late; older ones are redundancy
+      continue;
+    }
+    auto [it, inserted] = slot.inputs.emplace(t, input.actions[i]);
+    if (!inserted) {
+      if (it->second != input.actions[i]) ++stats_.inputsConflicting;  // the first one stands: nothing is applied twice
+      else if (i + 1 == input.actions.size()) ++stats_.inputsDuplicate;
+    }
+    slot.newestInput = std::max(slot.newestInput, t);
+  }
+  if (input.plan.present && (!slot.plan.present || input.plan.tick > slot.plan.tick) && input.plan.tick <= last)
+    slot.plan = input.plan;
+  (void)c;
+}
+
+void MatchServer::send(ENetPeer* p, net::Channel ch, const net::Message& m) {
+  net::sendMessage(p, ch, m, sim_.shape());
+}
+
+void MatchServer::refuse(ENetPeer* p, net::Reason reason, const std::string& text) {
+  ++stats_.refused;
+  log_("refused " + who(p) + ": " + text);
+  send(p, net::kControlChannel, net::Refuse{reason, text.substr(0, net::kMaxTextLength)});
+  enet_peer_disconnect_later(p, static_cast<uint32_t>(reason));
+  peers_.erase(p);
+}
+
+void MatchServer::kick(ENetPeer* p, net::Reason reason, const std::string& why) {
+  ++stats_.kicked;
+  log_("dropping " + who(p) + ": " + why);
+  auto it = peers_.find(p);
+  const int slot = it == peers_.end() ? -1 : it->second.slot;
+  if (it != peers_.end()) onDisconnect(p, lastNow_);
+  (void)slot;
+  enet_peer_disconnect_now(p, static_cast<uint32_t>(reason));
+}
+
+void MatchServer::dropStalePeers(double now) {
+  // Connected at the ENet level but silent in our handshake.
+  std::vector<ENetPeer*> late;
+  for (auto& [p, peer] : peers_)
+    if (peer.state == Peer::State::Handshake && now - peer.connectedAt > options_.handshakeTimeout) late.push_back(p);
+  for (ENetPeer* p : late) {
+    ++stats_.handshakeTimeouts;
+    log_("dropping " + who(p) + ": no handshake within " + std::to_string(options_.handshakeTimeout) + " s");
+    peers_.erase(p);
+    enet_peer_disconnect_now(p, static_cast<uint32_t>(net::Reason::HandshakeTimeout));
+  }
+  // Half-open ENet connects: they take a peer slot with no event to us.
+  for (size_t i = 0; i < host_->peerCount; ++i) {
+    ENetPeer* p = &host_->peers[i];
+    const bool connecting = p->state == ENET_PEER_STATE_ACKNOWLEDGING_CONNECT ||
+                            p->state == ENET_PEER_STATE_CONNECTION_PENDING ||
+                            p->state == ENET_PEER_STATE_CONNECTION_SUCCEEDED;
+    if (!connecting) {
+      halfOpen_.erase(p);
+      continue;
+    }
+    auto [it, inserted] = halfOpen_.emplace(p, now);
+    if (!inserted && now - it->second > options_.handshakeTimeout) {
+      ++stats_.halfOpenDropped;
+      halfOpen_.erase(it);
+      enet_peer_reset(p);
+    }
+  }
+  // Players who did not come back in time forfeit.
+  if (phase_ == net::Phase::Running)
+    for (int c = 0; c < 2; ++c)
+      if (slots_[c].occupied && !slots_[c].peer && now - slots_[c].disconnectedAt > options_.reconnectGrace) {
+        log_(std::string(c == 0 ? "red" : "blue") + " did not reconnect in time and forfeits");
+        endMatch(now, true, 1 - c);
+        return;
+      }
+}
+
+void MatchServer::startMatch(double now) {
+  sim_.rematch();
+  applied_.clear();
+  for (int c = 0; c < 2; ++c) {
+    slots_[c].inputs.clear();
+    slots_[c].plan = {};
+    slots_[c].newestInput = 0;
+    slots_[c].held = readyTargets(sim_.world(), c);
+  }
+  phase_ = net::Phase::Running;
+  startAt_ = now + options_.countdown;
+  nextTickAt_ = now;
+  log_("match " + std::to_string(results_.size() + 1) + " starts: red '" + slots_[0].name + "' vs blue '" +
+       slots_[1].name + "'");
+  broadcastLobby();
+  broadcastSnapshot();  // tick 0, so the clients start planning
+}
+
+void MatchServer::runTicks(double now) {
+  const double wallPerTick = sim_.tickSeconds() / options_.gameSpeed;
+  if (now < startAt_) {  // countdown: repeat the first snapshot at the tick rate
+    if (now >= nextTickAt_) {
+      broadcastSnapshot();
+      nextTickAt_ = std::max(nextTickAt_ + wallPerTick, now);
+    }
+    if (nextTickAt_ > startAt_) nextTickAt_ = startAt_;
+    return;
+  }
+  int done = 0;
+  while (phase_ == net::Phase::Running && now >= nextTickAt_ && done < kMaxCatchUpTicks) {
+    simulateTick();
+    nextTickAt_ += wallPerTick;
+    ++done;
+  }
+  if (now - nextTickAt_ > 10 * wallPerTick) nextTickAt_ = now;  // overloaded: slip rather than spiral
+}
+
+void MatchServer::simulateTick() {
+  const double cpu0 = cpuSeconds();
+  const uint32_t t = sim_.tickCount();
+  AppliedTick record;
+  record.tick = t;
+  for (int c = 0; c < 2; ++c) {
+    Slot& s = slots_[c];
+    auto it = s.inputs.find(t);
+    if (it != s.inputs.end()) {
+      s.held = it->second;
+      record.own[c] = true;
+    } else {
+      ++stats_.missingInputs[c];
+    }
+    s.slack = static_cast<int32_t>(static_cast<int64_t>(s.newestInput) - t);
+    s.inputs.erase(s.inputs.begin(), s.inputs.upper_bound(t));
+    if (options_.recordTicks) record.targets[c] = s.held;
+  }
+  sim_.tick(slots_[0].held, slots_[1].held);
+  record.checksum = sim_.checksum();
+  ++stats_.ticks;
+  if (options_.recordTicks) applied_.push_back(std::move(record));
+  broadcastSnapshot();
+  stats_.tickCpuSeconds.push_back(cpuSeconds() - cpu0);
+  if (sim_.match().over()) endMatch(lastNow_, false, -1);
+}
+
+void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
+  MatchResult r;
+  const Match& m = sim_.match();
+  r.forfeit = forfeit;
+  r.outcome = forfeit ? MatchOutcome::Points : m.outcome();
+  r.winner = forfeit ? forfeitWinner : m.winner();
+  for (int c = 0; c < 2; ++c) {
+    r.health[c] = m.health(c);
+    r.landed[c] = m.punchesLanded(c);
+  }
+  r.ticks = sim_.tickCount();
+  r.finalChecksum = sim_.checksum();
+  results_.push_back(r);
+  std::ostringstream text;
+  text << "match " << results_.size() << " over after " << r.ticks << " ticks: ";
+  if (r.winner < 0) text << "draw";
+  else text << (r.winner == 0 ? "red '" : "blue '") << slots_[r.winner].name << "' wins";
+  text << (forfeit ? " by forfeit" : std::string(" by ") + outcomeName(r.outcome)) << "; health " << r.health[0]
+       << " : " << r.health[1] << ", punches " << r.landed[0] << " : " << r.landed[1];
+  log_(text.str());
+  net::MatchOver over;
+  over.status = sim_.status();
+  if (forfeit) {
+    over.status.winner = forfeitWinner;
+    over.status.outcome = static_cast<uint8_t>(MatchOutcome::Points);
+  }
+  over.forfeit = forfeit;
+  over.text = text.str().substr(0, net::kMaxTextLength);
+  for (auto& [p, peer] : peers_)
+    if (peer.state != Peer::State::Handshake) send(p, net::kControlChannel, over);
+  phase_ = net::Phase::Over;
+  overUntil_ = now + options_.overDuration;
+  broadcastLobby();
+}
+
+void MatchServer::broadcastLobby() {
+  net::LobbyStatus l;
+  l.phase = phase_;
+  for (int c = 0; c < 2; ++c) {
+    l.occupied[c] = slots_[c].occupied;
+    l.connected[c] = slots_[c].peer != nullptr;
+    l.ready[c] = slots_[c].ready;
+    l.names[c] = slots_[c].name;
+  }
+  l.spectators = static_cast<uint16_t>(spectators());
+  l.matchesPlayed = static_cast<uint16_t>(std::min<size_t>(results_.size(), 65535));
+  for (auto& [p, peer] : peers_)
+    if (peer.state != Peer::State::Handshake) send(p, net::kControlChannel, l);
+}
+
+void MatchServer::broadcastSnapshot() {
+  net::Snapshot s;
+  s.match = static_cast<uint16_t>(results_.size() & 0xffff);
+  s.tick = sim_.tickCount();
+  s.phase = phase_;
+  s.status = sim_.status();
+  for (int c = 0; c < 2; ++c) {
+    s.newestInput[c] = slots_[c].newestInput;
+    s.inputSlack[c] = slots_[c].slack;
+    s.plans[c] = slots_[c].plan;
+  }
+  s.state = sim_.state();
+  s.checksum = sim_.checksum();
+  const std::vector<uint8_t> bytes = net::encode(s, sim_.shape());
+  for (auto& [p, peer] : peers_) {
+    if (peer.state == Peer::State::Handshake) continue;
+    ENetPacket* packet = enet_packet_create(bytes.data(), bytes.size(), 0);
+    if (enet_peer_send(p, net::kSnapshotChannel, packet) != 0) enet_packet_destroy(packet);
+    ++stats_.snapshotsSent;
+    stats_.snapshotBytes += static_cast<long>(bytes.size());
+  }
+}
+
+}  // namespace sparring

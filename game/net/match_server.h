@@ -1,0 +1,151 @@
+#pragma once
+// The authoritative server for one match between two players, plus spectators.
+//
+// Lobby until both players are ready; then 30 ticks per simulated second, paced by
+// the game speed: each tick applies both players' actions for that tick (a missing
+// one is replaced by holding the player's last targets), steps the MatchSimulation
+// and sends every peer a snapshot. After the match, back to the lobby for a rematch.
+//
+// Everything from the network is hostile: packets are decoded with bounds checks,
+// dropped and counted when malformed, out of place, stale or too far in the future;
+// peers that do not finish the game handshake within the timeout are dropped (also
+// ENet-level half-open connects, which otherwise hold a slot for ~30 s); each peer
+// has a packet rate limit. A player who drops out mid-match may reconnect to the
+// slot with its token within a grace period; after that the match is forfeited.
+//
+// Time is passed in (seconds of any monotonic clock); update() never blocks.
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "game/match_simulation.h"
+#include "game/net/net_common.h"
+#include "net/enet_host.h"
+
+namespace sparring {
+
+struct ServerOptions {
+  std::string bindAddress;
+  uint16_t port = net::kDefaultPort;   // 0: any free port
+  std::string name = "sparring";
+  double gameSpeed = 1.0;              // simulated seconds per wall second
+  int maxSpectators = 8;
+  int inputDelayTicks = 2;             // the margin clients aim their inputs ahead by
+  double handshakeTimeout = 2.0;       // s
+  double reconnectGrace = 15.0;        // s
+  double packetsPerSecond = 150;       // per peer; clients send ~31
+  double overDuration = 2.0;           // s between the end of a match and the lobby
+  double countdown = 1.0;              // s between the start and the first tick: clients fill their input queues
+  int matches = 0;                     // stop after this many matches (0: serve forever)
+  uint64_t contentHash = 0;
+  bool recordTicks = false;            // keep every applied action (tests, replays)
+};
+
+struct ServerStats {
+  long packets = 0, malformed = 0, unexpected = 0, rateLimited = 0;
+  long inputsStale = 0, inputsFuture = 0, inputsDuplicate = 0, inputsConflicting = 0;
+  long handshakeTimeouts = 0, halfOpenDropped = 0, refused = 0, kicked = 0;
+  long ticks = 0, snapshotsSent = 0, snapshotBytes = 0;
+  long missingInputs[2] = {0, 0};      // ticks a player's action was replaced
+  std::vector<double> tickCpuSeconds;  // per simulated tick (simulation + snapshot encoding)
+};
+
+// What the server applied at one tick (recordTicks).
+struct AppliedTick {
+  uint32_t tick = 0;
+  bool own[2] = {false, false};        // the player's action (else: held targets)
+  std::vector<double> targets[2];
+  uint64_t checksum = 0;               // of the state after the tick
+};
+
+struct MatchResult {
+  MatchOutcome outcome = MatchOutcome::Running;
+  int winner = -1;
+  bool forfeit = false;
+  double health[2] = {0, 0};
+  int landed[2] = {0, 0};
+  uint32_t ticks = 0;
+  uint64_t finalChecksum = 0;
+};
+
+class MatchServer {
+ public:
+  MatchServer(const SceneDef& scene, const MatchRules& rules, ServerOptions options, LogSink log);
+  ~MatchServer();
+  MatchServer(const MatchServer&) = delete;
+  MatchServer& operator=(const MatchServer&) = delete;
+
+  uint16_t port() const;
+  void update(double now);
+  // Tell every peer, flush, close (the destructor also does this).
+  void shutdown();
+
+  bool finished() const { return options_.matches > 0 && static_cast<int>(results_.size()) >= options_.matches; }
+  net::Phase phase() const { return phase_; }
+  const ServerStats& stats() const { return stats_; }
+  const MatchSimulation& simulation() const { return sim_; }
+  const std::vector<MatchResult>& results() const { return results_; }
+  const std::vector<AppliedTick>& applied() const { return applied_; }
+  int playersConnected() const;
+  int spectators() const;
+
+ private:
+  struct Peer {
+    enum class State { Handshake, Player, Spectator } state = State::Handshake;
+    double connectedAt = 0;
+    int slot = -1;
+    std::string address, name;
+    double tokens = 0, lastRefill = 0;  // rate limit bucket
+    long dropped = 0, malformed = 0;
+  };
+  struct Slot {
+    bool occupied = false;
+    ENetPeer* peer = nullptr;            // null while disconnected
+    uint64_t token = 0;
+    std::string name;
+    bool ready = false;
+    double disconnectedAt = 0;
+    std::map<uint32_t, std::vector<double>> inputs;  // received, not yet applied
+    std::vector<double> held;            // the targets applied last
+    net::PlanWire plan;
+    uint32_t newestInput = 0;
+    int32_t slack = 0;
+  };
+
+  void service(double now);
+  void onConnect(ENetPeer* p, double now);
+  void onDisconnect(ENetPeer* p, double now);
+  void onPacket(ENetPeer* p, const ENetPacket* packet, double now);
+  void onHello(ENetPeer* p, Peer& peer, const net::Hello& hello);
+  void onInput(Slot& slot, int c, const net::Input& input);
+  void refuse(ENetPeer* p, net::Reason reason, const std::string& text);
+  void kick(ENetPeer* p, net::Reason reason, const std::string& why);
+  void dropStalePeers(double now);
+  void startMatch(double now);
+  void runTicks(double now);
+  void simulateTick();
+  void endMatch(double now, bool forfeit, int forfeitWinner);
+  void broadcastLobby();
+  void broadcastSnapshot();
+  void send(ENetPeer* p, net::Channel ch, const net::Message& m);
+  std::string who(ENetPeer* p) const;
+
+  ServerOptions options_;
+  LogSink log_;
+  MatchSimulation sim_;
+  net::HostPtr host_;
+  std::unordered_map<ENetPeer*, Peer> peers_;
+  std::unordered_map<ENetPeer*, double> halfOpen_;  // ENet-level connects in progress, first seen
+  Slot slots_[2];
+  net::Phase phase_ = net::Phase::Lobby;
+  double nextTickAt_ = 0, overUntil_ = 0, lastNow_ = 0, startAt_ = 0;
+  std::vector<MatchResult> results_;
+  std::vector<AppliedTick> applied_;
+  ServerStats stats_;
+  uint64_t tokenSeed_;
+};
+
+}  // namespace sparring

@@ -1,0 +1,53 @@
+#pragma once
+// A whole networked match in one process: the server, two bot players (AI commander
+// + controller) and, for an impaired link, a LinkProxy between them, all over real
+// UDP on loopback. The tests and `sparring-bench netmatch` share it.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "game/net/match_server.h"
+#include "game/net/net_player.h"
+#include "net/link_proxy.h"
+
+namespace sparring {
+
+struct NetMatchSetup {
+  std::string scene = "scenes/ring.json", settings = "controllers/boxer.json", rules = "rules/match.json";
+  net::LinkProfile link;            // "perfect": the bots talk to the server directly
+  uint64_t seed = 1;
+  int evaluations = 8;              // per controller tick, each bot
+  double speed = 1.0;
+  int rounds = 1;
+  double roundSeconds = 5;
+  double difficulty = 0.8;
+  double timeoutSeconds = 120;      // wall clock
+  std::function<void(double now)> everyLoop;  // extra work per loop (e.g. a flood)
+};
+
+struct NetMatchReport {
+  bool completed = false;
+  std::string failure;
+  MatchResult result;
+  ServerStats server;
+  NetPlayerStats players[2];
+  std::vector<AppliedTick> applied;
+  std::map<uint32_t, std::vector<double>> sent[2];  // the match's actions, as each bot sent them
+  uint32_t lastSnapshotTick[2] = {0, 0};
+  uint64_t lastSnapshotChecksum[2] = {0, 0};
+  uint64_t bytesSent[2] = {0, 0}, bytesReceived[2] = {0, 0};
+  int lead[2] = {0, 0};
+  double roundTripMs[2] = {0, 0};
+  double wallSeconds = 0;
+  net::LinkStats link;
+  MatchRules rules;
+};
+
+NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log);
+
+// The match replayed without a network: the actions each bot sent (held targets where
+// the server had none in time) through a fresh MatchSimulation. Returns its result.
+MatchResult replayLocally(const NetMatchSetup& setup, const NetMatchReport& report);
+
+}  // namespace sparring

@@ -1,0 +1,360 @@
+#include "game/net/net_player.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "net/state_codec.h"
+
+namespace sparring {
+
+net::PlanWire planToWire(const TargetPlan& plan, uint32_t tick) {
+  net::PlanWire w;
+  if (plan.empty()) return w;
+  w.present = true;
+  w.tick = tick;
+  w.knotTicks = static_cast<uint8_t>(plan.knotTicks);
+  w.phase = static_cast<uint8_t>(plan.phase);
+  w.previous = plan.previous;
+  w.origin = plan.origin;
+  w.knots.assign(plan.knots.data(), plan.knots.data() + plan.knots.size());
+  return w;
+}
+
+TargetPlan planFromWire(const net::PlanWire& w) {
+  TargetPlan p;
+  if (!w.present) return p;
+  p.previous = w.previous;
+  p.origin = w.origin;
+  p.knots = Eigen::Map<const Eigen::VectorXd>(w.knots.data(), static_cast<Eigen::Index>(w.knots.size()));
+  p.knotTicks = w.knotTicks;
+  p.phase = w.phase;
+  return p;
+}
+
+const char* statusName(NetPlayer::Status s) {
+  switch (s) {
+    case NetPlayer::Status::Idle: return "idle";
+    case NetPlayer::Status::Connecting: return "connecting";
+    case NetPlayer::Status::Handshake: return "handshake";
+    case NetPlayer::Status::Lobby: return "lobby";
+    case NetPlayer::Status::Playing: return "playing";
+    case NetPlayer::Status::Spectating: return "spectating";
+    case NetPlayer::Status::Refused: return "refused";
+    case NetPlayer::Status::Reconnecting: return "reconnecting";
+    case NetPlayer::Status::Disconnected: return "disconnected";
+  }
+  return "?";
+}
+
+NetPlayer::NetPlayer(const SceneDef& scene, const ControllerSettings& settings, NetPlayerOptions options, LogSink log)
+    : scene_(scene), settings_(settings), options_(std::move(options)), log_(std::move(log)),
+      world_(std::make_unique<World>(scene)) {
+  shape_ = net::Shape{world_->bodyCount(), {world_->dofCount(0), world_->dofCount(1)}};
+  stepsPerTick_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.tickHz * scene.timestep))));
+  options_.redundancy = std::clamp(options_.redundancy, 1, net::kMaxInputsPerPacket);
+}
+
+NetPlayer::~NetPlayer() { disconnect(); }
+
+void NetPlayer::connect(const ENetAddress& server, double now) {
+  (void)now;
+  server_ = server;
+  openConnection();
+  log_("connecting to " + net::addressText(server));
+}
+
+void NetPlayer::openConnection() {
+  host_ = net::createClientHost();
+  peer_ = enet_host_connect(host_.get(), &server_, net::kChannelCount, 0);
+  if (!peer_) throw std::runtime_error("cannot start a connection to " + net::addressText(server_));
+  if (status_ != Status::Reconnecting) status_ = Status::Connecting;
+}
+
+void NetPlayer::closeHost() {
+  if (host_) {
+    stats_.bytesSent += host_->totalSentData;
+    stats_.bytesReceived += host_->totalReceivedData;
+  }
+  host_.reset();
+  peer_ = nullptr;
+}
+
+void NetPlayer::disconnect() {
+  reconnectAt_ = -1;
+  if (!host_) {
+    if (status_ == Status::Reconnecting) status_ = Status::Disconnected;
+    return;
+  }
+  if (peer_ && (status_ != Status::Disconnected && status_ != Status::Refused)) {
+    enet_peer_disconnect(peer_, static_cast<uint32_t>(net::Reason::ClientQuit));
+    // Give the disconnect a moment to leave, without waiting for the reply.
+    ENetEvent e;
+    for (int i = 0; i < 3 && enet_host_service(host_.get(), &e, 10) >= 0; ++i)
+      if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
+  }
+  closeHost();
+  if (status_ != Status::Refused) status_ = Status::Disconnected;
+}
+
+void NetPlayer::connectionLost(uint32_t reasonData, double now) {
+  closeHost();
+  if (status_ == Status::Refused) return;
+  const auto reason = static_cast<net::Reason>(std::min<uint32_t>(reasonData, static_cast<uint32_t>(net::Reason::Count)));
+  const bool serverSaidWhy = reasonData != 0;
+  // A player who loses the link (not one the server sent away) tries to take the slot back.
+  if (!serverSaidWhy && token() != 0 && options_.reconnectSeconds > 0) {
+    if (status_ != Status::Reconnecting) {
+      reconnectUntil_ = now + options_.reconnectSeconds;
+      log_("connection lost; reconnecting for up to " + std::to_string(static_cast<int>(options_.reconnectSeconds)) + " s");
+    }
+    status_ = Status::Reconnecting;
+    options_.reconnectToken = token();
+    planning_ = false;
+    if (now < reconnectUntil_) {
+      reconnectAt_ = now + 0.25;
+      return;
+    }
+  }
+  reconnectAt_ = -1;
+  status_ = Status::Disconnected;
+  log_(std::string("disconnected: ") + (serverSaidWhy ? net::reasonText(reason) : "connection lost or timed out"));
+}
+
+void NetPlayer::setReady(bool ready) {
+  ready_ = ready;
+  if (status_ == Status::Lobby && peer_) send(net::kControlChannel, net::Ready{ready});
+}
+
+void NetPlayer::send(net::Channel ch, const net::Message& m) {
+  if (peer_) net::sendMessage(peer_, ch, m, shape_);
+}
+
+void NetPlayer::update(double now) {
+  if (!host_ && status_ == Status::Reconnecting && reconnectAt_ >= 0 && now >= reconnectAt_) {
+    reconnectAt_ = -1;
+    ++stats_.reconnects;
+    openConnection();
+  }
+  if (!host_) return;
+  ENetEvent e;
+  for (int i = 0; i < 1024 && host_ && enet_host_service(host_.get(), &e, 0) > 0; ++i) {
+    switch (e.type) {
+      case ENET_EVENT_TYPE_CONNECT: {
+        net::configurePeer(peer_);
+        if (status_ != Status::Reconnecting) status_ = Status::Handshake;
+        net::Hello h;
+        h.protocol = options_.protocol;
+        h.gameVersion = options_.gameVersion;
+        h.contentHash = options_.contentHash;
+        h.role = options_.role;
+        h.reconnectToken = options_.reconnectToken;
+        h.name = options_.name;
+        send(net::kControlChannel, h);
+        break;
+      }
+      case ENET_EVENT_TYPE_DISCONNECT:
+        connectionLost(e.data, now);
+        return;
+      case ENET_EVENT_TYPE_RECEIVE: {
+        std::string error;
+        auto m = net::decode({e.packet->data, e.packet->dataLength}, shape_, &error);
+        enet_packet_destroy(e.packet);
+        if (!m) {
+          ++stats_.malformed;
+          continue;
+        }
+        onMessage(*m, now);
+        break;
+      }
+      case ENET_EVENT_TYPE_NONE: break;
+    }
+  }
+  // Until planning starts, ping often: ENet's round-trip estimate learns only from
+  // acknowledged reliable packets, and the first guess of the lead depends on it.
+  if (peer_ && !planning_ && status_ != Status::Connecting && now - lastPing_ > 0.05) {
+    enet_peer_ping(peer_);
+    lastPing_ = now;
+  }
+  if (status_ == Status::Playing) planNextTick(now);
+  if (host_) enet_host_flush(host_.get());
+}
+
+void NetPlayer::onMessage(const net::Message& m, double now) {
+  if (auto* w = std::get_if<net::Welcome>(&m)) {
+    welcome_ = *w;
+    status_ = w->slot >= 0 ? Status::Lobby : Status::Spectating;
+    log_(w->slot >= 0 ? std::string("joined '") + w->serverName + "' as " + (w->slot == 0 ? "red" : "blue")
+                      : std::string("joined '") + w->serverName + "' as a spectator");
+    if (w->slot >= 0 && (!controller_ || controller_->self() != w->slot)) {
+      controller_ = std::make_unique<BoxerController>(scene_, w->slot, settings_, options_.threads);
+      const int opp = 1 - w->slot;
+      oppLo_.clear();
+      oppHi_.clear();
+      for (const auto& j : scene_.characters[opp].def.joints)
+        for (const auto& d : j.dofs) oppLo_.push_back(d.lo), oppHi_.push_back(d.hi);
+    }
+  } else if (auto* r = std::get_if<net::Refuse>(&m)) {
+    status_ = Status::Refused;
+    refusal_ = r->reason;
+    refusalText_ = r->text;
+    log_("refused: " + r->text);
+  } else if (auto* l = std::get_if<net::LobbyStatus>(&m)) {
+    lobby_ = *l;
+    if (slot() < 0) return;
+    if (l->phase == net::Phase::Running) {
+      if (status_ == Status::Lobby) over_.reset();
+      status_ = Status::Playing;
+    } else {
+      status_ = Status::Lobby;
+      planning_ = false;
+      if (l->phase == net::Phase::Lobby && !l->ready[slot()] && (options_.autoReady || ready_))
+        send(net::kControlChannel, net::Ready{true});
+    }
+  } else if (auto* s = std::get_if<net::Snapshot>(&m)) {
+    onSnapshot(*s, now);
+  } else if (auto* o = std::get_if<net::MatchOver>(&m)) {
+    over_ = *o;
+    planning_ = false;
+    log_(o->text);
+  }
+}
+
+void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
+  if (snapshot_) {
+    const bool newMatch = s.match != snapshot_->match;
+    // The countdown repeats the first snapshot: it only brings the server's view of our inputs.
+    if (s.match == snapshot_->match && s.tick == snapshot_->tick && s.tick == 0) {
+      snapshot_->inputSlack[0] = s.inputSlack[0], snapshot_->inputSlack[1] = s.inputSlack[1];
+      snapshot_->newestInput[0] = s.newestInput[0], snapshot_->newestInput[1] = s.newestInput[1];
+      snapshot_->plans[0] = s.plans[0], snapshot_->plans[1] = s.plans[1];
+      return;
+    }
+    const bool older = s.match == snapshot_->match && s.tick <= snapshot_->tick;
+    // Matches only count up; a snapshot of an earlier match is a late straggler.
+    if (older || (newMatch && static_cast<uint16_t>(s.match - snapshot_->match) > 0x8000)) {
+      ++stats_.stale;
+      return;
+    }
+    if (newMatch) {
+      planning_ = false;
+      sent_.clear();
+      sentAt_.clear();
+      predictedAt_.clear();
+    }
+  }
+  ++stats_.snapshots;
+  if (snapshot_ && s.match != snapshot_->match) clockValid_ = false;
+  // The server's clock: the least delayed snapshot tells it best; drift slowly toward
+  // later ones so a server that slipped is followed. Countdown snapshots (tick 0) do not tick.
+  if (s.tick > 0 && welcome_) {
+    const double estimate = s.tick - now * ticksPerSecond();
+    if (!clockValid_ || estimate > clockOffset_ || estimate < clockOffset_ - 30) clockOffset_ = estimate;
+    else clockOffset_ -= 0.01;
+    clockValid_ = true;
+  }
+  // Resync: the state is the server's bit for bit, which the checksum confirms.
+  world_->restore(s.state);
+  if (hashState(world_->capture()) != s.checksum) {
+    if (stats_.divergences++ == 0) log_("state diverged from the server at tick " + std::to_string(s.tick));
+  }
+  if (auto it = predictedAt_.find(s.tick); it != predictedAt_.end())
+    stats_.predictionError.push_back(net::stateError(it->second, s.state).position);
+  predictedAt_.erase(predictedAt_.begin(), predictedAt_.upper_bound(s.tick));
+  for (auto it = sentAt_.begin(); it != sentAt_.end() && it->first < s.tick;) {
+    stats_.inputLatency.push_back(now - it->second);
+    it = sentAt_.erase(it);
+  }
+  // Aim inputs to arrive inputDelayTicks early: move the lead by the worst slack the
+  // server saw over a few snapshots (quickly up when late, slowly down when early).
+  // Only snapshots of ticks planned with the current lead count: the effect of a
+  // change takes a round trip to show, and reacting sooner overshoots.
+  if (slot() >= 0 && s.phase == net::Phase::Running && planning_ && s.tick > leadSettledAfter_) {
+    minSlack_ = std::min(minSlack_, s.inputSlack[slot()]);
+    if (++snapshotsSinceAdjust_ >= kAdjustEvery) {
+      const int target = welcome_->inputDelayTicks;
+      const int before = lead_;
+      if (minSlack_ < target) lead_ = std::min(kMaxLead, lead_ + std::min(10, target - minSlack_));
+      else if (minSlack_ > target + 2 && lead_ > 1) --lead_;
+      if (lead_ != before) leadSettledAfter_ = nextTick_;
+      snapshotsSinceAdjust_ = 0;
+      minSlack_ = INT32_MAX;
+    }
+  }
+  snapshot_ = s;
+}
+
+void NetPlayer::predictTo(uint32_t tick) {
+  const net::Snapshot& s = *snapshot_;
+  world_->restore(s.state);
+  const int self = slot(), opp = 1 - self;
+  const TargetPlan oppPlan = planFromWire(s.plans[opp]);
+  std::vector<double> oppTargets(oppLo_.size());
+  for (uint32_t t = s.tick; t < tick; ++t) {
+    if (auto it = sent_.find(t); it != sent_.end()) world_->setTargets(self, it->second);
+    if (!oppPlan.empty() && s.plans[opp].tick <= t) {
+      const double ahead = std::min<double>(t - s.plans[opp].tick + 1, oppPlan.horizonTicks());
+      evaluatePlan(oppPlan, ahead, oppLo_, oppHi_, oppTargets);
+      world_->setTargets(opp, oppTargets);
+    }
+    for (int k = 0; k < stepsPerTick_; ++k) world_->step();
+  }
+}
+
+void NetPlayer::planNextTick(double now) {
+  if (!snapshot_ || snapshot_->phase != net::Phase::Running || !controller_) return;
+  const uint32_t k = snapshot_->tick;
+  if (!planning_) {
+    // First guess of the lead: a round trip in ticks plus the input delay.
+    planning_ = true;
+    const double msPerTick = 1000.0 / (welcome_->tickHz * welcome_->gameSpeed);
+    lead_ = std::min(kMaxLead, welcome_->inputDelayTicks + static_cast<int>(std::ceil(roundTripMs() / msPerTick)));
+    snapshotsSinceAdjust_ = 0;
+    minSlack_ = INT32_MAX;
+    // In the countdown (tick 0) start from the first tick; joining late, ahead of the server.
+    nextTick_ = k == 0 ? 0 : k + lead_;
+    leadSettledAfter_ = nextTick_;
+    controller_->forgetPlan();
+    if (options_.recordActions) sentLog_.emplace_back();
+  }
+  if (nextTick_ < k) {  // fell behind the server: those ticks were held; plan afresh ahead
+    stats_.skippedTicks += k + lead_ - nextTick_;
+    nextTick_ = k + lead_;
+    controller_->forgetPlan();
+  }
+  // Paced by the estimated server clock, not by when snapshots happen to arrive.
+  const double serverTick = clockValid_ ? now * ticksPerSecond() + clockOffset_ : k;
+  if (nextTick_ > std::max<double>(k, std::floor(serverTick)) + lead_) return;
+  const uint32_t t = nextTick_;
+  const auto t0 = std::chrono::steady_clock::now();
+  predictTo(t);
+  const WorldState predicted = world_->capture();
+  predictedAt_[t] = predicted;
+  const int self = slot(), opp = 1 - self;
+  if (source_) controller_->setCommand(source_(*world_, self, controller_->tickSeconds()));
+  OpponentModel model;
+  if (snapshot_->plans[opp].present && snapshot_->plans[opp].tick <= t) {
+    model.plan = planFromWire(snapshot_->plans[opp]);
+    model.ageTicks = static_cast<int>(t - snapshot_->plans[opp].tick);
+  }
+  auto action = controller_->tick(predicted, model);
+  // What the server will apply: the action as the wire carries it.
+  std::vector<double> quantized(action.begin(), action.end());
+  for (double& a : quantized) a = std::round(a / net::kAngleStep) * net::kAngleStep;
+  sent_[t] = quantized;
+  if (options_.recordActions && !sentLog_.empty()) sentLog_.back()[t] = quantized;
+  sentAt_[t] = now;
+  stats_.planSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
+  net::Input in;
+  in.firstTick = t;
+  for (int i = 1; i < options_.redundancy && sent_.count(in.firstTick - 1) && in.firstTick > 0; ++i) --in.firstTick;
+  for (uint32_t u = in.firstTick; u <= t; ++u) in.actions.push_back(sent_[u]);
+  in.plan = planToWire(controller_->plan(), t);
+  send(net::kInputChannel, in);
+  ++stats_.inputsSent;
+  sent_.erase(sent_.begin(), sent_.lower_bound(k > 2 ? k - 2 : 0));
+  ++nextTick_;
+}
+
+}  // namespace sparring

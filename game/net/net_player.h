@@ -1,0 +1,139 @@
+#pragma once
+// A networked player (or spectator): the client side of the protocol, headless, used
+// by the game client and by bots.
+//
+// It resyncs to every server snapshot (the state arrives bit-exact, see
+// MatchSimulation), predicts ahead from it to the tick it plans for (its own sent
+// actions, the opponent's received plan), runs its own boxer's controller there and
+// sends the action tagged with that tick, with the previous few as redundancy and its
+// current plan. How far ahead it plans (the lead) adapts to what the server reports:
+// each input should arrive inputDelayTicks before it is needed.
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controllers/boxer_controller.h"
+#include "game/net/net_common.h"
+#include "net/enet_host.h"
+
+namespace sparring {
+
+net::PlanWire planToWire(const TargetPlan& plan, uint32_t tick);
+TargetPlan planFromWire(const net::PlanWire& wire);
+
+struct NetPlayerOptions {
+  std::string name = "player";
+  net::Role role = net::Role::Player;
+  uint64_t reconnectToken = 0;
+  bool autoReady = true;               // say Ready in the lobby at once (bots)
+  int redundancy = 4;                  // actions per input packet
+  int threads = 1;                     // rollout threads of the controller
+  uint64_t contentHash = 0;
+  std::string gameVersion = sparring::gameVersion();
+  uint16_t protocol = net::kProtocolVersion;
+  bool recordActions = false;          // keep every sent action (tests, replays)
+  double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
+};
+
+// Decides the boxer's command for the tick being planned, from the predicted world.
+using CommandSource = std::function<BoxerCommand(const World& predicted, int self, double tickSeconds)>;
+
+struct NetPlayerStats {
+  long snapshots = 0, stale = 0, malformed = 0, divergences = 0, skippedTicks = 0, inputsSent = 0, reconnects = 0;
+  uint64_t bytesSent = 0, bytesReceived = 0;  // of connections already closed
+  std::vector<double> inputLatency;     // s: sending tick T's action -> the first snapshot past T
+  std::vector<double> predictionError;  // m: predicted vs authoritative body positions at the planned tick
+  std::vector<double> planSeconds;      // wall time of each controller tick
+};
+
+class NetPlayer {
+ public:
+  enum class Status { Idle, Connecting, Handshake, Lobby, Playing, Spectating, Reconnecting, Refused, Disconnected };
+
+  NetPlayer(const SceneDef& scene, const ControllerSettings& settings, NetPlayerOptions options, LogSink log);
+  ~NetPlayer();
+  NetPlayer(const NetPlayer&) = delete;
+  NetPlayer& operator=(const NetPlayer&) = delete;
+
+  void connect(const ENetAddress& server, double now);
+  void update(double now);
+  void disconnect();
+  void setReady(bool ready);
+  void setCommandSource(CommandSource source) { source_ = std::move(source); }
+
+  Status status() const { return status_; }
+  int slot() const { return welcome_ ? welcome_->slot : -1; }
+  uint64_t token() const { return welcome_ ? welcome_->token : 0; }
+  const std::optional<net::Welcome>& welcome() const { return welcome_; }
+  const net::LobbyStatus& lobby() const { return lobby_; }
+  const std::optional<net::Snapshot>& snapshot() const { return snapshot_; }
+  const std::optional<net::MatchOver>& matchOver() const { return over_; }
+  net::Reason refusal() const { return refusal_; }
+  const std::string& refusalText() const { return refusalText_; }
+  // The world as predicted for the tick being planned (what a player should see).
+  const World& predicted() const { return *world_; }
+  const BoxerController* controller() const { return controller_.get(); }
+  int lead() const { return lead_; }
+  double roundTripMs() const { return peer_ ? peer_->roundTripTime : 0; }
+  uint64_t bytesSent() const { return stats_.bytesSent + (host_ ? host_->totalSentData : 0); }
+  uint64_t bytesReceived() const { return stats_.bytesReceived + (host_ ? host_->totalReceivedData : 0); }
+  const NetPlayerStats& stats() const { return stats_; }
+  // Every action sent, by tick, per match (recordActions).
+  const std::vector<std::map<uint32_t, std::vector<double>>>& sentLog() const { return sentLog_; }
+
+ private:
+  void onMessage(const net::Message& m, double now);
+  void onSnapshot(const net::Snapshot& s, double now);
+  void planNextTick(double now);
+  void predictTo(uint32_t tick);
+  void send(net::Channel ch, const net::Message& m);
+  void openConnection();
+  void closeHost();
+  void connectionLost(uint32_t reasonData, double now);
+
+  SceneDef scene_;
+  ControllerSettings settings_;
+  NetPlayerOptions options_;
+  LogSink log_;
+  CommandSource source_;
+  std::unique_ptr<World> world_;
+  net::Shape shape_;
+  int stepsPerTick_ = 2;
+  std::vector<double> oppLo_, oppHi_;
+  std::unique_ptr<BoxerController> controller_;
+  net::HostPtr host_;
+  ENetPeer* peer_ = nullptr;
+  ENetAddress server_{};
+  double reconnectAt_ = -1, reconnectUntil_ = 0;
+  Status status_ = Status::Idle;
+  std::optional<net::Welcome> welcome_;
+  net::LobbyStatus lobby_;
+  std::optional<net::Snapshot> snapshot_;
+  std::optional<net::MatchOver> over_;
+  net::Reason refusal_ = net::Reason::None;
+  std::string refusalText_;
+  bool ready_ = false;
+  static constexpr int kAdjustEvery = 5, kMaxLead = 60;
+  int lead_ = 3;
+  int snapshotsSinceAdjust_ = 0;
+  int32_t minSlack_ = INT32_MAX;
+  uint32_t leadSettledAfter_ = 0;
+  bool clockValid_ = false;
+  double lastPing_ = -1;
+  double clockOffset_ = 0;  // server tick = now * ticksPerSecond() + clockOffset_
+  double ticksPerSecond() const { return welcome_ ? welcome_->tickHz * welcome_->gameSpeed : 30.0; }
+  uint32_t nextTick_ = 0;
+  bool planning_ = false;
+  std::map<uint32_t, std::vector<double>> sent_;   // recent actions, for prediction and redundancy
+  std::map<uint32_t, double> sentAt_;
+  std::map<uint32_t, WorldState> predictedAt_;    // the state predicted for a planned tick
+  std::vector<std::map<uint32_t, std::vector<double>>> sentLog_;
+  NetPlayerStats stats_;
+};
+
+const char* statusName(NetPlayer::Status s);
+
+}  // namespace sparring

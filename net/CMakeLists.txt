@@ -1,0 +1,11 @@
+# The network layer: protocol, serializers, ENet set-up, the link simulator. Depends
+# on the engine only (world states); the match server and clients live in game/.
+pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
+add_library(sparring_net STATIC
+  messages.cpp
+  state_codec.cpp
+  enet_host.cpp
+  link_proxy.cpp
+)
+target_include_directories(sparring_net PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sparring_net PUBLIC sparring_engine PkgConfig::ENET)

@@ -1,0 +1,119 @@
+#include "net/state_codec.h"
+
+#include <ode/ode.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "net/messages.h"
+
+namespace sparring::net {
+namespace {
+
+constexpr double kLinearStep = 1e-3;   // m/s
+constexpr double kAngularStep = 5e-3;  // rad/s
+constexpr double kQuatScale = 32767.0 * M_SQRT2;
+
+// Smallest three: drop the largest component (sent as an index), make it positive by
+// flipping the sign of the whole quaternion, send the others in [-1/sqrt2, 1/sqrt2].
+template <class Stream>
+bool serializeQuaternion(Stream& s, double q[4]) {
+  uint8_t largest = 0;
+  int16_t rest[3] = {0, 0, 0};
+  if constexpr (!Stream::kReading) {
+    for (uint8_t i = 1; i < 4; ++i)
+      if (std::abs(q[i]) > std::abs(q[largest])) largest = i;
+    const double sign = q[largest] < 0 ? -1.0 : 1.0;
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0, k = 0; i < 4; ++i)
+      if (i != largest)
+        rest[k++] = static_cast<int16_t>(std::clamp(std::round(sign * q[i] / norm * kQuatScale), -32767.0, 32767.0));
+  }
+  if (!serializeUint(s, largest, 3)) return false;
+  for (int16_t& r : rest) {
+    uint16_t u = static_cast<uint16_t>(r);
+    if (!serializeUint(s, u)) return false;
+    r = static_cast<int16_t>(u);
+  }
+  if constexpr (Stream::kReading) {
+    double sum = 0, others[3];
+    for (int k = 0; k < 3; ++k) {
+      others[k] = rest[k] / kQuatScale;
+      sum += others[k] * others[k];
+    }
+    if (sum > 1.0) return false;  // not a unit quaternion's smallest three
+    for (int i = 0, k = 0; i < 4; ++i) q[i] = i == largest ? std::sqrt(1.0 - sum) : others[k++];
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0; i < 4; ++i) q[i] /= norm;
+  }
+  return true;
+}
+
+template <class Stream>
+bool serializeBody(Stream& s, BodyState& b) {
+  for (double& x : b.position)
+    if (!serializeFloat(s, x)) return false;
+  if (!serializeQuaternion(s, b.quaternion)) return false;
+  for (double& v : b.linearVelocity)
+    if (!serializeFixed16(s, v, kLinearStep)) return false;
+  for (double& w : b.angularVelocity)
+    if (!serializeFixed16(s, w, kAngularStep)) return false;
+  if constexpr (Stream::kReading) {
+    dQuaternion q = {b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]};
+    dMatrix3 r;
+    dRfromQ(r, q);
+    std::copy(r, r + 12, b.rotation);
+  }
+  return true;
+}
+
+}  // namespace
+
+template <class Stream>
+bool serializeState(Stream& s, WorldState& state, const Shape& shape) {
+  if (!serializeUint(s, state.stepCount)) return false;
+  if (!serializeUint(s, state.solverSeed)) return false;
+  if constexpr (Stream::kReading) state.bodies.resize(shape.bodies);
+  if (static_cast<int>(state.bodies.size()) != shape.bodies) return false;
+  for (BodyState& b : state.bodies)
+    if (!serializeBody(s, b)) return false;
+  return serializeAngles(s, state.targets, shape.totalDofs());
+}
+
+template bool serializeState(WriteStream&, WorldState&, const Shape&);
+template bool serializeState(ReadStream&, WorldState&, const Shape&);
+
+WorldState quantizeState(const WorldState& exact, const Shape& shape) {
+  WriteStream w;
+  WorldState copy = exact;
+  serializeState(w, copy, shape);
+  ReadStream r(w.data());
+  WorldState out;
+  serializeState(r, out, shape);
+  return out;
+}
+
+StateError stateError(const WorldState& a, const WorldState& b) {
+  StateError e;
+  const size_t n = std::min(a.bodies.size(), b.bodies.size());
+  for (size_t i = 0; i < n; ++i) {
+    const BodyState &x = a.bodies[i], &y = b.bodies[i];
+    double dot = 0;
+    for (int k = 0; k < 4; ++k) dot += x.quaternion[k] * y.quaternion[k];
+    e.orientation = std::max(e.orientation, 2 * std::acos(std::min(1.0, std::abs(dot))));
+    double dp = 0, dv = 0, dw = 0;
+    for (int k = 0; k < 3; ++k) {
+      dp += std::pow(x.position[k] - y.position[k], 2);
+      dv += std::pow(x.linearVelocity[k] - y.linearVelocity[k], 2);
+      dw += std::pow(x.angularVelocity[k] - y.angularVelocity[k], 2);
+    }
+    e.position = std::max(e.position, std::sqrt(dp));
+    e.linearVelocity = std::max(e.linearVelocity, std::sqrt(dv));
+    e.angularVelocity = std::max(e.angularVelocity, std::sqrt(dw));
+  }
+  for (size_t i = 0; i < std::min(a.targets.size(), b.targets.size()); ++i)
+    e.target = std::max(e.target, std::abs(a.targets[i] - b.targets[i]));
+  return e;
+}
+
+}  // namespace sparring::net
