@@ -29,6 +29,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(controllers)
+add_subdirectory(net)
 add_subdirectory(game)
 
 if(SPARRING_TESTS)

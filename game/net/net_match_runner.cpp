@@ -125,7 +125,6 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
   if (!server.results().empty()) report.result = server.results().back();
   report.server = server.stats();
   report.applied = server.applied();
-  if (getenv("NETDBG")) for (const auto& a : report.applied) if (!a.own[0] || !a.own[1]) fprintf(stderr, "tick %u own %d %d\n", a.tick, a.own[0], a.own[1]);
   if (proxy) report.link = proxy->stats();
   for (int b = 0; b < 2; ++b) {
     const int c = bots[b]->slot();
