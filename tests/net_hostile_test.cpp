@@ -1,0 +1,209 @@
+// The server under hostile input: junk connects, silent peers, garbage datagrams,
+// malformed and out-of-place packets, floods. It must count and drop them, keep
+// serving, and let a real player in.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "controllers/boxer_settings.h"
+#include "game/net/match_server.h"
+#include "game/net/net_player.h"
+#include "net/enet_host.h"
+
+using namespace sparring;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+const auto kStart = Clock::now();
+double now() { return std::chrono::duration<double>(Clock::now() - kStart).count(); }
+const LogSink kQuiet = [](const std::string&) {};
+
+struct Setup {
+  SceneDef scene = loadScene(assetPath("scenes/ring.json"));
+  uint64_t hash = contentHash(scene, assetPath("rules/match.json"));
+  std::unique_ptr<MatchServer> server;
+  explicit Setup(ServerOptions o = {}) {
+    o.port = 0;
+    o.contentHash = hash;
+    server = std::make_unique<MatchServer>(scene, loadMatchRules(assetPath("rules/match.json")), o, kQuiet);
+  }
+  ENetAddress address() const { return net::parseAddress("127.0.0.1", server->port()); }
+  net::Shape shape() const { return server->simulation().shape(); }
+  std::unique_ptr<NetPlayer> player() const {
+    ControllerSettings cs = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+    cs.evaluationsPerTick = 4;
+    NetPlayerOptions po;
+    po.contentHash = hash;
+    po.autoReady = false;
+    return std::make_unique<NetPlayer>(scene, cs, po, kQuiet);
+  }
+};
+
+// An ENet connection we drive by hand, to send whatever we like.
+struct RawPeer {
+  net::HostPtr host = net::createClientHost();
+  ENetPeer* peer = nullptr;
+  bool connected = false;
+  RawPeer(const ENetAddress& a) { peer = enet_host_connect(host.get(), &a, net::kChannelCount, 0); }
+  void service() {
+    ENetEvent e;
+    while (enet_host_service(host.get(), &e, 0) > 0) {
+      if (e.type == ENET_EVENT_TYPE_CONNECT) connected = true;
+      if (e.type == ENET_EVENT_TYPE_DISCONNECT) connected = false;
+      if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
+    }
+  }
+  void sendBytes(const std::vector<uint8_t>& b, uint8_t channel, bool reliable = true) {
+    ENetPacket* p = enet_packet_create(b.data(), b.size(), reliable ? ENET_PACKET_FLAG_RELIABLE : 0);
+    if (enet_peer_send(peer, channel, p) != 0) enet_packet_destroy(p);
+  }
+};
+
+template <class Done>
+bool pump(MatchServer& server, std::vector<RawPeer*> raws, std::vector<NetPlayer*> players, double seconds, Done done,
+          std::function<void()> extra = {}) {
+  const double until = now() + seconds;
+  while (now() < until) {
+    server.update(now());
+    for (RawPeer* r : raws) r->service();
+    for (NetPlayer* p : players) p->update(now());
+    if (extra) extra();
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::microseconds(300));
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("a real player gets in within 3 s through junk connects and garbage datagrams", "[net][flood]") {
+  Setup s;
+  // Half-open connects: a CONNECT is sent, the host is never serviced again.
+  std::vector<net::HostPtr> halfOpen;
+  for (int i = 0; i < 40; ++i) {
+    halfOpen.push_back(net::createClientHost());
+    const ENetAddress a = s.address();
+    enet_host_connect(halfOpen.back().get(), &a, net::kChannelCount, 0);
+    enet_host_flush(halfOpen.back().get());
+  }
+  // Connected at the ENet level, silent in the game handshake.
+  std::vector<std::unique_ptr<RawPeer>> silent;
+  std::vector<RawPeer*> raws;
+  for (int i = 0; i < 10; ++i) raws.push_back(silent.emplace_back(std::make_unique<RawPeer>(s.address())).get());
+  // Garbage datagrams straight at the port.
+  ENetSocket junk = enet_socket_create(ENET_SOCKET_TYPE_DATAGRAM);
+  std::mt19937_64 rng(9);
+  long garbage = 0;
+  auto blast = [&] {
+    uint8_t bytes[600];
+    for (int k = 0; k < 50; ++k, ++garbage) {
+      const size_t n = 1 + rng() % sizeof bytes;
+      for (size_t i = 0; i < n; ++i) bytes[i] = static_cast<uint8_t>(rng());
+      ENetBuffer b{bytes, n};
+      const ENetAddress a = s.address();
+      enet_socket_send(junk, &a, &b, 1);
+    }
+  };
+  pump(*s.server, raws, {}, 0.3, [] { return false; }, blast);
+
+  auto p = s.player();
+  const double t0 = now();
+  p->connect(s.address(), t0);
+  REQUIRE(pump(*s.server, raws, {p.get()}, 3.0, [&] { return p->status() == NetPlayer::Status::Lobby; }, blast));
+  const double joined = now() - t0;
+  INFO("joined after " << joined << " s, " << garbage << " garbage datagrams");
+  CHECK(joined < 3.0);
+  // The silent ones are dropped once the handshake timeout passes.
+  pump(*s.server, raws, {p.get()}, 2.5, [&] { return s.server->stats().handshakeTimeouts >= 10; }, blast);
+  CHECK(s.server->stats().handshakeTimeouts >= 10);
+  CHECK(p->status() == NetPlayer::Status::Lobby);
+  enet_socket_destroy(junk);
+}
+
+TEST_CASE("half-open connects that fill every slot are cleared after the handshake timeout", "[net][flood]") {
+  Setup s;
+  std::vector<net::HostPtr> halfOpen;
+  for (int i = 0; i < 120; ++i) {  // more than the server has peer slots
+    halfOpen.push_back(net::createClientHost());
+    const ENetAddress a = s.address();
+    enet_host_connect(halfOpen.back().get(), &a, net::kChannelCount, 0);
+    enet_host_flush(halfOpen.back().get());
+  }
+  pump(*s.server, {}, {}, 0.2, [] { return false; });
+  auto p = s.player();
+  const double t0 = now();
+  p->connect(s.address(), t0);
+  // ENet ignores a CONNECT while no slot is free; the server frees the stale ones at 2 s
+  // and the player's retransmitted CONNECT gets in.
+  REQUIRE(pump(*s.server, {}, {p.get()}, 8.0, [&] { return p->status() == NetPlayer::Status::Lobby; }));
+  INFO("joined after " << now() - t0 << " s");
+  CHECK(s.server->stats().halfOpenDropped > 50);
+}
+
+TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted", "[net][hostile]") {
+  Setup s;
+  auto red = s.player();
+  red->connect(s.address(), now());
+  REQUIRE(pump(*s.server, {}, {red.get()}, 5, [&] { return red->slot() == 0; }));
+  RawPeer evil(s.address());
+  REQUIRE(pump(*s.server, {&evil}, {red.get()}, 5, [&] { return evil.connected; }));
+  net::Hello hello;
+  hello.gameVersion = gameVersion();
+  hello.contentHash = s.hash;
+  hello.name = "mallory";
+  evil.sendBytes(net::encode(hello, s.shape()), net::kControlChannel);
+  pump(*s.server, {&evil}, {red.get()}, 0.5, [] { return false; });
+  REQUIRE(s.server->playersConnected() == 2);
+  evil.sendBytes(net::encode(net::Ready{true}, s.shape()), net::kControlChannel);
+  red->setReady(true);
+  REQUIRE(pump(*s.server, {&evil}, {red.get()}, 5, [&] { return s.server->phase() == net::Phase::Running; }));
+
+  std::mt19937_64 rng(4);
+  net::Input input;
+  input.firstTick = 0;
+  input.actions.assign(2, std::vector<double>(s.shape().dofs[0], 0.1));
+  const auto valid = net::encode(input, s.shape());
+  net::Input future = input;
+  future.firstTick = 1000000;
+  for (int i = 0; i < 30; ++i) {
+    std::vector<uint8_t> noise(1 + rng() % 300);
+    for (auto& b : noise) b = static_cast<uint8_t>(rng());
+    noise[0] = static_cast<uint8_t>(1 + rng() % 8);  // a real type byte, then junk
+    evil.sendBytes(noise, net::kInputChannel, false);
+    evil.sendBytes(net::encode(future, s.shape()), net::kInputChannel, false);
+    evil.sendBytes(valid, net::kInputChannel, false);                        // replayed over and over
+    evil.sendBytes(net::encode(net::Welcome{}, s.shape()), net::kControlChannel);  // a server's message
+  }
+  const long ticksBefore = s.server->stats().ticks;
+  pump(*s.server, {&evil}, {red.get()}, 2.0, [] { return false; });  // past the 1 s countdown
+  const ServerStats& st = s.server->stats();
+  CHECK(st.malformed >= 25);
+  CHECK(st.inputsFuture == 30);
+  CHECK(st.unexpected == 30);
+  CHECK(st.ticks > ticksBefore + 5);  // still ticking
+  CHECK(s.server->playersConnected() == 2);
+}
+
+TEST_CASE("a peer that floods is rate limited and then dropped", "[net][hostile]") {
+  ServerOptions o;
+  o.packetsPerSecond = 100;
+  Setup s(o);
+  RawPeer evil(s.address());
+  REQUIRE(pump(*s.server, {&evil}, {}, 5, [&] { return evil.connected; }));
+  net::Hello hello;
+  hello.gameVersion = gameVersion();
+  hello.contentHash = s.hash;
+  hello.role = net::Role::Spectator;
+  evil.sendBytes(net::encode(hello, s.shape()), net::kControlChannel);
+  pump(*s.server, {&evil}, {}, 0.3, [] { return false; });
+  REQUIRE(s.server->spectators() == 1);
+  for (int i = 0; i < 1000; ++i) {
+    evil.sendBytes(net::encode(net::Ready{true}, s.shape()), net::kInputChannel, false);
+    if (i % 50 == 0) evil.service();
+  }
+  REQUIRE(pump(*s.server, {&evil}, {}, 5, [&] { return s.server->stats().kicked > 0; }));
+  CHECK(s.server->stats().rateLimited > 500);
+  CHECK(s.server->spectators() == 0);
+}

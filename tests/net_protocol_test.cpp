@@ -1,0 +1,214 @@
+// The wire format: every message survives a round trip, every malformed packet is
+// refused without a crash, snapshots fit the MTU, and a quantized state restores bit
+// for bit.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "controllers/boxer_settings.h"
+#include "game/ai_commander.h"
+#include "game/match_simulation.h"
+#include "net/messages.h"
+#include "net/state_codec.h"
+#include "net_samples.h"
+
+using namespace sparring;
+
+namespace {
+
+MatchSimulation ringSimulation(int ticks) {
+  MatchSimulation sim(loadScene(assetPath("scenes/ring.json")), loadMatchRules(assetPath("rules/match.json")));
+  // Move the boxers so that the state has velocities and non-trivial orientations.
+  std::vector<double> a(sim.world().dofCount(0)), b(sim.world().dofCount(1));
+  for (int t = 0; t < ticks; ++t) {
+    for (size_t d = 0; d < a.size(); ++d) a[d] = 0.8 * std::sin(0.2 * t + d);
+    for (size_t d = 0; d < b.size(); ++d) b[d] = 0.8 * std::cos(0.15 * t + d);
+    sim.tick(a, b);
+  }
+  return sim;
+}
+
+std::vector<uint8_t> heapCopy(const std::vector<uint8_t>& v, size_t n) {
+  return std::vector<uint8_t>(v.begin(), v.begin() + static_cast<long>(n));  // exact size: ASan sees over-reads
+}
+
+}  // namespace
+
+TEST_CASE("every message survives a round trip byte for byte", "[net]") {
+  const MatchSimulation sim = ringSimulation(20);
+  for (const net::Message& m : test::sampleMessages(sim)) {
+    const auto bytes = net::encode(m, sim.shape());
+    std::string error;
+    auto back = net::decode(bytes, sim.shape(), &error);
+    INFO("message type " << int(bytes[0]) << ": " << error);
+    REQUIRE(back);
+    CHECK(back->index() == m.index());
+    CHECK(net::encode(*back, sim.shape()) == bytes);
+  }
+}
+
+TEST_CASE("decoded messages keep their fields", "[net]") {
+  const MatchSimulation sim = ringSimulation(20);
+  const auto messages = test::sampleMessages(sim);
+  auto hello = std::get<net::Hello>(*net::decode(net::encode(messages[0], sim.shape()), sim.shape()));
+  CHECK(hello.name == "alice");
+  CHECK(hello.contentHash == 0x1234567890abcdefull);
+  CHECK(hello.reconnectToken == 77);
+  auto input = std::get<net::Input>(*net::decode(net::encode(messages[5], sim.shape()), sim.shape()));
+  CHECK(input.firstTick == 40);
+  REQUIRE(input.actions.size() == 4);
+  CHECK(input.actions[3][0] == Approx(0.55).margin(net::kAngleStep));
+  CHECK(input.plan.tick == 43);
+  auto snap = std::get<net::Snapshot>(*net::decode(net::encode(messages[6], sim.shape()), sim.shape()));
+  CHECK(snap.tick == 20);
+  CHECK(snap.inputSlack[1] == -3);
+  CHECK(snap.checksum == sim.checksum());
+  CHECK(hashState(snap.state) == sim.checksum());  // the server's state, bit for bit
+}
+
+TEST_CASE("a snapshot with both plans fits under the MTU budget", "[net]") {
+  const MatchSimulation sim = ringSimulation(30);
+  const auto bytes = net::encode(test::sampleMessages(sim)[6], sim.shape());
+  INFO("snapshot bytes: " << bytes.size());
+  CHECK(bytes.size() <= net::kSnapshotBudgetBytes);
+}
+
+TEST_CASE("truncated or extended packets are refused", "[net]") {
+  const MatchSimulation sim = ringSimulation(5);
+  for (const net::Message& m : test::sampleMessages(sim)) {
+    const auto bytes = net::encode(m, sim.shape());
+    for (size_t n = 0; n < bytes.size(); ++n) {
+      INFO("type " << int(bytes[0]) << " cut to " << n << " of " << bytes.size());
+      CHECK_FALSE(net::decode(heapCopy(bytes, n), sim.shape()));
+    }
+    auto longer = bytes;
+    longer.push_back(0);
+    std::string error;
+    CHECK_FALSE(net::decode(longer, sim.shape(), &error));
+    CHECK(error == "trailing bytes after the message");
+  }
+}
+
+TEST_CASE("out-of-range fields are refused", "[net]") {
+  const MatchSimulation sim = ringSimulation(5);
+  const net::Shape& shape = sim.shape();
+  SECTION("too many actions in an input") {
+    net::Input in;
+    in.actions.assign(net::kMaxInputsPerPacket, std::vector<double>(shape.dofs[0], 0.0));
+    auto bytes = net::encode(in, shape);
+    REQUIRE(net::decode(bytes, shape));
+    bytes[5] = net::kMaxInputsPerPacket + 1;  // type, firstTick (4), count
+    CHECK_FALSE(net::decode(bytes, shape));
+  }
+  SECTION("an input for another number of DOFs") {
+    net::Input in;
+    in.actions.assign(1, std::vector<double>(shape.dofs[0] - 1, 0.0));
+    CHECK_FALSE(net::decode(net::encode(in, shape), shape));
+  }
+  SECTION("a NaN in a float field") {
+    net::Welcome w;
+    w.gameSpeed = std::numeric_limits<double>::quiet_NaN();
+    CHECK_FALSE(net::decode(net::encode(w, shape), shape));
+  }
+  SECTION("an unknown message type or reason") {
+    CHECK_FALSE(net::decode(std::vector<uint8_t>{0x7f, 0, 0}, shape));
+    auto bytes = net::encode(net::Refuse{net::Reason::MatchFull, "full"}, shape);
+    bytes[1] = static_cast<uint8_t>(net::Reason::Count);
+    CHECK_FALSE(net::decode(bytes, shape));
+  }
+  SECTION("control characters in a name (it goes into the server's log)") {
+    net::Hello h;
+    h.name = "evil\nname";
+    CHECK_FALSE(net::decode(net::encode(h, shape), shape));
+  }
+  SECTION("a packet over the size limit") {
+    std::vector<uint8_t> big(net::kMaxPacketBytes + 1, 0);
+    std::string error;
+    CHECK_FALSE(net::decode(big, shape, &error));
+    CHECK(error == "packet too large");
+  }
+}
+
+TEST_CASE("random bytes never crash the decoder", "[net]") {
+  const MatchSimulation sim = ringSimulation(5);
+  const auto samples = test::sampleMessages(sim);
+  std::mt19937_64 rng(5);
+  long accepted = 0;
+  for (int i = 0; i < 20000; ++i) {
+    // Half pure noise, half a valid message with a few bytes flipped.
+    std::vector<uint8_t> bytes;
+    if (i % 2) {
+      bytes.resize(rng() % 1400);
+      for (auto& b : bytes) b = static_cast<uint8_t>(rng());
+    } else {
+      bytes = net::encode(samples[rng() % samples.size()], sim.shape());
+      for (int k = 0; k < 3; ++k) bytes[rng() % bytes.size()] ^= static_cast<uint8_t>(1 + rng() % 255);
+    }
+    auto m = net::decode(heapCopy(bytes, bytes.size()), sim.shape());
+    if (m) {
+      ++accepted;
+      CHECK(net::encode(*m, sim.shape()).size() <= net::kMaxPacketBytes);
+    }
+  }
+  SUCCEED("accepted " << accepted << " of 20000 mutated packets as valid messages");
+}
+
+TEST_CASE("the fuzz corpus replays without a crash", "[net]") {
+  const MatchSimulation sim = ringSimulation(5);
+  const std::filesystem::path dir = std::filesystem::path(SPARRING_TEST_DATA) / "net_corpus";
+  REQUIRE(std::filesystem::is_directory(dir));
+  int files = 0, valid = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ++files;
+    valid += net::decode(bytes, sim.shape()).has_value();
+  }
+  CHECK(files >= 8);
+  CHECK(valid >= 8);  // the seeds: one valid message of each type
+}
+
+// Writes the seed corpus (run by hand: sparring-tests "[.corpus]"). The fuzzer grows it.
+TEST_CASE("write the fuzz seed corpus", "[.corpus]") {
+  const MatchSimulation sim = ringSimulation(5);
+  const std::filesystem::path dir = std::filesystem::path(SPARRING_TEST_DATA) / "net_corpus";
+  std::filesystem::create_directories(dir);
+  int i = 0;
+  for (const net::Message& m : test::sampleMessages(sim)) {
+    const auto bytes = net::encode(m, sim.shape());
+    std::ofstream(dir / ("seed-" + std::to_string(i++)), std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<long>(bytes.size()));
+  }
+}
+
+TEST_CASE("a quantized state restores bit for bit and stays close to the exact one", "[net]") {
+  World world(loadScene(assetPath("scenes/ring.json")));
+  const net::Shape shape = MatchSimulation::shapeOf(world);
+  std::vector<double> a(world.dofCount(0));
+  for (int s = 0; s < 40; ++s) {
+    for (size_t d = 0; d < a.size(); ++d) a[d] = 1.0 * std::sin(0.1 * s + d);
+    world.setTargets(0, a);
+    world.step();
+  }
+  const WorldState exact = world.capture();
+  const WorldState q = net::quantizeState(exact, shape);
+  world.restore(q);
+  CHECK(hashState(world.capture()) == hashState(q));
+  CHECK(hashState(net::quantizeState(q, shape)) == hashState(q));  // quantizing twice changes nothing
+  const net::StateError e = net::stateError(exact, q);
+  CHECK(e.position < 1e-6);
+  CHECK(e.orientation < 1e-4);
+  CHECK(e.linearVelocity <= 0.5e-3 * std::sqrt(3.0) + 1e-12);
+  CHECK(e.angularVelocity <= 2.5e-3 * std::sqrt(3.0) + 1e-12);
+  CHECK(e.target <= net::kAngleStep / 2 + 1e-12);
+}
+
+TEST_CASE("the match simulation is a pure function of the targets", "[net]") {
+  const MatchSimulation a = ringSimulation(60), b = ringSimulation(60);
+  CHECK(a.checksum() == b.checksum());
+  MatchSimulation c = ringSimulation(60);
+  c.rematch();
+  CHECK(c.tickCount() == 0);
+  CHECK(c.checksum() == ringSimulation(0).checksum());
+}
