@@ -26,6 +26,9 @@ add_executable(sparring-bench
 target_compile_definitions(sparring-bench PRIVATE SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+add_executable(sparring-server apps/server_main.cpp)
+target_link_libraries(sparring-server PRIVATE sparring_game CLI11::CLI11)
+
 # The client: the only target that links GL, GLFW and Dear ImGui.
 option(SPARRING_CLIENT "Build the sparring game client (needs GLFW, Dear ImGui, OpenGL)" ON)
 if(SPARRING_CLIENT)

@@ -2,7 +2,10 @@
 
 #include <cstdio>
 #include <memory>
+#include <thread>
 
+#include "controllers/boxer_settings.h"
+#include "game/ai_commander.h"
 #include "game/apps/bench_common.h"
 #include "game/net/net_match_runner.h"
 
@@ -62,9 +65,64 @@ void runNetMatches(const NetOptions& o) {
   writeJson(o.json, out);
 }
 
+struct BotOptions {
+  std::string server = "127.0.0.1", name = "bot", settings = "controllers/boxer.json", scene = "scenes/ring.json",
+              rules = "rules/match.json";
+  int evaluations = 30, matches = 1, threads = 1;
+  double difficulty = 0.8;
+  uint64_t seed = 1;
+  bool spectate = false;
+};
+
+// A headless AI player (or spectator) for a real server: for testing a hosted server.
+void runBot(const BotOptions& o) {
+  const SceneDef scene = loadScene(assetPath(o.scene));
+  ControllerSettings cs = loadControllerSettings(assetPath(o.settings), scene.characters[0].def);
+  cs.evaluationsPerTick = o.evaluations;
+  cs.deadlineSeconds = 0;
+  cs.seed = o.seed;
+  NetPlayerOptions po;
+  po.name = o.name;
+  po.role = o.spectate ? net::Role::Spectator : net::Role::Player;
+  po.threads = o.threads;
+  po.contentHash = contentHash(scene, assetPath(o.rules));
+  NetPlayer player(scene, cs, po, stderrLog(o.name));
+  std::unique_ptr<AiCommander> ai;
+  const auto start = Clock::now();
+  player.connect(net::parseAddress(o.server, net::kDefaultPort), 0);
+  int played = 0;
+  bool wasOver = false;
+  while (true) {
+    player.update(secondsSince(start));
+    if (!ai && player.slot() >= 0) {
+      ai = std::make_unique<AiCommander>(player.slot(), o.seed + 7, o.difficulty);
+      player.setCommandSource([a = ai.get()](const World& w, int, double dt) { return a->decide(w, dt); });
+    }
+    const bool over = player.matchOver().has_value();
+    if (over && !wasOver && ++played >= o.matches) break;
+    wasOver = over;
+    if (player.status() == NetPlayer::Status::Refused) throw std::runtime_error("refused: " + player.refusalText());
+    if (player.status() == NetPlayer::Status::Disconnected) throw std::runtime_error("disconnected from " + o.server);
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  player.disconnect();
+}
+
 }  // namespace
 
 void addNetCommands(CLI::App& app) {
+  auto b = std::make_shared<BotOptions>();
+  auto* bot = app.add_subcommand("bot", "Join a server as a headless AI player (or spectator) and play until the match ends");
+  bot->add_option("--connect", b->server, "Server, host[:port]")->capture_default_str();
+  bot->add_option("--name", b->name, "Player name")->capture_default_str();
+  bot->add_option("--evaluations", b->evaluations, "Evaluations per tick")->capture_default_str()->check(CLI::Range(1, 10000));
+  bot->add_option("--threads", b->threads, "Rollout threads")->capture_default_str()->check(CLI::Range(1, 64));
+  bot->add_option("--difficulty", b->difficulty, "AI difficulty, 0 to 1")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  bot->add_option("--matches", b->matches, "Matches to play before leaving")->capture_default_str()->check(CLI::Range(1, 100000));
+  bot->add_option("--seed", b->seed, "Seed")->capture_default_str();
+  bot->add_flag("--spectate", b->spectate, "Join as a spectator");
+  bot->callback([b] { runBot(*b); });
+
   auto o = std::make_shared<NetOptions>();
   auto* cmd = app.add_subcommand("netmatch", "A server and two AI bots in one process over loopback UDP, through a simulated link");
   cmd->add_option("--link", o->links, "Link profiles: perfect, wan (100+-20 ms, 1% loss), bad (250+-100 ms, 5% loss, 10% dup), stress (25% loss, 25% dup)")

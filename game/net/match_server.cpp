@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -36,8 +37,10 @@ MatchServer::MatchServer(const SceneDef& scene, const MatchRules& rules, ServerO
   std::random_device rd;
   tokenSeed_ = (static_cast<uint64_t>(rd()) << 32) ^ rd();
   for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(sim_.world(), c);
+  char speed[32];
+  std::snprintf(speed, sizeof speed, "%g", options_.gameSpeed);
   log_("listening on UDP port " + std::to_string(port()) + " (game " + gameVersion() + ", protocol " +
-       std::to_string(net::kProtocolVersion) + ", speed " + std::to_string(options_.gameSpeed) + ")");
+       std::to_string(net::kProtocolVersion) + ", speed " + speed + ")");
 }
 
 MatchServer::~MatchServer() { shutdown(); }

@@ -1,0 +1,77 @@
+// sparring-server: the headless dedicated server. Hosts one match for two players
+// plus spectators; logs joins, leaves and results; runs until interrupted (or for
+// --matches matches).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "engine/asset_error.h"
+#include "game/net/match_server.h"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sparring;
+  CLI::App app{"sparring-server: hosts a Sparring match for two players and spectators on a UDP port"};
+  ServerOptions o;
+  std::string scenePath = "scenes/ring.json", rulesPath = "rules/match.json";
+  int rounds = 0;
+  double roundSeconds = 0;
+  bool quiet = false;
+  app.add_option("--port", o.port, "UDP port")->capture_default_str();
+  app.add_option("--bind", o.bindAddress, "Local address to listen on (default: all)");
+  app.add_option("--name", o.name, "Server name shown to players")->capture_default_str();
+  app.add_option("--speed", o.gameSpeed, "Game speed: simulated seconds per wall second")->capture_default_str()->check(CLI::Range(0.05, 4.0));
+  app.add_option("--scene", scenePath, "Scene asset")->capture_default_str();
+  app.add_option("--rules", rulesPath, "Match rules asset")->capture_default_str();
+  app.add_option("--rounds", rounds, "Override the rules' number of rounds")->check(CLI::Range(1, 99));
+  app.add_option("--round-seconds", roundSeconds, "Override the rules' round length (simulated s)")->check(CLI::Range(5.0, 3600.0));
+  app.add_option("--spectators", o.maxSpectators, "Spectator seats")->capture_default_str()->check(CLI::Range(0, 256));
+  app.add_option("--matches", o.matches, "Exit after this many matches (0: serve forever)")->capture_default_str()->check(CLI::Range(0, 1000000));
+  app.add_option("--input-delay", o.inputDelayTicks, "Ticks clients keep their inputs ahead by")->capture_default_str()->check(CLI::Range(1, 30));
+  app.add_option("--handshake-timeout", o.handshakeTimeout, "Seconds a new connection has to say hello")->capture_default_str()->check(CLI::Range(0.2, 60.0));
+  app.add_option("--reconnect-grace", o.reconnectGrace, "Seconds a dropped player may take the slot back")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+  app.add_flag("--quiet", quiet, "Log only results and problems");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const SceneDef scene = loadScene(assetPath(scenePath));
+    MatchRules rules = loadMatchRules(assetPath(rulesPath));
+    if (rounds) rules.rounds = rounds;
+    if (roundSeconds > 0) rules.roundSeconds = roundSeconds;
+    o.contentHash = contentHash(scene, assetPath(rulesPath));
+    LogSink log = stderrLog("sparring-server");
+    LogSink filtered = quiet ? LogSink([log](const std::string& l) {
+      if (l.find(" over after ") != std::string::npos || l.find("refused") != std::string::npos ||
+          l.find("dropping") != std::string::npos || l.find("listening") != std::string::npos)
+        log(l);
+    })
+                             : log;
+    MatchServer server(scene, rules, o, filtered);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    const auto start = std::chrono::steady_clock::now();
+    while (!g_stop && !server.finished()) {
+      server.update(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    const ServerStats& s = server.stats();
+    log("shutting down after " + std::to_string(server.results().size()) + " match(es); dropped packets: " +
+        std::to_string(s.malformed) + " malformed, " + std::to_string(s.unexpected) + " unexpected, " +
+        std::to_string(s.rateLimited) + " over the rate limit; " + std::to_string(s.refused) + " refused, " +
+        std::to_string(s.handshakeTimeouts + s.halfOpenDropped) + " timed out in the handshake");
+    server.shutdown();
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "sparring-server: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sparring-server: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
