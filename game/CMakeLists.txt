@@ -40,6 +40,7 @@ if(SPARRING_CLIENT)
     client/picking.cpp
     client/game_session.cpp
     client/input_script.cpp
+    client/net_session.cpp
     client/stb_image_write.cpp
   )
   target_include_directories(sparring PRIVATE ${GLM_INCLUDE_DIR})

@@ -22,4 +22,15 @@ if(SPARRING_CLIENT)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_xvfb_test.py
                    $<TARGET_FILE:sparring> ${CMAKE_CURRENT_SOURCE_DIR}/data/punch.script)
   set_tests_properties(client_under_xvfb_punches_and_draws PROPERTIES TIMEOUT 900)
+  add_test(NAME client_hosts_a_match_a_bot_joins
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_host_xvfb_test.py
+                   $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bench> ${CMAKE_CURRENT_SOURCE_DIR}/data/net_punch.script)
+  set_tests_properties(client_hosts_a_match_a_bot_joins PROPERTIES TIMEOUT 900)
+endif()
+
+# The packet decoder's fuzz target: only in a clang build with -DSPARRING_FUZZ=ON.
+if(SPARRING_FUZZ)
+  add_executable(sparring-net-fuzz fuzz/decode_fuzzer.cpp)
+  target_link_libraries(sparring-net-fuzz PRIVATE sparring_game)
+  target_link_options(sparring-net-fuzz PRIVATE -fsanitize=fuzzer)
 endif()

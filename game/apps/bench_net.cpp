@@ -7,6 +7,8 @@
 #include "controllers/boxer_settings.h"
 #include "game/ai_commander.h"
 #include "game/apps/bench_common.h"
+#include "game/local_match.h"
+#include "net/state_codec.h"
 #include "game/net/net_match_runner.h"
 
 namespace sparring::bench {
@@ -65,6 +67,71 @@ void runNetMatches(const NetOptions& o) {
   writeJson(o.json, out);
 }
 
+struct SnapshotOptions {
+  int ticks = 300, evaluations = 8;
+  uint64_t seed = 1;
+  std::string json;
+};
+
+// What quantized snapshots cost and change, on the states of a real AI-vs-AI match.
+void runSnapshotFigures(const SnapshotOptions& o) {
+  const SceneDef scene = loadScene(assetPath("scenes/ring.json"));
+  ControllerSettings cs = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+  cs.evaluationsPerTick = o.evaluations;
+  cs.deadlineSeconds = 0;
+  cs.seed = o.seed;
+  ControllerSettings blue = cs;
+  blue.seed = o.seed + 1;
+  LocalMatch local(scene, cs, blue, 1);
+  AiCommander ai[2] = {AiCommander(0, o.seed, 0.8), AiCommander(1, o.seed + 1, 0.8)};
+  const net::Shape shape = MatchSimulation::shapeOf(local.world());
+  std::vector<double> bytes, pos, ori, vel, angvel, encodeUs, decodeUs, drift;
+  for (int t = 0; t < o.ticks; ++t) {
+    for (int b = 0; b < 2; ++b) local.setCommand(b, ai[b].decide(local.world(), local.tickSeconds()));
+    local.tick();
+    const WorldState exact = local.world().capture();
+    net::Snapshot snap;
+    snap.tick = t;
+    for (int b = 0; b < 2; ++b) snap.plans[b] = planToWire(local.controller(b).plan(), t);
+    snap.state = exact;
+    auto t0 = Clock::now();
+    const std::vector<uint8_t> wire = net::encode(snap, shape);
+    encodeUs.push_back(secondsSince(t0) * 1e6);
+    t0 = Clock::now();
+    auto decoded = net::decode(wire, shape);
+    decodeUs.push_back(secondsSince(t0) * 1e6);
+    if (!decoded) throw std::runtime_error("a snapshot failed to decode");
+    bytes.push_back(static_cast<double>(wire.size()));
+    const net::StateError e = net::stateError(exact, std::get<net::Snapshot>(*decoded).state);
+    pos.push_back(e.position), ori.push_back(e.orientation), vel.push_back(e.linearVelocity), angvel.push_back(e.angularVelocity);
+    // How far one quantization moves the trajectory: 1 s on from the exact and the
+    // quantized state, the same targets held.
+    if (t % 30 == 29) {
+      auto a = local.world().clone();
+      auto b = local.world().clone();
+      b->restore(net::quantizeState(exact, shape));
+      for (int s = 0; s < 60; ++s) a->step(), b->step();
+      drift.push_back(net::stateError(a->capture(), b->capture()).position);
+    }
+  }
+  std::printf("snapshots of %d ticks of an AI-vs-AI match (medians; max in brackets)\n", o.ticks);
+  auto maxOf = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  std::printf("  size                 %.0f bytes (%.0f), budget %zu, exact doubles would be %d\n", median(bytes), maxOf(bytes),
+              net::kSnapshotBudgetBytes, shape.bodies * 13 * 8 + shape.totalDofs() * 8);
+  std::printf("  encode / decode      %.1f / %.1f us\n", median(encodeUs), median(decodeUs));
+  std::printf("  quantization error   position %.2e m (%.2e), orientation %.2e rad (%.2e)\n", median(pos), maxOf(pos),
+              median(ori), maxOf(ori));
+  std::printf("                       velocity %.2e m/s (%.2e), angular %.2e rad/s (%.2e)\n", median(vel), maxOf(vel),
+              median(angvel), maxOf(angvel));
+  std::printf("  trajectory drift 1 s after one quantization: %.2e m (%.2e) over %zu samples\n", median(drift),
+              maxOf(drift), drift.size());
+  std::printf("  the server continues from the quantized state, so a client's resync error is 0 (bit-exact)\n");
+  writeJson(o.json, {{"bytes_p50", median(bytes)}, {"bytes_max", maxOf(bytes)}, {"encode_us", median(encodeUs)},
+                     {"decode_us", median(decodeUs)}, {"position_error_m", median(pos)}, {"position_error_max_m", maxOf(pos)},
+                     {"orientation_error_rad", median(ori)}, {"velocity_error", median(vel)},
+                     {"angular_velocity_error", median(angvel)}, {"drift_1s_m", median(drift)}, {"drift_1s_max_m", maxOf(drift)}});
+}
+
 struct BotOptions {
   std::string server = "127.0.0.1", name = "bot", settings = "controllers/boxer.json", scene = "scenes/ring.json",
               rules = "rules/match.json";
@@ -111,6 +178,14 @@ void runBot(const BotOptions& o) {
 }  // namespace
 
 void addNetCommands(CLI::App& app) {
+  auto so = std::make_shared<SnapshotOptions>();
+  auto* snap = app.add_subcommand("snapshot", "Snapshot size, codec cost and quantization (resync) error on a real match");
+  snap->add_option("--ticks", so->ticks, "Ticks of AI-vs-AI play to sample")->capture_default_str()->check(CLI::Range(30, 100000));
+  snap->add_option("--evaluations", so->evaluations, "Evaluations per tick per boxer")->capture_default_str()->check(CLI::Range(1, 10000));
+  snap->add_option("--seed", so->seed, "Seed")->capture_default_str();
+  snap->add_option("--json", so->json, "Also write the figures to this JSON file");
+  snap->callback([so] { runSnapshotFigures(*so); });
+
   auto b = std::make_shared<BotOptions>();
   auto* bot = app.add_subcommand("bot", "Join a server as a headless AI player (or spectator) and play until the match ends");
   bot->add_option("--connect", b->server, "Server, host[:port]")->capture_default_str();

@@ -21,6 +21,7 @@
 #include "game/client/game_session.h"
 #include "game/client/gl.h"
 #include "game/client/input_script.h"
+#include "game/client/net_session.h"
 #include "game/client/picking.h"
 #include "game/client/renderer.h"
 #include "game/stats.h"
@@ -36,6 +37,10 @@ struct Options {
   long frames = 0;
   std::string script, screenshot, report;
   bool practice = false, noSave = false;
+  // Networked play.
+  bool host = false, ready = false;
+  uint16_t port = net::kDefaultPort;
+  std::string join, name = "player";
 };
 
 std::filesystem::path configFile() {
@@ -85,6 +90,54 @@ struct Tutorial {
   bool done() const { return moved && guarded && punched; }
 };
 
+// The networked match's overlay: connection state, lobby, health and result.
+void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw) {
+  const char* colour[2] = {"RED", "BLUE"};
+  ImGui::SetNextWindowPos(ImVec2(10, 10));
+  ImGui::Begin("Network", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
+  using S = NetPlayer::Status;
+  switch (v.status) {
+    case S::Idle:
+    case S::Connecting:
+    case S::Handshake: ImGui::Text("Connecting..."); break;
+    case S::Reconnecting: ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Connection lost, reconnecting..."); break;
+    case S::Refused: ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "Refused: %s", v.refusal.c_str()); break;
+    case S::Disconnected: ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "Disconnected from the server."); break;
+    case S::Lobby:
+    case S::Playing:
+    case S::Spectating: {
+      ImGui::Text("%s%s  -  you are %s", v.serverName.c_str(), net.hosting() ? "" : "",
+                  v.slot < 0 ? "a spectator" : colour[v.slot]);
+      if (net.hosting()) ImGui::TextDisabled("hosting on UDP port %u", unsigned(net.port()));
+      for (int c = 0; c < 2; ++c) {
+        const std::string who = v.lobby.occupied[c] ? v.lobby.names[c] : std::string("(waiting for a player)");
+        ImGui::TextColored(c == 0 ? ImVec4(1, 0.4f, 0.4f, 1) : ImVec4(0.5f, 0.6f, 1, 1), "%s  %s%s%s", colour[c], who.c_str(),
+                           v.lobby.occupied[c] && !v.lobby.connected[c] ? "  (reconnecting)" : "",
+                           v.lobby.phase == net::Phase::Lobby && v.lobby.ready[c] ? "  ready" : "");
+        if (v.lobby.phase != net::Phase::Lobby || v.over)
+          ImGui::ProgressBar(float(v.match.health[c] / rules.health), ImVec2(260, 0));
+      }
+      if (v.lobby.phase == net::Phase::Running)
+        ImGui::Text("Round %d/%d  %.0f s   RTT %.0f ms, input lead %d ticks", v.match.round, rules.rounds,
+                    v.match.roundTimeLeft, v.roundTripMs, v.lead);
+      if (v.over) ImGui::Text("%s", v.overText.c_str());
+      if (v.slot >= 0 && v.lobby.phase == net::Phase::Lobby) {
+        bool ready = v.lobby.ready[v.slot];
+        if (ImGui::Checkbox(v.over ? "Ready for a rematch" : "Ready", &ready)) net.setReady(ready);
+      }
+      break;
+    }
+  }
+  ImGui::TextDisabled("Esc: leave");
+  ImGui::End();
+  if (!v.log.empty()) {
+    ImGui::SetNextWindowPos(ImVec2(fbw - 10.0f, 10), ImGuiCond_Always, ImVec2(1, 0));
+    ImGui::Begin("Log", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
+    for (const std::string& l : v.log) ImGui::TextDisabled("%s", l.c_str());
+    ImGui::End();
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,6 +157,11 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", o.screenshot, "Write the last frame to this PNG file");
   app.add_option("--report", o.report, "Write the match state at exit to this JSON file");
   app.add_flag("--no-save", o.noSave, "Do not write settings to the user's config directory");
+  app.add_flag("--host", o.host, "Host a networked match (a listen server) and play in it");
+  app.add_option("--port", o.port, "UDP port to host on")->capture_default_str();
+  app.add_option("--join", o.join, "Join a networked match at host[:port]");
+  app.add_option("--name", o.name, "Your name in networked matches")->capture_default_str();
+  app.add_flag("--ready", o.ready, "Networked: be ready as soon as you are in the lobby");
   CLI11_PARSE(app, argc, argv);
 
   std::vector<ScriptEvent> script;
@@ -113,7 +171,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "sparring: %s\n", e.what());
     return 2;
   }
-  if (!script.empty()) o.practice = true;
+  if (!script.empty() && !o.host && o.join.empty()) o.practice = true;
+  if (o.host && !o.join.empty()) {
+    std::fprintf(stderr, "sparring: --host and --join exclude each other\n");
+    return 2;
+  }
 
   SceneDef scene;
   ControllerSettings settings;
@@ -169,7 +231,31 @@ int main(int argc, char** argv) {
     auto last = std::chrono::steady_clock::now();
     const auto started = last;
     std::vector<double> frameSeconds;
-    const int blueHead = scene.characters[1].def.boneIndex("head");
+    const uint64_t content = contentHash(scene, assetPath("rules/match.json"));
+    std::unique_ptr<NetSession> net;
+    std::string netError;
+    static char address[64] = "127.0.0.1:27960";
+    auto startNet = [&](bool host, const std::string& where) {
+      NetParams p;
+      p.host = host;
+      p.port = o.port;
+      p.address = where;
+      p.name = o.name;
+      p.speed = session.speed();
+      p.threads = o.threads;
+      p.autoReady = o.ready;
+      try {
+        net.reset();
+        session.setPaused(true);  // the practice match waits (and leaves the CPU to the planner)
+        net = std::make_unique<NetSession>(scene, settings, rules, content, p);
+        netError.clear();
+        inMenu = false;
+      } catch (const std::exception& e) {
+        netError = e.what();
+        inMenu = true;
+      }
+    };
+    if (o.host || !o.join.empty()) startNet(o.host, o.join);
 
     while (!glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames)) {
       glfwPollEvents();
@@ -228,23 +314,36 @@ int main(int argc, char** argv) {
       }
       for (const std::string& k : keys) {
         if (k == "g") guardKey = !guardKey;  // scripts toggle the guard
+        if (k == "f1") showDebug = !showDebug;
+        if (k == "esc") inMenu = true, net.reset();
+        if (net) continue;  // the server owns pause, rematch and speed
         if (k == "p") session.setPaused(!session.paused());
         if (k == "r") session.restart();
-        if (k == "f1") showDebug = !showDebug;
-        if (k == "esc") inMenu = true;
         if (k.size() == 1 && k[0] >= '1' && k[0] <= '5') session.setSpeed(kSpeeds[k[0] - '1']);
       }
       depth = std::clamp(depth + 0.02 * wheel, 0.2, 0.8);
       wheel = 0;
 
-      // Camera behind and above red, orbiting about the ring centre.
+      // Networked: our boxer is the slot the server gave us.
+      const NetSession::View netView = net ? net->view() : NetSession::View{};
+      const int self = net && netView.slot == 1 ? 1 : 0, opponent = 1 - self;
+      const int opponentHead = scene.characters[opponent].def.boneIndex("head");
+
+      // Camera behind and above our boxer, orbiting about the ring centre.
       const glm::vec3 focus(0.45f, 0, 1.35f);
-      const glm::vec3 eye = focus + glm::vec3(-std::cos(cameraYaw) * cameraDistance, -std::sin(cameraYaw) * cameraDistance,
+      const double yaw = cameraYaw + (self == 1 ? M_PI : 0.0);
+      const glm::vec3 eye = focus + glm::vec3(-std::cos(yaw) * cameraDistance, -std::sin(yaw) * cameraDistance,
                                               0.35f * cameraDistance);
       const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
       const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 50.0f);
 
-      const GameSession::View published = session.view();
+      GameSession::View published = session.view();
+      if (net && netView.haveState) {
+        published.previous = netView.previous;
+        published.current = netView.current;
+        published.alpha = netView.alpha;
+        published.path.clear();
+      }
       const Match& match = published.match;
       // Commands from the pointer: a drag moves a hand on the target plane; onto
       // the opponent it is a punch there; a quick flick is a jab at the head.
@@ -253,7 +352,7 @@ int main(int argc, char** argv) {
         for (int b = 0; b < 2; ++b) {
           if (!pointer.down[b]) continue;
           const Ray ray = cursorRay(pointer.x, pointer.y, fbw, fbh, view, proj);
-          if (auto hit = pickBone(ray, session.scene(), published.current, 1)) command = BoxerCommand::punch(b, hit->bone, hit->localOffset);
+          if (auto hit = pickBone(ray, session.scene(), published.current, opponent)) command = BoxerCommand::punch(b, hit->bone, hit->localOffset);
           else command = BoxerCommand::moveHand(b, planePoint(ray, depth));
         }
         static bool wasDown[2] = {false, false};
@@ -261,20 +360,24 @@ int main(int argc, char** argv) {
           if (wasDown[b] && !pointer.down[b]) {
             const double dx = pointer.x - pointer.pressX[b], dy = pointer.y - pointer.pressY[b];
             if (frame - pointer.pressTime[b] < 15 && std::hypot(dx, dy) > 0.03 * fbh && dy < 0)
-              command = BoxerCommand::punch(b, blueHead);  // flick up: jab at the head
+              command = BoxerCommand::punch(b, opponentHead);  // flick up: jab at the head
           }
           wasDown[b] = pointer.down[b];
         }
         if (command.type == CommandType::MoveHand) tutorial.moved = true;
         if (command.type == CommandType::Guard) tutorial.guarded = true;
-        session.setHumanCommand(command);
-        if (lockstep) session.update(o.frameTime);
+        if (net) {
+          net->setHumanCommand(command);
+        } else {
+          session.setHumanCommand(command);
+          if (lockstep) session.update(o.frameTime);
+        }
         if (match.punchesLanded(0) > 0) tutorial.punched = true;
       }
 
       renderer.beginFrame(fbw, fbh, view, proj);
       renderer.drawScene(published.previous, published.current, published.alpha);
-      const BoxerCommand cmd = session.humanCommand();
+      const BoxerCommand cmd = net ? net->humanCommand() : session.humanCommand();
       if (!inMenu && cmd.type != CommandType::Ready) {
         const auto& path = published.path;
         std::vector<glm::vec3> points;
@@ -297,14 +400,16 @@ int main(int argc, char** argv) {
           inMenu = false;
           session.restart();
         }
-        ImGui::BeginDisabled();
-        ImGui::Button("Host a match", ImVec2(240, 0));
-        static char address[64] = "127.0.0.1:7777";
+        ImGui::Separator();
+        if (ImGui::Button("Host a match", ImVec2(240, 0))) startNet(true, "");
+        ImGui::SameLine();
+        ImGui::TextDisabled("UDP port %u, speed %.2fx", unsigned(o.port), session.speed());
         ImGui::InputText("address:port", address, sizeof address);
-        ImGui::Button("Join", ImVec2(240, 0));
-        ImGui::EndDisabled();
-        ImGui::TextDisabled("Host and Join arrive with networked matches.");
+        if (ImGui::Button("Join", ImVec2(240, 0))) startNet(false, address);
+        if (!netError.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", netError.c_str());
         ImGui::End();
+      } else if (net) {
+        drawNetHud(netView, *net, rules, fbw);
       } else {
         ImGui::SetNextWindowPos(ImVec2(10, 10));
         ImGui::Begin("HUD", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
@@ -388,7 +493,7 @@ int main(int argc, char** argv) {
 
     if (!o.report.empty()) {
       nlohmann::json commands = nlohmann::json::array();
-      for (const auto& c : session.commandsReceived()) commands.push_back(commandName(c.type));
+      for (const auto& c : net ? net->commandsReceived() : session.commandsReceived()) commands.push_back(commandName(c.type));
       const double medianFrame = median(frameSeconds);
       nlohmann::json report = {{"frames", frame}, {"ticks", session.ticks()}, {"commands_received", commands},
                                {"red_punches_landed", session.view().match.punchesLanded(0)},
@@ -397,6 +502,17 @@ int main(int argc, char** argv) {
                                {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
       report["red_health"] = session.view().match.health(0);
       report["blue_health"] = session.view().match.health(1);
+      if (net) {
+        const NetSession::View v = net->view();
+        report["net_status"] = statusName(v.status);
+        report["net_slot"] = v.slot;
+        report["net_health"] = {v.match.health[0], v.match.health[1]};
+        report["net_punches_landed"] = {v.match.landed[0], v.match.landed[1]};
+        report["net_match_over"] = v.over;
+        report["net_round_time_left"] = v.match.roundTimeLeft;
+        report["net_tick"] = v.tick;
+        report["net_lead"] = v.lead;
+      }
       std::ofstream(o.report) << report.dump(2) << "\n";
     }
     saveConfig(o, session.speed(), difficulty);

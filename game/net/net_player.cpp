@@ -187,6 +187,10 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
     log_(w->slot >= 0 ? std::string("joined '") + w->serverName + "' as " + (w->slot == 0 ? "red" : "blue")
                       : std::string("joined '") + w->serverName + "' as a spectator");
     if (w->slot >= 0 && (!controller_ || controller_->self() != w->slot)) {
+      if (options_.deadlineFraction > 0) {
+        settings_.evaluationsPerTick = 0;
+        settings_.deadlineSeconds = options_.deadlineFraction / (settings_.tickHz * w->gameSpeed);
+      }
       controller_ = std::make_unique<BoxerController>(scene_, w->slot, settings_, options_.threads);
       const int opp = 1 - w->slot;
       oppLo_.clear();
@@ -274,7 +278,7 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
     if (++snapshotsSinceAdjust_ >= kAdjustEvery) {
       const int target = welcome_->inputDelayTicks;
       const int before = lead_;
-      if (minSlack_ < target) lead_ = std::min(kMaxLead, lead_ + std::min(10, target - minSlack_));
+      if (minSlack_ < target) lead_ = std::min(maxLead(), lead_ + std::min(10, target - minSlack_));
       else if (minSlack_ > target + 2 && lead_ > 1) --lead_;
       if (lead_ != before) leadSettledAfter_ = nextTick_;
       snapshotsSinceAdjust_ = 0;
@@ -301,6 +305,12 @@ void NetPlayer::predictTo(uint32_t tick) {
   }
 }
 
+int NetPlayer::maxLead() const {
+  const double msPerTick = 1000.0 / ticksPerSecond();
+  const int rttTicks = static_cast<int>(std::ceil(roundTripMs() / msPerTick));
+  return std::min(kMaxLead, (welcome_ ? welcome_->inputDelayTicks : 2) + 2 * rttTicks + 8);
+}
+
 void NetPlayer::planNextTick(double now) {
   if (!snapshot_ || snapshot_->phase != net::Phase::Running || !controller_) return;
   const uint32_t k = snapshot_->tick;
@@ -308,7 +318,7 @@ void NetPlayer::planNextTick(double now) {
     // First guess of the lead: a round trip in ticks plus the input delay.
     planning_ = true;
     const double msPerTick = 1000.0 / (welcome_->tickHz * welcome_->gameSpeed);
-    lead_ = std::min(kMaxLead, welcome_->inputDelayTicks + static_cast<int>(std::ceil(roundTripMs() / msPerTick)));
+    lead_ = std::min(maxLead(), welcome_->inputDelayTicks + static_cast<int>(std::ceil(roundTripMs() / msPerTick)));
     snapshotsSinceAdjust_ = 0;
     minSlack_ = INT32_MAX;
     // In the countdown (tick 0) start from the first tick; joining late, ahead of the server.

@@ -35,6 +35,9 @@ struct NetPlayerOptions {
   std::string gameVersion = sparring::gameVersion();
   uint16_t protocol = net::kProtocolVersion;
   bool recordActions = false;          // keep every sent action (tests, replays)
+  // Planning budget per tick as this fraction of the tick's wall time at the server's
+  // game speed (0: keep the settings' budget). Interactive clients use a deadline.
+  double deadlineFraction = 0;
   double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
 };
 
@@ -117,6 +120,7 @@ class NetPlayer {
   std::string refusalText_;
   bool ready_ = false;
   static constexpr int kAdjustEvery = 5, kMaxLead = 60;
+  int maxLead() const;  // late inputs from slow planning must not grow the lead forever
   int lead_ = 3;
   int snapshotsSinceAdjust_ = 0;
   int32_t minSlack_ = INT32_MAX;

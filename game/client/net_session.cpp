@@ -1,0 +1,121 @@
+#include "game/client/net_session.h"
+
+#include <algorithm>
+
+namespace sparring::client {
+
+NetSession::NetSession(const SceneDef& scene, const ControllerSettings& settings, const MatchRules& rules,
+                       uint64_t contentHash, const NetParams& params) {
+  tickSeconds_ = 1.0 / settings.tickHz;
+  ENetAddress address;
+  if (params.host) {
+    ServerOptions o;
+    o.port = params.port;
+    o.name = params.name + "'s ring";
+    o.gameSpeed = params.speed;
+    o.contentHash = contentHash;
+    server_ = std::make_unique<MatchServer>(scene, rules, o, [this](const std::string& l) { addLog("server: " + l); });
+    port_ = server_->port();
+    address = net::parseAddress("127.0.0.1", port_);
+  } else {
+    address = net::parseAddress(params.address, net::kDefaultPort);
+    port_ = address.port;
+  }
+  NetPlayerOptions po;
+  po.name = params.name;
+  po.threads = params.threads;
+  po.contentHash = contentHash;
+  po.autoReady = params.autoReady;
+  po.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing
+  player_ = std::make_unique<NetPlayer>(scene, settings, po, [this](const std::string& l) { addLog(l); });
+  player_->setCommandSource([this](const World&, int, double) { return humanCommand(); });
+  player_->connect(address, 0);
+  thread_ = std::thread([this] { loop(); });
+}
+
+NetSession::~NetSession() {
+  quit_ = true;
+  if (thread_.joinable()) thread_.join();
+  player_->disconnect();
+  if (server_) server_->shutdown();
+}
+
+void NetSession::addLog(const std::string& line) {
+  std::lock_guard lock(mutex_);
+  published_.log.push_back(line);
+  while (published_.log.size() > 6) published_.log.pop_front();
+}
+
+void NetSession::setHumanCommand(const BoxerCommand& c) {
+  std::lock_guard lock(mutex_);
+  const bool changed = c.type != command_.type || c.hand != command_.hand || c.targetBone != command_.targetBone ||
+                       (c.point - command_.point).norm() > 1e-9;
+  command_ = c;
+  if (changed) received_.push_back(c);
+}
+
+std::vector<BoxerCommand> NetSession::commandsReceived() const {
+  std::lock_guard lock(mutex_);
+  return received_;
+}
+
+BoxerCommand NetSession::humanCommand() const {
+  std::lock_guard lock(mutex_);
+  return command_;
+}
+
+void NetSession::setReady(bool ready) { readyRequest_ = ready ? 1 : 0; }
+
+NetSession::View NetSession::view() const {
+  std::lock_guard lock(mutex_);
+  View v = published_;
+  const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPublish_).count();
+  v.alpha = std::clamp(since * speed_ / tickSeconds_, 0.0, 1.0);
+  return v;
+}
+
+void NetSession::loop() {
+  size_t plans = 0;
+  uint32_t lastSnapshotTick = UINT32_MAX;
+  while (!quit_) {
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (server_) server_->update(now);
+    if (int r = readyRequest_.exchange(-1); r >= 0) player_->setReady(r == 1);
+    player_->update(now);
+    // Publish the prediction when a tick was planned; a spectator (or a player
+    // between matches) sees the snapshots themselves.
+    const bool planned = player_->stats().planSeconds.size() != plans;
+    plans = player_->stats().planSeconds.size();
+    const auto& snap = player_->snapshot();
+    const bool freshSnapshot = snap && snap->tick != lastSnapshotTick;
+    if (snap) lastSnapshotTick = snap->tick;
+    {
+      std::lock_guard lock(mutex_);
+      View& v = published_;
+      if (planned || (freshSnapshot && player_->status() != NetPlayer::Status::Playing)) {
+        v.previous = v.haveState ? v.current : (planned ? player_->predicted().capture() : snap->state);
+        v.current = planned ? player_->predicted().capture() : snap->state;
+        v.haveState = true;
+        lastPublish_ = std::chrono::steady_clock::now();
+      }
+      v.status = player_->status();
+      v.slot = player_->slot();
+      v.lobby = player_->lobby();
+      if (snap) v.match = snap->status;
+      v.over = player_->matchOver().has_value();
+      if (v.over) v.match = player_->matchOver()->status, v.overText = player_->matchOver()->text;
+      if (player_->welcome()) {
+        v.serverName = player_->welcome()->serverName;
+        speed_ = player_->welcome()->gameSpeed;
+      }
+      v.refusal = player_->refusalText();
+      v.roundTripMs = player_->roundTripMs();
+      v.tick = snap ? snap->tick : 0;
+      v.lead = player_->lead();
+      if (server_ && v.slot >= 0) v.missedBySelf = server_->stats().missingInputs[v.slot];
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+}
+
+}  // namespace sparring::client

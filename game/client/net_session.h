@@ -1,0 +1,80 @@
+#pragma once
+// A networked match as the client runs it: a NetPlayer (and, in Host mode, the
+// MatchServer in-process: a listen server) serviced on a thread of its own, with
+// what the render loop needs published under a lock. The boxer shown is the
+// player's prediction for the tick being planned, so the own boxer answers at once;
+// the opponent is corrected on every snapshot. No GL here.
+#include <atomic>
+#include <chrono>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "game/net/match_server.h"
+#include "game/net/net_player.h"
+
+namespace sparring::client {
+
+struct NetParams {
+  bool host = false;              // run the server here and join it
+  uint16_t port = net::kDefaultPort;
+  std::string address;            // Join: host[:port]
+  std::string name = "player";
+  double speed = 0.5;             // Host: the game speed
+  int threads = 2;                // rollout threads
+  bool autoReady = false;
+};
+
+class NetSession {
+ public:
+  // Throws std::exception with a readable message (port in use, bad address).
+  NetSession(const SceneDef& scene, const ControllerSettings& settings, const MatchRules& rules, uint64_t contentHash,
+             const NetParams& params);
+  ~NetSession();
+
+  struct View {
+    WorldState previous, current;
+    double alpha = 1;
+    bool haveState = false;
+    NetPlayer::Status status = NetPlayer::Status::Idle;
+    int slot = -1;
+    net::LobbyStatus lobby;
+    net::MatchStatus match;
+    bool over = false;
+    std::string overText, serverName, refusal;
+    double roundTripMs = 0;
+    int lead = 0;
+    uint32_t tick = 0;          // of the newest snapshot
+    long missedBySelf = 0;      // Host only: ticks the server held our action
+    std::deque<std::string> log;
+  };
+  View view() const;
+  void setHumanCommand(const BoxerCommand& c);
+  BoxerCommand humanCommand() const;
+  std::vector<BoxerCommand> commandsReceived() const;
+  void setReady(bool ready);
+  uint16_t port() const { return port_; }
+  bool hosting() const { return server_ != nullptr; }
+
+ private:
+  void loop();
+  void addLog(const std::string& line);
+
+  std::unique_ptr<MatchServer> server_;
+  std::unique_ptr<NetPlayer> player_;
+  uint16_t port_ = 0;
+  double tickSeconds_ = 1.0 / 30, speed_ = 1;
+  std::atomic<bool> quit_{false};
+  std::atomic<int> readyRequest_{-1};
+  std::thread thread_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  mutable std::mutex mutex_;  // guards what follows
+  BoxerCommand command_;
+  std::vector<BoxerCommand> received_;
+  View published_;
+  std::chrono::steady_clock::time_point lastPublish_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace sparring::client
