@@ -9,10 +9,11 @@ namespace sparring::net {
 
 LinkProfile linkProfile(const std::string& name) {
   if (name == "perfect") return {"perfect", 0, 0, 0, 0};
+  if (name == "rtt100") return {"rtt100", 50, 0, 0, 0};
   if (name == "wan") return {"wan", 100, 20, 0.01, 0};
   if (name == "bad") return {"bad", 250, 100, 0.05, 0.10};
   if (name == "stress") return {"stress", 100, 20, 0.25, 0.25};
-  throw std::invalid_argument("unknown link profile '" + name + "' (perfect, wan, bad, stress)");
+  throw std::invalid_argument("unknown link profile '" + name + "' (perfect, rtt100, wan, bad, stress)");
 }
 
 namespace {

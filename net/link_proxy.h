@@ -25,7 +25,9 @@ struct LinkProfile {
 };
 
 // The profiles mature libraries test with; throws std::invalid_argument for an unknown name.
-LinkProfile linkProfile(const std::string& name);  // perfect | wan | bad | stress
+// perfect: none; rtt100: 50 ms each way; wan: 100 +- 20 ms, 1 % loss; bad: 250 +- 100 ms,
+// 5 % loss, 10 % duplicates; stress: 100 +- 20 ms, 25 % loss, 25 % duplicates.
+LinkProfile linkProfile(const std::string& name);
 
 struct LinkStats {
   long forwarded = 0, dropped = 0, duplicated = 0;

@@ -200,7 +200,7 @@ void addNetCommands(CLI::App& app) {
 
   auto o = std::make_shared<NetOptions>();
   auto* cmd = app.add_subcommand("netmatch", "A server and two AI bots in one process over loopback UDP, through a simulated link");
-  cmd->add_option("--link", o->links, "Link profiles: perfect, wan (100+-20 ms, 1% loss), bad (250+-100 ms, 5% loss, 10% dup), stress (25% loss, 25% dup)")
+  cmd->add_option("--link", o->links, "Link profiles (one-way delays): perfect, rtt100 (50 ms), wan (100+-20 ms, 1% loss), bad (250+-100 ms, 5% loss, 10% dup), stress (100+-20 ms, 25% loss, 25% dup)")
       ->capture_default_str();
   cmd->add_option("--seed", o->setup.seed, "Seed (bots' controllers, AI and the link)")->capture_default_str();
   cmd->add_option("--evaluations", o->setup.evaluations, "Evaluations per tick per bot")->capture_default_str()->check(CLI::Range(1, 10000));
