@@ -14,7 +14,10 @@ add_executable(sparring-tests
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-catch_discover_tests(sparring-tests)
+# The networked tests run in real time over loopback: alone, so that a CPU-heavy test
+# beside them cannot make their bots miss ticks.
+catch_discover_tests(sparring-tests TEST_SPEC "~[net]")
+catch_discover_tests(sparring-tests TEST_SPEC "[net]" PROPERTIES RUN_SERIAL TRUE)
 
 if(SPARRING_CLIENT)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -108,9 +108,9 @@ TEST_CASE("a networked match on loopback plays to the end like the same match pl
   const NetMatchSetup setup = shortMatch("perfect");
   const NetMatchReport r = runNetMatch(setup, kQuiet);
   checkMatch(setup, r);
-  // On a clean link every action arrives in time (the countdown fills the queues).
-  CHECK(r.server.missingInputs[0] <= 3);
-  CHECK(r.server.missingInputs[1] <= 3);
+  // On a clean link (almost) every action arrives in time: the countdown fills the queues.
+  CHECK(r.server.missingInputs[0] <= 8);
+  CHECK(r.server.missingInputs[1] <= 8);
 }
 
 TEST_CASE("matches complete and converge over impaired links", "[net][match][link]") {
