@@ -198,7 +198,7 @@ void MatchServer::onPacket(ENetPeer* p, const ENetPacket* packet, double now) {
     broadcastLobby();
     if (slots_[0].ready && slots_[1].ready && slots_[0].peer && slots_[1].peer) startMatch(now);
   } else if (auto* input = std::get_if<net::Input>(&*message)) {
-    if (phase_ == net::Phase::Running) onInput(slot, peer.slot, *input);
+    if (phase_ == net::Phase::Running) onInput(slot, *input);
   } else {
     ++stats_.unexpected;
   }
@@ -260,7 +260,7 @@ void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
   broadcastLobby();
 }
 
-void MatchServer::onInput(Slot& slot, int c, const net::Input& input) {
+void MatchServer::onInput(Slot& slot, const net::Input& input) {
   const uint32_t now = sim_.tickCount();
   const uint64_t last = static_cast<uint64_t>(input.firstTick) + input.actions.size() - 1;
   if (last > static_cast<uint64_t>(now) + kMaxTicksAhead) {
@@ -282,7 +282,6 @@ void MatchServer::onInput(Slot& slot, int c, const net::Input& input) {
   }
   if (input.plan.present && (!slot.plan.present || input.plan.tick > slot.plan.tick) && input.plan.tick <= last)
     slot.plan = input.plan;
-  (void)c;
 }
 
 void MatchServer::send(ENetPeer* p, net::Channel ch, const net::Message& m) {
@@ -300,10 +299,7 @@ void MatchServer::refuse(ENetPeer* p, net::Reason reason, const std::string& tex
 void MatchServer::kick(ENetPeer* p, net::Reason reason, const std::string& why) {
   ++stats_.kicked;
   log_("dropping " + who(p) + ": " + why);
-  auto it = peers_.find(p);
-  const int slot = it == peers_.end() ? -1 : it->second.slot;
-  if (it != peers_.end()) onDisconnect(p, lastNow_);
-  (void)slot;
+  if (peers_.count(p)) onDisconnect(p, lastNow_);  // frees or holds the slot, as a leave would
   enet_peer_disconnect_now(p, static_cast<uint32_t>(reason));
 }
 

@@ -120,7 +120,7 @@ class MatchServer {
   void onDisconnect(ENetPeer* p, double now);
   void onPacket(ENetPeer* p, const ENetPacket* packet, double now);
   void onHello(ENetPeer* p, Peer& peer, const net::Hello& hello);
-  void onInput(Slot& slot, int c, const net::Input& input);
+  void onInput(Slot& slot, const net::Input& input);
   void refuse(ENetPeer* p, net::Reason reason, const std::string& text);
   void kick(ENetPeer* p, net::Reason reason, const std::string& why);
   void dropStalePeers(double now);

@@ -58,8 +58,8 @@ NetPlayer::NetPlayer(const SceneDef& scene, const ControllerSettings& settings, 
 NetPlayer::~NetPlayer() { disconnect(); }
 
 void NetPlayer::connect(const ENetAddress& server, double now) {
-  (void)now;
   server_ = server;
+  connectUntil_ = now + options_.connectSeconds;
   openConnection();
   log_("connecting to " + net::addressText(server));
 }
@@ -102,6 +102,11 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
   if (status_ == Status::Refused) return;
   const auto reason = static_cast<net::Reason>(std::min<uint32_t>(reasonData, static_cast<uint32_t>(net::Reason::Count)));
   const bool serverSaidWhy = reasonData != 0;
+  // Not in yet (no answer, or the handshake was lost on a bad link): try again for a while.
+  if (!serverSaidWhy && !welcome_ && now < connectUntil_) {
+    reconnectAt_ = now + 0.5;
+    return;
+  }
   // A player who loses the link (not one the server sent away) tries to take the slot back.
   if (!serverSaidWhy && token() != 0 && options_.reconnectSeconds > 0) {
     if (status_ != Status::Reconnecting) {
@@ -131,7 +136,7 @@ void NetPlayer::send(net::Channel ch, const net::Message& m) {
 }
 
 void NetPlayer::update(double now) {
-  if (!host_ && status_ == Status::Reconnecting && reconnectAt_ >= 0 && now >= reconnectAt_) {
+  if (!host_ && reconnectAt_ >= 0 && now >= reconnectAt_) {
     reconnectAt_ = -1;
     ++stats_.reconnects;
     openConnection();
@@ -331,6 +336,10 @@ void NetPlayer::planNextTick(double now) {
     stats_.skippedTicks += k + lead_ - nextTick_;
     nextTick_ = k + lead_;
     controller_->forgetPlan();
+    // Planning, not the link, was too slow: what the server saw meanwhile says nothing about the lead.
+    leadSettledAfter_ = nextTick_;
+    snapshotsSinceAdjust_ = 0;
+    minSlack_ = INT32_MAX;
   }
   // Paced by the estimated server clock, not by when snapshots happen to arrive.
   const double serverTick = clockValid_ ? now * ticksPerSecond() + clockOffset_ : k;

@@ -38,7 +38,8 @@ struct NetPlayerOptions {
   // Planning budget per tick as this fraction of the tick's wall time at the server's
   // game speed (0: keep the settings' budget). Interactive clients use a deadline.
   double deadlineFraction = 0;
-  double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
+  double reconnectSeconds = 15;
+  double connectSeconds = 20;          // keep trying to get in this long (ENet gives up on one attempt sooner)        // after losing the connection, try to take the slot back this long (0: never)
 };
 
 // Decides the boxer's command for the tick being planned, from the predicted world.
@@ -110,7 +111,7 @@ class NetPlayer {
   net::HostPtr host_;
   ENetPeer* peer_ = nullptr;
   ENetAddress server_{};
-  double reconnectAt_ = -1, reconnectUntil_ = 0;
+  double reconnectAt_ = -1, reconnectUntil_ = 0, connectUntil_ = 0;
   Status status_ = Status::Idle;
   std::optional<net::Welcome> welcome_;
   net::LobbyStatus lobby_;
