@@ -83,9 +83,11 @@ void configurePeer(ENetPeer* peer) {
   // in ~1.5 s but drop healthy peers on a link losing a quarter of its packets, because
   // ENet retransmits with exponential backoff; a silent player costs nothing meanwhile
   // (its actions are held). ENet pings only when nothing has arrived for the ping
-  // interval, so during a match there are no pings at all.
+  // interval; at 1 s even a link losing a quarter of its packets never goes that long
+  // without a snapshot or an input, so a match sends no pings (each reliable packet is
+  // a chance, on such a link, to exhaust ENet's retransmissions).
   enet_peer_timeout(peer, 32, 4000, 12000);
-  enet_peer_ping_interval(peer, 250);
+  enet_peer_ping_interval(peer, 1000);
   // Acceleration and deceleration 0: the throttle stays at its initial, open value.
   enet_peer_throttle_configure(peer, 5000, 0, 0);
   peer->packetThrottle = ENET_PEER_PACKET_THROTTLE_SCALE;

@@ -56,13 +56,13 @@ void runNetMatches(const NetOptions& o) {
                      {"input_latency_ms_p90", p.inputLatency.empty() ? 0.0 : percentile(p.inputLatency, 0.9) * 1e3},
                      {"prediction_error_mm_p50", p.predictionError.empty() ? 0.0 : median(p.predictionError) * 1e3},
                      {"rtt_ms", r.roundTripMs[c]}, {"lead", r.lead[c]}, {"divergences", p.divergences},
-                     {"skipped_ticks", p.skippedTicks},
+                     {"skipped_ticks", p.skippedTicks}, {"reconnects", p.reconnects},
                      {"plan_ms_p50", p.planSeconds.empty() ? 0.0 : median(p.planSeconds) * 1e3}, {"stale_snapshots", p.stale}, {"play_seconds", playSeconds}});
     }
-    std::printf("%-8s server: cpu/tick p50 %.0f us p99 %.0f us; inputs stale %ld dup %ld conflicting %ld; link dropped %ld dup %ld; %s\n",
+    std::printf("%-8s server: cpu/tick p50 %.0f us p99 %.0f us; inputs stale %ld dup %ld conflicting %ld; link dropped %ld dup %ld; reconnects %ld; %s\n",
                 "", cpu.empty() ? 0.0 : median(cpu) * 1e6, cpu.empty() ? 0.0 : percentile(cpu, 0.99) * 1e6,
                 r.server.inputsStale, r.server.inputsDuplicate, r.server.inputsConflicting, r.link.dropped,
-                r.link.duplicated, r.completed ? "completed" : r.failure.c_str());
+                r.link.duplicated, r.players[0].reconnects + r.players[1].reconnects, r.completed ? "completed" : r.failure.c_str());
     std::fflush(stdout);
   }
   writeJson(o.json, out);

@@ -220,8 +220,15 @@ void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
   int slot = -1;
   if (hello.role == net::Role::Player) {
     for (int c = 0; c < 2 && slot < 0; ++c)  // reconnect to the slot this token owns
-      if (hello.reconnectToken && slots_[c].occupied && !slots_[c].peer && slots_[c].token == hello.reconnectToken)
-        slot = c;
+      if (hello.reconnectToken && slots_[c].occupied && slots_[c].token == hello.reconnectToken) slot = c;
+    // The player may be back before we noticed its old connection die: the token wins.
+    if (slot >= 0 && slots_[slot].peer && slots_[slot].peer != p) {
+      ENetPeer* stale = slots_[slot].peer;
+      log_("replacing the stale connection of " + who(stale));
+      peers_.erase(stale);
+      slots_[slot].peer = nullptr;
+      enet_peer_disconnect_now(stale, static_cast<uint32_t>(net::Reason::None));
+    }
     if (slot < 0 && phase_ == net::Phase::Lobby)
       for (int c = 0; c < 2 && slot < 0; ++c)
         if (!slots_[c].occupied) slot = c;
@@ -257,6 +264,10 @@ void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
     log_(who(p) + " joined as a spectator" + (hello.role == net::Role::Player ? " (the player slots are taken)" : ""));
   }
   send(p, net::kControlChannel, w);
+  // A player of the last match who lost the link near its end still learns the result.
+  if (lastOver_ && phase_ != net::Phase::Running && hello.reconnectToken &&
+      (hello.reconnectToken == lastMatchTokens_[0] || hello.reconnectToken == lastMatchTokens_[1]))
+    send(p, net::kControlChannel, *lastOver_);
   broadcastLobby();
 }
 
@@ -435,6 +446,8 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   over.text = text.str().substr(0, net::kMaxTextLength);
   for (auto& [p, peer] : peers_)
     if (peer.state != Peer::State::Handshake) send(p, net::kControlChannel, over);
+  lastOver_ = over;
+  for (int c = 0; c < 2; ++c) lastMatchTokens_[c] = slots_[c].token;
   phase_ = net::Phase::Over;
   overUntil_ = now + options_.overDuration;
   broadcastLobby();

@@ -143,6 +143,8 @@ class MatchServer {
   net::Phase phase_ = net::Phase::Lobby;
   double nextTickAt_ = 0, overUntil_ = 0, lastNow_ = 0, startAt_ = 0;
   std::vector<MatchResult> results_;
+  std::optional<net::MatchOver> lastOver_;  // for a player who reconnects just after the end
+  uint64_t lastMatchTokens_[2] = {0, 0};
   std::vector<AppliedTick> applied_;
   ServerStats stats_;
   uint64_t tokenSeed_;

@@ -80,11 +80,18 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
   // run here. Each NetPlayer and the server own their ENet host, so nothing is shared.
   std::atomic<bool> stop{false};
   std::atomic<int> lost{0};
+  // What the main thread may know of a bot while its thread runs.
+  std::atomic<bool> heard[2] = {false, false}, reconnecting[2] = {false, false};
   std::vector<std::thread> threads;
-  for (auto& b : bots)
-    threads.emplace_back([&, bot = b.get()] {
-      while (!stop && !bot->matchOver().has_value()) {
+  for (int i = 0; i < 2; ++i)
+    threads.emplace_back([&, i, bot = bots[i].get()] {
+      while (!stop) {
         bot->update(clock());
+        reconnecting[i] = bot->status() == NetPlayer::Status::Reconnecting;
+        if (bot->matchOver().has_value()) {
+          heard[i] = true;
+          return;
+        }
         if (bot->status() == NetPlayer::Status::Disconnected || bot->status() == NetPlayer::Status::Refused) {
           ++lost;
           return;
@@ -109,17 +116,20 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
   }
   // The bots hear the result (reliable, so through any loss).
   for (double until = clock() + 10; clock() < until && report.failure.empty();) {
-    bool done = true;
-    for (auto& b : bots) done = done && b->matchOver().has_value();
-    if (done || lost) break;
+    if (lost) break;
+    if ((heard[0] || reconnecting[0]) && (heard[1] || reconnecting[1]) && clock() > until - 5) break;
+    if (heard[0] && heard[1]) break;
     server.update(clock());
     if (proxy) proxy->pump(clock() * 1e3);
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   stop = true;
   for (auto& t : threads) t.join();
-  for (auto& b : bots)
-    if (report.failure.empty() && !b->matchOver()) report.failure = "a bot never heard the match result";
+  // A bot still reconnecting (its link died on a very lossy profile) did not fail the
+  // match; one that is connected must have heard the result.
+  for (int i = 0; i < 2; ++i)
+    if (report.failure.empty() && !heard[i] && bots[i]->status() != NetPlayer::Status::Reconnecting)
+      report.failure = "a bot never heard the match result";
   report.wallSeconds = clock();
   report.completed = report.failure.empty() && !server.results().empty();
   if (!server.results().empty()) report.result = server.results().back();

@@ -60,11 +60,14 @@ NetPlayer::~NetPlayer() { disconnect(); }
 void NetPlayer::connect(const ENetAddress& server, double now) {
   server_ = server;
   connectUntil_ = now + options_.connectSeconds;
+  lastUpdate_ = now;
   openConnection();
   log_("connecting to " + net::addressText(server));
 }
 
 void NetPlayer::openConnection() {
+  connected_ = false;
+  attemptStartedAt_ = lastUpdate_;
   host_ = net::createClientHost();
   peer_ = enet_host_connect(host_.get(), &server_, net::kChannelCount, 0);
   if (!peer_) throw std::runtime_error("cannot start a connection to " + net::addressText(server_));
@@ -136,8 +139,18 @@ void NetPlayer::send(net::Channel ch, const net::Message& m) {
 }
 
 void NetPlayer::update(double now) {
+  lastUpdate_ = now;
   if (!host_ && reconnectAt_ >= 0 && now >= reconnectAt_) {
     reconnectAt_ = -1;
+    ++stats_.reconnects;
+    openConnection();
+  }
+  // On a lossy link one connect attempt can hang in ENet's backoff for many seconds; a
+  // fresh attempt starts over at the short retransmission timeout.
+  const double deadline = status_ == Status::Reconnecting ? reconnectUntil_ : connectUntil_;
+  if (host_ && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline &&
+      (status_ == Status::Connecting || status_ == Status::Reconnecting)) {
+    closeHost();
     ++stats_.reconnects;
     openConnection();
   }
@@ -146,6 +159,7 @@ void NetPlayer::update(double now) {
   for (int i = 0; i < 1024 && host_ && enet_host_service(host_.get(), &e, 0) > 0; ++i) {
     switch (e.type) {
       case ENET_EVENT_TYPE_CONNECT: {
+        connected_ = true;
         net::configurePeer(peer_);
         if (status_ != Status::Reconnecting) status_ = Status::Handshake;
         net::Hello h;

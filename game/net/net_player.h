@@ -112,6 +112,8 @@ class NetPlayer {
   ENetPeer* peer_ = nullptr;
   ENetAddress server_{};
   double reconnectAt_ = -1, reconnectUntil_ = 0, connectUntil_ = 0;
+  double attemptStartedAt_ = 0, lastUpdate_ = 0;
+  bool connected_ = false;             // the current attempt reached ENet's CONNECT
   Status status_ = Status::Idle;
   std::optional<net::Welcome> welcome_;
   net::LobbyStatus lobby_;
