@@ -1,5 +1,7 @@
 #include "net/messages.h"
 
+#include <stdexcept>
+
 #include "net/state_codec.h"
 #include "net/stream.h"
 
@@ -143,7 +145,8 @@ std::vector<uint8_t> encode(const Message& message, const Shape& shape) {
         uint8_t type = static_cast<uint8_t>(typeOf<T>());
         serializeUint(w, type);
         T copy = m;  // serialize() takes a mutable reference for both directions
-        serialize(w, copy, shape);
+        // Our own messages are valid by construction; one that is not is a bug here.
+        if (!serialize(w, copy, shape)) throw std::logic_error("encode: message of type " + std::to_string(type) + " does not fit the protocol");
       },
       message);
   return std::move(w.data());

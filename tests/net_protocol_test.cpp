@@ -2,6 +2,7 @@
 // refused without a crash, snapshots fit the MTU, and a quantized state restores bit
 // for bit.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -103,13 +104,19 @@ TEST_CASE("out-of-range fields are refused", "[net]") {
   }
   SECTION("an input for another number of DOFs") {
     net::Input in;
-    in.actions.assign(1, std::vector<double>(shape.dofs[0] - 1, 0.0));
-    CHECK_FALSE(net::decode(net::encode(in, shape), shape));
+    in.actions.assign(1, std::vector<double>(shape.dofs[0], 0.0));
+    auto bytes = net::encode(in, shape);
+    bytes.erase(bytes.begin() + 6, bytes.begin() + 8);  // one angle fewer: a boxer with dofs - 1
+    CHECK_FALSE(net::decode(bytes, shape));
   }
   SECTION("a NaN in a float field") {
+    auto bytes = net::encode(net::Welcome{}, shape);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(&bytes[15], &nan, 4);  // type, slot (4), token (8), tick rate (2), then the game speed
+    CHECK_FALSE(net::decode(bytes, shape));
     net::Welcome w;
     w.gameSpeed = std::numeric_limits<double>::quiet_NaN();
-    CHECK_FALSE(net::decode(net::encode(w, shape), shape));
+    CHECK_THROWS_AS(net::encode(w, shape), std::logic_error);  // and we never send one
   }
   SECTION("an unknown message type or reason") {
     CHECK_FALSE(net::decode(std::vector<uint8_t>{0x7f, 0, 0}, shape));

@@ -83,19 +83,14 @@ void MatchServer::update(double now) {
   if (phase_ == net::Phase::Over && now >= overUntil_) {
     phase_ = net::Phase::Lobby;
     sim_.rematch();
-    for (auto& s : slots_) {
+    for (int c = 0; c < 2; ++c) {
+      Slot& s = slots_[c];
+      if (!s.peer) s = Slot{};  // a slot whose player left during the match is free again
       s.ready = false;
       s.inputs.clear();
       s.plan = {};
       s.newestInput = 0;
-    }
-    for (int c = 0; c < 2; ++c) {
-      slots_[c].held = readyTargets(sim_.world(), c);
-      // A slot whose player left during the match is free again.
-      if (!slots_[c].peer) {
-        slots_[c] = Slot{};
-        slots_[c].held = readyTargets(sim_.world(), c);
-      }
+      s.held = readyTargets(sim_.world(), c);
     }
     broadcastLobby();
   }
