@@ -206,6 +206,7 @@ void addNetCommands(CLI::App& app) {
   cmd->add_option("--seed", o->setup.seed, "Seed (bots' controllers, AI and the link)")->capture_default_str();
   cmd->add_option("--evaluations", o->setup.evaluations, "Evaluations per tick per bot")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--speed", o->setup.speed, "Game speed")->capture_default_str()->check(CLI::Range(0.05, 4.0));
+  cmd->add_option("--population", o->setup.population, "Bots' CMA-ES population (a tick runs at least one generation)")->check(CLI::Range(4, 4096));
   cmd->add_option("--round-seconds", o->setup.roundSeconds, "Simulated seconds per round")->capture_default_str()->check(CLI::Range(5.0, 3600.0));
   cmd->add_option("--rounds", o->setup.rounds, "Rounds")->capture_default_str()->check(CLI::Range(1, 99));
   cmd->add_flag("--verbose", o->verbose, "Print the server's and bots' logs");

@@ -49,6 +49,7 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
     cs.evaluationsPerTick = setup.evaluations;
     cs.deadlineSeconds = 0;
     cs.seed = setup.seed + b;
+    if (setup.population > 0) cs.population = setup.population;
     NetPlayerOptions po;
     po.name = b == 0 ? "bot-red" : "bot-blue";
     po.contentHash = so.contentHash;

@@ -18,6 +18,7 @@ struct NetMatchSetup {
   net::LinkProfile link;            // "perfect": the bots talk to the server directly
   uint64_t seed = 1;
   int evaluations = 8;              // per controller tick, each bot
+  int population = 0;               // CMA-ES population of the bots (0: the settings'); one generation is the least a tick runs
   double speed = 1.0;
   int rounds = 1;
   double roundSeconds = 5;
