@@ -80,6 +80,12 @@ void MatchServer::update(double now) {
   service(now);
   dropStalePeers(now);
   if (phase_ == net::Phase::Running) runTicks(now);
+  // After the end, keep sending the final state at the tick rate: on a lossy link the
+  // unreliable snapshots tell the result even while the reliable MatchOver is retried.
+  if (phase_ == net::Phase::Over && now < overUntil_ && now >= nextTickAt_) {
+    broadcastSnapshot();
+    nextTickAt_ = now + sim_.tickSeconds() / options_.gameSpeed;
+  }
   if (phase_ == net::Phase::Over && now >= overUntil_) {
     phase_ = net::Phase::Lobby;
     sim_.rematch();
@@ -465,7 +471,8 @@ void MatchServer::broadcastLobby() {
 
 void MatchServer::broadcastSnapshot() {
   net::Snapshot s;
-  s.match = static_cast<uint16_t>(results_.size() & 0xffff);
+  // The match being played, or (after its end) the one just finished.
+  s.match = static_cast<uint16_t>((results_.size() - (phase_ == net::Phase::Over ? 1 : 0)) & 0xffff);
   s.tick = sim_.tickCount();
   s.phase = phase_;
   s.status = sim_.status();

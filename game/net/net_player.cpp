@@ -105,8 +105,9 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
   if (status_ == Status::Refused) return;
   const auto reason = static_cast<net::Reason>(std::min<uint32_t>(reasonData, static_cast<uint32_t>(net::Reason::Count)));
   const bool serverSaidWhy = reasonData != 0;
-  // Not in yet (no answer, or the handshake was lost on a bad link): try again for a while.
-  if (!serverSaidWhy && !welcome_ && now < connectUntil_) {
+  // Not in yet (no answer, or the handshake took too long on a bad link): try again for a while.
+  const bool retryable = !serverSaidWhy || reason == net::Reason::HandshakeTimeout;
+  if (retryable && !welcome_ && now < connectUntil_) {
     reconnectAt_ = now + 0.5;
     return;
   }
@@ -228,7 +229,9 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
     if (l->phase == net::Phase::Running) {
       if (status_ == Status::Lobby) over_.reset();
       status_ = Status::Playing;
-    } else {
+    } else if (!(snapshot_ && snapshot_->phase == net::Phase::Running && !over_)) {
+      // (A lobby message that left before the start, overtaken by the snapshots of the
+      // running match, changes nothing: the snapshots' phase is newer.)
       status_ = Status::Lobby;
       planning_ = false;
       if (l->phase == net::Phase::Lobby && !l->ready[slot()] && (options_.autoReady || ready_))
@@ -237,9 +240,10 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
   } else if (auto* s = std::get_if<net::Snapshot>(&m)) {
     onSnapshot(*s, now);
   } else if (auto* o = std::get_if<net::MatchOver>(&m)) {
+    if (!over_ || over_->text.empty()) log_(o->text);
     over_ = *o;
+    overMatch_ = snapshot_ ? snapshot_->match : 0;
     planning_ = false;
-    log_(o->text);
   }
 }
 
@@ -305,6 +309,18 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
     }
   }
   snapshot_ = s;
+  // The phase also rides on every snapshot, so a lost reliable message (the start, the
+  // end) costs a tick, not a retransmission timeout.
+  if (slot() >= 0 && over_ && s.match != overMatch_ && s.phase == net::Phase::Running) over_.reset();  // a new match
+  if (slot() >= 0 && !(over_ && s.match == overMatch_)) {
+    if (s.phase == net::Phase::Running && status_ == Status::Lobby) status_ = Status::Playing;
+    if (s.phase == net::Phase::Over && !over_) {
+      over_ = net::MatchOver{s.status, false, ""};  // the full text follows reliably
+      overMatch_ = s.match;
+      planning_ = false;
+      if (status_ == Status::Playing) status_ = Status::Lobby;
+    }
+  }
 }
 
 void NetPlayer::predictTo(uint32_t tick) {
@@ -342,9 +358,14 @@ void NetPlayer::planNextTick(double now) {
     minSlack_ = INT32_MAX;
     // In the countdown (tick 0) start from the first tick; joining late, ahead of the server.
     nextTick_ = k == 0 ? 0 : k + lead_;
+    // Never plan a tick twice: the server keeps the first action it got for a tick.
+    if (!sent_.empty() && sentMatch_ == snapshot_->match) nextTick_ = std::max(nextTick_, sent_.rbegin()->first + 1);
     leadSettledAfter_ = nextTick_;
     controller_->forgetPlan();
-    if (options_.recordActions) sentLog_.emplace_back();
+    if (options_.recordActions && (sentLog_.empty() || loggedMatch_ != snapshot_->match)) {
+      sentLog_.emplace_back();  // one log per match, also across a reconnect
+      loggedMatch_ = snapshot_->match;
+    }
   }
   if (nextTick_ < k) {  // fell behind the server: those ticks were held; plan afresh ahead
     stats_.skippedTicks += k + lead_ - nextTick_;
@@ -375,6 +396,7 @@ void NetPlayer::planNextTick(double now) {
   std::vector<double> quantized(action.begin(), action.end());
   for (double& a : quantized) a = std::round(a / net::kAngleStep) * net::kAngleStep;
   sent_[t] = quantized;
+  sentMatch_ = snapshot_->match;
   if (options_.recordActions && !sentLog_.empty()) sentLog_.back()[t] = quantized;
   sentAt_[t] = now;
   stats_.planSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

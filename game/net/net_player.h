@@ -119,6 +119,9 @@ class NetPlayer {
   net::LobbyStatus lobby_;
   std::optional<net::Snapshot> snapshot_;
   std::optional<net::MatchOver> over_;
+  uint16_t overMatch_ = 0;             // the match over_ is about
+  uint16_t sentMatch_ = 0;             // the match sent_ is about
+  uint16_t loggedMatch_ = 0;           // the match sentLog_.back() is about
   net::Reason refusal_ = net::Reason::None;
   std::string refusalText_;
   bool ready_ = false;
