@@ -10,15 +10,14 @@
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
 #include "net/enet_host.h"
+#include "net_test_support.h"
 
 using namespace sparring;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-const auto kStart = Clock::now();
-double now() { return std::chrono::duration<double>(Clock::now() - kStart).count(); }
-const LogSink kQuiet = [](const std::string&) {};
+using test::kQuiet;
+using test::now;
 
 struct Setup {
   SceneDef scene = loadScene(assetPath("scenes/ring.json"));

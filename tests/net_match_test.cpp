@@ -8,15 +8,14 @@
 #include "controllers/boxer_settings.h"
 #include "game/net/net_match_runner.h"
 #include "net/enet_host.h"
+#include "net_test_support.h"
 
 using namespace sparring;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-const auto kStart = Clock::now();
-double now() { return std::chrono::duration<double>(Clock::now() - kStart).count(); }
-const LogSink kQuiet = [](const std::string&) {};
+using test::kQuiet;
+using test::now;
 
 // Small budgets and half speed, so that the bots keep up even in a sanitizer build.
 NetMatchSetup shortMatch(const std::string& link) {
