@@ -120,7 +120,8 @@ RolloutResult BoxerController::rollout(World& w, const WorldState& now, const Op
       if (command_.type != CommandType::Punch || r.hit) continue;
       for (const Contact& contact : w.contacts()) {
         auto h = hits_->classify(w, contact);
-        if (!h || h->attacker != self_ || h->handBone != handBone) continue;
+        if (!h || h->attacker != self_ || h->handBone != handBone || h->defenderBone != command_.targetBone) continue;
+        if ((h->position - commandTarget(w, hand)).norm() > settings_.punchRadius) continue;
         r.bestMomentum = std::max(r.bestMomentum, h->momentum);
         if (h->momentum >= settings_.punchMargin * settings_.damage.minMomentum) r.hit = true;
       }

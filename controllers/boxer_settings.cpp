@@ -63,7 +63,7 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   doc.requireFormat("sparring-controller");
   doc.allowOnlyKeys({"format", "version", "description", "horizon_s", "tick_hz", "optimizer", "population",
                      "sigma_deg", "eigen_gap", "seeding", "budget", "opponent_plan_s", "planning_model", "costs",
-                     "guard_offset", "hands", "match_rules", "seed", "punch_margin", "keep_distribution"});
+                     "guard_offset", "hands", "match_rules", "seed", "punch_margin", "punch_radius_m", "keep_distribution"});
   ControllerSettings s = defaultControllerSettings(character);
   s.horizon = doc.positiveNumber("horizon_s", s.horizon);
   if (s.horizon < 0.1 || s.horizon > 5) doc["horizon_s"].fail("must be between 0.1 and 5 seconds");
@@ -130,6 +130,8 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   s.keepDistribution = doc.boolean("keep_distribution", s.keepDistribution);
   s.punchMargin = doc.positiveNumber("punch_margin", s.punchMargin);
   if (s.punchMargin < 1 || s.punchMargin > 5) doc["punch_margin"].fail("must be between 1 and 5");
+  s.punchRadius = doc.positiveNumber("punch_radius_m", s.punchRadius);
+  if (s.punchRadius < 0.02 || s.punchRadius > 0.5) doc["punch_radius_m"].fail("must be between 0.02 and 0.5 m");
   if (auto g = doc.optional("guard_offset")) s.guardOffset = g->vec3();
   if (auto h = doc.optional("hands")) {
     auto e = h->elements();

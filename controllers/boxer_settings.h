@@ -35,8 +35,8 @@ struct ControllerSettings {
   // shifted plan), with sigma kept within [sigma / 4, sigma]; false: restart each tick.
   bool keepDistribution = false;
   double eigenGapMultiplier = 10;      // CMA-ES lazy decomposition (see optimizer.h)
-  double seedPreviousFraction = 0.3;   // of the first generation, around the shifted previous best
-  double seedReadyFraction = 0.1;      // around the ready stance
+  double seedPreviousFraction = 0.07;  // of the first generation, around the shifted previous best (at least 1: exactly it)
+  double seedReadyFraction = 0;        // around the ready stance (more seeded copies cost CMA-ES samples: see #4)
   double seedNoise = 0.05;             // rad, spread of the seeded candidates
   int evaluationsPerTick = 60;         // budget (0: no limit, the deadline decides)
   double deadlineSeconds = 0;          // wall-clock budget per tick (0: none)
@@ -44,6 +44,9 @@ struct ControllerSettings {
   // Planning counts a punch as landed at punchMargin x the damage threshold, so that
   // small differences between plan and execution still leave it above the threshold.
   double punchMargin = 1.3;
+  // A punch command is a point on a bone of the opponent: planning counts it as landed
+  // only on that bone and within this distance of the point.
+  double punchRadius = 0.1;            // m
   PlanningModel planning;
   CostWeights costs;
   Eigen::Vector3d guardOffset{0.17, 0.08, -0.05};  // from the head, character frame; y mirrored per hand

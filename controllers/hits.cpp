@@ -37,6 +37,7 @@ std::optional<Hit> HitClassifier::classify(const World& world, const Contact& c)
   h.attacker = hand.character;
   h.defender = target.character;
   h.handBone = hand.bone;
+  h.defenderBone = target.bone;
   h.region = boneRole_[target.character][target.bone] == kHead ? HitRegion::Head : HitRegion::Torso;
   h.momentum = world.character(hand.character).bones[hand.bone].mass * c.approachSpeed;
   h.position = c.position;

@@ -24,6 +24,7 @@ struct DamageRule {
 struct Hit {
   int attacker = -1, defender = -1;
   int handBone = -1;
+  int defenderBone = -1;             // the bone of the defender that was struck
   HitRegion region = HitRegion::Torso;
   double momentum = 0;
   Eigen::Vector3d position{0, 0, 0};

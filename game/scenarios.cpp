@@ -121,32 +121,61 @@ ScenarioResult runReach(const ScenarioConfig& c) {
   return t.finish();
 }
 
+// A point on the front of blue's head (a sphere) or torso (a capsule along z), in that
+// bone's frame, as a drag onto the opponent gives it. A character faces +x in its own
+// frame, so the front (the side facing red) is +x in the bone frame.
+Eigen::Vector3d frontSurfacePoint(const BoneDef& bone, double u1, double u2) {
+  const double azimuth = (u1 - 0.5) * 1.6;  // +-46 degrees around the front
+  if (bone.shape.type == ShapeType::Sphere) {
+    const double elevation = (u2 - 0.5) * 1.0;  // +-29 degrees
+    return bone.shape.radius * Eigen::Vector3d(std::cos(azimuth) * std::cos(elevation), std::sin(azimuth) * std::cos(elevation),
+                                               std::sin(elevation));
+  }
+  const double z = (u2 - 0.5) * bone.shape.length * 0.8;
+  return Eigen::Vector3d(bone.shape.radius * std::cos(azimuth), bone.shape.radius * std::sin(azimuth), z);
+}
+
 ScenarioResult runPunch(const ScenarioConfig& c) {
   SoloTrials t(c, "punch");
-  const CharacterDef& blue = t.match.world().character(1);
-  std::vector<double> momentum;
-  int head = 0;
+  const World& world = t.match.world();
+  const CharacterDef& blue = world.character(1);
+  const double radius = effective(c).punchRadius;
+  const double threshold = effective(c).damage.minMomentum;
+  std::vector<double> momentum, miss;
+  int head = 0, elsewhere = 0;
   for (int trial = 0; trial < c.trials; ++trial) {
     const int hand = trial % 2;
     const bool toHead = t.uniform(t.rng) < 0.5;
     head += toHead;
+    const int bone = blue.boneIndex(toHead ? "head" : "torso");
+    const double u1 = t.uniform(t.rng), u2 = t.uniform(t.rng);
+    const Eigen::Vector3d offset = frontSurfacePoint(blue.bones[bone], u1, u2);
     t.begin();
-    t.match.setCommand(0, BoxerCommand::punch(hand, blue.boneIndex(toHead ? "head" : "torso")));
-    const int bone = handBone(t.match.world(), 0, hand);
-    bool landed = false;
+    t.match.setCommand(0, BoxerCommand::punch(hand, bone, offset));
+    const int handB = handBone(world, 0, hand);
+    bool landed = false, strayed = false;
     for (int tick = 0; tick < 45 && !landed; ++tick) {
       for (const Hit& h : t.tick()) {
-        if (h.attacker == 0 && h.handBone == bone && !landed) {
+        if (h.attacker != 0 || h.handBone != handB || h.momentum < threshold || landed) continue;
+        const Eigen::Vector3d point = world.bonePosition(1, bone) + world.boneRotation(1, bone) * offset;
+        const double distance = (h.position - point).norm();
+        if (h.defenderBone == bone && distance <= radius) {
           landed = true;
           momentum.push_back(h.momentum);
+          miss.push_back(distance);
+        } else {
+          strayed = true;
         }
       }
     }
     if (landed) t.succeed();
+    elsewhere += strayed && !landed;
     ++t.result.trials;
   }
   t.result.extra["head_targets"] = head;
   t.result.extra["median_hit_momentum"] = median(momentum);
+  t.result.extra["median_distance_to_point_m"] = median(miss);
+  t.result.extra["damaging_hits_elsewhere_only"] = elsewhere;
   return t.finish();
 }
 
