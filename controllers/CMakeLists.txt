@@ -10,6 +10,17 @@ add_library(sparring_controllers STATIC
   rollout_pool.cpp
   boxer_settings.cpp
   boxer_controller.cpp
+  learning/mlp.cpp
+  learning/adam.cpp
+  learning/gaussian_policy.cpp
+  learning/pendulum_env.cpp
+  learning/quadratic_env.cpp
+  learning/env_registry.cpp
+  learning/vector_env.cpp
+  learning/gae.cpp
+  learning/losses.cpp
+  learning/trainer.cpp
+  learning/policy_file.cpp
 )
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

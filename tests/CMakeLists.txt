@@ -11,6 +11,7 @@ add_executable(sparring-tests
   net_protocol_test.cpp
   net_match_test.cpp
   net_hostile_test.cpp
+  learning_test.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -18,6 +19,11 @@ target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CU
 # beside them cannot make their bots miss ticks.
 catch_discover_tests(sparring-tests TEST_SPEC "~[net]")
 catch_discover_tests(sparring-tests TEST_SPEC "[net]" PROPERTIES RUN_SERIAL TRUE)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME lab_trains_resumes_rolls_out_and_plots
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lab_cli_test.py $<TARGET_FILE:sparring-lab>)
+set_tests_properties(lab_trains_resumes_rolls_out_and_plots PROPERTIES TIMEOUT 600)
 
 if(SPARRING_CLIENT)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -1,0 +1,145 @@
+#include "controllers/learning/mlp.h"
+
+#include <Eigen/QR>
+#include <cmath>
+#include <stdexcept>
+
+namespace sparring {
+
+namespace {
+
+template <class M>
+void activate(Activation f, M& z) {
+  switch (f) {
+    case Activation::Linear: break;
+    case Activation::Tanh: z = z.array().tanh(); break;
+    case Activation::Relu: z = z.array().max(0.0); break;
+    case Activation::LeakyRelu: z = (z.array() > 0).select(z.array(), kLeakySlope * z.array()); break;
+    case Activation::Swish: z = z.array() / (1.0 + (-z.array()).exp()); break;
+  }
+}
+
+// d = d * f'(z), with y = f(z) given for the activations whose derivative uses it.
+void multiplyDerivative(Activation f, const Eigen::MatrixXd& z, const Eigen::MatrixXd& y, Eigen::MatrixXd& d) {
+  switch (f) {
+    case Activation::Linear: break;
+    case Activation::Tanh: d.array() *= 1.0 - y.array().square(); break;
+    case Activation::Relu: d.array() *= (z.array() > 0).cast<double>(); break;
+    case Activation::LeakyRelu: d.array() *= (z.array() > 0).select(Eigen::ArrayXXd::Ones(z.rows(), z.cols()), kLeakySlope); break;
+    case Activation::Swish: {
+      const Eigen::ArrayXXd s = 1.0 / (1.0 + (-z.array()).exp());
+      d.array() *= s + z.array() * s * (1.0 - s);
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+const char* activationName(Activation a) {
+  switch (a) {
+    case Activation::Linear: return "linear";
+    case Activation::Tanh: return "tanh";
+    case Activation::Relu: return "relu";
+    case Activation::LeakyRelu: return "leaky_relu";
+    case Activation::Swish: return "swish";
+  }
+  return "?";
+}
+
+bool parseActivation(const std::string& name, Activation& out) {
+  for (Activation a : {Activation::Linear, Activation::Tanh, Activation::Relu, Activation::LeakyRelu, Activation::Swish})
+    if (name == activationName(a)) return out = a, true;
+  return false;
+}
+
+Mlp::Mlp(std::vector<int> widths, Activation hidden, Activation output)
+    : widths_(std::move(widths)), hidden_(hidden), output_(output) {
+  if (widths_.size() < 2) throw std::invalid_argument("an MLP needs at least an input and an output width");
+  long total = 0;
+  for (size_t l = 0; l + 1 < widths_.size(); ++l) {
+    if (widths_[l] < 1 || widths_[l + 1] < 1) throw std::invalid_argument("MLP widths must be positive");
+    offsets_.push_back(total);
+    total += long(widths_[l + 1]) * (widths_[l] + 1);
+  }
+  params_ = Eigen::VectorXd::Zero(total);
+}
+
+void Mlp::initOrthogonal(std::mt19937_64& rng, double hiddenGain, double outputGain) {
+  std::normal_distribution<double> normal(0, 1);
+  for (int l = 0; l < layers(); ++l) {
+    const int out = widths_[l + 1], in = widths_[l];
+    // Q of a Gaussian matrix: orthonormal rows or columns, whichever is fewer.
+    const int big = std::max(out, in), small = std::min(out, in);
+    Eigen::MatrixXd g(big, small);
+    for (int j = 0; j < small; ++j)
+      for (int i = 0; i < big; ++i) g(i, j) = normal(rng);
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(g);
+    Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(big, small);
+    // Sign fix so the result is uniformly distributed over orthogonal matrices.
+    const Eigen::VectorXd d = qr.matrixQR().diagonal();
+    for (int j = 0; j < small; ++j)
+      if (d[j] < 0) q.col(j) = -q.col(j);
+    Eigen::Map<Eigen::MatrixXd> w(params_.data() + weightOffset(l), out, in);
+    w = out >= in ? q : Eigen::MatrixXd(q.transpose());
+    w *= l + 1 == layers() ? outputGain : hiddenGain;
+    params_.segment(biasOffset(l), out).setZero();
+  }
+}
+
+const Eigen::MatrixXd& Mlp::forward(const Eigen::MatrixXd& x) {
+  if (x.rows() != inputs()) throw std::invalid_argument("MLP input has the wrong size");
+  z_.resize(layers());
+  a_.resize(layers() + 1);
+  a_[0] = x;
+  for (int l = 0; l < layers(); ++l) {
+    const int out = widths_[l + 1], in = widths_[l];
+    Eigen::Map<const Eigen::MatrixXd> w(params_.data() + weightOffset(l), out, in);
+    Eigen::Map<const Eigen::VectorXd> b(params_.data() + biasOffset(l), out);
+    z_[l].noalias() = w * a_[l];
+    z_[l].colwise() += b;
+    a_[l + 1] = z_[l];
+    activate(activationOf(l), a_[l + 1]);
+  }
+  return a_.back();
+}
+
+void Mlp::backward(const Eigen::MatrixXd& dOutput, Eigen::VectorXd& grad, Eigen::MatrixXd* dInput) {
+  if (a_.empty() || dOutput.rows() != outputs() || dOutput.cols() != a_[0].cols())
+    throw std::logic_error("MLP backward without a matching forward");
+  if (grad.size() != params_.size()) grad = Eigen::VectorXd::Zero(params_.size());
+  Eigen::MatrixXd delta = dOutput;
+  for (int l = layers() - 1; l >= 0; --l) {
+    multiplyDerivative(activationOf(l), z_[l], a_[l + 1], delta);
+    const int out = widths_[l + 1], in = widths_[l];
+    Eigen::Map<Eigen::MatrixXd> gw(grad.data() + weightOffset(l), out, in);
+    gw.noalias() += delta * a_[l].transpose();
+    grad.segment(biasOffset(l), out) += delta.rowwise().sum();
+    if (l > 0 || dInput) {
+      Eigen::Map<const Eigen::MatrixXd> w(params_.data() + weightOffset(l), out, in);
+      Eigen::MatrixXd below = w.transpose() * delta;
+      delta.swap(below);
+    }
+  }
+  if (dInput) *dInput = delta;
+}
+
+void Mlp::infer(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const {
+  thread_local Eigen::VectorXd bufferA, bufferB;
+  const Eigen::VectorXd* in = nullptr;
+  bufferA = x;  // the input may alias y
+  in = &bufferA;
+  for (int l = 0; l < layers(); ++l) {
+    const int out = widths_[l + 1], width = widths_[l];
+    Eigen::Map<const Eigen::MatrixXd> w(params_.data() + weightOffset(l), out, width);
+    Eigen::Map<const Eigen::VectorXd> b(params_.data() + biasOffset(l), out);
+    bufferB.resize(out);
+    bufferB.noalias() = w * *in;
+    bufferB += b;
+    activate(activationOf(l), bufferB);
+    bufferA.swap(bufferB);
+  }
+  y = bufferA;
+}
+
+}  // namespace sparring

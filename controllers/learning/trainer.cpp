@@ -1,0 +1,388 @@
+#include "controllers/learning/trainer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "controllers/learning/gae.h"
+#include "controllers/learning/losses.h"
+
+namespace sparring {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+Eigen::MatrixXd columns(const Eigen::MatrixXd& m, const std::vector<int>& idx) {
+  Eigen::MatrixXd out(m.rows(), idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) out.col(k) = m.col(idx[k]);
+  return out;
+}
+Eigen::VectorXd entries(const Eigen::VectorXd& v, const std::vector<int>& idx) {
+  Eigen::VectorXd out(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) out[k] = v[idx[k]];
+  return out;
+}
+}  // namespace
+
+const char* algorithmName(Algorithm a) {
+  switch (a) {
+    case Algorithm::Ppo: return "ppo";
+    case Algorithm::PpoCma: return "ppo-cma";
+    case Algorithm::PpoCmaMirror: return "ppo-cma-m";
+  }
+  return "?";
+}
+
+bool parseAlgorithm(const std::string& name, Algorithm& out) {
+  for (Algorithm a : {Algorithm::Ppo, Algorithm::PpoCma, Algorithm::PpoCmaMirror})
+    if (name == algorithmName(a)) return out = a, true;
+  return false;
+}
+
+TrainerConfig TrainerConfig::defaults(Algorithm a) {
+  TrainerConfig c;
+  c.algorithm = a;
+  if (a == Algorithm::Ppo) return c;  // CleanRL's ppo_continuous_action
+  // PPO-CMA (paper and code): 2 x 128 leaky ReLU, separate squashed mean and
+  // log-variance networks, N = 4000, Adam 5e-4, minibatch 512, no gradient clipping.
+  c.iterationSteps = 4000;
+  c.learningRate = 5e-4;
+  c.annealLearningRate = false;
+  c.maxGradNorm = 0;
+  c.normalizeRewards = false;
+  c.policy.hidden = {128, 128};
+  c.policy.activation = Activation::LeakyRelu;
+  c.policy.std = StdMode::Network;
+  c.policy.softClip = true;
+  c.valueHidden = {128, 128};
+  return c;
+}
+
+Trainer::Trainer(const TrainerConfig& config, const VectorEnv::Factory& make)
+    : config_(config), envs_(make, config.envs, config.threads), rng_(config.seed) {
+  if (config.iterationSteps < config.envs) throw std::invalid_argument("iteration steps must be at least the env count");
+  if (config.minibatch < 1 || config.cmaMinibatch < 1 || config.epochs < 1 || config.history < 1)
+    throw std::invalid_argument("minibatch, epochs and history must be positive");
+  const EnvSpec& spec = envs_.spec();
+  std::mt19937_64 init(mixSeed(config.seed, 0x1417));
+  policy_ = GaussianPolicy(spec.observations, spec.low, spec.high, config.policy, init);
+  std::vector<int> widths{spec.observations};
+  widths.insert(widths.end(), config.valueHidden.begin(), config.valueHidden.end());
+  widths.push_back(1);
+  value_ = Mlp(widths, config.policy.activation);
+  value_.initOrthogonal(init, config.policy.activation == Activation::Tanh ? 1.0 : std::sqrt(2.0), 1.0);
+  obsNorm_ = RunningNormalizer(spec.observations);
+  returnNorm_ = RunningNormalizer(1);
+  AdamOptions o;
+  o.learningRate = config.learningRate;
+  meanAdam_ = Adam(policy_.meanParameters().size(), o);
+  stdAdam_ = Adam(policy_.stdParameters().size(), o);
+  valueAdam_ = Adam(value_.parameterCount(), o);
+}
+
+void Trainer::normalized(const Eigen::MatrixXd& raw, Eigen::MatrixXd& out) const {
+  if (config_.normalizeObservations) obsNorm_.normalize(raw, out);
+  else out = raw;
+}
+
+std::vector<int> Trainer::minibatchIndices(int population, int size) {
+  std::vector<int> idx(population);
+  std::iota(idx.begin(), idx.end(), 0);
+  std::shuffle(idx.begin(), idx.end(), rng_);
+  idx.resize(std::min(population, size));
+  return idx;
+}
+
+void Trainer::collect() {
+  const int envs = envs_.count();
+  const int perEnv = (config_.iterationSteps + envs - 1) / envs;
+  const int n = perEnv * envs;
+  const EnvSpec& spec = envs_.spec();
+  Batch& b = batch_;
+  b.obs.resize(spec.observations, n);
+  b.nextObs.resize(spec.observations, n);
+  b.actions.resize(spec.actions, n);
+  b.mean.resize(spec.actions, n);
+  b.logStd.resize(spec.actions, n);
+  b.logProb.resize(n);
+  b.rewards.resize(n);
+  b.ends.assign(n, 0);
+  b.terminated.assign(n, 0);
+  if (!envsReady_) {
+    // Fresh episodes at the start of a run (or of a resumed one), seeded by the iteration.
+    envs_.reset(mixSeed(config_.seed, 0xE5, iteration_));
+    discountedReturn_.assign(envs, 0.0);
+    envsReady_ = true;
+  }
+  Eigen::MatrixXd x, mean, logStd, next;
+  for (int t = 0; t < perEnv; ++t) {
+    const Eigen::MatrixXd& raw = envs_.observations();
+    if (config_.normalizeObservations) obsNorm_.update(raw);
+    normalized(raw, x);
+    policy_.forward(x, mean, logStd);
+    Eigen::MatrixXd action(spec.actions, envs);
+    for (int i = 0; i < envs; ++i)
+      for (int d = 0; d < spec.actions; ++d) action(d, i) = mean(d, i) + std::exp(logStd(d, i)) * normal_(rng_);
+    const Eigen::RowVectorXd logp = GaussianLogProb::value(action, mean, logStd);
+    const int first = t * envs;
+    b.obs.middleCols(first, envs) = x;
+    b.actions.middleCols(first, envs) = action;
+    b.mean.middleCols(first, envs) = mean;
+    b.logStd.middleCols(first, envs) = logStd;
+    b.logProb.segment(first, envs) = logp.transpose();
+    envs_.step(action);
+    // The state after the step: the final observation where an episode ended.
+    Eigen::MatrixXd after = envs_.observations();
+    for (int i = 0; i < envs; ++i) {
+      const StepResult& r = envs_.results()[i];
+      if (r.done()) after.col(i) = envs_.finalObservations().col(i);
+      double reward = r.reward;
+      if (config_.normalizeRewards) {
+        discountedReturn_[i] = discountedReturn_[i] * config_.gamma + reward;
+        returnNorm_.update(Eigen::MatrixXd::Constant(1, 1, discountedReturn_[i]));
+        reward /= std::sqrt(returnNorm_.variance()[0] + 1e-8);
+        if (r.done()) discountedReturn_[i] = 0;
+      }
+      b.rewards[first + i] = reward;
+      b.ends[first + i] = r.done();
+      b.terminated[first + i] = r.terminated;
+    }
+    normalized(after, next);
+    b.nextObs.middleCols(first, envs) = next;
+  }
+  steps_ += n;
+}
+
+void Trainer::estimateAdvantages() {
+  Batch& b = batch_;
+  const int n = static_cast<int>(b.obs.cols()), envs = envs_.count(), perEnv = n / envs;
+  b.values = value_.forward(b.obs).row(0).transpose();
+  const Eigen::VectorXd nextValues = value_.forward(b.nextObs).row(0).transpose();
+  std::vector<double> r(perEnv), v(perEnv), nv(perEnv), adv;
+  std::vector<char> ends(perEnv);
+  b.advantages.assign(n, 0);
+  b.returns.assign(n, 0);
+  for (int i = 0; i < envs; ++i) {
+    for (int t = 0; t < perEnv; ++t) {
+      const int j = t * envs + i;
+      r[t] = b.rewards[j];
+      v[t] = b.values[j];
+      nv[t] = b.terminated[j] ? 0.0 : nextValues[j];
+      ends[t] = b.ends[j];
+    }
+    generalizedAdvantages(r, v, nv, ends, config_.gamma, config_.lambda, adv);
+    for (int t = 0; t < perEnv; ++t) {
+      const int j = t * envs + i;
+      b.advantages[j] = adv[t];
+      b.returns[j] = adv[t] + v[t];
+    }
+  }
+}
+
+double Trainer::trainCritic(int steps, int minibatch) {
+  const int n = static_cast<int>(batch_.obs.cols());
+  Eigen::VectorXd targets = Eigen::Map<const Eigen::VectorXd>(batch_.returns.data(), n);
+  Eigen::VectorXd grad(value_.parameterCount());
+  double loss = 0;
+  for (int s = 0; s < steps; ++s) {
+    const auto idx = minibatchIndices(n, minibatch);
+    const Eigen::MatrixXd v = value_.forward(columns(batch_.obs, idx));
+    Eigen::RowVectorXd dV;
+    loss = squaredErrorLoss(v.row(0), entries(targets, idx).transpose(), dV);
+    grad.setZero();
+    value_.backward(dV, grad);
+    clipGradientNorm({&grad}, config_.maxGradNorm);
+    valueAdam_.step(value_.parameters(), grad);
+  }
+  return loss;
+}
+
+double Trainer::updatePpo() {
+  const Batch& b = batch_;
+  const int n = static_cast<int>(b.obs.cols());
+  Eigen::VectorXd gMean(policy_.meanParameters().size()), gStd(policy_.stdParameters().size()), gValue(value_.parameterCount());
+  Eigen::MatrixXd mean, logStd, dMeanLp, dStdLp;
+  double valueLoss = 0;
+  for (int epoch = 0; epoch < config_.epochs; ++epoch) {
+    std::vector<int> order = minibatchIndices(n, n);
+    for (int start = 0; start < n; start += config_.minibatch) {
+      const std::vector<int> idx(order.begin() + start, order.begin() + std::min(n, start + config_.minibatch));
+      const double m = static_cast<double>(idx.size());
+      const Eigen::MatrixXd x = columns(b.obs, idx), a = columns(b.actions, idx);
+      Eigen::VectorXd adv(idx.size());
+      for (size_t k = 0; k < idx.size(); ++k) adv[k] = b.advantages[idx[k]];
+      if (idx.size() > 1) {
+        const double mu = adv.mean(), sd = std::sqrt((adv.array() - mu).square().sum() / (m - 1));
+        adv = (adv.array() - mu) / (sd + 1e-8);
+      }
+      policy_.forward(x, mean, logStd);
+      const Eigen::RowVectorXd logp = GaussianLogProb::value(a, mean, logStd);
+      GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);
+      Eigen::RowVectorXd oldLogp(idx.size()), dLogp, dV;
+      for (size_t k = 0; k < idx.size(); ++k) oldLogp[k] = b.logProb[idx[k]];
+      clippedSurrogateLoss(logp, oldLogp, adv.transpose(), config_.clip, dLogp);
+      gMean.setZero();
+      gStd.setZero();
+      gValue.setZero();
+      policy_.backwardMean(dMeanLp.array().rowwise() * dLogp.array(), gMean);
+      Eigen::MatrixXd dStd = dStdLp.array().rowwise() * dLogp.array();
+      dStd.array() -= config_.entropyCoef / m;  // - c_e * mean entropy; d entropy / d logStd = 1
+      policy_.backwardStd(dStd, gStd);
+      const Eigen::MatrixXd v = value_.forward(x);
+      Eigen::RowVectorXd ret(idx.size());
+      for (size_t k = 0; k < idx.size(); ++k) ret[k] = b.returns[idx[k]];
+      valueLoss = squaredErrorLoss(v.row(0), ret, dV);
+      value_.backward(config_.valueCoef * dV, gValue);
+      clipGradientNorm({&gMean, &gStd, &gValue}, config_.maxGradNorm);
+      meanAdam_.step(policy_.meanParameters(), gMean);
+      stdAdam_.step(policy_.stdParameters(), gStd);
+      valueAdam_.step(value_.parameters(), gValue);
+    }
+  }
+  return valueLoss;
+}
+
+Trainer::WeightedSamples Trainer::positiveSamples() const {
+  const Batch& b = batch_;
+  const int n = static_cast<int>(b.obs.cols());
+  const bool mirror = config_.algorithm == Algorithm::PpoCmaMirror;
+  std::vector<int> keep;
+  std::vector<double> w;
+  std::vector<char> mirrored;
+  for (int j = 0; j < n; ++j) {
+    const double a = b.advantages[j];
+    if (a > 0) {
+      keep.push_back(j), w.push_back(a), mirrored.push_back(0);
+    } else if (mirror && a < 0) {
+      // Mirrored around the old mean, weighted by |A| and a Gaussian kernel of the
+      // action's distance from the mean (far actions say little about the opposite side).
+      const Eigen::ArrayXd z = (b.actions.col(j) - b.mean.col(j)).array() * (-b.logStd.col(j).array()).exp();
+      keep.push_back(j), w.push_back(-a * std::exp(-0.5 * z.square().sum())), mirrored.push_back(1);
+    }
+  }
+  WeightedSamples s;
+  s.obs.resize(b.obs.rows(), keep.size());
+  s.actions.resize(b.actions.rows(), keep.size());
+  s.weights.resize(keep.size());
+  for (size_t k = 0; k < keep.size(); ++k) {
+    const int j = keep[k];
+    s.obs.col(k) = b.obs.col(j);
+    s.actions.col(k) = mirrored[k] ? Eigen::VectorXd(2 * b.mean.col(j) - b.actions.col(j)) : Eigen::VectorXd(b.actions.col(j));
+    s.weights[k] = w[k];
+  }
+  return s;
+}
+
+double Trainer::updatePpoCma() {
+  // 1. The critic first, on this iteration's returns; then advantages with it.
+  const double valueLoss = trainCritic(config_.updateSteps, config_.cmaMinibatch);
+  estimateAdvantages();
+  // 2. Advantages divided by their standard deviation, not centred.
+  double sq = 0;
+  for (double a : batch_.advantages) sq += a * a;
+  const double sd = std::sqrt(sq / std::max<size_t>(1, batch_.advantages.size()));
+  for (double& a : batch_.advantages) a /= sd + 1e-8;
+  WeightedSamples current = positiveSamples();
+  history_.push_back(current);
+  while (static_cast<int>(history_.size()) > config_.history) history_.pop_front();
+  if (current.weights.size() == 0) return valueLoss;
+  // 3. The variance on the last H iterations, the mean held fixed.
+  WeightedSamples all;
+  long total = 0;
+  for (const auto& h : history_) total += h.weights.size();
+  all.obs.resize(current.obs.rows(), total);
+  all.actions.resize(current.actions.rows(), total);
+  all.weights.resize(total);
+  long at = 0;
+  for (const auto& h : history_) {
+    const long k = h.weights.size();
+    all.obs.middleCols(at, k) = h.obs;
+    all.actions.middleCols(at, k) = h.actions;
+    all.weights.segment(at, k) = h.weights;
+    at += k;
+  }
+  Eigen::MatrixXd mean, logStd, dMeanLp, dStdLp;
+  Eigen::VectorXd grad;
+  auto step = [&](const WeightedSamples& s, bool variance) {
+    const auto idx = minibatchIndices(static_cast<int>(s.weights.size()), config_.cmaMinibatch);
+    const Eigen::MatrixXd x = columns(s.obs, idx), a = columns(s.actions, idx);
+    const Eigen::RowVectorXd w = entries(s.weights, idx).transpose();
+    policy_.forward(x, mean, logStd);
+    GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);
+    Eigen::RowVectorXd dLogp;
+    weightedLikelihoodLoss(GaussianLogProb::value(a, mean, logStd), w, dLogp);
+    // Only one of the two networks learns from this step: the other is held fixed.
+    if (variance) {
+      grad = Eigen::VectorXd::Zero(policy_.stdParameters().size());
+      policy_.backwardStd((dStdLp.array().rowwise() * dLogp.array()).matrix(), grad);
+      clipGradientNorm({&grad}, config_.maxGradNorm);
+      stdAdam_.step(policy_.stdParameters(), grad);
+    } else {
+      grad = Eigen::VectorXd::Zero(policy_.meanParameters().size());
+      policy_.backwardMean((dMeanLp.array().rowwise() * dLogp.array()).matrix(), grad);
+      clipGradientNorm({&grad}, config_.maxGradNorm);
+      meanAdam_.step(policy_.meanParameters(), grad);
+    }
+  };
+  for (int s = 0; s < config_.updateSteps; ++s) step(all, true);
+  // 4. The mean on this iteration's samples, the new variance held fixed.
+  for (int s = 0; s < config_.updateSteps; ++s) step(current, false);
+  return valueLoss;
+}
+
+IterationReport Trainer::iterate() {
+  const auto t0 = Clock::now();
+  const double envBefore = envs_.stepSeconds();
+  rng_.seed(mixSeed(config_.seed, 0x5A, iteration_));
+  IterationReport rep;
+  double lr = config_.learningRate;
+  if (config_.annealLearningRate && config_.totalSteps > 0)
+    lr *= std::max(0.0, 1.0 - double(steps_) / double(config_.totalSteps));
+  meanAdam_.setLearningRate(lr);
+  stdAdam_.setLearningRate(lr);
+  valueAdam_.setLearningRate(lr);
+  collect();
+  estimateAdvantages();
+  rep.valueLoss = config_.algorithm == Algorithm::Ppo ? updatePpo() : updatePpoCma();
+  ++iteration_;
+  const auto episodes = envs_.takeFinishedEpisodes();
+  rep.iteration = iteration_;
+  rep.steps = steps_;
+  rep.episodes = static_cast<int>(episodes.size());
+  rep.meanReturn = std::numeric_limits<double>::quiet_NaN();
+  if (!episodes.empty()) {
+    double sum = 0, len = 0;
+    for (const auto& e : episodes) sum += e.reward, len += e.length;
+    rep.meanReturn = sum / episodes.size();
+    rep.meanLength = len / episodes.size();
+  }
+  rep.policyStd = batch_.logStd.array().exp().mean();
+  rep.learningRate = lr;
+  rep.seconds = secondsSince(t0);
+  rep.envSeconds = envs_.stepSeconds() - envBefore;
+  return rep;
+}
+
+double evaluatePolicy(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed) {
+  const EnvSpec& spec = env.spec();
+  Eigen::VectorXd obs(spec.observations), x(spec.observations), mean(spec.actions), logStd(spec.actions);
+  double total = 0;
+  for (int e = 0; e < episodes; ++e) {
+    env.reset(mixSeed(seed, 0xE7, e), obs);
+    for (;;) {
+      if (normalizer) normalizer->normalize(obs, x);
+      else x = obs;
+      policy.infer(x, mean, logStd);
+      const StepResult r = env.step(mean, obs);
+      total += r.reward;
+      if (r.done()) break;
+    }
+  }
+  return total / std::max(1, episodes);
+}
+
+}  // namespace sparring

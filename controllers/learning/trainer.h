@@ -1,0 +1,125 @@
+#pragma once
+// On-policy policy-gradient training: PPO and PPO-CMA in one codebase, so that each
+// PPO-CMA feature can be switched on and off (the seed paper's controlled comparison).
+//
+// One iteration: collect iterationSteps transitions from a VectorEnv with the current
+// stochastic policy; estimate advantages with GAE; update.
+//   PPO: clipped surrogate, value loss, per-minibatch advantage normalization,
+//        several epochs of minibatches, Adam, joint gradient-norm clip, learning-rate
+//        annealing (CleanRL's continuous-action PPO).
+//   PPO-CMA: train the critic first, then GAE with it; advantages divided by their
+//        standard deviation (not centred); negative advantages dropped (ppo-cma) or
+//        mirrored around the old mean (ppo-cma-m); the variance network is trained on
+//        the last H iterations' samples with the mean held fixed, then the mean
+//        network on this iteration's; an advantage-weighted likelihood, no clipping.
+#include <deque>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "controllers/learning/adam.h"
+#include "controllers/learning/gaussian_policy.h"
+#include "controllers/learning/running_norm.h"
+#include "controllers/learning/vector_env.h"
+
+namespace sparring {
+
+enum class Algorithm { Ppo, PpoCma, PpoCmaMirror };
+const char* algorithmName(Algorithm a);
+bool parseAlgorithm(const std::string& name, Algorithm& out);
+
+struct TrainerConfig {
+  Algorithm algorithm = Algorithm::Ppo;
+  uint64_t seed = 1;
+  long totalSteps = 1000000;      // for learning-rate annealing
+  int envs = 1, threads = 1;
+  int iterationSteps = 2048;      // N: transitions per iteration (all envs together)
+  double gamma = 0.99, lambda = 0.95;
+  double learningRate = 3e-4;
+  bool annealLearningRate = true;
+  double maxGradNorm = 0.5;       // <= 0: none
+  bool normalizeObservations = true, normalizeRewards = true;
+  PolicyConfig policy;
+  std::vector<int> valueHidden{64, 64};
+  // PPO
+  int epochs = 10, minibatch = 64;
+  double clip = 0.2, valueCoef = 0.5, entropyCoef = 0;
+  // PPO-CMA
+  int history = 9;                // H
+  int updateSteps = 100;          // Adam steps for the critic, the variance and the mean
+  int cmaMinibatch = 512;
+
+  // The published defaults of each algorithm (CleanRL's PPO; PPO-CMA's paper and code).
+  static TrainerConfig defaults(Algorithm a);
+};
+
+struct IterationReport {
+  long iteration = 0, steps = 0;
+  int episodes = 0;               // finished during the iteration
+  double meanReturn = 0;          // of those episodes (NaN if none)
+  double meanLength = 0;
+  double policyStd = 0;           // mean over the batch and the action dimensions
+  double valueLoss = 0;
+  double learningRate = 0;
+  double seconds = 0, envSeconds = 0;  // wall time of the iteration and of env stepping in it
+};
+
+class Trainer {
+ public:
+  Trainer(const TrainerConfig& config, const VectorEnv::Factory& make);
+
+  IterationReport iterate();
+  long steps() const { return steps_; }
+  long iteration() const { return iteration_; }
+  const TrainerConfig& config() const { return config_; }
+
+  GaussianPolicy& policy() { return policy_; }
+  Mlp& value() { return value_; }
+  RunningNormalizer& observationNormalizer() { return obsNorm_; }
+  RunningNormalizer& returnNormalizer() { return returnNorm_; }
+  Adam& meanAdam() { return meanAdam_; }
+  Adam& stdAdam() { return stdAdam_; }
+  Adam& valueAdam() { return valueAdam_; }
+  // Continue from a checkpoint's counters (its networks are loaded separately).
+  void resumeAt(long iteration, long steps) { iteration_ = iteration, steps_ = steps; }
+
+ private:
+  struct Batch {
+    Eigen::MatrixXd obs, nextObs, actions, mean, logStd;  // columns: t * envs + env
+    Eigen::VectorXd logProb, values, rewards;
+    std::vector<char> ends, terminated;
+    std::vector<double> advantages, returns;
+  };
+  struct WeightedSamples {
+    Eigen::MatrixXd obs, actions;
+    Eigen::VectorXd weights;
+  };
+
+  void collect();
+  void estimateAdvantages();
+  double updatePpo();
+  double updatePpoCma();
+  double trainCritic(int steps, int minibatch);
+  WeightedSamples positiveSamples() const;
+  std::vector<int> minibatchIndices(int population, int size);
+  void normalized(const Eigen::MatrixXd& raw, Eigen::MatrixXd& out) const;
+
+  TrainerConfig config_;
+  VectorEnv envs_;
+  GaussianPolicy policy_;
+  Mlp value_;
+  RunningNormalizer obsNorm_, returnNorm_;
+  Adam meanAdam_, stdAdam_, valueAdam_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0, 1};
+  Batch batch_;
+  std::vector<double> discountedReturn_;  // per env, for reward normalization
+  std::deque<WeightedSamples> history_;
+  long steps_ = 0, iteration_ = 0;
+  bool envsReady_ = false;
+};
+
+// Mean return of deterministic (mean-action) episodes of a policy.
+double evaluatePolicy(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed);
+
+}  // namespace sparring

@@ -1,0 +1,385 @@
+#include "game/apps/lab_tools.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "controllers/learning/policy_file.h"
+#include "controllers/learning/vector_env.h"
+#include "game/apps/lab_train.h"
+
+namespace sparring::lab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, sep))
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+// progress.csv column `name` of every row (NaN where empty).
+std::vector<double> csvColumn(const fs::path& file, const std::string& name, std::vector<double>* steps = nullptr) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::string line;
+  std::getline(in, line);
+  const auto header = split(line, ',');
+  const auto at = std::find(header.begin(), header.end(), name);
+  if (at == header.end()) throw std::runtime_error(file.string() + ": no column '" + name + "'");
+  const size_t col = at - header.begin();
+  std::vector<double> out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    std::string cell;
+    while (std::getline(row, cell, ',')) cells.push_back(cell);
+    out.push_back(col < cells.size() && !cells[col].empty() ? std::strtod(cells[col].c_str(), nullptr) : std::nan(""));
+    if (steps) steps->push_back(cells.size() > 1 ? std::strtod(cells[1].c_str(), nullptr) : std::nan(""));
+  }
+  return out;
+}
+
+// A run's score: the mean training return over the last 20 % of its iterations.
+double runScore(const fs::path& dir) {
+  std::vector<double> r = csvColumn(dir / "progress.csv", "mean_return");
+  r.erase(std::remove_if(r.begin(), r.end(), [](double x) { return !std::isfinite(x); }), r.end());
+  if (r.empty()) return std::nan("");
+  const size_t tail = std::max<size_t>(1, r.size() / 5);
+  double sum = 0;
+  for (size_t i = r.size() - tail; i < r.size(); ++i) sum += r[i];
+  return sum / tail;
+}
+
+struct GridParameter {
+  std::string name;
+  std::vector<std::string> values;
+};
+
+bool appliesTo(const std::string& parameter, const std::string& algo) {
+  if (parameter == "history" || parameter == "update-steps") return algo != "ppo";
+  if (parameter == "clip" || parameter == "epochs") return algo == "ppo";
+  return true;
+}
+
+void setParameter(TrainOptions& o, const std::string& name, const std::string& value) {
+  auto number = [&] {
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != value.size() || !(v > 0)) throw std::invalid_argument("--vary " + name + ": '" + value + "' is not a positive number");
+    return v;
+  };
+  if (name == "iteration-steps") o.iterationSteps = static_cast<int>(number());
+  else if (name == "history") o.history = static_cast<int>(number());
+  else if (name == "clip") o.clip = number();
+  else if (name == "lr") o.learningRate = number();
+  else if (name == "gamma") o.gamma = number();
+  else if (name == "lambda") o.lambda = number();
+  else if (name == "epochs") o.epochs = static_cast<int>(number());
+  else if (name == "minibatch") o.minibatch = static_cast<int>(number());
+  else if (name == "update-steps") o.updateSteps = static_cast<int>(number());
+  else if (name == "envs") o.envs = static_cast<int>(number());
+  else
+    throw std::invalid_argument("--vary: unknown parameter '" + name +
+                                "' (iteration-steps, history, clip, lr, gamma, lambda, epochs, minibatch, update-steps, envs)");
+}
+
+struct GridRun {
+  std::string env, config;  // config: "ppo-cma-m iteration-steps=2000 history=9"
+  TrainOptions options;
+  fs::path dir;
+  double score = std::nan("");
+};
+
+}  // namespace
+
+void addGridCommand(CLI::App& app, const std::string& assets) {
+  auto* cmd = app.add_subcommand("grid", "Configurations x seeds: normalized scores (1 = best observed per env), as the PPO-CMA paper's figure 3.8");
+  static TrainOptions base;
+  static std::string envList = "pendulum", algoList = "ppo,ppo-cma-m", out;
+  static std::vector<std::string> vary;
+  static int seeds = 3, jobs = 2;
+  addTrainOptions(*cmd, base);
+  cmd->remove_option(cmd->get_option("--env"));
+  cmd->remove_option(cmd->get_option("--algo"));
+  cmd->add_option("--env", envList, "Environments, comma separated")->capture_default_str();
+  cmd->add_option("--algo", algoList, "Algorithms, comma separated (ppo, ppo-cma, ppo-cma-m)")->capture_default_str();
+  cmd->add_option("--vary", vary, "NAME=V1,V2,...: a grid axis (iteration-steps, history, clip, lr, ...); repeatable");
+  cmd->add_option("--seeds", seeds, "Seeds per configuration (1..K)")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--jobs", jobs, "Runs in parallel")->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--out", out, "Grid directory (finished runs in it are reused)")->required();
+  cmd->callback([&assets] {
+    std::vector<GridParameter> axes;
+    for (const auto& v : vary) {
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == v.size()) throw std::invalid_argument("--vary: expected NAME=V1,V2 (got '" + v + "')");
+      axes.push_back({v.substr(0, eq), split(v.substr(eq + 1), ',')});
+      TrainOptions probe;
+      for (const auto& value : axes.back().values) setParameter(probe, axes.back().name, value);  // validate early
+    }
+    std::vector<GridRun> runs;
+    for (const auto& env : split(envList, ',')) {
+      for (const auto& algo : split(algoList, ',')) {
+        Algorithm a;
+        if (!parseAlgorithm(algo, a)) throw std::invalid_argument("--algo: unknown algorithm '" + algo + "'");
+        std::vector<const GridParameter*> used;
+        for (const auto& ax : axes)
+          if (appliesTo(ax.name, algo)) used.push_back(&ax);
+        std::vector<size_t> pick(used.size(), 0);
+        for (;;) {
+          TrainOptions o = base;
+          o.env = env;
+          o.algo = algo;
+          o.threads = 1;
+          std::string config = algo, name = algo;
+          for (size_t i = 0; i < used.size(); ++i) {
+            setParameter(o, used[i]->name, used[i]->values[pick[i]]);
+            config += " " + used[i]->name + "=" + used[i]->values[pick[i]];
+            name += "_" + used[i]->name + "-" + used[i]->values[pick[i]];
+          }
+          for (int s = 1; s <= seeds; ++s) {
+            GridRun r{env, config, o, fs::path(out) / env / name / ("seed-" + std::to_string(s))};
+            r.options.seed = static_cast<uint64_t>(s);
+            runs.push_back(r);
+          }
+          size_t i = 0;
+          while (i < pick.size() && ++pick[i] == used[i]->values.size()) pick[i++] = 0;
+          if (i == pick.size()) break;
+        }
+      }
+    }
+    std::fprintf(stderr, "grid: %zu runs (%d in parallel) into %s\n", runs.size(), jobs, out.c_str());
+    std::atomic<size_t> next{0}, done{0};
+    std::mutex printing;
+    std::vector<std::string> errors;
+    auto worker = [&] {
+      for (size_t k; (k = next++) < runs.size();) {
+        GridRun& r = runs[k];
+        try {
+          runTraining(r.options, r.dir.string(), /*resume=*/true, /*progress=*/false, assets);
+          r.score = runScore(r.dir);
+        } catch (const std::exception& e) {
+          std::lock_guard lock(printing);
+          errors.push_back(r.dir.string() + ": " + e.what());
+        }
+        std::lock_guard lock(printing);
+        std::fprintf(stderr, "[%zu/%zu] %s %s seed %llu: score %.1f\n", ++done, runs.size(), r.env.c_str(), r.config.c_str(),
+                     static_cast<unsigned long long>(r.options.seed), r.score);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+    // Mean score per (config, env), normalized per env: 1 = best observed, 0 = worst.
+    std::map<std::string, std::map<std::string, std::vector<double>>> scores;  // config -> env -> seeds
+    std::vector<std::string> envs = split(envList, ','), configs;
+    std::ofstream csv(fs::path(out) / "grid.csv");
+    csv << "env,config,seed,score\n";
+    for (const auto& r : runs) {
+      if (std::find(configs.begin(), configs.end(), r.config) == configs.end()) configs.push_back(r.config);
+      if (std::isfinite(r.score)) scores[r.config][r.env].push_back(r.score);
+      csv << r.env << "," << r.config << "," << r.options.seed << "," << r.score << "\n";
+    }
+    std::map<std::string, std::map<std::string, double>> meanScore;
+    std::map<std::string, std::pair<double, double>> range;
+    for (const auto& env : envs) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& c : configs) {
+        const auto& v = scores[c][env];
+        if (v.empty()) continue;
+        double m = 0;
+        for (double x : v) m += x;
+        m /= v.size();
+        meanScore[c][env] = m;
+        lo = std::min(lo, m), hi = std::max(hi, m);
+      }
+      range[env] = {lo, hi};
+    }
+    std::ostringstream table;
+    table << "| configuration |";
+    for (const auto& env : envs) table << " " << env << " |";
+    table << " mean |\n| --- |";
+    for (size_t i = 0; i <= envs.size(); ++i) table << " --- |";
+    table << "\n";
+    for (const auto& c : configs) {
+      table << "| " << c << " |";
+      double sum = 0;
+      int n = 0;
+      for (const auto& env : envs) {
+        char cell[64] = " - |";
+        if (meanScore[c].count(env)) {
+          const auto [lo, hi] = range[env];
+          const double norm = hi > lo ? (meanScore[c][env] - lo) / (hi - lo) : 1.0;
+          std::snprintf(cell, sizeof cell, " %.2f (%.0f) |", norm, meanScore[c][env]);
+          sum += norm, ++n;
+        }
+        table << cell;
+      }
+      char cell[32];
+      std::snprintf(cell, sizeof cell, " %.2f |\n", n ? sum / n : std::nan(""));
+      table << cell;
+    }
+    std::ofstream(fs::path(out) / "grid.md") << table.str();
+    std::printf("Normalized score (mean raw return over seeds in brackets); 1 = best configuration observed per env:\n%s",
+                table.str().c_str());
+    for (const auto& e : errors) std::fprintf(stderr, "grid: failed: %s\n", e.c_str());
+    if (!errors.empty()) throw std::runtime_error(std::to_string(errors.size()) + " runs failed");
+  });
+}
+
+void addRolloutCommand(CLI::App& app, const std::string& assets) {
+  auto* cmd = app.add_subcommand("rollout", "Run one episode with a policy (or recorded actions) and write states, actions and rewards as CSV");
+  static std::string env, policyFile, actionsFile, out;
+  static uint64_t seed = 1;
+  static bool stochastic = false;
+  cmd->add_option("--env", env, "Environment (default: the policy's)");
+  auto* p = cmd->add_option("--policy", policyFile, "Policy file (sparring-lab train writes DIR/policy.json)");
+  auto* a = cmd->add_option("--actions", actionsFile, "CSV of actions, one row per step (a header row is skipped)");
+  p->excludes(a);
+  cmd->add_option("--seed", seed, "Episode seed")->capture_default_str();
+  cmd->add_flag("--stochastic", stochastic, "Sample actions from the policy (default: its mean)");
+  cmd->add_option("--out", out, "CSV file to write (default: stdout)");
+  cmd->callback([&assets] {
+    if (policyFile.empty() && actionsFile.empty()) throw std::invalid_argument("rollout needs --policy FILE or --actions FILE");
+    std::optional<PolicyFile> policy;
+    if (!policyFile.empty()) {
+      policy = loadPolicy(policyFile);
+      if (!env.empty() && env != policy->env)
+        throw std::invalid_argument(policyFile + " was trained on '" + policy->env + "', not '" + env + "'");
+      env = policy->env;
+    }
+    if (env.empty()) throw std::invalid_argument("rollout --actions needs --env");
+    auto e = makeEnv(env, assets);
+    const EnvSpec& spec = e->spec();
+    if (policy && (policy->policy.observations() != spec.observations || policy->policy.actions() != spec.actions))
+      throw std::invalid_argument(policyFile + " does not fit env '" + env + "' (observation or action size)");
+    std::vector<Eigen::VectorXd> actions;
+    if (!actionsFile.empty()) {
+      std::ifstream in(actionsFile);
+      if (!in) throw std::runtime_error("cannot read " + actionsFile);
+      std::string line;
+      for (int row = 1; std::getline(in, line); ++row) {
+        if (line.empty()) continue;
+        auto cells = split(line, ',');
+        Eigen::VectorXd act(spec.actions);
+        bool numeric = static_cast<int>(cells.size()) == spec.actions;
+        for (int i = 0; numeric && i < spec.actions; ++i) {
+          char* end = nullptr;
+          act[i] = std::strtod(cells[i].c_str(), &end);
+          numeric = end && *end == 0 && std::isfinite(act[i]);
+        }
+        if (!numeric) {
+          if (row == 1 && actions.empty()) continue;  // a header
+          throw std::invalid_argument(actionsFile + ":" + std::to_string(row) + ": expected " + std::to_string(spec.actions) + " numbers");
+        }
+        actions.push_back(act);
+      }
+    }
+    std::ofstream file;
+    if (!out.empty()) {
+      file.open(out);
+      if (!file) throw std::runtime_error("cannot write " + out);
+    }
+    std::ostream& o = out.empty() ? std::cout : file;
+    o << "step";
+    for (const auto& n : e->stateNames()) o << "," << n;
+    for (int i = 0; i < spec.observations; ++i) o << ",obs_" << i;
+    for (int i = 0; i < spec.actions; ++i) o << ",action_" << i;
+    o << ",reward,terminated,truncated\n";
+    Eigen::VectorXd obs(spec.observations), x(spec.observations), mean(spec.actions), logStd(spec.actions), act(spec.actions);
+    e->reset(seed, obs);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal(0, 1);
+    double total = 0;
+    int steps = 0;
+    for (;; ++steps) {
+      if (policy) {
+        if (policy->normalized) policy->normalizer.normalize(obs, x);
+        else x = obs;
+        policy->policy.infer(x, mean, logStd);
+        act = mean;
+        if (stochastic)
+          for (int i = 0; i < spec.actions; ++i) act[i] += std::exp(logStd[i]) * normal(rng);
+      } else {
+        if (steps >= static_cast<int>(actions.size())) break;
+        act = actions[steps];
+      }
+      const auto state = e->state();
+      const Eigen::VectorXd before = obs;
+      const StepResult r = e->step(act, obs);
+      total += r.reward;
+      o << steps;
+      for (double s : state) o << "," << s;
+      for (int i = 0; i < spec.observations; ++i) o << "," << before[i];
+      for (int i = 0; i < spec.actions; ++i) o << "," << act[i];
+      o << "," << r.reward << "," << r.terminated << "," << r.truncated << "\n";
+      if (r.done()) {
+        ++steps;
+        break;
+      }
+    }
+    std::fprintf(stderr, "rollout %s: %d steps, return %.2f\n", env.c_str(), steps, total);
+  });
+}
+
+void addPlotCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("plot", "Learning curves of runs as a PNG, through gnuplot");
+  static std::vector<std::string> runs;
+  static std::string out = "curves.png", column = "mean_return", title;
+  cmd->add_option("runs", runs, "Run directories (each with progress.csv)")->required();
+  cmd->add_option("--out", out, "PNG file")->capture_default_str();
+  cmd->add_option("--y", column, "Column: mean_return, eval_return, policy_std, value_loss, steps_per_s")->capture_default_str();
+  cmd->add_option("--title", title, "Title");
+  cmd->callback([] {
+    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+      throw std::runtime_error("plot needs gnuplot (Debian: apt-get install gnuplot-nox)");
+    const fs::path tmp = fs::temp_directory_path() / ("sparring-plot-" + std::to_string(std::random_device{}()));
+    fs::create_directories(tmp);
+    std::ostringstream script;
+    script << "set terminal pngcairo size 1000,600 noenhanced\nset output '" << out << "'\nset key bottom right\nset grid\n"
+           << "set xlabel 'environment steps'\nset ylabel '" << column << "'\n";
+    if (!title.empty()) script << "set title '" << title << "'\n";
+    script << "plot ";
+    for (size_t i = 0; i < runs.size(); ++i) {
+      std::vector<double> steps;
+      const auto y = csvColumn(fs::path(runs[i]) / "progress.csv", column, &steps);
+      const fs::path data = tmp / ("run" + std::to_string(i) + ".dat");
+      std::ofstream d(data);
+      for (size_t k = 0; k < y.size(); ++k)
+        if (std::isfinite(y[k])) d << steps[k] << " " << y[k] << "\n";
+      std::string label = runs[i];
+      std::replace(label.begin(), label.end(), '\'', ' ');
+      script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with lines lw 2 title '" << label << "'";
+    }
+    script << "\n";
+    const fs::path scriptFile = tmp / "plot.gp";
+    std::ofstream(scriptFile) << script.str();
+    const std::string command = "gnuplot '" + scriptFile.string() + "' 2>&1";
+    const int rc = std::system(command.c_str());
+    fs::remove_all(tmp);
+    if (rc != 0) throw std::runtime_error("gnuplot failed (exit " + std::to_string(rc) + ")");
+    std::printf("wrote %s\n", out.c_str());
+  });
+}
+
+}  // namespace sparring::lab

@@ -1,0 +1,46 @@
+#pragma once
+// `sparring-lab train`: one training run into a directory (config.json, progress.csv,
+// policy.json, snapshots/, checkpoint.json), resumable. Shared with `grid`.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "controllers/learning/trainer.h"
+
+namespace sparring::lab {
+
+struct TrainOptions {
+  std::string env = "pendulum";
+  std::string algo = "ppo";
+  long steps = 200000;
+  uint64_t seed = 1;
+  int envs = 0, threads = 1;        // 0: the algorithm's default
+  int iterationSteps = 0;           // N
+  int history = 0;                  // H (PPO-CMA)
+  double clip = 0;                  // epsilon (PPO)
+  double learningRate = 0, gamma = 0, lambda = 0;
+  int epochs = 0, minibatch = 0, updateSteps = 0;
+  std::string hidden;               // e.g. "64,64"
+  double initStd = 0;               // initial policy std in half action ranges (0: 0.5)
+  int evalEvery = 5, evalEpisodes = 10;
+  int snapshotEvery = 10;           // iterations
+
+  TrainerConfig trainerConfig() const;  // the algorithm's defaults with these overrides
+  nlohmann::json toJson() const;
+  static TrainOptions fromJson(const nlohmann::json& j, const std::string& file);
+};
+
+struct TrainSummary {
+  long steps = 0;
+  double finalReturn = 0;   // mean training return over the last 20 % of the iterations
+  double finalEval = 0;     // the last deterministic evaluation
+  double stepsPerSecond = 0, envFraction = 0;
+};
+
+void addTrainOptions(CLI::App& cmd, TrainOptions& o);
+// Runs (or resumes) into dir. progress: print a progress line per iteration.
+TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets);
+
+void addTrainCommand(CLI::App& app, const std::string& assets);
+
+}  // namespace sparring::lab

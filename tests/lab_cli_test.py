@@ -1,0 +1,77 @@
+#!/usr/bin/env python3
+"""sparring-lab end to end: train, refuse to overwrite, resume, rollout, plot, and clear
+errors for bad input. Usage: lab_cli_test.py SPARRING_LAB"""
+import csv, os, shutil, subprocess, sys, tempfile
+
+lab = sys.argv[1]
+tmp = tempfile.mkdtemp(prefix="sparring-lab-test-")
+run = os.path.join(tmp, "run")
+
+
+def call(*args, expect=0):
+    p = subprocess.run([lab, *args], capture_output=True, text=True, timeout=300)
+    if p.returncode != expect:
+        sys.exit(f"{' '.join(args)}: exit {p.returncode}, expected {expect}\n{p.stdout}\n{p.stderr}")
+    return p
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+try:
+    base = ["--env", "quadratic2d", "--iteration-steps", "500", "--snapshot-every", "2", "--out", run]
+    call("train", *base, "--steps", "3000")
+    first = rows(os.path.join(run, "progress.csv"))
+    assert [int(r["steps"]) for r in first] == list(range(500, 3001, 500)), first
+    assert os.path.exists(os.path.join(run, "policy.json"))
+    assert os.path.exists(os.path.join(run, "snapshots", "policy-3000.json"))
+    # An existing run is not overwritten by accident.
+    p = call("train", *base, "--steps", "3000", expect=1)
+    assert "--resume" in p.stderr, p.stderr
+    # Resume continues where the checkpoint stopped.
+    call("train", "--resume", "--steps", "5000", "--out", run)
+    after = rows(os.path.join(run, "progress.csv"))
+    assert [int(r["steps"]) for r in after] == list(range(500, 5001, 500)), after
+    assert float(after[-1]["mean_return"]) > float(first[0]["mean_return"]), "the return did not improve"
+    # Rollout: one episode as CSV.
+    out = os.path.join(tmp, "episode.csv")
+    call("rollout", "--policy", os.path.join(run, "policy.json"), "--out", out)
+    ep = rows(out)
+    assert len(ep) == 1 and {"action_0", "action_1", "reward", "terminated"} <= set(ep[0]), ep
+    actions = os.path.join(tmp, "actions.csv")
+    with open(actions, "w") as f:
+        f.write("a0,a1\n5,5\n")
+    call("rollout", "--env", "quadratic2d", "--actions", actions, "--out", out)
+    assert float(rows(out)[0]["reward"]) == 0.0
+    # Plot through gnuplot.
+    png = os.path.join(tmp, "curves.png")
+    call("plot", run, "--out", png)
+    with open(png, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+    # Bad input: named, no crash.
+    bad = os.path.join(tmp, "bad.json")
+    with open(bad, "w") as f:
+        f.write('{"format": "sparring-policy", "version": 1, "env": ')
+    p = call("rollout", "--policy", bad, expect=2)
+    assert bad in p.stderr and "not valid JSON" in p.stderr, p.stderr
+    p = call("train", "--env", "nosuch", "--steps", "10", "--out", os.path.join(tmp, "x"), expect=1)
+    assert "unknown environment 'nosuch'" in p.stderr, p.stderr
+    p = call("train", "--env", "quadratic2d", "--hidden", "64,x", "--out", os.path.join(tmp, "y"), expect=1)
+    assert "--hidden" in p.stderr, p.stderr
+    p = call("grid", "--vary", "history", "--out", os.path.join(tmp, "g"), expect=1)
+    assert "NAME=V1,V2" in p.stderr, p.stderr
+    # A small grid: every configuration x seed runs and gets a normalized score.
+    grid = os.path.join(tmp, "grid")
+    p = call("grid", "--env", "quadratic2d", "--algo", "ppo,ppo-cma-m", "--vary", "iteration-steps=500,1000",
+             "--vary", "history=2,4", "--seeds", "2", "--steps", "2000", "--hidden", "16,16", "--update-steps", "10",
+             "--out", grid)
+    table = open(os.path.join(grid, "grid.md")).read()
+    configs = [l for l in table.splitlines() if l.startswith("| ppo")]
+    assert len(configs) == 2 + 4, table  # ppo: 2 N; ppo-cma-m: 2 N x 2 H
+    assert "1.00" in table and len(rows(os.path.join(grid, "grid.csv"))) == 12, table
+    call("--help")
+    print("sparring-lab: train, resume, rollout, plot and errors OK")
+finally:
+    shutil.rmtree(tmp, ignore_errors=True)

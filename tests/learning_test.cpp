@@ -1,0 +1,350 @@
+// The learning core: gradients against finite differences, save/load, envs, GAE,
+// PPO-CMA's variance adaptation on the didactic quadratic, and training smoke runs.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "controllers/learning/gae.h"
+#include "controllers/learning/losses.h"
+#include "controllers/learning/pendulum_env.h"
+#include "controllers/learning/policy_file.h"
+#include "controllers/learning/quadratic_env.h"
+#include "controllers/learning/trainer.h"
+#include "engine/asset_error.h"
+
+using namespace sparring;
+
+namespace {
+
+Eigen::MatrixXd randomMatrix(int rows, int cols, std::mt19937_64& rng, double scale = 1) {
+  std::normal_distribution<double> n(0, scale);
+  Eigen::MatrixXd m(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) m(i, j) = n(rng);
+  return m;
+}
+
+// Largest relative difference between an analytic gradient and central differences of loss().
+template <class Loss>
+double gradientError(Eigen::VectorXd& params, const Eigen::VectorXd& analytic, Loss loss) {
+  double worst = 0;
+  for (long i = 0; i < params.size(); ++i) {
+    const double keep = params[i], h = 1e-6;
+    params[i] = keep + h;
+    const double up = loss();
+    params[i] = keep - h;
+    const double down = loss();
+    params[i] = keep;
+    const double numeric = (up - down) / (2 * h);
+    worst = std::max(worst, std::abs(numeric - analytic[i]) / std::max(1e-3, std::abs(numeric) + std::abs(analytic[i])));
+  }
+  return worst;
+}
+
+std::string tempFile(const std::string& name) { return (std::filesystem::temp_directory_path() / ("sparring-" + name)).string(); }
+
+}  // namespace
+
+TEST_CASE("MLP gradients match finite differences for every activation", "[learning]") {
+  for (Activation a : {Activation::Linear, Activation::Tanh, Activation::Relu, Activation::LeakyRelu, Activation::Swish}) {
+    INFO(activationName(a));
+    std::mt19937_64 rng(3);
+    Mlp net({4, 7, 5, 3}, a, a == Activation::Linear ? Activation::Tanh : Activation::Linear);
+    net.initOrthogonal(rng, 1.3, 0.7);
+    net.parameters() += 0.1 * randomMatrix(net.parameterCount(), 1, rng);  // non-zero biases
+    const Eigen::MatrixXd x = randomMatrix(4, 6, rng), w = randomMatrix(3, 6, rng);
+    auto loss = [&] { return (net.forward(x).array() * w.array()).sum(); };
+    loss();
+    Eigen::VectorXd grad = Eigen::VectorXd::Zero(net.parameterCount());
+    Eigen::MatrixXd dInput;
+    net.backward(w, grad, &dInput);
+    CHECK(gradientError(net.parameters(), grad, loss) < 1e-5);
+    // The input gradient too (what a policy inside a differentiable pipeline needs).
+    Eigen::MatrixXd xp = x;
+    double worst = 0;
+    for (int i = 0; i < x.size(); ++i) {
+      xp = x;
+      xp.data()[i] += 1e-6;
+      const double up = (net.forward(xp).array() * w.array()).sum();
+      xp.data()[i] -= 2e-6;
+      const double down = (net.forward(xp).array() * w.array()).sum();
+      worst = std::max(worst, std::abs((up - down) / 2e-6 - dInput.data()[i]));
+    }
+    CHECK(worst < 1e-5);
+  }
+}
+
+TEST_CASE("infer() gives forward()'s output for one state", "[learning]") {
+  std::mt19937_64 rng(5);
+  Mlp net({3, 16, 16, 2}, Activation::Swish);
+  net.initOrthogonal(rng, 1, 1);
+  const Eigen::MatrixXd x = randomMatrix(3, 1, rng);
+  Eigen::VectorXd y(2);
+  net.infer(x.col(0), y);
+  CHECK((net.forward(x).col(0) - y).norm() < 1e-14);
+}
+
+TEST_CASE("policy losses: gradients through the Gaussian policy match finite differences", "[learning]") {
+  for (int variant = 0; variant < 3; ++variant) {
+    PolicyConfig c;
+    c.hidden = {6};
+    c.activation = Activation::Tanh;
+    c.std = variant == 0 ? StdMode::Free : StdMode::Network;
+    c.softClip = variant == 2;
+    INFO("variant " << variant);
+    std::mt19937_64 rng(11);
+    GaussianPolicy p(3, Eigen::Vector2d(-1, -2), Eigen::Vector2d(1, 2), c, rng);
+    p.meanParameters() += 0.3 * randomMatrix(p.meanParameters().size(), 1, rng);
+    p.stdParameters() += 0.3 * randomMatrix(p.stdParameters().size(), 1, rng);
+    const Eigen::MatrixXd x = randomMatrix(3, 8, rng), a = randomMatrix(2, 8, rng, 0.8);
+    const Eigen::RowVectorXd adv = randomMatrix(1, 8, rng), w = randomMatrix(1, 8, rng).cwiseAbs();
+    Eigen::MatrixXd mean, logStd;
+    p.forward(x, mean, logStd);
+    // Old log-probabilities near the current ones, so some ratios clip and some do not.
+    const Eigen::RowVectorXd oldLogp = GaussianLogProb::value(a, mean, logStd) + 0.15 * randomMatrix(1, 8, rng);
+    for (int lossKind = 0; lossKind < 2; ++lossKind) {
+      INFO((lossKind == 0 ? "clipped surrogate" : "weighted likelihood"));
+      auto loss = [&] {
+        Eigen::MatrixXd m, s;
+        p.forward(x, m, s);
+        Eigen::RowVectorXd d;
+        const Eigen::RowVectorXd lp = GaussianLogProb::value(a, m, s);
+        return lossKind == 0 ? clippedSurrogateLoss(lp, oldLogp, adv, 0.1, d) : weightedLikelihoodLoss(lp, w, d);
+      };
+      p.forward(x, mean, logStd);
+      Eigen::RowVectorXd dLogp;
+      const Eigen::RowVectorXd lp = GaussianLogProb::value(a, mean, logStd);
+      if (lossKind == 0) clippedSurrogateLoss(lp, oldLogp, adv, 0.1, dLogp);
+      else weightedLikelihoodLoss(lp, w, dLogp);
+      Eigen::MatrixXd dMean, dStd;
+      GaussianLogProb::gradients(a, mean, logStd, dMean, dStd);
+      Eigen::VectorXd gMean = Eigen::VectorXd::Zero(p.meanParameters().size()), gStd = Eigen::VectorXd::Zero(p.stdParameters().size());
+      p.backwardMean(dMean.array().rowwise() * dLogp.array(), gMean);
+      p.backwardStd(dStd.array().rowwise() * dLogp.array(), gStd);
+      CHECK(gradientError(p.meanParameters(), gMean, loss) < 1e-5);
+      CHECK(gradientError(p.stdParameters(), gStd, loss) < 1e-5);
+    }
+  }
+}
+
+TEST_CASE("the squared-error value loss has the right gradient", "[learning]") {
+  Eigen::RowVectorXd v(3), t(3), d;
+  v << 1, 2, 3;
+  t << 0, 2, 5;
+  CHECK(squaredErrorLoss(v, t, d) == Approx((1 + 0 + 4) / 6.0));
+  CHECK(d[0] == Approx(1 / 3.0));
+  CHECK(d[2] == Approx(-2 / 3.0));
+}
+
+TEST_CASE("a clipped ratio stops the PPO gradient", "[learning]") {
+  Eigen::RowVectorXd logp(2), old(2), adv(2), d;
+  logp << std::log(1.5), std::log(1.05);
+  old << 0, 0;
+  adv << 1, 1;
+  clippedSurrogateLoss(logp, old, adv, 0.2, d);
+  CHECK(d[0] == 0);                       // ratio 1.5 > 1.2 with A > 0: clipped
+  CHECK(d[1] == Approx(-1.05 / 2));       // inside the trust region
+}
+
+TEST_CASE("Adam minimizes a quadratic; gradient clipping bounds the joint norm", "[learning]") {
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 5), g;
+  Adam adam(3, {0.1});
+  for (int i = 0; i < 500; ++i) {
+    g = 2 * x;
+    adam.step(x, g);
+  }
+  CHECK(x.norm() < 1e-2);
+  Eigen::VectorXd a = Eigen::VectorXd::Constant(4, 3), b = Eigen::VectorXd::Constant(4, 4);
+  CHECK(clipGradientNorm({&a, &b}, 1.0) == Approx(10));
+  CHECK(std::sqrt(a.squaredNorm() + b.squaredNorm()) == Approx(1.0).epsilon(1e-5));
+}
+
+TEST_CASE("a policy file round-trips bit for bit and bad files are refused by name", "[learning]") {
+  PolicyConfig c;
+  c.std = StdMode::Network;
+  c.softClip = true;
+  c.activation = Activation::LeakyRelu;
+  std::mt19937_64 rng(2);
+  GaussianPolicy p(3, Eigen::VectorXd::Constant(1, -2), Eigen::VectorXd::Constant(1, 2), c, rng);
+  p.meanParameters() = randomMatrix(p.meanParameters().size(), 1, rng);
+  RunningNormalizer norm(3);
+  norm.update(randomMatrix(3, 50, rng));
+  const std::string path = tempFile("policy.json");
+  savePolicy(path, "pendulum", p, &norm);
+  const PolicyFile back = loadPolicy(path);
+  CHECK(back.env == "pendulum");
+  CHECK(back.policy.meanParameters() == p.meanParameters());
+  CHECK(back.policy.stdParameters() == p.stdParameters());
+  CHECK(back.normalizer.mean() == norm.mean());
+  CHECK(back.normalizer.variance() == norm.variance());
+  Eigen::VectorXd o = Eigen::Vector3d(0.3, -0.2, 1.0), m1(1), s1(1), m2(1), s2(1);
+  p.infer(o, m1, s1);
+  back.policy.infer(o, m2, s2);
+  CHECK(m1 == m2);
+  CHECK(s1 == s2);
+
+  std::string text;
+  {
+    std::ifstream in(path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto refuses = [&](const std::string& content, const std::string& expected) {
+    const std::string bad = tempFile("bad-policy.json");
+    std::ofstream(bad) << content;
+    try {
+      loadPolicy(bad);
+      FAIL("loaded a bad policy file");
+    } catch (const AssetError& e) {
+      CHECK_THAT(e.what(), Catch::Contains(bad) && Catch::Contains(expected));
+    }
+  };
+  refuses(text.substr(0, text.size() / 2), "not valid JSON");
+  refuses(R"({"format": "sparring-scene", "version": 1})", "format");
+  std::string wrongVersion = text;
+  wrongVersion.replace(wrongVersion.find("\"version\":1"), 11, "\"version\":7");
+  refuses(wrongVersion, "unsupported version");
+  std::string shortParams = text;
+  const auto at = shortParams.find("\"parameters\":[") + 14;
+  shortParams.erase(at, shortParams.find(',', at) - at + 1);  // one number fewer
+  refuses(shortParams, "mean_net.parameters");
+  CHECK_THROWS_AS(loadPolicy(tempFile("no-such-policy.json")), AssetError);
+}
+
+TEST_CASE("pendulum follows Gymnasium's Pendulum-v1 and is deterministic per seed", "[learning]") {
+  PendulumEnv env;
+  Eigen::VectorXd o(3), o2(3);
+  env.reset(7, o);
+  const double th = std::atan2(o[1], o[0]), thdot = o[2];
+  CHECK(std::abs(th) <= M_PI);
+  CHECK(std::abs(thdot) <= 1);
+  const StepResult r = env.step(Eigen::VectorXd::Constant(1, 5.0), o);  // clipped to 2
+  const double expectedThdot = thdot + (3 * 10 / 2.0 * std::sin(th) + 3 * 2.0) * 0.05;
+  CHECK(o[2] == Approx(expectedThdot));
+  CHECK(r.reward == Approx(-(th * th + 0.1 * thdot * thdot + 0.001 * 4)));
+  PendulumEnv a, b;
+  a.reset(11, o);
+  b.reset(11, o2);
+  CHECK(o == o2);
+  b.reset(12, o2);
+  CHECK(o != o2);
+  a.reset(11, o);
+  int steps = 0;
+  for (StepResult s; !s.done(); ++steps) s = a.step(Eigen::VectorXd::Constant(1, 0.5), o);
+  CHECK(steps == 200);
+}
+
+TEST_CASE("a vector env gives the same steps at 1 and 2 threads", "[learning]") {
+  auto run = [](int threads) {
+    VectorEnv v([] { return std::make_unique<PendulumEnv>(); }, 4, threads);
+    v.reset(3);
+    Eigen::MatrixXd acts = Eigen::MatrixXd::Constant(1, 4, 0.7);
+    double sum = 0;
+    for (int t = 0; t < 450; ++t) {
+      v.step(acts);
+      for (const auto& r : v.results()) sum += r.reward;
+    }
+    return std::make_pair(sum, Eigen::MatrixXd(v.observations()));
+  };
+  const auto one = run(1), two = run(2);
+  CHECK(one.first == two.first);
+  CHECK(one.second == two.second);
+}
+
+TEST_CASE("GAE on a hand-made trajectory", "[learning]") {
+  // Two episodes in one env: steps 0-1 end by termination, steps 2-3 are cut by the batch.
+  const std::vector<double> r{1, 2, 3, 4}, v{0.5, 1.0, 1.5, 2.0}, next{1.0, 0.0, 2.0, 10.0};
+  const std::vector<char> ends{0, 1, 0, 0};
+  std::vector<double> adv;
+  const double g = 0.9, l = 0.8;
+  generalizedAdvantages(r, v, next, ends, g, l, adv);
+  const double d1 = 2 + g * 0 - 1.0, d0 = 1 + g * 1.0 - 0.5;
+  const double d3 = 4 + g * 10 - 2.0, d2 = 3 + g * 2.0 - 1.5;
+  CHECK(adv[1] == Approx(d1));
+  CHECK(adv[0] == Approx(d0 + g * l * d1));
+  CHECK(adv[3] == Approx(d3));
+  CHECK(adv[2] == Approx(d2 + g * l * d3));
+}
+
+namespace {
+// PPO or PPO-CMA-m on the stateless 2D quadratic; the policy std per iteration.
+std::vector<double> quadraticStd(Algorithm a, double& finalReturn) {
+  TrainerConfig c = TrainerConfig::defaults(a);
+  c.iterationSteps = 500;
+  c.totalSteps = 16000;
+  c.policy.initStd = 0.05;  // sigma 0.5, about 14 sigma from the optimum
+  c.seed = 4;
+  if (a != Algorithm::Ppo) {
+    // Smaller and faster than the published 2 x 128 at 5e-4, to keep the test short.
+    c.policy.hidden = c.valueHidden = {32, 32};
+    c.learningRate = 2e-3;
+    c.updateSteps = 50;
+  }
+  Trainer t(c, [] { return std::make_unique<QuadraticEnv>(); });
+  std::vector<double> std;
+  while (t.steps() < c.totalSteps) {
+    const IterationReport r = t.iterate();
+    std.push_back(r.policyStd);
+    finalReturn = r.meanReturn;
+  }
+  return std;
+}
+}  // namespace
+
+TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close to it; PPO narrows it early", "[learning]") {
+  double cmaReturn = 0, ppoReturn = 0;
+  const auto cma = quadraticStd(Algorithm::PpoCmaMirror, cmaReturn);
+  const auto ppo = quadraticStd(Algorithm::Ppo, ppoReturn);
+  const double start = cma.front();
+  CHECK(start == Approx(0.5).epsilon(0.05));
+  const double cmaPeak = *std::max_element(cma.begin(), cma.end());
+  CHECK(cmaPeak > 2 * start);            // expands while far
+  CHECK(cma.back() < 0.5 * cmaPeak);     // and contracts near the optimum
+  CHECK(cmaReturn > -5.0);               // near the optimum (the start is -50)
+  // PPO never widens: its std only falls.
+  CHECK(*std::max_element(ppo.begin() + 1, ppo.end()) < start);
+  CHECK(ppo[5] < start);
+}
+
+TEST_CASE("a small PPO run on pendulum improves its return; training is deterministic", "[learning]") {
+  auto train = [] {
+    TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+    c.envs = 4;
+    c.iterationSteps = 4096;
+    c.gamma = 0.9;
+    c.learningRate = 1e-3;
+    c.totalSteps = 40960;
+    c.seed = 1;
+    Trainer t(c, [] { return std::make_unique<PendulumEnv>(); });
+    std::vector<double> returns;
+    while (t.steps() < c.totalSteps) returns.push_back(t.iterate().meanReturn);
+    return std::make_pair(returns, Eigen::VectorXd(t.policy().meanParameters()));
+  };
+  const auto [returns, params] = train();
+  INFO("first " << returns.front() << " last " << returns.back());
+  CHECK(returns.back() > returns.front() + 200);
+  CHECK(train().second == params);
+}
+
+TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", "[learning]") {
+  TrainerConfig c = TrainerConfig::defaults(Algorithm::PpoCmaMirror);
+  c.iterationSteps = 300;
+  c.updateSteps = 5;
+  auto make = [] { return std::make_unique<QuadraticEnv>(); };
+  Trainer a(c, make);
+  a.iterate();
+  a.iterate();
+  const std::string path = tempFile("checkpoint.json");
+  saveCheckpoint(path, "quadratic2d", a);
+  Trainer b(c, make);
+  loadCheckpoint(path, "quadratic2d", b);
+  CHECK(b.steps() == a.steps());
+  CHECK(b.iteration() == a.iteration());
+  CHECK(b.policy().meanParameters() == a.policy().meanParameters());
+  CHECK(b.value().parameters() == a.value().parameters());
+  CHECK(b.meanAdam().secondMoment() == a.meanAdam().secondMoment());
+  CHECK_THROWS_WITH(loadCheckpoint(path, "pendulum", b), Catch::Contains("quadratic2d"));
+  TrainerConfig ppo = TrainerConfig::defaults(Algorithm::Ppo);
+  Trainer other(ppo, make);
+  CHECK_THROWS_WITH(loadCheckpoint(path, "quadratic2d", other), Catch::Contains("ppo-cma-m"));
+}
