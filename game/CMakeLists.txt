@@ -22,6 +22,7 @@ add_executable(sparring-bench
   apps/bench_control.cpp
   apps/bench_match.cpp
   apps/bench_net.cpp
+  apps/bench_learning.cpp
 )
 target_compile_definitions(sparring-bench PRIVATE SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 
 #include "engine/asset_error.h"
 #include "game/apps/bench_control.h"
+#include "game/apps/bench_learning.h"
 #include "game/apps/bench_match.h"
 #include "game/apps/bench_net.h"
 #include "game/apps/bench_optimize.h"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   sparring::bench::addControlCommands(app);
   sparring::bench::addMatchCommand(app);
   sparring::bench::addNetCommands(app);
+  sparring::bench::addLearningCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

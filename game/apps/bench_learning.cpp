@@ -1,0 +1,141 @@
+#include "game/apps/bench_learning.h"
+
+#include <cstdio>
+#include <random>
+
+#include "controllers/learning/adam.h"
+#include "controllers/learning/gaussian_policy.h"
+#include "controllers/learning/losses.h"
+#include "game/apps/bench_common.h"
+
+namespace sparring::bench {
+
+namespace {
+
+struct NnOptions {
+  int observations = 17, actions = 6, hidden = 64, layers = 2, batch = 512, repeats = 9;
+  std::string activation = "tanh", json;
+};
+
+// Median seconds per call of fn over `repeats` timed blocks of `calls` calls.
+template <class F>
+double medianSeconds(int repeats, int calls, F&& fn) {
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    for (int c = 0; c < calls; ++c) fn();
+    t.push_back(secondsSince(t0) / calls);
+  }
+  return median(t);
+}
+
+void runNn(const NnOptions& o) {
+  Activation act;
+  if (!parseActivation(o.activation, act)) throw std::invalid_argument("--activation: unknown '" + o.activation + "'");
+  PolicyConfig c;
+  c.hidden.assign(o.layers, o.hidden);
+  c.activation = act;
+  std::mt19937_64 rng(1);
+  GaussianPolicy policy(o.observations, Eigen::VectorXd::Constant(o.actions, -1), Eigen::VectorXd::Constant(o.actions, 1), c, rng);
+  Mlp value(std::vector<int>{o.observations, o.hidden, o.hidden, 1}, act);
+  value.initOrthogonal(rng, 1, 1);
+  std::normal_distribution<double> n(0, 1);
+  Eigen::VectorXd x(o.observations), mean(o.actions), logStd(o.actions);
+  for (int i = 0; i < x.size(); ++i) x[i] = n(rng);
+  volatile double sink = 0;
+
+  // A reference: the same matrix-vector products, with tanh, written out inline.
+  const Mlp& net = policy.meanNet();
+  std::vector<Eigen::MatrixXd> w;
+  std::vector<Eigen::VectorXd> b;
+  long off = 0;
+  for (int l = 0; l < net.layers(); ++l) {
+    const int out = net.widths()[l + 1], in = net.widths()[l];
+    w.push_back(Eigen::Map<const Eigen::MatrixXd>(net.parameters().data() + off, out, in));
+    off += long(out) * in;
+    b.push_back(net.parameters().segment(off, out));
+    off += out;
+  }
+  Eigen::VectorXd h1(o.hidden), h2(o.hidden), y(o.actions);
+  const double rawGemv = medianSeconds(o.repeats, 20000, [&] {
+    h1.noalias() = w[0] * x;
+    h1 = (h1 + b[0]).array().tanh();
+    Eigen::VectorXd* in = &h1;
+    for (int l = 1; l + 1 < net.layers(); ++l) {
+      h2.noalias() = w[l] * *in;
+      h2 = (h2 + b[l]).array().tanh();
+      in = &h2;
+    }
+    y.noalias() = w.back() * *in;
+    y += b.back();
+    sink = sink + y[0];
+  });
+  const double infer = medianSeconds(o.repeats, 20000, [&] {
+    net.infer(x, mean);
+    sink = sink + mean[0];
+  });
+  const double policyInfer = medianSeconds(o.repeats, 20000, [&] {
+    policy.infer(x, mean, logStd);
+    sink = sink + mean[0];
+  });
+
+  // One minibatch update of the policy (clipped surrogate) and the value network.
+  Eigen::MatrixXd obs(o.observations, o.batch), actions(o.actions, o.batch);
+  for (int j = 0; j < o.batch; ++j) {
+    for (int i = 0; i < o.observations; ++i) obs(i, j) = n(rng);
+    for (int i = 0; i < o.actions; ++i) actions(i, j) = n(rng) * 0.5;
+  }
+  Eigen::RowVectorXd adv(o.batch), ret(o.batch), oldLogp;
+  for (int j = 0; j < o.batch; ++j) adv[j] = n(rng), ret[j] = n(rng);
+  Eigen::MatrixXd m, s, dMean, dStd;
+  policy.forward(obs, m, s);
+  oldLogp = GaussianLogProb::value(actions, m, s);
+  Adam meanAdam(policy.meanParameters().size(), {}), stdAdam(policy.stdParameters().size(), {}), valueAdam(value.parameterCount(), {});
+  Eigen::VectorXd gMean, gStd, gValue;
+  const double update = medianSeconds(o.repeats, 20, [&] {
+    policy.forward(obs, m, s);
+    const Eigen::RowVectorXd lp = GaussianLogProb::value(actions, m, s);
+    Eigen::RowVectorXd dLogp, dV;
+    clippedSurrogateLoss(lp, oldLogp, adv, 0.2, dLogp);
+    GaussianLogProb::gradients(actions, m, s, dMean, dStd);
+    gMean = Eigen::VectorXd::Zero(policy.meanParameters().size());
+    gStd = Eigen::VectorXd::Zero(policy.stdParameters().size());
+    gValue = Eigen::VectorXd::Zero(value.parameterCount());
+    policy.backwardMean(dMean.array().rowwise() * dLogp.array(), gMean);
+    policy.backwardStd(dStd.array().rowwise() * dLogp.array(), gStd);
+    squaredErrorLoss(value.forward(obs).row(0), ret, dV);
+    value.backward(dV, gValue);
+    clipGradientNorm({&gMean, &gStd, &gValue}, 0.5);
+    meanAdam.step(policy.meanParameters(), gMean);
+    stdAdam.step(policy.stdParameters(), gStd);
+    valueAdam.step(value.parameters(), gValue);
+  });
+  std::printf("nn: %d -> %d x %s (%s) -> %d, %ld policy-mean parameters; medians of %d\n", o.observations, o.layers,
+              std::to_string(o.hidden).c_str(), o.activation.c_str(), o.actions, net.parameterCount(), o.repeats);
+  std::printf("  single state, the same GEMVs + tanh inline  %7.2f us  (reference)\n", rawGemv * 1e6);
+  std::printf("  single state, Mlp::infer                    %7.2f us  (%.2fx the reference)\n", infer * 1e6, infer / rawGemv);
+  std::printf("  single state, GaussianPolicy::infer         %7.2f us\n", policyInfer * 1e6);
+  std::printf("  batch-%d update (policy + value, Adam)     %7.2f ms  (%.2f us per sample)\n", o.batch, update * 1e3,
+              update * 1e6 / o.batch);
+  writeJson(o.json, {{"observations", o.observations}, {"actions", o.actions}, {"hidden", o.hidden}, {"layers", o.layers},
+                     {"floor_us", rawGemv * 1e6}, {"infer_us", infer * 1e6}, {"policy_infer_us", policyInfer * 1e6},
+                     {"update_ms", update * 1e3}, {"batch", o.batch}});
+}
+
+}  // namespace
+
+void addLearningCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand("nn", "Neural-network speed: single-state policy inference and a batch update");
+  static NnOptions o;
+  cmd->add_option("--observations", o.observations, "Observation size")->capture_default_str()->check(CLI::Range(1, 4096));
+  cmd->add_option("--actions", o.actions, "Action size")->capture_default_str()->check(CLI::Range(1, 4096));
+  cmd->add_option("--hidden", o.hidden, "Hidden width")->capture_default_str()->check(CLI::Range(1, 4096));
+  cmd->add_option("--layers", o.layers, "Hidden layers")->capture_default_str()->check(CLI::Range(1, 16));
+  cmd->add_option("--activation", o.activation, "tanh, relu, leaky_relu, swish, linear")->capture_default_str();
+  cmd->add_option("--batch", o.batch, "Update batch size")->capture_default_str()->check(CLI::Range(1, 1 << 20));
+  cmd->add_option("--repeats", o.repeats, "Timed repeats (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--json", o.json, "Also write the results to this JSON file");
+  cmd->callback([] { runNn(o); });
+}
+
+}  // namespace sparring::bench

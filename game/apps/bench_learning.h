@@ -1,0 +1,7 @@
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace sparring::bench {
+// `nn`: single-state policy inference and batch-512 update times of the learning core.
+void addLearningCommand(CLI::App& app);
+}  // namespace sparring::bench
