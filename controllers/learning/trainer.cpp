@@ -21,6 +21,25 @@ Eigen::MatrixXd columns(const Eigen::MatrixXd& m, const std::vector<int>& idx) {
   for (size_t k = 0; k < idx.size(); ++k) out.col(k) = m.col(idx[k]);
   return out;
 }
+template <class It>
+auto concatenate(It first, It last) -> typename std::iterator_traits<It>::value_type {
+  typename std::iterator_traits<It>::value_type out;
+  long total = 0;
+  for (It i = first; i != last; ++i) total += i->weights.size();
+  out.obs.resize(first->obs.rows(), total);
+  out.actions.resize(first->actions.rows(), total);
+  out.weights.resize(total);
+  long at = 0;
+  for (It i = first; i != last; ++i) {
+    const long k = i->weights.size();
+    out.obs.middleCols(at, k) = i->obs;
+    out.actions.middleCols(at, k) = i->actions;
+    out.weights.segment(at, k) = i->weights;
+    at += k;
+  }
+  return out;
+}
+
 Eigen::VectorXd entries(const Eigen::VectorXd& v, const std::vector<int>& idx) {
   Eigen::VectorXd out(idx.size());
   for (size_t k = 0; k < idx.size(); ++k) out[k] = v[idx[k]];
@@ -58,6 +77,7 @@ TrainerConfig TrainerConfig::defaults(Algorithm a) {
   c.policy.activation = Activation::LeakyRelu;
   c.policy.std = StdMode::Network;
   c.policy.softClip = true;
+  c.policy.initStd = 1.0;  // the code's initial Gaussian covers the action range
   c.valueHidden = {128, 128};
   return c;
 }
@@ -127,6 +147,11 @@ void Trainer::collect() {
     Eigen::MatrixXd action(spec.actions, envs);
     for (int i = 0; i < envs; ++i)
       for (int d = 0; d < spec.actions; ++d) action(d, i) = mean(d, i) + std::exp(logStd(d, i)) * normal_(rng_);
+    // PPO keeps the sampled action (the env clips it); PPO-CMA learns from the action
+    // executed, clipped to the bounds, as its code does: otherwise samples beyond a
+    // bound that acted like the bound itself would keep the variance wide.
+    if (config_.algorithm != Algorithm::Ppo)
+      for (int i = 0; i < envs; ++i) action.col(i) = action.col(i).cwiseMax(spec.low).cwiseMin(spec.high);
     const Eigen::RowVectorXd logp = GaussianLogProb::value(action, mean, logStd);
     const int first = t * envs;
     b.obs.middleCols(first, envs) = x;
@@ -246,64 +271,59 @@ double Trainer::updatePpo() {
   return valueLoss;
 }
 
-Trainer::WeightedSamples Trainer::positiveSamples() const {
+void Trainer::weightedSamples(WeightedSamples& positive, WeightedSamples& mirrored) const {
   const Batch& b = batch_;
   const int n = static_cast<int>(b.obs.cols());
   const bool mirror = config_.algorithm == Algorithm::PpoCmaMirror;
-  std::vector<int> keep;
-  std::vector<double> w;
-  std::vector<char> mirrored;
+  std::vector<int> pos, neg;
   for (int j = 0; j < n; ++j) {
-    const double a = b.advantages[j];
-    if (a > 0) {
-      keep.push_back(j), w.push_back(a), mirrored.push_back(0);
-    } else if (mirror && a < 0) {
-      // Mirrored around the old mean, weighted by |A| and a Gaussian kernel of the
-      // action's distance from the mean (far actions say little about the opposite side).
-      const Eigen::ArrayXd z = (b.actions.col(j) - b.mean.col(j)).array() * (-b.logStd.col(j).array()).exp();
-      keep.push_back(j), w.push_back(-a * std::exp(-0.5 * z.square().sum())), mirrored.push_back(1);
-    }
+    if (b.advantages[j] > 0) pos.push_back(j);
+    else if (mirror && b.advantages[j] < 0) neg.push_back(j);
   }
-  WeightedSamples s;
-  s.obs.resize(b.obs.rows(), keep.size());
-  s.actions.resize(b.actions.rows(), keep.size());
-  s.weights.resize(keep.size());
-  for (size_t k = 0; k < keep.size(); ++k) {
-    const int j = keep[k];
-    s.obs.col(k) = b.obs.col(j);
-    s.actions.col(k) = mirrored[k] ? Eigen::VectorXd(2 * b.mean.col(j) - b.actions.col(j)) : Eigen::VectorXd(b.actions.col(j));
-    s.weights[k] = w[k];
+  positive.obs = columns(b.obs, pos);
+  positive.actions = columns(b.actions, pos);
+  positive.weights.resize(pos.size());
+  for (size_t k = 0; k < pos.size(); ++k) positive.weights[k] = b.advantages[pos[k]];
+  // A negative-advantage action, mirrored around the old mean, is taken as a positive
+  // one (assuming the advantage is locally linear), weighted by |A| and a kernel that
+  // trusts the mirror less the farther the action was from the mean.
+  mirrored.obs = columns(b.obs, neg);
+  mirrored.actions.resize(b.actions.rows(), neg.size());
+  mirrored.weights.resize(neg.size());
+  for (size_t k = 0; k < neg.size(); ++k) {
+    const int j = neg[k];
+    const Eigen::ArrayXd z = (b.actions.col(j) - b.mean.col(j)).array() * (-b.logStd.col(j).array()).exp();
+    mirrored.actions.col(k) = 2 * b.mean.col(j) - b.actions.col(j);
+    mirrored.weights[k] = -b.advantages[j] * (-0.5 * z.square()).exp().mean();
   }
-  return s;
 }
 
 double Trainer::updatePpoCma() {
   // 1. The critic first, on this iteration's returns; then advantages with it.
   const double valueLoss = trainCritic(config_.updateSteps, config_.cmaMinibatch);
   estimateAdvantages();
-  // 2. Advantages divided by their standard deviation, not centred.
-  double sq = 0;
-  for (double a : batch_.advantages) sq += a * a;
-  const double sd = std::sqrt(sq / std::max<size_t>(1, batch_.advantages.size()));
-  for (double& a : batch_.advantages) a /= sd + 1e-8;
-  WeightedSamples current = positiveSamples();
-  history_.push_back(current);
+  // 2. Advantages divided by their standard deviation, not centred (PPO-CMA without
+  // mirroring zeroes the negatives first, as the paper's code does).
+  auto& adv = batch_.advantages;
+  if (config_.algorithm == Algorithm::PpoCma)
+    for (double& a : adv) a = std::max(a, 0.0);
+  double mu = 0, sq = 0;
+  for (double a : adv) mu += a;
+  mu /= std::max<size_t>(1, adv.size());
+  for (double a : adv) sq += (a - mu) * (a - mu);
+  const double sd = std::sqrt(sq / std::max<size_t>(1, adv.size()));
+  for (double& a : adv) a /= sd + 1e-10;
+  WeightedSamples positive, mirrored;
+  weightedSamples(positive, mirrored);
+  history_.push_back(positive);
   while (static_cast<int>(history_.size()) > config_.history) history_.pop_front();
-  if (current.weights.size() == 0) return valueLoss;
-  // 3. The variance on the last H iterations, the mean held fixed.
-  WeightedSamples all;
-  long total = 0;
-  for (const auto& h : history_) total += h.weights.size();
-  all.obs.resize(current.obs.rows(), total);
-  all.actions.resize(current.actions.rows(), total);
-  all.weights.resize(total);
-  long at = 0;
-  for (const auto& h : history_) {
-    const long k = h.weights.size();
-    all.obs.middleCols(at, k) = h.obs;
-    all.actions.middleCols(at, k) = h.actions;
-    all.weights.segment(at, k) = h.weights;
-    at += k;
+  if (positive.weights.size() + mirrored.weights.size() == 0) return valueLoss;
+  // 3. The variance on the last H iterations' positive samples, the mean held fixed.
+  WeightedSamples all = concatenate(history_.begin(), history_.end());
+  WeightedSamples current;
+  {
+    const WeightedSamples both[2] = {positive, mirrored};
+    current = concatenate(std::begin(both), std::end(both));
   }
   Eigen::MatrixXd mean, logStd, dMeanLp, dStdLp;
   Eigen::VectorXd grad;
@@ -328,9 +348,11 @@ double Trainer::updatePpoCma() {
       meanAdam_.step(policy_.meanParameters(), grad);
     }
   };
-  for (int s = 0; s < config_.updateSteps; ++s) step(all, true);
+  if (all.weights.size() > 0)
+    for (int s = 0; s < config_.updateSteps; ++s) step(all, true);
   // 4. The mean on this iteration's samples, the new variance held fixed.
-  for (int s = 0; s < config_.updateSteps; ++s) step(current, false);
+  if (current.weights.size() > 0)
+    for (int s = 0; s < config_.updateSteps; ++s) step(current, false);
   return valueLoss;
 }
 

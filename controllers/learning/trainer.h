@@ -10,8 +10,11 @@
 //   PPO-CMA: train the critic first, then GAE with it; advantages divided by their
 //        standard deviation (not centred); negative advantages dropped (ppo-cma) or
 //        mirrored around the old mean (ppo-cma-m); the variance network is trained on
-//        the last H iterations' samples with the mean held fixed, then the mean
-//        network on this iteration's; an advantage-weighted likelihood, no clipping.
+//        the last H iterations' positive-advantage samples with the mean held fixed,
+//        then the mean network on this iteration's (and the mirrored ones); an
+//        advantage-weighted likelihood, no clipping. Details follow the paper's code
+//        (ppocma/ppocma): the mirror kernel is the mean over action dimensions of
+//        exp(-0.5 ((a - mean) / std)^2), and the initial std is half the action range.
 #include <deque>
 #include <random>
 #include <string>
@@ -100,7 +103,8 @@ class Trainer {
   double updatePpo();
   double updatePpoCma();
   double trainCritic(int steps, int minibatch);
-  WeightedSamples positiveSamples() const;
+  // This iteration's positive-advantage samples and, with mirroring, the mirrored negatives.
+  void weightedSamples(WeightedSamples& positive, WeightedSamples& mirrored) const;
   std::vector<int> minibatchIndices(int population, int size);
   void normalized(const Eigen::MatrixXd& raw, Eigen::MatrixXd& out) const;
 
