@@ -16,6 +16,7 @@ add_library(sparring_controllers STATIC
   learning/pendulum_env.cpp
   learning/quadratic_env.cpp
   learning/env_registry.cpp
+  learning/locomotion_env.cpp
   learning/vector_env.cpp
   learning/gae.cpp
   learning/losses.cpp

@@ -275,9 +275,11 @@ CharacterDef parseCharacter(const std::string& text, const std::string& source) 
   }
 
   auto root = doc["root"];
-  root.allowOnlyKeys({"bone", "anchored"});
+  root.allowOnlyKeys({"bone", "anchored", "planar"});
   c.rootBone = lookupBone(c, root["bone"]);
   c.rootAnchored = root["anchored"].boolean();
+  c.rootPlanar = root.boolean("planar", false);
+  if (c.rootPlanar && c.rootAnchored) root["planar"].fail("an anchored root cannot also be planar");
 
   auto jointsField = doc["joints"];
   for (auto& jf : jointsField.elements()) {

@@ -56,6 +56,10 @@ struct CharacterDef {
   std::string sourceFile;
   int rootBone = 0;
   bool rootAnchored = false;       // root fixed to the world (kinematic) or free
+  // Planar (the lab's 2D benchmark characters): the root moves only in the character's
+  // x-z plane and turns only about its y axis; with hinges about y the whole body stays
+  // in that plane.
+  bool rootPlanar = false;
   std::vector<BoneDef> bones;
   std::vector<JointDef> joints;
   std::vector<EffectorDef> effectors;

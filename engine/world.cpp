@@ -200,7 +200,54 @@ void World::buildCharacter(int c) {
   rc.jointCount = static_cast<int>(joints_.size()) - rc.firstJoint;
   rc.dofCount = cd.dofCount();
   targets_.insert(targets_.end(), cd.readyPose.begin(), cd.readyPose.end());
+  if (cd.rootPlanar) {
+    PlanarRoot pr;
+    pr.body = rc.firstBody + cd.rootBone;
+    dBodyID root = bodies_[pr.body];
+    pr.normal = yaw * Eigen::Vector3d::UnitY();
+    pr.offset = pr.normal.dot(toEigen3(dBodyGetPosition(root)));
+    pr.rest = toEigen(dBodyGetRotation(root));
+    const Eigen::Vector3d forward = yaw * Eigen::Vector3d::UnitX();
+    // No velocity across the plane, no turning about the in-plane axes (global frame).
+    dJointID lmotor = dJointCreateLMotor(world_, nullptr);
+    dJointAttach(lmotor, root, nullptr);
+    dJointSetLMotorNumAxes(lmotor, 1);
+    dJointSetLMotorAxis(lmotor, 0, 0, pr.normal.x(), pr.normal.y(), pr.normal.z());
+    dJointSetLMotorParam(lmotor, dParamVel, 0);
+    dJointSetLMotorParam(lmotor, dParamFMax, dInfinity);
+    dJointID amotor = dJointCreateAMotor(world_, nullptr);
+    dJointAttach(amotor, root, nullptr);
+    dJointSetAMotorMode(amotor, dAMotorUser);
+    dJointSetAMotorNumAxes(amotor, 2);
+    dJointSetAMotorAxis(amotor, 0, 0, forward.x(), forward.y(), forward.z());
+    dJointSetAMotorAxis(amotor, 1, 0, 0, 0, 1);
+    for (int d = 0; d < 2; ++d) {
+      dJointSetAMotorParam(amotor, param(dParamVel, d), 0);
+      dJointSetAMotorParam(amotor, param(dParamFMax, d), dInfinity);
+    }
+    planarRoots_.push_back(pr);
+  }
   characters_.push_back(rc);
+}
+
+void World::projectPlanarRoots() {
+  for (const PlanarRoot& pr : planarRoots_) {
+    dBodyID b = bodies_[pr.body];
+    const Eigen::Vector3d& n = pr.normal;
+    Eigen::Vector3d p = toEigen3(dBodyGetPosition(b)), v = toEigen3(dBodyGetLinearVel(b)), w = toEigen3(dBodyGetAngularVel(b));
+    p -= n * (n.dot(p) - pr.offset);
+    v -= n * n.dot(v);
+    w = n * n.dot(w);
+    // The rotation relative to rest, reduced to its turn about the normal.
+    const Eigen::Matrix3d m = toEigen(dBodyGetRotation(b)) * pr.rest.transpose();
+    const Eigen::Vector3d skew(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1));
+    const double angle = std::atan2(0.5 * n.dot(skew), 0.5 * (m.trace() - 1 - (1 - n.dot(m * n))));
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, n).toRotationMatrix() * pr.rest;
+    dBodySetPosition(b, p.x(), p.y(), p.z());
+    dBodySetLinearVel(b, v.x(), v.y(), v.z());
+    dBodySetAngularVel(b, w.x(), w.y(), w.z());
+    setOdeRotation(b, Eigen::Quaterniond(r));
+  }
 }
 
 std::unique_ptr<World> World::clone() const {
@@ -303,6 +350,7 @@ void World::step() {
   dSpaceCollide(space_, this, &World::nearCallback);
   setSolverSeed(solverSeed_);
   dWorldQuickStep(world_, def_.timestep);
+  projectPlanarRoots();
   solverSeed_ = solverSeed();
   finishContactReport();
   dJointGroupEmpty(contactGroup_);

@@ -90,6 +90,16 @@ class World {
   struct RuntimeCharacter {
     int firstBody = 0, boneCount = 0, firstDof = 0, dofCount = 0, firstJoint = 0, jointCount = 0;
   };
+  // A planar root: motors hold its velocity in the plane; projectPlanarRoots() removes
+  // the solver's residual drift after each step.
+  struct PlanarRoot {
+    int body = -1;
+    Eigen::Vector3d normal{0, 1, 0};
+    double offset = 0;                 // normal . position of the plane
+    Eigen::Matrix3d rest;              // the root's rest rotation
+  };
+  void projectPlanarRoots();
+  std::vector<PlanarRoot> planarRoots_;
 
   void build();
   void buildCharacter(int c);

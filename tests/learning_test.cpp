@@ -6,12 +6,14 @@
 #include <random>
 
 #include "controllers/learning/gae.h"
+#include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/losses.h"
 #include "controllers/learning/pendulum_env.h"
 #include "controllers/learning/policy_file.h"
 #include "controllers/learning/quadratic_env.h"
 #include "controllers/learning/trainer.h"
 #include "engine/asset_error.h"
+#include "engine/scene_def.h"
 
 using namespace sparring;
 
@@ -347,4 +349,64 @@ TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", 
   TrainerConfig ppo = TrainerConfig::defaults(Algorithm::Ppo);
   Trainer other(ppo, make);
   CHECK_THROWS_WITH(loadCheckpoint(path, "quadratic2d", other), Catch::Contains("ppo-cma-m"));
+}
+
+TEST_CASE("a planar root stays in its plane and turns only about y", "[learning]") {
+  const LocomotionSpec spec = loadLocomotionSpec(assetPath("envs/walker2d.json"));
+  LocomotionEnv env(spec);
+  Eigen::VectorXd o(env.spec().observations);
+  env.reset(5, o);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::VectorXd a(env.spec().actions);
+  double worstY = 0, worstTilt = 0;
+  for (int t = 0; t < 300; ++t) {
+    for (int i = 0; i < a.size(); ++i) a[i] = u(rng);
+    if (env.step(a, o).done()) env.reset(t, o);
+    const World& w = env.world();
+    for (int b = 0; b < static_cast<int>(w.character(0).bones.size()); ++b) {
+      worstY = std::max(worstY, std::abs(w.bonePosition(0, b).y()));
+      // Every bone's y axis stays the world's y axis (all joints are hinges about y).
+      worstTilt = std::max(worstTilt, 1 - w.boneRotation(0, b).col(1).dot(Eigen::Vector3d::UnitY()));
+    }
+  }
+  CHECK(worstY < 1e-3);
+  CHECK(worstTilt < 1e-4);
+}
+
+TEST_CASE("locomotion envs: deterministic per seed, falls terminate, bad env files are named", "[learning]") {
+  for (const char* name : {"hopper", "walker2d", "halfcheetah"}) {
+    INFO(name);
+    auto a = makeEnv(name, assetDir()), b = makeEnv(name, assetDir());
+    const EnvSpec& s = a->spec();
+    Eigen::VectorXd oa(s.observations), ob(s.observations), act(s.actions);
+    a->reset(3, oa);
+    b->reset(3, ob);
+    CHECK(oa == ob);
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double ra = 0, rb = 0;
+    for (int t = 0; t < 200; ++t) {
+      for (int i = 0; i < act.size(); ++i) act[i] = u(rng);
+      const StepResult x = a->step(act, oa), y = b->step(act, ob);
+      ra += x.reward, rb += y.reward;
+      if (x.done() != y.done()) FAIL("the two copies diverged");
+      if (x.done()) a->reset(t, oa), b->reset(t, ob);
+    }
+    CHECK(ra == rb);
+    CHECK(oa == ob);
+  }
+  // Hopper: full flexion of every joint folds it up; the fall ends the episode.
+  auto hopper = makeEnv("hopper", assetDir());
+  Eigen::VectorXd o(hopper->spec().observations);
+  hopper->reset(1, o);
+  int steps = 0;
+  StepResult r;
+  for (; steps < 1000 && !r.done(); ++steps) r = hopper->step(Eigen::VectorXd::Ones(3), o);
+  CHECK(r.terminated);
+  CHECK(steps < 200);
+  // A broken env file is refused by file and field.
+  const std::string bad = tempFile("bad-env.json");
+  std::ofstream(bad) << R"({"format": "sparring-env", "version": 1, "name": "x", "scene": "nowhere.json"})";
+  CHECK_THROWS_WITH(loadLocomotionSpec(bad), Catch::Contains(bad) && Catch::Contains("scene") && Catch::Contains("not found"));
 }

@@ -1,0 +1,166 @@
+#include "controllers/learning/locomotion_env.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "engine/json_fields.h"
+#include "engine/scene_def.h"
+
+namespace sparring {
+
+namespace {
+constexpr double kDeg = M_PI / 180;
+double clip10(double v) { return std::clamp(v, -10.0, 10.0); }
+}  // namespace
+
+LocomotionSpec loadLocomotionSpec(const std::string& path) {
+  const auto doc = JsonField::parseDocument(JsonField::readFile(path), path);
+  JsonField f(doc, path, "");
+  f.requireFormat("sparring-env");
+  f.allowOnlyKeys({"format", "version", "name", "description", "scene", "frame_skip", "max_steps", "reward", "healthy", "reset_noise"});
+  LocomotionSpec s;
+  s.name = f["name"].string();
+  s.sceneFile = (std::filesystem::path(path).parent_path() / f["scene"].string()).string();
+  if (!std::filesystem::exists(s.sceneFile)) f["scene"].fail("file not found: " + s.sceneFile);
+  s.frameSkip = f.integer("frame_skip", s.frameSkip);
+  if (s.frameSkip < 1 || s.frameSkip > 100) f["frame_skip"].fail("must be between 1 and 100");
+  s.maxSteps = f.integer("max_steps", s.maxSteps);
+  if (s.maxSteps < 1 || s.maxSteps > 1000000) f["max_steps"].fail("must be between 1 and 1000000");
+  if (auto r = f.optional("reward")) {
+    r->allowOnlyKeys({"forward", "alive", "control"});
+    s.forwardWeight = r->number("forward", s.forwardWeight);
+    s.aliveBonus = r->number("alive", s.aliveBonus);
+    if (r->has("control")) s.controlWeight = (*r)["control"].nonNegativeNumber();
+  }
+  if (auto h = f.optional("healthy")) {
+    h->allowOnlyKeys({"min_height", "max_height", "max_pitch_deg"});
+    s.minHeight = h->number("min_height", s.minHeight);
+    s.maxHeight = h->number("max_height", s.maxHeight);
+    if (s.minHeight >= s.maxHeight) (*h)["max_height"].fail("must exceed min_height");
+    if (h->has("max_pitch_deg")) s.maxPitch = (*h)["max_pitch_deg"].positiveNumber() * kDeg;
+  }
+  if (f.has("reset_noise")) s.resetNoise = f["reset_noise"].nonNegativeNumber();
+  return s;
+}
+
+LocomotionEnv::LocomotionEnv(const LocomotionSpec& spec) : loco_(spec) {
+  SceneDef scene = loadScene(spec.sceneFile);
+  if (scene.characters.size() != 1) throw AssetError(spec.sceneFile, "characters", "a locomotion scene holds exactly one character");
+  world_ = std::make_unique<World>(scene);
+  const CharacterDef& c = world_->character(0);
+  planar_ = c.rootPlanar;
+  root_ = c.rootBone;
+  dofs_ = c.dofCount();
+  for (const JointDef& j : c.joints)
+    for (const DofDef& d : j.dofs) lo_.push_back(d.lo), hi_.push_back(d.hi);
+  // Action 0 is the ready pose (the rest pose unless the character names one).
+  ready_ = c.readyPose.empty() ? std::vector<double>(dofs_, 0.0) : c.readyPose;
+  for (int d = 0; d < dofs_; ++d) ready_[d] = std::clamp(ready_[d], lo_[d], hi_[d]);
+  targets_.assign(dofs_, 0.0);
+  angles_.assign(dofs_, 0.0);
+  rates_.assign(dofs_, 0.0);
+  rest_ = world_->capture();
+  restRotation_ = world_->boneRotation(0, root_);
+  spec_.name = spec.name;
+  spec_.actions = dofs_;
+  spec_.low = Eigen::VectorXd::Constant(dofs_, -1);
+  spec_.high = Eigen::VectorXd::Constant(dofs_, 1);
+  spec_.maxSteps = spec.maxSteps;
+  spec_.observations = planar_ ? 2 + dofs_ + 3 + dofs_ : 5 + dofs_ + 6 + dofs_;
+}
+
+double LocomotionEnv::pitch() const {
+  const Eigen::Matrix3d m = world_->boneRotation(0, root_) * restRotation_.transpose();
+  if (planar_) return std::atan2(m(0, 2), m(0, 0));  // turn about y
+  return std::acos(std::clamp(m(2, 2), -1.0, 1.0));   // tilt of the up axis
+}
+
+bool LocomotionEnv::healthy() const {
+  const double z = world_->bonePosition(0, root_).z();
+  return z >= loco_.minHeight && z <= loco_.maxHeight && std::abs(pitch()) <= loco_.maxPitch;
+}
+
+void LocomotionEnv::observe(Eigen::Ref<Eigen::VectorXd> o) const {
+  const World& w = *world_;
+  w.jointAngles(0, angles_, rates_);
+  const Eigen::Vector3d p = w.bonePosition(0, root_), v = w.boneLinearVelocity(0, root_), av = w.boneAngularVelocity(0, root_);
+  int k = 0;
+  o[k++] = p.z();
+  if (planar_) {
+    o[k++] = pitch();
+  } else {
+    const Eigen::Quaterniond q(w.boneRotation(0, root_) * restRotation_.transpose());
+    o[k++] = q.w(), o[k++] = q.x(), o[k++] = q.y(), o[k++] = q.z();
+  }
+  for (int d = 0; d < dofs_; ++d) o[k++] = angles_[d];
+  if (planar_) {
+    o[k++] = clip10(v.x()), o[k++] = clip10(v.z()), o[k++] = clip10(av.y());
+  } else {
+    for (int i = 0; i < 3; ++i) o[k++] = clip10(v[i]);
+    for (int i = 0; i < 3; ++i) o[k++] = clip10(av[i]);
+  }
+  for (int d = 0; d < dofs_; ++d) o[k++] = clip10(rates_[d]);
+}
+
+void LocomotionEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
+  world_->restore(rest_);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-loco_.resetNoise, loco_.resetNoise);
+  for (int b = 0; b < static_cast<int>(world_->character(0).bones.size()); ++b) {
+    dBodyID body = world_->odeBody(0, b);
+    const dReal* v = dBodyGetLinearVel(body);
+    const dReal* w = dBodyGetAngularVel(body);
+    dBodySetLinearVel(body, v[0] + u(rng), v[1] + (planar_ ? 0 : u(rng)), v[2] + u(rng));
+    dBodySetAngularVel(body, w[0] + (planar_ ? 0 : u(rng)), w[1] + u(rng), w[2] + (planar_ ? 0 : u(rng)));
+  }
+  for (int d = 0; d < dofs_; ++d) targets_[d] = std::clamp(ready_[d] + u(rng), lo_[d], hi_[d]);
+  world_->setTargets(0, targets_);
+  steps_ = 0;
+  observe(observation);
+}
+
+StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
+  double control = 0;
+  for (int d = 0; d < dofs_; ++d) {
+    const double a = std::isfinite(action[d]) ? std::clamp(action[d], -1.0, 1.0) : 0.0;
+    control += a * a;
+    targets_[d] = ready_[d] + a * (a >= 0 ? hi_[d] - ready_[d] : ready_[d] - lo_[d]);
+  }
+  world_->setTargets(0, targets_);
+  const double x0 = world_->bonePosition(0, root_).x();
+  for (int s = 0; s < loco_.frameSkip; ++s) world_->step();
+  const double x1 = world_->bonePosition(0, root_).x();
+  ++steps_;
+  observe(observation);
+  StepResult r;
+  const bool finite = observation.allFinite();
+  const bool alive = finite && healthy();
+  const double dt = loco_.frameSkip * world_->timestep();
+  r.reward = loco_.forwardWeight * (x1 - x0) / dt + (alive ? loco_.aliveBonus : 0.0) - loco_.controlWeight * control;
+  if (!finite) {
+    observation.setZero();
+    r.reward = 0;
+  }
+  r.terminated = !alive && (loco_.minHeight > -1e9 || loco_.maxHeight < 1e9 || loco_.maxPitch < 1e9 || !finite);
+  r.truncated = !r.terminated && steps_ >= spec_.maxSteps;
+  return r;
+}
+
+std::vector<std::string> LocomotionEnv::stateNames() const {
+  std::vector<std::string> names{"root_x", "root_y", "root_z", "pitch"};
+  for (const auto& n : world_->character(0).dofNames()) names.push_back(n);
+  return names;
+}
+
+std::vector<double> LocomotionEnv::state() const {
+  const Eigen::Vector3d p = world_->bonePosition(0, root_);
+  std::vector<double> s{p.x(), p.y(), p.z(), pitch()};
+  std::vector<double> a(dofs_);
+  world_->jointAngles(0, a, {});
+  s.insert(s.end(), a.begin(), a.end());
+  return s;
+}
+
+}  // namespace sparring

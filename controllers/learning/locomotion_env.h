@@ -1,0 +1,65 @@
+#pragma once
+// The ODE counterparts of the classic locomotion benchmarks (hopper, walker2d,
+// halfcheetah), described by an env file (assets/envs/NAME.json, "sparring-env" v1):
+// the scene, the control rate (frame_skip physics steps per env step), the episode
+// length, the reward weights, the healthy ranges that end an episode, and the reset
+// noise.
+//
+// Action: one value in [-1, 1] per DOF, the P-controller's target angle (the engine's
+// actuation; the seed papers found target angles a better action space than torques):
+// 0 is the ready pose, +-1 the joint's limits, linear in between on each side.
+// Reward per step: forward * (root x velocity over the step) + alive (while healthy)
+//                  - control * |action|^2.
+// Terminated when the root leaves the healthy height range or its pitch (planar) /
+// tilt (3D) exceeds the limit, or the state stops being finite; truncated at max_steps.
+// Observation: root height, root pitch (planar) or orientation quaternion (3D), joint
+// angles, root linear and angular velocity (in-plane components for planar roots),
+// joint rates; velocities clipped to +-10 as Gymnasium's MuJoCo envs do.
+// Reset: the rest pose, with uniform noise on every body's velocities and on the
+// initial targets, drawn from the episode's seed.
+#include <memory>
+
+#include "controllers/learning/env.h"
+#include "engine/world.h"
+
+namespace sparring {
+
+struct LocomotionSpec {
+  std::string name, sceneFile;
+  int frameSkip = 2;
+  int maxSteps = 1000;
+  double forwardWeight = 1, aliveBonus = 1, controlWeight = 1e-3;
+  double minHeight = -1e9, maxHeight = 1e9;  // of the root bone's centre
+  double maxPitch = 1e9;                      // radians
+  double resetNoise = 0.005;
+};
+
+LocomotionSpec loadLocomotionSpec(const std::string& path);  // throws AssetError
+
+class LocomotionEnv : public Env {
+ public:
+  explicit LocomotionEnv(const LocomotionSpec& spec);
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) override;
+  StepResult step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) override;
+  std::vector<std::string> stateNames() const override;
+  std::vector<double> state() const override;
+  const World& world() const { return *world_; }
+
+ private:
+  void observe(Eigen::Ref<Eigen::VectorXd> o) const;
+  double pitch() const;  // planar: signed turn about y; 3D: tilt of the root's up axis
+  bool healthy() const;
+
+  LocomotionSpec loco_;
+  EnvSpec spec_;
+  std::unique_ptr<World> world_;
+  WorldState rest_;
+  bool planar_ = false;
+  int dofs_ = 0, root_ = 0, steps_ = 0;
+  std::vector<double> lo_, hi_, ready_, targets_;
+  mutable std::vector<double> angles_, rates_;  // observation scratch
+  Eigen::Matrix3d restRotation_;
+};
+
+}  // namespace sparring
