@@ -375,7 +375,7 @@ TEST_CASE("a planar root stays in its plane and turns only about y", "[learning]
 }
 
 TEST_CASE("locomotion envs: deterministic per seed, falls terminate, bad env files are named", "[learning]") {
-  for (const char* name : {"hopper", "walker2d", "halfcheetah"}) {
+  for (const char* name : {"hopper", "walker2d", "halfcheetah", "humanoid"}) {
     INFO(name);
     auto a = makeEnv(name, assetDir()), b = makeEnv(name, assetDir());
     const EnvSpec& s = a->spec();

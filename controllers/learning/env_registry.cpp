@@ -8,7 +8,7 @@
 
 namespace sparring {
 
-std::vector<std::string> envNames() { return {"pendulum", "quadratic2d", "hopper", "walker2d", "halfcheetah"}; }
+std::vector<std::string> envNames() { return {"pendulum", "quadratic2d", "hopper", "walker2d", "halfcheetah", "humanoid"}; }
 
 std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir) {
   if (name == "pendulum") return std::make_unique<PendulumEnv>();
