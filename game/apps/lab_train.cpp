@@ -112,7 +112,9 @@ TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& 
 }
 
 void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
-  cmd.add_option("--env", o.env, "Environment (pendulum, quadratic2d)")->capture_default_str();
+  std::string names;
+  for (const auto& n : envNames()) names += (names.empty() ? "" : ", ") + n;
+  cmd.add_option("--env", o.env, "Environment (" + names + ")")->capture_default_str();
   cmd.add_option("--algo", o.algo, "ppo, ppo-cma or ppo-cma-m")->capture_default_str()->check(CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}));
   cmd.add_option("--steps", o.steps, "Environment steps to train for")->capture_default_str()->check(CLI::Range(1L, 1000000000L));
   cmd.add_option("--seed", o.seed, "Seed")->capture_default_str();
