@@ -56,15 +56,7 @@ std::vector<double> csvColumn(const fs::path& file, const std::string& name, std
 }
 
 // A run's score: the mean training return over the last 20 % of its iterations.
-double runScore(const fs::path& dir) {
-  std::vector<double> r = csvColumn(dir / "progress.csv", "mean_return");
-  r.erase(std::remove_if(r.begin(), r.end(), [](double x) { return !std::isfinite(x); }), r.end());
-  if (r.empty()) return std::nan("");
-  const size_t tail = std::max<size_t>(1, r.size() / 5);
-  double sum = 0;
-  for (size_t i = r.size() - tail; i < r.size(); ++i) sum += r[i];
-  return sum / tail;
-}
+double runScore(const fs::path& dir) { return meanOfLastFifth(csvColumn(dir / "progress.csv", "mean_return")); }
 
 struct GridParameter {
   std::string name;

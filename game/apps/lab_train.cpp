@@ -1,5 +1,6 @@
 #include "game/apps/lab_train.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -53,6 +54,15 @@ void keepRowsUpTo(const fs::path& csv, long iteration) {
 }
 
 }  // namespace
+
+double meanOfLastFifth(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }), values.end());
+  if (values.empty()) return std::nan("");
+  const size_t tail = std::max<size_t>(1, values.size() / 5);
+  double sum = 0;
+  for (size_t i = values.size() - tail; i < values.size(); ++i) sum += values[i];
+  return sum / tail;
+}
 
 TrainerConfig TrainOptions::trainerConfig() const {
   Algorithm a;
@@ -192,10 +202,7 @@ TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool res
   }
   if (progress && isatty(fileno(stderr))) std::fprintf(stderr, "\n");
   s.steps = trainer.steps();
-  const size_t tail = std::max<size_t>(1, returns.size() / 5);
-  double sum = 0;
-  for (size_t i = returns.size() - std::min(tail, returns.size()); i < returns.size(); ++i) sum += returns[i];
-  s.finalReturn = returns.empty() ? std::nan("") : sum / std::min(tail, returns.size());
+  s.finalReturn = meanOfLastFifth(returns);
   s.finalEval = eval;
   s.stepsPerSecond = (trainer.steps() - stepsAtStart) / std::max(1e-9, wall);
   s.envFraction = envWall / std::max(1e-9, wall);

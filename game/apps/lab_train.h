@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "controllers/learning/trainer.h"
 
@@ -36,6 +37,10 @@ struct TrainSummary {
   double finalEval = 0;     // the last deterministic evaluation
   double stepsPerSecond = 0, envFraction = 0;
 };
+
+// A run's score: the mean of the finite values in the last 20 % of a learning curve
+// (at least one value); NaN if there are none.
+double meanOfLastFifth(std::vector<double> values);
 
 void addTrainOptions(CLI::App& cmd, TrainOptions& o);
 // Runs (or resumes) into dir. progress: print a progress line per iteration.
