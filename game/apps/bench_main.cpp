@@ -1,9 +1,7 @@
 // sparring-bench: headless benchmarks for the engine, the optimizers and the controller.
 #include <CLI/CLI.hpp>
-#include <cstdio>
-#include <exception>
 
-#include "engine/asset_error.h"
+#include "game/apps/cli_main.h"
 #include "game/apps/bench_control.h"
 #include "game/apps/bench_learning.h"
 #include "game/apps/bench_match.h"
@@ -23,16 +21,5 @@ int main(int argc, char** argv) {
   sparring::bench::addMatchCommand(app);
   sparring::bench::addNetCommands(app);
   sparring::bench::addLearningCommand(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const sparring::AssetError& e) {
-    std::fprintf(stderr, "sparring-bench: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sparring-bench: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return sparring::runCommandLine(app, "sparring-bench", [&] { app.parse(argc, argv); });
 }

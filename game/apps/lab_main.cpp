@@ -1,9 +1,7 @@
 // sparring-lab: offline training and analysis (the movement-optimization lab).
 #include <CLI/CLI.hpp>
-#include <cstdio>
-#include <exception>
 
-#include "engine/asset_error.h"
+#include "game/apps/cli_main.h"
 #include "game/apps/lab_tools.h"
 #include "game/apps/lab_train.h"
 
@@ -16,16 +14,5 @@ int main(int argc, char** argv) {
   sparring::lab::addGridCommand(app, assets);
   sparring::lab::addRolloutCommand(app, assets);
   sparring::lab::addPlotCommand(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const sparring::AssetError& e) {
-    std::fprintf(stderr, "sparring-lab: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sparring-lab: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return sparring::runCommandLine(app, "sparring-lab", [&] { app.parse(argc, argv); });
 }

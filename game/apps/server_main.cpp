@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <thread>
 
-#include "engine/asset_error.h"
+#include "game/apps/cli_main.h"
 #include "game/net/match_server.h"
 
 namespace {
@@ -37,9 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--handshake-timeout", o.handshakeTimeout, "Seconds a new connection has to say hello")->capture_default_str()->check(CLI::Range(0.2, 60.0));
   app.add_option("--reconnect-grace", o.reconnectGrace, "Seconds a dropped player may take the slot back")->capture_default_str()->check(CLI::Range(0.0, 600.0));
   app.add_flag("--quiet", quiet, "Log only results and problems");
-  CLI11_PARSE(app, argc, argv);
-
-  try {
+  return runCommandLine(app, "sparring-server", [&] {
+    app.parse(argc, argv);
     const SceneDef scene = loadScene(assetPath(scenePath));
     MatchRules rules = loadMatchRules(assetPath(rulesPath));
     if (rounds) rules.rounds = rounds;
@@ -66,12 +65,5 @@ int main(int argc, char** argv) {
         std::to_string(s.rateLimited) + " over the rate limit; " + std::to_string(s.refused) + " refused, " +
         std::to_string(s.handshakeTimeouts + s.halfOpenDropped) + " timed out in the handshake");
     server.shutdown();
-  } catch (const AssetError& e) {
-    std::fprintf(stderr, "sparring-server: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sparring-server: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  });
 }
