@@ -202,10 +202,11 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
   // distribution carries over while its step size stays within [0.6, 1] of the
   // configured one; below that a punch explores too little (punch at 15 evaluations a
   // tick: 92 % with a floor of 0.25, 97 % with 0.6; sampling 90 %).
-  const bool warm = settings_.keepDistribution && !plan_.empty() && optimizer_->sigma() > kWarmSigmaFloor * settings_.sigma &&
-                    optimizer_->sigma() < settings_.sigma;
+  const double sigma = command_.type == CommandType::Punch ? settings_.punchSigma : settings_.sigma;
+  const bool warm = settings_.keepDistribution && !plan_.empty() && optimizer_->sigma() > kWarmSigmaFloor * sigma &&
+                    optimizer_->sigma() < sigma;
   if (warm) optimizer_->recenter(shifted.knots);
-  else optimizer_->reset(shifted.knots, settings_.sigma, /*clearBest=*/true);
+  else optimizer_->reset(shifted.knots, sigma, /*clearBest=*/true);
   stats_ = TickStats{};
   const int lambda = optimizer_->populationSize();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.deadlineSeconds));

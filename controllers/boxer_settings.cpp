@@ -62,7 +62,7 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   JsonField doc(json, path, "");
   doc.requireFormat("sparring-controller");
   doc.allowOnlyKeys({"format", "version", "description", "horizon_s", "tick_hz", "optimizer", "population",
-                     "sigma_deg", "eigen_gap", "seeding", "budget", "opponent_plan_s", "planning_model", "costs",
+                     "sigma_deg", "punch_sigma_deg", "eigen_gap", "seeding", "budget", "opponent_plan_s", "planning_model", "costs",
                      "guard_offset", "hands", "match_rules", "seed", "punch_margin", "punch_radius_m", "keep_distribution"});
   ControllerSettings s = defaultControllerSettings(character);
   s.horizon = doc.positiveNumber("horizon_s", s.horizon);
@@ -79,6 +79,9 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   s.population = doc.integer("population", s.population);
   if (s.population < 4 || s.population > 4096) doc["population"].fail("must be between 4 and 4096");
   s.sigma = doc.positiveNumber("sigma_deg", s.sigma / kDeg) * kDeg;
+  s.punchSigma = doc.optional("punch_sigma_deg") ? doc["punch_sigma_deg"].positiveNumber() * kDeg : s.sigma;
+  for (const char* key : {"sigma_deg", "punch_sigma_deg"})
+    if (doc.optional(key) && doc[key].number() > 90) doc[key].fail("must be at most 90 degrees");
   s.eigenGapMultiplier = doc.positiveNumber("eigen_gap", s.eigenGapMultiplier);
   if (s.eigenGapMultiplier < 1) doc["eigen_gap"].fail("must be at least 1 (the tutorial's schedule)");
   if (auto f = doc.optional("seeding")) {

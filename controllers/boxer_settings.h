@@ -30,9 +30,13 @@ struct ControllerSettings {
   double tickHz = 30;
   OptimizerKind optimizer = OptimizerKind::CmaEs;
   int population = 15;
-  double sigma = 0.25;                 // rad, initial step size each tick
+  double sigma = 0.25;                 // rad, initial step size each tick (ready, move, guard)
+  // A punch wants wide exploration, a reach a precise one (#4: punch at sigma 25 deg
+  // lands 0.25 s sooner than at 15, a reach at 20 deg fails more often).
+  double punchSigma = 0.25;            // rad, the same for punch commands
   // Keep the optimizer's learned distribution from tick to tick (recentred on the
-  // shifted plan), with sigma kept within [sigma / 4, sigma]; false: restart each tick.
+  // shifted plan), with its step size kept within [0.6, 1] of the command's sigma;
+  // false: restart each tick.
   bool keepDistribution = false;
   double eigenGapMultiplier = 10;      // CMA-ES lazy decomposition (see optimizer.h)
   double seedPreviousFraction = 0.07;  // of the first generation, around the shifted previous best (at least 1: exactly it)

@@ -202,6 +202,25 @@ TEST_CASE("broken controller settings name the field", "[controller][settings]")
   d["seeding"]["previous_best"] = 0.8;
   d["seeding"]["ready"] = 0.5;
   check(d, "seeding: previous_best + ready must not exceed 1");
+  d = doc;
+  d["punch_sigma_deg"] = 120;
+  check(d, "punch_sigma_deg: must be at most 90 degrees");
+}
+
+TEST_CASE("a punch explores with its own step size, the other commands with sigma_deg", "[controller][settings]") {
+  const CharacterDef boxer = loadCharacter(assetPath("characters/boxer.json"));
+  auto doc = nlohmann::json::parse(JsonField::readFile(assetPath("controllers/boxer.json")));
+  doc["match_rules"] = assetPath("rules/match.json");
+  const std::string path = "/tmp/sparring-test-controller-sigma.json";
+  doc["sigma_deg"] = 12;
+  doc["punch_sigma_deg"] = 30;
+  std::ofstream(path) << doc.dump();
+  const ControllerSettings both = loadControllerSettings(path, boxer);
+  CHECK(both.sigma == Approx(12 * M_PI / 180));
+  CHECK(both.punchSigma == Approx(30 * M_PI / 180));
+  doc.erase("punch_sigma_deg");  // absent: a punch explores like every other command
+  std::ofstream(path) << doc.dump();
+  CHECK(loadControllerSettings(path, boxer).punchSigma == Approx(12 * M_PI / 180));
 }
 
 TEST_CASE("the AI commander is seeded and punches an opponent in reach", "[ai]") {
