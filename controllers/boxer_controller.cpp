@@ -216,9 +216,20 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
   bestKnots_ = shifted.knots;
   for (;;) {
     const Eigen::MatrixXd& pop = optimizer_->ask();
+    // From the second generation on, column 0 is the tick's best so far with its known
+    // cost: rollouts are deterministic, so simulating it again would waste one, and CMA-ES
+    // then pulls its mean toward a lucky early find instead of averaging it away
+    // (Hansen 2011, injecting solutions into CMA-ES).
+    const bool carryBest = stats_.generations > 0 && std::isfinite(bestCost);
     if (stats_.generations == 0) seedFirstGeneration(shifted);
+    else if (carryBest) optimizer_->inject(0, bestKnots_);
     std::atomic<bool> late{false};
     pool_->run(lambda, [&](int k, int worker) {
+      if (carryBest && k == 0) {
+        results_[0] = best;
+        fitness_[0] = bestCost;
+        return;
+      }
       // Anytime: past the deadline the rest of the generation is skipped (column 0,
       // the continued plan, is always evaluated first by worker 0).
       if (useDeadline && k > 0 && Clock::now() > deadline) {
@@ -230,7 +241,7 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
       fitness_[k] = results_[k].cost();
     });
     int evaluated = 0;
-    for (int k = 0; k < lambda; ++k) {
+    for (int k = carryBest ? 1 : 0; k < lambda; ++k) {
       if (!std::isfinite(fitness_[k])) continue;
       ++evaluated;
       if (fitness_[k] < bestCost) bestCost = fitness_[k], best = results_[k], bestKnots_ = pop.col(k);

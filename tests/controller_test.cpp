@@ -80,7 +80,9 @@ TEST_CASE("a tick never does worse than continuing the previous plan", "[control
     const TargetPlan continued = ctl.plan().empty() ? TargetPlan{} : shiftPlan(ctl.plan());
     auto action = ctl.tick(now, {});
     if (!continued.empty()) CHECK(ctl.stats().bestCost <= ctl.evaluate(now, {}, continued).cost());
-    CHECK(ctl.stats().evaluations == 30);
+    // 15 + 14 rollouts: the second generation's column 0 is the carried best, not re-simulated.
+    CHECK(ctl.stats().evaluations == 29);
+    CHECK(ctl.stats().generations == 2);
     match.setTargets(0, std::vector<double>(action.begin(), action.end()));
     match.step();
     match.step();
@@ -267,7 +269,7 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
     CHECK(r.successes >= 1);
     CHECK(r.medianTime > 0);
     CHECK(r.medianTime <= 1.0);
-    CHECK(r.evaluationsPerTick == Approx(30));
+    CHECK(r.evaluationsPerTick == Approx(29));  // 15 + 14 (the best so far is carried)
   }
   SECTION("punch") {
     auto r = runPunch(c);
