@@ -200,8 +200,8 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
 
   // Costs of other ticks do not compare: the best-so-far is always cleared. The learned
   // distribution carries over while its step size stays within [0.6, 1] of the
-  // configured one; below that a punch explores too little (punch at 15 evaluations a
-  // tick: 92 % with a floor of 0.25, 97 % with 0.6; sampling 90 %).
+  // command's sigma; below that a punch explores too little (punch at 15 evaluations a
+  // tick: 92 % with a floor of 0.25, 97 % with 0.6).
   const double sigma = command_.type == CommandType::Punch ? settings_.punchSigma : settings_.sigma;
   const bool warm = settings_.keepDistribution && !plan_.empty() && optimizer_->sigma() > kWarmSigmaFloor * sigma &&
                     optimizer_->sigma() < sigma;
