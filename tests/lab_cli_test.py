@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """sparring-lab end to end: train, refuse to overwrite, resume, rollout, plot, and clear
 errors for bad input. Usage: lab_cli_test.py SPARRING_LAB"""
-import csv, os, shutil, subprocess, sys, tempfile
+import csv, glob, os, shutil, subprocess, sys, tempfile
 
 lab = sys.argv[1]
 tmp = tempfile.mkdtemp(prefix="sparring-lab-test-")
@@ -71,6 +71,10 @@ try:
     configs = [l for l in table.splitlines() if l.startswith("| ppo")]
     assert len(configs) == 2 + 4, table  # ppo: 2 N; ppo-cma-m: 2 N x 2 H
     assert "1.00" in table and len(rows(os.path.join(grid, "grid.csv"))) == 12, table
+    # One curve per configuration, median over its seeds.
+    seeds = sorted(glob.glob(os.path.join(grid, "quadratic2d", "*", "seed-*")))
+    p = call("plot", "--group", *seeds, "--out", png)
+    assert "(6 curves from 12 runs)" in p.stdout, p.stdout
     call("--help")
     print("sparring-lab: train, resume, rollout, plot and errors OK")
 finally:

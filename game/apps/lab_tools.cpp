@@ -16,6 +16,7 @@
 
 #include "controllers/learning/policy_file.h"
 #include "controllers/learning/vector_env.h"
+#include "game/apps/lab_csv.h"
 #include "game/apps/lab_train.h"
 
 namespace sparring::lab {
@@ -23,37 +24,6 @@ namespace sparring::lab {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, sep))
-    if (!part.empty()) out.push_back(part);
-  return out;
-}
-
-// progress.csv column `name` of every row (NaN where empty).
-std::vector<double> csvColumn(const fs::path& file, const std::string& name, std::vector<double>* steps = nullptr) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line, ',');
-  const auto at = std::find(header.begin(), header.end(), name);
-  if (at == header.end()) throw std::runtime_error(file.string() + ": no column '" + name + "'");
-  const size_t col = at - header.begin();
-  std::vector<double> out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream row(line);
-    std::string cell;
-    while (std::getline(row, cell, ',')) cells.push_back(cell);
-    out.push_back(col < cells.size() && !cells[col].empty() ? std::strtod(cells[col].c_str(), nullptr) : std::nan(""));
-    if (steps) steps->push_back(cells.size() > 1 ? std::strtod(cells[1].c_str(), nullptr) : std::nan(""));
-  }
-  return out;
-}
 
 // A run's score: the mean training return over the last 20 % of its iterations.
 double runScore(const fs::path& dir) { return meanOfLastFifth(csvColumn(dir / "progress.csv", "mean_return")); }
@@ -125,13 +95,13 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
     for (const auto& v : vary) {
       const auto eq = v.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == v.size()) throw std::invalid_argument("--vary: expected NAME=V1,V2 (got '" + v + "')");
-      axes.push_back({v.substr(0, eq), split(v.substr(eq + 1), ',')});
+      axes.push_back({v.substr(0, eq), splitFields(v.substr(eq + 1), ',')});
       TrainOptions probe;
       for (const auto& value : axes.back().values) setParameter(probe, axes.back().name, value);  // validate early
     }
     std::vector<GridRun> runs;
-    for (const auto& env : split(envList, ',')) {
-      for (const auto& algo : split(algoList, ',')) {
+    for (const auto& env : splitFields(envList, ',')) {
+      for (const auto& algo : splitFields(algoList, ',')) {
         Algorithm a;
         if (!parseAlgorithm(algo, a)) throw std::invalid_argument("--algo: unknown algorithm '" + algo + "'");
         std::vector<const GridParameter*> used;
@@ -184,7 +154,7 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
     for (auto& t : pool) t.join();
     // Mean score per (config, env), normalized per env: 1 = best observed, 0 = worst.
     std::map<std::string, std::map<std::string, std::vector<double>>> scores;  // config -> env -> seeds
-    std::vector<std::string> envs = split(envList, ','), configs;
+    std::vector<std::string> envs = splitFields(envList, ','), configs;
     std::ofstream csv(fs::path(out) / "grid.csv");
     csv << "env,config,seed,score\n";
     for (const auto& r : runs) {
@@ -272,7 +242,7 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
       std::string line;
       for (int row = 1; std::getline(in, line); ++row) {
         if (line.empty()) continue;
-        auto cells = split(line, ',');
+        auto cells = splitFields(line, ',');
         Eigen::VectorXd act(spec.actions);
         bool numeric = static_cast<int>(cells.size()) == spec.actions;
         for (int i = 0; numeric && i < spec.actions; ++i) {
@@ -331,46 +301,6 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
       }
     }
     std::fprintf(stderr, "rollout %s: %d steps, return %.2f\n", env.c_str(), steps, total);
-  });
-}
-
-void addPlotCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("plot", "Learning curves of runs as a PNG, through gnuplot");
-  static std::vector<std::string> runs;
-  static std::string out = "curves.png", column = "mean_return", title;
-  cmd->add_option("runs", runs, "Run directories (each with progress.csv)")->required();
-  cmd->add_option("--out", out, "PNG file")->capture_default_str();
-  cmd->add_option("--y", column, "Column: mean_return, eval_return, policy_std, value_loss, steps_per_s")->capture_default_str();
-  cmd->add_option("--title", title, "Title");
-  cmd->callback([] {
-    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-      throw std::runtime_error("plot needs gnuplot (Debian: apt-get install gnuplot-nox)");
-    const fs::path tmp = fs::temp_directory_path() / ("sparring-plot-" + std::to_string(std::random_device{}()));
-    fs::create_directories(tmp);
-    std::ostringstream script;
-    script << "set terminal pngcairo size 1000,600 noenhanced\nset output '" << out << "'\nset key bottom right\nset grid\n"
-           << "set xlabel 'environment steps'\nset ylabel '" << column << "'\n";
-    if (!title.empty()) script << "set title '" << title << "'\n";
-    script << "plot ";
-    for (size_t i = 0; i < runs.size(); ++i) {
-      std::vector<double> steps;
-      const auto y = csvColumn(fs::path(runs[i]) / "progress.csv", column, &steps);
-      const fs::path data = tmp / ("run" + std::to_string(i) + ".dat");
-      std::ofstream d(data);
-      for (size_t k = 0; k < y.size(); ++k)
-        if (std::isfinite(y[k])) d << steps[k] << " " << y[k] << "\n";
-      std::string label = runs[i];
-      std::replace(label.begin(), label.end(), '\'', ' ');
-      script << (i ? ", " : "") << "'" << data.string() << "' using 1:2 with lines lw 2 title '" << label << "'";
-    }
-    script << "\n";
-    const fs::path scriptFile = tmp / "plot.gp";
-    std::ofstream(scriptFile) << script.str();
-    const std::string command = "gnuplot '" + scriptFile.string() + "' 2>&1";
-    const int rc = std::system(command.c_str());
-    fs::remove_all(tmp);
-    if (rc != 0) throw std::runtime_error("gnuplot failed (exit " + std::to_string(rc) + ")");
-    std::printf("wrote %s\n", out.c_str());
   });
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// `sparring-lab grid`, `rollout` and `plot`.
+// `sparring-lab grid` and `rollout` (lab_tools.cpp), `plot` (lab_plot.cpp).
 #include <CLI/CLI.hpp>
 #include <string>
 
