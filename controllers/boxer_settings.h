@@ -30,10 +30,10 @@ struct ControllerSettings {
   double tickHz = 30;
   OptimizerKind optimizer = OptimizerKind::CmaEs;
   int population = 15;
-  double sigma = 0.25;                 // rad, initial step size each tick (ready, move, guard)
+  double sigma = 0.1745;               // rad (10 deg), initial step size each tick (ready, move, guard)
   // A punch wants wide exploration, a reach a precise one (#4: punch at sigma 25 deg
-  // lands 0.25 s sooner than at 15, a reach at 20 deg fails more often).
-  double punchSigma = 0.25;            // rad, the same for punch commands
+  // lands 0.25 s sooner than at 15; reach in real time: 99 % at 10 deg, 91 % at 15).
+  double punchSigma = 0.4363;          // rad (25 deg), the same for punch commands
   // Keep the optimizer's learned distribution from tick to tick (recentred on the
   // shifted plan), with its step size kept within [0.6, 1] of the command's sigma;
   // false: restart each tick.
