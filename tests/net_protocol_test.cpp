@@ -219,3 +219,29 @@ TEST_CASE("the match simulation is a pure function of the targets", "[net]") {
   CHECK(c.tickCount() == 0);
   CHECK(c.checksum() == ringSimulation(0).checksum());
 }
+
+TEST_CASE("a client that restores a snapshot hashes to the server's checksum at every tick", "[net][determinism]") {
+  // What NetPlayer does with each snapshot: decode, restore into its own world, hash
+  // what the world then holds. Any state that restore() does not reproduce bit for bit
+  // (ODE renormalizes quaternions) would count as a divergence on a perfect link.
+  MatchSimulation sim(loadScene(assetPath("scenes/ring.json")), loadMatchRules(assetPath("rules/match.json")));
+  World client(loadScene(assetPath("scenes/ring.json")));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-1.2, 1.2);
+  std::vector<double> a(sim.world().dofCount(0)), b(sim.world().dofCount(1));
+  int mismatches = 0;
+  for (int t = 0; t < 3000; ++t) {
+    if (t % 6 == 0) {
+      for (double& x : a) x = angle(rng);
+      for (double& x : b) x = angle(rng);
+    }
+    sim.tick(a, b);
+    client.restore(net::quantizeState(sim.state(), sim.shape()));  // encoded and decoded again, as sent
+    if (hashState(client.capture()) != sim.checksum()) ++mismatches;
+    // Then it predicts ahead with its own guesses, as a client does between snapshots.
+    client.setTargets(0, b);
+    client.setTargets(1, a);
+    for (int k = 0; k < 4; ++k) client.step();
+  }
+  CHECK(mismatches == 0);
+}
