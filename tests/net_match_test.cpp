@@ -33,7 +33,11 @@ NetMatchSetup shortMatch(const std::string& link) {
 void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
   INFO("link " << setup.link.name << ": " << r.failure);
   REQUIRE(r.completed);
-  CHECK(r.result.ticks == 150);
+  // The round runs its 150 ticks unless a knock-out ends it sooner.
+  const bool knockout = r.result.outcome == MatchOutcome::KnockOut;
+  INFO("ticks " << r.result.ticks << (knockout ? ", knock-out" : ""));
+  if (knockout) CHECK(r.result.ticks < 150);
+  else CHECK(r.result.ticks == 150);
   // Every action the server applied as a player's own is exactly what that player
   // sent for that very tick: nothing applied twice, late or out of order.
   long own[2] = {0, 0};
@@ -49,12 +53,12 @@ void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
   // Clients converged: they hold the server's state, checked by checksum each snapshot.
   for (int c = 0; c < 2; ++c) {
     CHECK(r.players[c].divergences == 0);
-    CHECK(r.players[c].snapshots > 50);
+    CHECK(r.players[c].snapshots > static_cast<long>(r.result.ticks) / 3);
     const uint32_t k = r.lastSnapshotTick[c];
     REQUIRE(k >= 1);
     REQUIRE(k <= r.applied.size());
     CHECK(r.lastSnapshotChecksum[c] == r.applied[k - 1].checksum);
-    CHECK(own[c] > 100);  // most ticks had the player's own action
+    CHECK(own[c] > static_cast<long>(r.result.ticks) * 2 / 3);  // most ticks had the player's own action
   }
   // The same match without a network: the bots' actions through a fresh simulation.
   const MatchResult local = replayLocally(setup, r);
