@@ -48,7 +48,9 @@ def main():
         state = json.load(open(report))
         print("report:", {k: v for k, v in state.items() if k != "commands_received"})
         print("bot:", bot_err.strip().splitlines()[:3])
-        assert state.get("net_status") == "playing", "the hosted match is not running: " + str(state.get("net_status"))
+        # Running, or already won by knock-out (the bot's punches can end it within the 500 frames).
+        ran = state.get("net_status") == "playing" or state.get("net_match_over")
+        assert ran, "the hosted match is not running: " + str(state.get("net_status"))
         assert state["net_slot"] == 0, "the host should be red"
         assert state["net_tick"] >= 60, "the hosted match did not advance"
         assert "punch" in state["commands_received"], "the drag onto the opponent did not reach the controller"
