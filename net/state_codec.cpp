@@ -16,36 +16,67 @@ constexpr double kQuatScale = 32767.0 * M_SQRT2;
 
 // Smallest three: drop the largest component (sent as an index), make it positive by
 // flipping the sign of the whole quaternion, send the others in [-1/sqrt2, 1/sqrt2].
-template <class Stream>
-bool serializeQuaternion(Stream& s, double q[4]) {
+struct SmallestThree {
   uint8_t largest = 0;
   int16_t rest[3] = {0, 0, 0};
-  if constexpr (!Stream::kReading) {
-    for (uint8_t i = 1; i < 4; ++i)
-      if (std::abs(q[i]) > std::abs(q[largest])) largest = i;
-    const double sign = q[largest] < 0 ? -1.0 : 1.0;
-    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (int i = 0, k = 0; i < 4; ++i)
-      if (i != largest)
-        rest[k++] = static_cast<int16_t>(std::clamp(std::round(sign * q[i] / norm * kQuatScale), -32767.0, 32767.0));
+  bool operator==(const SmallestThree&) const = default;
+};
+
+SmallestThree packNearest(const double q[4]) {
+  SmallestThree p;
+  for (uint8_t i = 1; i < 4; ++i)
+    if (std::abs(q[i]) > std::abs(q[p.largest])) p.largest = i;
+  const double sign = q[p.largest] < 0 ? -1.0 : 1.0;
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (int i = 0, k = 0; i < 4; ++i)
+    if (i != p.largest)
+      p.rest[k++] = static_cast<int16_t>(std::clamp(std::round(sign * q[i] / norm * kQuatScale), -32767.0, 32767.0));
+  return p;
+}
+
+bool unpack(const SmallestThree& p, double q[4]) {
+  double sum = 0, others[3];
+  for (int k = 0; k < 3; ++k) {
+    others[k] = p.rest[k] / kQuatScale;
+    sum += others[k] * others[k];
   }
-  if (!serializeUint(s, largest, 3)) return false;
-  for (int16_t& r : rest) {
+  if (p.largest > 3 || sum > 1.0) return false;  // not a unit quaternion's smallest three
+  for (int i = 0, k = 0; i < 4; ++i) q[i] = i == p.largest ? std::sqrt(1.0 - sum) : others[k++];
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (int i = 0; i < 4; ++i) q[i] /= norm;
+  return true;
+}
+
+// Packing must be idempotent: the server continues from the decoded state and sends
+// it packed again, and a client that decodes other bytes hashes differently. Near a
+// tie between the two largest components (a body turned 90 degrees about an axis) the
+// decoded quaternion's largest can be the other one; then the rival shrinks by one
+// quantum (2e-5) until packing what unpacks gives the same bytes.
+SmallestThree pack(const double q[4]) {
+  SmallestThree p = packNearest(q);
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    double decoded[4];
+    if (!unpack(p, decoded)) break;
+    const SmallestThree again = packNearest(decoded);
+    if (again == p || again.largest == p.largest) break;
+    const int slot = again.largest - (again.largest > p.largest ? 1 : 0);
+    if (p.rest[slot] == 0) break;
+    p.rest[slot] += p.rest[slot] > 0 ? -1 : 1;
+  }
+  return p;
+}
+
+template <class Stream>
+bool serializeQuaternion(Stream& s, double q[4]) {
+  SmallestThree p;
+  if constexpr (!Stream::kReading) p = pack(q);
+  if (!serializeUint(s, p.largest, 3)) return false;
+  for (int16_t& r : p.rest) {
     uint16_t u = static_cast<uint16_t>(r);
     if (!serializeUint(s, u)) return false;
     r = static_cast<int16_t>(u);
   }
-  if constexpr (Stream::kReading) {
-    double sum = 0, others[3];
-    for (int k = 0; k < 3; ++k) {
-      others[k] = rest[k] / kQuatScale;
-      sum += others[k] * others[k];
-    }
-    if (sum > 1.0) return false;  // not a unit quaternion's smallest three
-    for (int i = 0, k = 0; i < 4; ++i) q[i] = i == largest ? std::sqrt(1.0 - sum) : others[k++];
-    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (int i = 0; i < 4; ++i) q[i] /= norm;
-  }
+  if constexpr (Stream::kReading) return unpack(p, q);
   return true;
 }
 

@@ -211,6 +211,35 @@ TEST_CASE("a quantized state restores bit for bit and stays close to the exact o
   CHECK(e.target <= net::kAngleStep / 2 + 1e-12);
 }
 
+TEST_CASE("quantizing is idempotent even where two quaternion components tie", "[net][determinism]") {
+  // A body turned 90 degrees about an axis has two equal largest components. The server
+  // continues from the decoded state and sends it encoded again: if that gave other
+  // bytes, a client on a perfect link would report a divergence (4 in 10 such bodies did).
+  World world(loadScene(assetPath("scenes/ring.json")));
+  const net::Shape shape = MatchSimulation::shapeOf(world);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> tiny(-1e-5, 1e-5), other(-0.3, 0.3);
+  std::uniform_int_distribution<int> pick(0, 3);
+  int changed = 0;
+  double worst = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    WorldState s = world.capture();
+    for (BodyState& b : s.bodies) {
+      const int i = pick(rng), j = (i + 1 + pick(rng) % 3) % 4;
+      double q[4] = {other(rng), other(rng), other(rng), other(rng)};
+      q[i] = 1 + tiny(rng);
+      q[j] = (trial % 2 ? -1 : 1) + tiny(rng);
+      const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      for (int k = 0; k < 4; ++k) b.quaternion[k] = q[k] / n;
+    }
+    const WorldState once = net::quantizeState(s, shape);
+    if (hashState(net::quantizeState(once, shape)) != hashState(once)) ++changed;
+    worst = std::max(worst, net::stateError(s, once).orientation);
+  }
+  CHECK(changed == 0);
+  CHECK(worst < 1e-4);  // the tie-break costs at most a quantum or two
+}
+
 TEST_CASE("the match simulation is a pure function of the targets", "[net]") {
   const MatchSimulation a = ringSimulation(60), b = ringSimulation(60);
   CHECK(a.checksum() == b.checksum());
