@@ -259,7 +259,9 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
       stats_.deadlineReached = true;
       break;
     }
-    if (settings_.evaluationsPerTick > 0 && stats_.evaluations + lambda > settings_.evaluationsPerTick) break;
+    // The next generation re-uses the best so far, so it costs lambda - 1 rollouts.
+    const int nextCost = std::isfinite(bestCost) ? lambda - 1 : lambda;
+    if (settings_.evaluationsPerTick > 0 && stats_.evaluations + nextCost > settings_.evaluationsPerTick) break;
   }
   plan_ = shifted;
   plan_.knots = bestKnots_;

@@ -72,7 +72,7 @@ TEST_CASE("a tick never does worse than continuing the previous plan", "[control
   SceneDef scene = test::ringScene();
   World match(scene);
   ControllerSettings s = boxerSettings(scene);
-  s.evaluationsPerTick = 30;
+  s.evaluationsPerTick = 29;  // exactly two generations: 15 + 14
   BoxerController ctl(scene, 0, s, 1);
   ctl.setCommand(BoxerCommand::moveHand(0, {0.4, 0.2, 1.4}));
   for (int t = 0; t < 6; ++t) {
