@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """sparring-lab end to end: train, refuse to overwrite, resume, rollout, plot, and clear
 errors for bad input. Usage: lab_cli_test.py SPARRING_LAB"""
-import csv, glob, os, shutil, subprocess, sys, tempfile
+import csv, glob, json, os, shutil, subprocess, sys, tempfile
 
 lab = sys.argv[1]
 tmp = tempfile.mkdtemp(prefix="sparring-lab-test-")
@@ -21,7 +21,7 @@ def rows(path):
 
 
 try:
-    base = ["--env", "quadratic2d", "--iteration-steps", "500", "--snapshot-every", "2", "--out", run]
+    base = ["--env", "quadratic2d", "--iteration-steps", "500", "--snapshot-every", "2", "--critic-loss", "l1", "--out", run]
     call("train", *base, "--steps", "3000")
     first = rows(os.path.join(run, "progress.csv"))
     assert [int(r["steps"]) for r in first] == list(range(500, 3001, 500)), first
@@ -35,6 +35,8 @@ try:
     after = rows(os.path.join(run, "progress.csv"))
     assert [int(r["steps"]) for r in after] == list(range(500, 5001, 500)), after
     assert float(after[-1]["mean_return"]) > float(first[0]["mean_return"]), "the return did not improve"
+    with open(os.path.join(run, "config.json")) as f:
+        assert json.load(f)["critic_loss"] == "l1", "the resumed run lost its critic loss"
     # Rollout: one episode as CSV.
     out = os.path.join(tmp, "episode.csv")
     call("rollout", "--policy", os.path.join(run, "policy.json"), "--out", out)

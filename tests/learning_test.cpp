@@ -139,6 +139,19 @@ TEST_CASE("the squared-error value loss has the right gradient", "[learning]") {
   CHECK(d[2] == Approx(-2 / 3.0));
 }
 
+TEST_CASE("the absolute-error value loss has a gradient of constant size", "[learning]") {
+  Eigen::RowVectorXd v(3), t(3), d;
+  v << 1, 2, 300;
+  t << 0, 2, 5;
+  CHECK(absoluteErrorLoss(v, t, d) == Approx((1 + 0 + 295) / 3.0));
+  CHECK(d[0] == Approx(1 / 3.0));
+  CHECK(d[1] == 0);                 // at the kink
+  CHECK(d[2] == Approx(1 / 3.0));   // a large error pulls no harder than a small one
+  v[2] = -300;
+  absoluteErrorLoss(v, t, d);
+  CHECK(d[2] == Approx(-1 / 3.0));
+}
+
 TEST_CASE("a clipped ratio stops the PPO gradient", "[learning]") {
   Eigen::RowVectorXd logp(2), old(2), adv(2), d;
   logp << std::log(1.5), std::log(1.05);
@@ -266,6 +279,12 @@ TEST_CASE("GAE on a hand-made trajectory", "[learning]") {
   CHECK(adv[0] == Approx(d0 + g * l * d1));
   CHECK(adv[3] == Approx(d3));
   CHECK(adv[2] == Approx(d2 + g * l * d3));
+  // Lambda 1 gives PPO-CMA's Monte-Carlo critic targets: the discounted rewards to the
+  // episode's end, bootstrapped only where the batch cut it.
+  generalizedAdvantages(r, v, next, ends, g, 1.0, adv);
+  CHECK(adv[0] + v[0] == Approx(1 + g * 2));
+  CHECK(adv[1] + v[1] == Approx(2));
+  CHECK(adv[2] + v[2] == Approx(3 + g * 4 + g * g * 10));
 }
 
 namespace {

@@ -26,6 +26,18 @@ double squaredErrorLoss(const Eigen::RowVectorXd& v, const Eigen::RowVectorXd& t
   return 0.5 * (v - target).squaredNorm() / m;
 }
 
+double absoluteErrorLoss(const Eigen::RowVectorXd& v, const Eigen::RowVectorXd& target, Eigen::RowVectorXd& dV) {
+  const double m = static_cast<double>(v.size());
+  dV.resize(v.size());
+  double loss = 0;
+  for (int k = 0; k < v.size(); ++k) {
+    const double e = v[k] - target[k];
+    loss += std::abs(e) / m;
+    dV[k] = e > 0 ? 1 / m : e < 0 ? -1 / m : 0.0;
+  }
+  return loss;
+}
+
 double weightedLikelihoodLoss(const Eigen::RowVectorXd& logp, const Eigen::RowVectorXd& w, Eigen::RowVectorXd& dLogp) {
   const double m = static_cast<double>(logp.size());
   dLogp = -w / m;

@@ -13,6 +13,11 @@ double clippedSurrogateLoss(const Eigen::RowVectorXd& logp, const Eigen::RowVect
 // 1/(2M) sum (v - target)^2.
 double squaredErrorLoss(const Eigen::RowVectorXd& v, const Eigen::RowVectorXd& target, Eigen::RowVectorXd& dV);
 
+// 1/M sum |v - target|, PPO-CMA's critic loss: its gradient does not grow with the
+// error, so unnormalized returns in the hundreds train at the same rate as small ones.
+// The derivative at v == target is taken as 0.
+double absoluteErrorLoss(const Eigen::RowVectorXd& v, const Eigen::RowVectorXd& target, Eigen::RowVectorXd& dV);
+
 // PPO-CMA's advantage-weighted likelihood: -1/M sum w logp (w >= 0).
 double weightedLikelihoodLoss(const Eigen::RowVectorXd& logp, const Eigen::RowVectorXd& w, Eigen::RowVectorXd& dLogp);
 

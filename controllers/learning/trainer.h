@@ -28,6 +28,7 @@
 namespace sparring {
 
 enum class Algorithm { Ppo, PpoCma, PpoCmaMirror };
+enum class CriticLoss { Squared, Absolute };
 const char* algorithmName(Algorithm a);
 bool parseAlgorithm(const std::string& name, Algorithm& out);
 
@@ -44,6 +45,14 @@ struct TrainerConfig {
   bool normalizeObservations = true, normalizeRewards = true;
   PolicyConfig policy;
   std::vector<int> valueHidden{64, 64};
+  // The critic's loss and the lambda of its targets (TD(lambda) returns; 1 = Monte Carlo,
+  // bootstrapped only where an episode is cut by a time limit or by the batch's end).
+  // Both algorithms default to CleanRL's squared error on the GAE lambda's returns.
+  // PPO-CMA's code uses absolute error on Monte-Carlo returns (Absolute, 1). It also
+  // feeds the critic the time step, because it treats time limits as terminal;
+  // bootstrapping there, as here, is the other remedy.
+  CriticLoss criticLoss = CriticLoss::Squared;
+  double returnLambda = 0.95;
   // PPO
   int epochs = 10, minibatch = 64;
   double clip = 0.2, valueCoef = 0.5, entropyCoef = 0;
@@ -103,6 +112,7 @@ class Trainer {
   double updatePpo();
   double updatePpoCma();
   double trainCritic(int steps, int minibatch);
+  double criticLoss(const Eigen::RowVectorXd& v, const Eigen::RowVectorXd& target, Eigen::RowVectorXd& dV) const;
   // This iteration's positive-advantage samples and, with mirroring, the mirrored negatives.
   void weightedSamples(WeightedSamples& positive, WeightedSamples& mirrored) const;
   std::vector<int> minibatchIndices(int population, int size);

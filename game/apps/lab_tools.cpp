@@ -57,13 +57,15 @@ void setParameter(TrainOptions& o, const std::string& name, const std::string& v
   else if (name == "lr") o.learningRate = number();
   else if (name == "gamma") o.gamma = number();
   else if (name == "lambda") o.lambda = number();
+  else if (name == "return-lambda") o.returnLambda = std::min(1.0, number());
   else if (name == "epochs") o.epochs = static_cast<int>(number());
   else if (name == "minibatch") o.minibatch = static_cast<int>(number());
   else if (name == "update-steps") o.updateSteps = static_cast<int>(number());
   else if (name == "envs") o.envs = static_cast<int>(number());
   else
     throw std::invalid_argument("--vary: unknown parameter '" + name +
-                                "' (iteration-steps, history, clip, lr, gamma, lambda, epochs, minibatch, update-steps, envs)");
+                                "' (iteration-steps, history, clip, lr, gamma, lambda, return-lambda, epochs, minibatch,"
+                                " update-steps, envs)");
 }
 
 struct GridRun {

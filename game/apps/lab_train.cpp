@@ -77,7 +77,15 @@ TrainerConfig TrainOptions::trainerConfig() const {
   if (clip > 0) c.clip = clip;
   if (learningRate > 0) c.learningRate = learningRate;
   if (gamma > 0) c.gamma = gamma;
-  if (lambda > 0) c.lambda = lambda;
+  if (lambda > 0) {
+    // The critic's targets follow an explicit GAE lambda unless an algorithm uses its own.
+    if (c.returnLambda == c.lambda) c.returnLambda = lambda;
+    c.lambda = lambda;
+  }
+  if (returnLambda >= 0) c.returnLambda = returnLambda;
+  if (criticLoss == "l1") c.criticLoss = CriticLoss::Absolute;
+  else if (criticLoss == "l2") c.criticLoss = CriticLoss::Squared;
+  else if (!criticLoss.empty()) throw std::invalid_argument("--critic-loss: '" + criticLoss + "' is not l1 or l2");
   if (epochs > 0) c.epochs = epochs;
   if (minibatch > 0) c.minibatch = c.cmaMinibatch = minibatch;
   if (updateSteps > 0) c.updateSteps = updateSteps;
@@ -89,7 +97,8 @@ TrainerConfig TrainOptions::trainerConfig() const {
 nlohmann::json TrainOptions::toJson() const {
   return {{"format", "sparring-train"}, {"version", 1}, {"env", env}, {"algo", algo}, {"steps", steps}, {"seed", seed},
           {"envs", envs}, {"threads", threads}, {"iteration_steps", iterationSteps}, {"history", history},
-          {"clip", clip}, {"learning_rate", learningRate}, {"gamma", gamma}, {"lambda", lambda}, {"epochs", epochs},
+          {"clip", clip}, {"learning_rate", learningRate}, {"gamma", gamma}, {"lambda", lambda}, {"critic_loss", criticLoss},
+          {"return_lambda", returnLambda}, {"epochs", epochs},
           {"minibatch", minibatch}, {"update_steps", updateSteps}, {"hidden", hidden}, {"init_std", initStd}, {"eval_every", evalEvery},
           {"eval_episodes", evalEpisodes}, {"snapshot_every", snapshotEvery}};
 }
@@ -110,6 +119,10 @@ TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& 
   o.learningRate = f["learning_rate"].number();
   o.gamma = f["gamma"].number();
   o.lambda = f["lambda"].number();
+  // Runs made before the critic options existed used the defaults of their time:
+  // squared error on GAE(lambda) returns for every algorithm.
+  o.criticLoss = f.has("critic_loss") ? f["critic_loss"].string() : "l2";
+  o.returnLambda = f.has("return_lambda") ? f["return_lambda"].number() : (o.lambda > 0 ? o.lambda : 0.95);
   o.epochs = f["epochs"].integer();
   o.minibatch = f["minibatch"].integer();
   o.updateSteps = f["update_steps"].integer();
@@ -136,6 +149,9 @@ void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
   cmd.add_option("--lr", o.learningRate, "Adam learning rate (default: PPO 3e-4, PPO-CMA 5e-4)")->check(CLI::Range(1e-8, 1.0));
   cmd.add_option("--gamma", o.gamma, "Discount (default 0.99)")->check(CLI::Range(1e-6, 1.0));
   cmd.add_option("--lambda", o.lambda, "GAE lambda (default 0.95)")->check(CLI::Range(1e-6, 1.0));
+  cmd.add_option("--critic-loss", o.criticLoss, "Critic loss: l1 (PPO-CMA's code) or l2 (default)")->check(CLI::IsMember({"l1", "l2"}));
+  cmd.add_option("--return-lambda", o.returnLambda, "Lambda of the critic's targets, 1 = Monte Carlo (default: the GAE lambda)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--epochs", o.epochs, "PPO epochs per iteration (default 10)")->check(CLI::Range(1, 1000));
   cmd.add_option("--minibatch", o.minibatch, "Minibatch size (default: PPO 64, PPO-CMA 512)")->check(CLI::Range(1, 1000000));
   cmd.add_option("--update-steps", o.updateSteps, "PPO-CMA Adam steps per network and iteration (default 100)")->check(CLI::Range(1, 100000));
