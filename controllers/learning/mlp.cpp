@@ -14,8 +14,19 @@ void activate(Activation f, M& z) {
     case Activation::Linear: break;
     case Activation::Tanh: z = z.array().tanh(); break;
     case Activation::Relu: z = z.array().max(0.0); break;
-    case Activation::LeakyRelu: z = (z.array() > 0).select(z.array(), kLeakySlope * z.array()); break;
+    case Activation::LeakyRelu: z = z.array().max(kLeakySlope * z.array()); break;  // slope < 1
     case Activation::Swish: z = z.array() / (1.0 + (-z.array()).exp()); break;
+  }
+}
+
+// y = f(z) for a batch, written straight into y (one pass, no temporary).
+void activateInto(Activation f, const Eigen::MatrixXd& z, Eigen::MatrixXd& y) {
+  switch (f) {
+    case Activation::Linear: y = z; break;
+    case Activation::Tanh: y = z.array().tanh(); break;
+    case Activation::Relu: y = z.array().max(0.0); break;
+    case Activation::LeakyRelu: y = z.array().max(kLeakySlope * z.array()); break;
+    case Activation::Swish: y = z.array() / (1.0 + (-z.array()).exp()); break;
   }
 }
 
@@ -24,8 +35,8 @@ void multiplyDerivative(Activation f, const Eigen::MatrixXd& z, const Eigen::Mat
   switch (f) {
     case Activation::Linear: break;
     case Activation::Tanh: d.array() *= 1.0 - y.array().square(); break;
-    case Activation::Relu: d.array() *= (z.array() > 0).cast<double>(); break;
-    case Activation::LeakyRelu: d.array() *= (z.array() > 0).select(Eigen::ArrayXXd::Ones(z.rows(), z.cols()), kLeakySlope); break;
+    case Activation::Relu: d = (z.array() > 0).select(d.array(), 0.0); break;
+    case Activation::LeakyRelu: d = (z.array() > 0).select(d.array(), kLeakySlope * d.array()); break;
     case Activation::Swish: {
       const Eigen::ArrayXXd s = 1.0 / (1.0 + (-z.array()).exp());
       d.array() *= s + z.array() * s * (1.0 - s);
@@ -98,8 +109,7 @@ const Eigen::MatrixXd& Mlp::forward(const Eigen::MatrixXd& x) {
     Eigen::Map<const Eigen::VectorXd> b(params_.data() + biasOffset(l), out);
     z_[l].noalias() = w * a_[l];
     z_[l].colwise() += b;
-    a_[l + 1] = z_[l];
-    activate(activationOf(l), a_[l + 1]);
+    activateInto(activationOf(l), z_[l], a_[l + 1]);
   }
   return a_.back();
 }
@@ -108,7 +118,9 @@ void Mlp::backward(const Eigen::MatrixXd& dOutput, Eigen::VectorXd& grad, Eigen:
   if (a_.empty() || dOutput.rows() != outputs() || dOutput.cols() != a_[0].cols())
     throw std::logic_error("MLP backward without a matching forward");
   if (grad.size() != params_.size()) grad = Eigen::VectorXd::Zero(params_.size());
-  Eigen::MatrixXd delta = dOutput;
+  // delta_ and below_ keep their storage between calls: no allocation per update step.
+  Eigen::MatrixXd& delta = delta_;
+  delta = dOutput;
   for (int l = layers() - 1; l >= 0; --l) {
     multiplyDerivative(activationOf(l), z_[l], a_[l + 1], delta);
     const int out = widths_[l + 1], in = widths_[l];
@@ -117,8 +129,8 @@ void Mlp::backward(const Eigen::MatrixXd& dOutput, Eigen::VectorXd& grad, Eigen:
     grad.segment(biasOffset(l), out) += delta.rowwise().sum();
     if (l > 0 || dInput) {
       Eigen::Map<const Eigen::MatrixXd> w(params_.data() + weightOffset(l), out, in);
-      Eigen::MatrixXd below = w.transpose() * delta;
-      delta.swap(below);
+      below_.noalias() = w.transpose() * delta;
+      delta.swap(below_);
     }
   }
   if (dInput) *dInput = delta;

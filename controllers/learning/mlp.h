@@ -58,6 +58,7 @@ class Mlp {
   Eigen::VectorXd params_;
   // forward cache: pre-activations z[l] and outputs a[l] (a[0] = input)
   std::vector<Eigen::MatrixXd> z_, a_;
+  Eigen::MatrixXd delta_, below_;  // backward scratch
 };
 
 }  // namespace sparring
