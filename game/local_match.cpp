@@ -22,12 +22,14 @@ void LocalMatch::restore(const WorldState& state) {
 const std::vector<Hit>& LocalMatch::tick() {
   const WorldState now = world_->capture();
   std::vector<double> actions[2];
+  // Both plans of the previous tick, one tick old by now, taken before either boxer
+  // plans: otherwise blue saw the plan red had just made and won 9 of 10 AI matches.
+  const TargetPlan previous[2] = {controllers_[0]->plan(), controllers_[1]->plan()};
   for (int c = 0; c < 2; ++c) {
     if (passive_[c]) continue;
-    // The opponent's plan from the previous tick, one tick old by now.
     OpponentModel opponent;
-    opponent.plan = controllers_[1 - c]->plan();
-    opponent.ageTicks = controllers_[1 - c]->plan().empty() ? 0 : 1;
+    opponent.plan = previous[1 - c];
+    opponent.ageTicks = opponent.plan.empty() ? 0 : 1;
     auto a = controllers_[c]->tick(now, opponent);
     actions[c].assign(a.begin(), a.end());
   }

@@ -321,3 +321,25 @@ TEST_CASE("after a rewind the same hand can score again", "[controller][scenario
     CHECK(landed);
   }
 }
+
+TEST_CASE("in a local match neither boxer sees the plan the other makes in the same tick", "[controller]") {
+  // Regression: blue planned against the plan red had just made this tick, so blue
+  // reacted a tick early and won 9 of 10 AI-vs-AI matches. Change only red's command:
+  // blue's plan of that tick must not change.
+  SceneDef scene = test::ringScene();
+  ControllerSettings s = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+  s.evaluationsPerTick = 15;
+  const int head = scene.characters[1].def.boneIndex("head");
+  auto blueAfterRedCommand = [&](const BoxerCommand& red) {
+    LocalMatch m(scene, s, s, 1);
+    m.setCommand(1, BoxerCommand::punch(1, scene.characters[0].def.boneIndex("head")));  // red's motion matters to blue
+    for (int t = 0; t < 3; ++t) m.tick();  // both boxers have plans
+    m.setCommand(0, red);
+    m.tick();
+    return std::make_pair(m.controller(0).plan().knots, m.controller(1).plan().knots);
+  };
+  const auto [redPunch, bluePunch] = blueAfterRedCommand(BoxerCommand::punch(0, head));
+  const auto [redGuard, blueGuard] = blueAfterRedCommand(BoxerCommand::guard());
+  CHECK(redPunch != redGuard);    // red did change its plan
+  CHECK(bluePunch == blueGuard);  // blue could not know yet
+}
