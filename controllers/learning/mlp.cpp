@@ -8,24 +8,14 @@ namespace sparring {
 
 namespace {
 
-template <class M>
-void activate(Activation f, M& z) {
-  switch (f) {
-    case Activation::Linear: break;
-    case Activation::Tanh: z = z.array().tanh(); break;
-    case Activation::Relu: z = z.array().max(0.0); break;
-    case Activation::LeakyRelu: z = z.array().max(kLeakySlope * z.array()); break;  // slope < 1
-    case Activation::Swish: z = z.array() / (1.0 + (-z.array()).exp()); break;
-  }
-}
-
-// y = f(z) for a batch, written straight into y (one pass, no temporary).
-void activateInto(Activation f, const Eigen::MatrixXd& z, Eigen::MatrixXd& y) {
+// y = f(z), coefficient by coefficient in one pass (so y may be z itself).
+template <class Z, class Y>
+void activateInto(Activation f, const Z& z, Y& y) {
   switch (f) {
     case Activation::Linear: y = z; break;
     case Activation::Tanh: y = z.array().tanh(); break;
     case Activation::Relu: y = z.array().max(0.0); break;
-    case Activation::LeakyRelu: y = z.array().max(kLeakySlope * z.array()); break;
+    case Activation::LeakyRelu: y = z.array().max(kLeakySlope * z.array()); break;  // slope < 1
     case Activation::Swish: y = z.array() / (1.0 + (-z.array()).exp()); break;
   }
 }
@@ -148,7 +138,7 @@ void Mlp::infer(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::Ve
     bufferB.resize(out);
     bufferB.noalias() = w * *in;
     bufferB += b;
-    activate(activationOf(l), bufferB);
+    activateInto(activationOf(l), bufferB, bufferB);
     bufferA.swap(bufferB);
   }
   y = bufferA;
