@@ -88,7 +88,7 @@ TrainerConfig TrainerConfig::defaults(Algorithm a) {
 Trainer::Trainer(const TrainerConfig& config, const VectorEnv::Factory& make)
     : config_(config), envs_(make, config.envs, config.threads), rng_(config.seed) {
   if (config.iterationSteps < config.envs) throw std::invalid_argument("iteration steps must be at least the env count");
-  if (!(config.returnLambda >= 0 && config.returnLambda <= 1)) throw std::invalid_argument("the critic's return lambda must be in [0, 1]");
+  if (!(config.returnLambda <= 1)) throw std::invalid_argument("the critic's return lambda must be at most 1 (< 0: the GAE lambda)");
   if (config.minibatch < 1 || config.cmaMinibatch < 1 || config.epochs < 1 || config.history < 1)
     throw std::invalid_argument("minibatch, epochs and history must be positive");
   const EnvSpec& spec = envs_.spec();
@@ -195,7 +195,8 @@ void Trainer::estimateAdvantages() {
   const int n = static_cast<int>(b.obs.cols()), envs = envs_.count(), perEnv = n / envs;
   b.values = value_.forward(b.obs).row(0).transpose();
   const Eigen::VectorXd nextValues = value_.forward(b.nextObs).row(0).transpose();
-  const bool ownReturnLambda = config_.returnLambda != config_.lambda;
+  const double returnLambda = config_.returnLambda < 0 ? config_.lambda : config_.returnLambda;
+  const bool ownReturnLambda = returnLambda != config_.lambda;
   std::vector<double> r(perEnv), v(perEnv), nv(perEnv), adv, ret;
   std::vector<char> ends(perEnv);
   b.advantages.assign(n, 0);
@@ -209,7 +210,7 @@ void Trainer::estimateAdvantages() {
       ends[t] = b.ends[j];
     }
     generalizedAdvantages(r, v, nv, ends, config_.gamma, config_.lambda, adv);
-    if (ownReturnLambda) generalizedAdvantages(r, v, nv, ends, config_.gamma, config_.returnLambda, ret);
+    if (ownReturnLambda) generalizedAdvantages(r, v, nv, ends, config_.gamma, returnLambda, ret);
     for (int t = 0; t < perEnv; ++t) {
       const int j = t * envs + i;
       b.advantages[j] = adv[t];

@@ -52,7 +52,7 @@ struct TrainerConfig {
   // feeds the critic the time step, because it treats time limits as terminal;
   // bootstrapping there, as here, is the other remedy.
   CriticLoss criticLoss = CriticLoss::Squared;
-  double returnLambda = 0.95;
+  double returnLambda = -1;       // < 0: the GAE lambda
   // PPO
   int epochs = 10, minibatch = 64;
   double clip = 0.2, valueCoef = 0.5, entropyCoef = 0;

@@ -77,11 +77,7 @@ TrainerConfig TrainOptions::trainerConfig() const {
   if (clip > 0) c.clip = clip;
   if (learningRate > 0) c.learningRate = learningRate;
   if (gamma > 0) c.gamma = gamma;
-  if (lambda > 0) {
-    // The critic's targets follow an explicit GAE lambda unless an algorithm uses its own.
-    if (c.returnLambda == c.lambda) c.returnLambda = lambda;
-    c.lambda = lambda;
-  }
+  if (lambda > 0) c.lambda = lambda;
   if (returnLambda >= 0) c.returnLambda = returnLambda;
   if (criticLoss == "l1") c.criticLoss = CriticLoss::Absolute;
   else if (criticLoss == "l2") c.criticLoss = CriticLoss::Squared;
@@ -119,10 +115,9 @@ TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& 
   o.learningRate = f["learning_rate"].number();
   o.gamma = f["gamma"].number();
   o.lambda = f["lambda"].number();
-  // Runs made before the critic options existed used the defaults of their time:
-  // squared error on GAE(lambda) returns for every algorithm.
-  o.criticLoss = f.has("critic_loss") ? f["critic_loss"].string() : "l2";
-  o.returnLambda = f.has("return_lambda") ? f["return_lambda"].number() : (o.lambda > 0 ? o.lambda : 0.95);
+  // Runs made before the critic options existed used what are still the defaults.
+  o.criticLoss = f.has("critic_loss") ? f["critic_loss"].string() : "";
+  o.returnLambda = f.has("return_lambda") ? f["return_lambda"].number() : -1;
   o.epochs = f["epochs"].integer();
   o.minibatch = f["minibatch"].integer();
   o.updateSteps = f["update_steps"].integer();
