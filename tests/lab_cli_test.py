@@ -21,7 +21,8 @@ def rows(path):
 
 
 try:
-    base = ["--env", "quadratic2d", "--iteration-steps", "500", "--snapshot-every", "2", "--critic-loss", "l1", "--out", run]
+    base = ["--env", "quadratic2d", "--iteration-steps", "500", "--snapshot-every", "2", "--critic-loss", "l1",
+            "--observation-scaling", "shrinking", "--out", run]
     call("train", *base, "--steps", "3000")
     first = rows(os.path.join(run, "progress.csv"))
     assert [int(r["steps"]) for r in first] == list(range(500, 3001, 500)), first
@@ -36,7 +37,9 @@ try:
     assert [int(r["steps"]) for r in after] == list(range(500, 5001, 500)), after
     assert float(after[-1]["mean_return"]) > float(first[0]["mean_return"]), "the return did not improve"
     with open(os.path.join(run, "config.json")) as f:
-        assert json.load(f)["critic_loss"] == "l1", "the resumed run lost its critic loss"
+        config = json.load(f)
+        assert config["critic_loss"] == "l1", "the resumed run lost its critic loss"
+        assert config["observation_scaling"] == "shrinking", "the resumed run lost its observation scaling"
     # Rollout: one episode as CSV.
     out = os.path.join(tmp, "episode.csv")
     call("rollout", "--policy", os.path.join(run, "policy.json"), "--out", out)

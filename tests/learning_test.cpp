@@ -370,6 +370,62 @@ TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", 
   CHECK_THROWS_WITH(loadCheckpoint(path, "quadratic2d", other), Catch::Contains("ppo-cma-m"));
 }
 
+TEST_CASE("the shrinking observation scaler scales by 1 / (2 rms), never grows and acts as a normalizer", "[learning]") {
+  ShrinkingScaler s(2);
+  Eigen::MatrixXd first(2, 2);
+  first << 3, -3,    // rms 3
+      0.5, 0.5;      // rms 0.5
+  s.update(first);
+  CHECK(s.scale()[0] == Approx(1 / (2 * 3.0 + 0.001)));
+  CHECK(s.scale()[1] == Approx(1 / (2 * 0.5 + 0.001)));
+  // Iterations count alike: the second one's E[x^2] is averaged with the first's.
+  Eigen::MatrixXd second(2, 3);
+  second << 5, 5, 5,
+      0, 0, 0;
+  s.update(second);
+  CHECK(s.updates() == 2);
+  CHECK(s.squareMean()[0] == Approx((9 + 25) / 2.0));
+  CHECK(s.scale()[0] == Approx(1 / (2 * std::sqrt(17.0) + 0.001)));
+  CHECK(s.scale()[1] == Approx(1 / (2 * 0.5 + 0.001)));  // its rms fell, the scale stays
+  Eigen::MatrixXd x(2, 1), y;
+  x << 4, -0.25;
+  s.normalizer().normalize(x, y);
+  CHECK(y(0, 0) == Approx(4 * s.scale()[0]));
+  CHECK(y(1, 0) == Approx(-0.25 * s.scale()[1]));
+}
+
+TEST_CASE("PPO-CMA with the shrinking scaler trains on scaled states and resumes with its scaler", "[learning]") {
+  TrainerConfig c = TrainerConfig::defaults(Algorithm::PpoCmaMirror);
+  c.observationScaling = ObservationScaling::Shrinking;
+  c.iterationSteps = 400;
+  c.updateSteps = 5;
+  auto make = [] { return std::make_unique<PendulumEnv>(); };
+  Trainer a(c, make);
+  a.iterate();
+  a.iterate();
+  const ShrinkingScaler& scaler = a.observationScaler();
+  CHECK(scaler.updates() == 2);
+  // Pendulum observes cos, sin (|x| <= 1) and a speed up to 8: scales below 1, speed's smallest.
+  CHECK((scaler.scale().array() < 1).all());
+  CHECK(scaler.scale()[2] < scaler.scale()[0]);
+  CHECK(a.observationNormalizer().mean().isZero());
+  const std::string path = tempFile("scaler-checkpoint.json");
+  saveCheckpoint(path, "pendulum", a);
+  Trainer b(c, make);
+  loadCheckpoint(path, "pendulum", b);
+  CHECK(b.observationScaler().scale() == scaler.scale());
+  CHECK(b.observationScaler().squareMean() == scaler.squareMean());
+  CHECK(b.observationScaler().updates() == 2);
+  CHECK(b.observationNormalizer().variance() == a.observationNormalizer().variance());
+  // A checkpoint of a run with the running normalizer has no scaler to resume from.
+  TrainerConfig running = c;
+  running.observationScaling = ObservationScaling::Running;
+  Trainer r(running, make);
+  r.iterate();
+  saveCheckpoint(path, "pendulum", r);
+  CHECK_THROWS_WITH(loadCheckpoint(path, "pendulum", b), Catch::Contains("observation_scaler"));
+}
+
 TEST_CASE("a planar root stays in its plane and turns only about y", "[learning]") {
   const LocomotionSpec spec = loadLocomotionSpec(assetPath("envs/walker2d.json"));
   LocomotionEnv env(spec);

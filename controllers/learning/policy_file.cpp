@@ -172,6 +172,10 @@ void saveCheckpoint(const std::string& path, const std::string& env, Trainer& t)
   j["steps"] = t.steps();
   j["value_net"] = mlpJson(t.value());
   j["return_normalizer"] = normalizerJson(t.returnNormalizer());
+  if (t.config().observationScaling == ObservationScaling::Shrinking) {
+    const ShrinkingScaler& s = t.observationScaler();
+    j["observation_scaler"] = {{"square_mean", vectorJson(s.squareMean())}, {"scale", vectorJson(s.scale())}, {"updates", s.updates()}};
+  }
   j["adam"] = {{"mean", adamJson(t.meanAdam())}, {"std", adamJson(t.stdAdam())}, {"value", adamJson(t.valueAdam())}};
   writeFileAtomically(path, j.dump() + "\n");
 }
@@ -181,7 +185,7 @@ void loadCheckpoint(const std::string& path, const std::string& env, Trainer& t)
   readDocument(path, doc);
   JsonField f(doc, path, "");
   f.requireFormat("sparring-checkpoint");
-  PolicyFile p = readPolicy(f, {"algorithm", "iteration", "steps", "value_net", "return_normalizer", "adam"});
+  PolicyFile p = readPolicy(f, {"algorithm", "iteration", "steps", "value_net", "return_normalizer", "adam", "observation_scaler"});
   if (p.env != env) f["env"].fail("the checkpoint is for env '" + p.env + "', not '" + env + "'");
   if (f["algorithm"].string() != algorithmName(t.config().algorithm))
     f["algorithm"].fail(std::string("the checkpoint is for ") + f["algorithm"].string() + ", not " + algorithmName(t.config().algorithm));
@@ -197,6 +201,17 @@ void loadCheckpoint(const std::string& path, const std::string& env, Trainer& t)
   t.value() = std::move(value);
   if (p.normalized) t.observationNormalizer() = p.normalizer;
   readNormalizer(f["return_normalizer"], t.returnNormalizer(), 1);
+  if (t.config().observationScaling == ObservationScaling::Shrinking) {
+    const JsonField s = f["observation_scaler"];
+    s.allowOnlyKeys({"square_mean", "scale", "updates"});
+    const long size = t.observationScaler().scale().size();
+    Eigen::VectorXd squareMean = readVector(s["square_mean"], size), scale = readVector(s["scale"], size);
+    if ((squareMean.array() < 0).any()) s["square_mean"].fail("must not be negative");
+    if (!(scale.array() > 0).all()) s["scale"].fail("must be positive");
+    const long updates = s["updates"].integer();
+    if (updates < 0) s["updates"].fail("must not be negative");
+    t.observationScaler().restore(std::move(squareMean), std::move(scale), updates);
+  }
   f["adam"].allowOnlyKeys({"mean", "std", "value"});
   readAdam(f["adam"]["mean"], t.meanAdam());
   readAdam(f["adam"]["std"], t.stdAdam());

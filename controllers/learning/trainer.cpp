@@ -100,6 +100,8 @@ Trainer::Trainer(const TrainerConfig& config, const VectorEnv::Factory& make)
   value_ = Mlp(widths, config.policy.activation);
   value_.initOrthogonal(init, config.policy.activation == Activation::Tanh ? 1.0 : std::sqrt(2.0), 1.0);
   obsNorm_ = RunningNormalizer(spec.observations);
+  scaler_ = ShrinkingScaler(spec.observations);
+  if (shrinkingScaler()) obsNorm_ = scaler_.normalizer();
   returnNorm_ = RunningNormalizer(1);
   AdamOptions o;
   o.learningRate = config.learningRate;
@@ -133,6 +135,8 @@ void Trainer::collect() {
   Batch& b = batch_;
   b.obs.resize(spec.observations, n);
   b.nextObs.resize(spec.observations, n);
+  b.rawObs.resize(spec.observations, n);
+  b.rawNextObs.resize(spec.observations, n);
   b.actions.resize(spec.actions, n);
   b.mean.resize(spec.actions, n);
   b.logStd.resize(spec.actions, n);
@@ -149,7 +153,7 @@ void Trainer::collect() {
   Eigen::MatrixXd x, mean, logStd, next;
   for (int t = 0; t < perEnv; ++t) {
     const Eigen::MatrixXd& raw = envs_.observations();
-    if (config_.normalizeObservations) obsNorm_.update(raw);
+    if (config_.normalizeObservations && !shrinkingScaler()) obsNorm_.update(raw);
     normalized(raw, x);
     policy_.forward(x, mean, logStd);
     Eigen::MatrixXd action(spec.actions, envs);
@@ -163,6 +167,7 @@ void Trainer::collect() {
     const Eigen::RowVectorXd logp = GaussianLogProb::value(action, mean, logStd);
     const int first = t * envs;
     b.obs.middleCols(first, envs) = x;
+    b.rawObs.middleCols(first, envs) = raw;
     b.actions.middleCols(first, envs) = action;
     b.mean.middleCols(first, envs) = mean;
     b.logStd.middleCols(first, envs) = logStd;
@@ -186,6 +191,15 @@ void Trainer::collect() {
     }
     normalized(after, next);
     b.nextObs.middleCols(first, envs) = next;
+    b.rawNextObs.middleCols(first, envs) = after;
+  }
+  if (shrinkingScaler()) {
+    // As PPO-CMA's code does: the scaler learns from the iteration's states, and the
+    // critic and the policy then train on them scaled by the updated scale.
+    scaler_.update(b.rawObs);
+    obsNorm_ = scaler_.normalizer();
+    normalized(b.rawObs, b.obs);
+    normalized(b.rawNextObs, b.nextObs);
   }
   steps_ += n;
 }
@@ -282,11 +296,12 @@ double Trainer::updatePpo() {
   return valueLoss;
 }
 
-void Trainer::weightedSamples(WeightedSamples& positive, WeightedSamples& mirrored) const {
+void Trainer::weightedSamples(WeightedSamples& positive, std::vector<int>& pos, WeightedSamples& mirrored) const {
   const Batch& b = batch_;
   const int n = static_cast<int>(b.obs.cols());
   const bool mirror = config_.algorithm == Algorithm::PpoCmaMirror;
-  std::vector<int> pos, neg;
+  std::vector<int> neg;
+  pos.clear();
   for (int j = 0; j < n; ++j) {
     if (b.advantages[j] > 0) pos.push_back(j);
     else if (mirror && b.advantages[j] < 0) neg.push_back(j);
@@ -325,8 +340,11 @@ double Trainer::updatePpoCma() {
   const double sd = std::sqrt(sq / std::max<size_t>(1, adv.size()));
   for (double& a : adv) a /= sd + 1e-10;
   WeightedSamples positive, mirrored;
-  weightedSamples(positive, mirrored);
+  std::vector<int> positiveColumns;
+  weightedSamples(positive, positiveColumns, mirrored);
   history_.push_back(positive);
+  // With the shrinking scaler the history keeps raw states, scaled when it trains.
+  if (shrinkingScaler()) history_.back().obs = columns(batch_.rawObs, positiveColumns);
   while (static_cast<int>(history_.size()) > config_.history) history_.pop_front();
   if (positive.weights.size() + mirrored.weights.size() == 0) return valueLoss;
   // 3. The variance on the last H iterations' positive samples, the mean held fixed.
@@ -340,7 +358,9 @@ double Trainer::updatePpoCma() {
   Eigen::VectorXd grad;
   auto step = [&](const WeightedSamples& s, bool variance) {
     const auto idx = minibatchIndices(static_cast<int>(s.weights.size()), config_.cmaMinibatch);
-    const Eigen::MatrixXd x = columns(s.obs, idx), a = columns(s.actions, idx);
+    Eigen::MatrixXd x = columns(s.obs, idx);
+    const Eigen::MatrixXd a = columns(s.actions, idx);
+    if (variance && shrinkingScaler()) normalized(Eigen::MatrixXd(x), x);
     const Eigen::RowVectorXd w = entries(s.weights, idx).transpose();
     policy_.forward(x, mean, logStd);
     GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);

@@ -23,12 +23,17 @@
 #include "controllers/learning/adam.h"
 #include "controllers/learning/gaussian_policy.h"
 #include "controllers/learning/running_norm.h"
+#include "controllers/learning/shrinking_scaler.h"
 #include "controllers/learning/vector_env.h"
 
 namespace sparring {
 
 enum class Algorithm { Ppo, PpoCma, PpoCmaMirror };
 enum class CriticLoss { Squared, Absolute };
+// Running: Gymnasium's running mean and sd, updated every step (CleanRL's PPO).
+// Shrinking: PPO-CMA's code's scaler, updated once per iteration; the variance
+// history keeps raw states and scales them when it trains.
+enum class ObservationScaling { Running, Shrinking };
 const char* algorithmName(Algorithm a);
 bool parseAlgorithm(const std::string& name, Algorithm& out);
 
@@ -43,6 +48,7 @@ struct TrainerConfig {
   bool annealLearningRate = true;
   double maxGradNorm = 0.5;       // <= 0: none
   bool normalizeObservations = true, normalizeRewards = true;
+  ObservationScaling observationScaling = ObservationScaling::Running;
   PolicyConfig policy;
   std::vector<int> valueHidden{64, 64};
   // The critic's loss and the lambda of its targets (TD(lambda) returns; 1 = Monte Carlo,
@@ -88,6 +94,7 @@ class Trainer {
   GaussianPolicy& policy() { return policy_; }
   Mlp& value() { return value_; }
   RunningNormalizer& observationNormalizer() { return obsNorm_; }
+  ShrinkingScaler& observationScaler() { return scaler_; }  // with ObservationScaling::Shrinking
   RunningNormalizer& returnNormalizer() { return returnNorm_; }
   Adam& meanAdam() { return meanAdam_; }
   Adam& stdAdam() { return stdAdam_; }
@@ -98,6 +105,7 @@ class Trainer {
  private:
   struct Batch {
     Eigen::MatrixXd obs, nextObs, actions, mean, logStd;  // columns: t * envs + env
+    Eigen::MatrixXd rawObs, rawNextObs;                   // before scaling
     Eigen::VectorXd logProb, values, rewards;
     std::vector<char> ends, terminated;
     std::vector<double> advantages, returns;
@@ -113,8 +121,12 @@ class Trainer {
   double updatePpoCma();
   double trainCritic(int steps, int minibatch);
   double criticLoss(const Eigen::RowVectorXd& v, const Eigen::RowVectorXd& target, Eigen::RowVectorXd& dV) const;
-  // This iteration's positive-advantage samples and, with mirroring, the mirrored negatives.
-  void weightedSamples(WeightedSamples& positive, WeightedSamples& mirrored) const;
+  // This iteration's positive-advantage samples (and their batch columns) and, with
+  // mirroring, the mirrored negatives.
+  void weightedSamples(WeightedSamples& positive, std::vector<int>& positiveColumns, WeightedSamples& mirrored) const;
+  bool shrinkingScaler() const {
+    return config_.normalizeObservations && config_.observationScaling == ObservationScaling::Shrinking;
+  }
   std::vector<int> minibatchIndices(int population, int size);
   void normalized(const Eigen::MatrixXd& raw, Eigen::MatrixXd& out) const;
 
@@ -123,6 +135,7 @@ class Trainer {
   GaussianPolicy policy_;
   Mlp value_;
   RunningNormalizer obsNorm_, returnNorm_;
+  ShrinkingScaler scaler_;
   Adam meanAdam_, stdAdam_, valueAdam_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0, 1};

@@ -51,7 +51,11 @@ void setParameter(TrainOptions& o, const std::string& name, const std::string& v
     if (used != value.size() || !(v > 0)) throw std::invalid_argument("--vary " + name + ": '" + value + "' is not a positive number");
     return v;
   };
-  if (name == "iteration-steps") o.iterationSteps = static_cast<int>(number());
+  if (name == "observation-scaling") {
+    if (value != "running" && value != "shrinking")
+      throw std::invalid_argument("--vary observation-scaling: '" + value + "' is not running or shrinking");
+    o.observationScaling = value;
+  } else if (name == "iteration-steps") o.iterationSteps = static_cast<int>(number());
   else if (name == "history") o.history = static_cast<int>(number());
   else if (name == "clip") o.clip = number();
   else if (name == "lr") o.learningRate = number();
@@ -64,8 +68,8 @@ void setParameter(TrainOptions& o, const std::string& name, const std::string& v
   else if (name == "envs") o.envs = static_cast<int>(number());
   else
     throw std::invalid_argument("--vary: unknown parameter '" + name +
-                                "' (iteration-steps, history, clip, lr, gamma, lambda, return-lambda, epochs, minibatch,"
-                                " update-steps, envs)");
+                                "' (iteration-steps, history, clip, lr, gamma, lambda, return-lambda, observation-scaling,"
+                                " epochs, minibatch, update-steps, envs)");
 }
 
 struct GridRun {

@@ -82,6 +82,10 @@ TrainerConfig TrainOptions::trainerConfig() const {
   if (criticLoss == "l1") c.criticLoss = CriticLoss::Absolute;
   else if (criticLoss == "l2") c.criticLoss = CriticLoss::Squared;
   else if (!criticLoss.empty()) throw std::invalid_argument("--critic-loss: '" + criticLoss + "' is not l1 or l2");
+  if (observationScaling == "shrinking") c.observationScaling = ObservationScaling::Shrinking;
+  else if (observationScaling == "running") c.observationScaling = ObservationScaling::Running;
+  else if (!observationScaling.empty())
+    throw std::invalid_argument("--observation-scaling: '" + observationScaling + "' is not running or shrinking");
   if (epochs > 0) c.epochs = epochs;
   if (minibatch > 0) c.minibatch = c.cmaMinibatch = minibatch;
   if (updateSteps > 0) c.updateSteps = updateSteps;
@@ -94,7 +98,7 @@ nlohmann::json TrainOptions::toJson() const {
   return {{"format", "sparring-train"}, {"version", 1}, {"env", env}, {"algo", algo}, {"steps", steps}, {"seed", seed},
           {"envs", envs}, {"threads", threads}, {"iteration_steps", iterationSteps}, {"history", history},
           {"clip", clip}, {"learning_rate", learningRate}, {"gamma", gamma}, {"lambda", lambda}, {"critic_loss", criticLoss},
-          {"return_lambda", returnLambda}, {"epochs", epochs},
+          {"return_lambda", returnLambda}, {"observation_scaling", observationScaling}, {"epochs", epochs},
           {"minibatch", minibatch}, {"update_steps", updateSteps}, {"hidden", hidden}, {"init_std", initStd}, {"eval_every", evalEvery},
           {"eval_episodes", evalEpisodes}, {"snapshot_every", snapshotEvery}};
 }
@@ -118,6 +122,7 @@ TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& 
   // Runs made before the critic options existed used what are still the defaults.
   o.criticLoss = f.has("critic_loss") ? f["critic_loss"].string() : "";
   o.returnLambda = f.has("return_lambda") ? f["return_lambda"].number() : -1;
+  o.observationScaling = f.has("observation_scaling") ? f["observation_scaling"].string() : "";
   o.epochs = f["epochs"].integer();
   o.minibatch = f["minibatch"].integer();
   o.updateSteps = f["update_steps"].integer();
@@ -147,6 +152,10 @@ void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
   cmd.add_option("--critic-loss", o.criticLoss, "Critic loss: l1 (PPO-CMA's code) or l2 (default)")->check(CLI::IsMember({"l1", "l2"}));
   cmd.add_option("--return-lambda", o.returnLambda, "Lambda of the critic's targets, 1 = Monte Carlo (default: the GAE lambda)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--observation-scaling", o.observationScaling,
+                 "running (mean and sd, updated every step; default) or shrinking (PPO-CMA's code: no centring, a scale "
+                 "that only shrinks, updated once per iteration)")
+      ->check(CLI::IsMember({"running", "shrinking"}));
   cmd.add_option("--epochs", o.epochs, "PPO epochs per iteration (default 10)")->check(CLI::Range(1, 1000));
   cmd.add_option("--minibatch", o.minibatch, "Minibatch size (default: PPO 64, PPO-CMA 512)")->check(CLI::Range(1, 1000000));
   cmd.add_option("--update-steps", o.updateSteps, "PPO-CMA Adam steps per network and iteration (default 100)")->check(CLI::Range(1, 100000));

@@ -22,6 +22,7 @@ struct TrainOptions {
   double learningRate = 0, gamma = 0, lambda = 0;
   std::string criticLoss;           // "l1" or "l2" ("": the algorithm's default)
   double returnLambda = -1;         // lambda of the critic's targets (< 0: the default)
+  std::string observationScaling;   // "running" or "shrinking" ("": running)
   int epochs = 0, minibatch = 0, updateSteps = 0;
   std::string hidden;               // e.g. "64,64"
   double initStd = 0;               // initial policy std in half action ranges (0: 0.5)
