@@ -32,7 +32,9 @@ enum class Algorithm { Ppo, PpoCma, PpoCmaMirror };
 enum class CriticLoss { Squared, Absolute };
 // Running: Gymnasium's running mean and sd, updated every step (CleanRL's PPO).
 // Shrinking: PPO-CMA's code's scaler, updated once per iteration; the variance
-// history keeps raw states and scales them when it trains.
+// history keeps raw states and scales them when it trains. Running is the default
+// for both algorithms: PPO-CMA-m with the shrinking scaler led at 300k steps but
+// scored lower at 1M on hopper and halfcheetah, and level on walker2d and pendulum.
 enum class ObservationScaling { Running, Shrinking };
 const char* algorithmName(Algorithm a);
 bool parseAlgorithm(const std::string& name, Algorithm& out);
