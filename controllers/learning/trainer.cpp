@@ -135,8 +135,11 @@ void Trainer::collect() {
   Batch& b = batch_;
   b.obs.resize(spec.observations, n);
   b.nextObs.resize(spec.observations, n);
-  b.rawObs.resize(spec.observations, n);
-  b.rawNextObs.resize(spec.observations, n);
+  const bool shrinking = shrinkingScaler();  // raw states are kept only for its rescaling
+  if (shrinking) {
+    b.rawObs.resize(spec.observations, n);
+    b.rawNextObs.resize(spec.observations, n);
+  }
   b.actions.resize(spec.actions, n);
   b.mean.resize(spec.actions, n);
   b.logStd.resize(spec.actions, n);
@@ -153,7 +156,7 @@ void Trainer::collect() {
   Eigen::MatrixXd x, mean, logStd, next;
   for (int t = 0; t < perEnv; ++t) {
     const Eigen::MatrixXd& raw = envs_.observations();
-    if (config_.normalizeObservations && !shrinkingScaler()) obsNorm_.update(raw);
+    if (config_.normalizeObservations && !shrinking) obsNorm_.update(raw);
     normalized(raw, x);
     policy_.forward(x, mean, logStd);
     Eigen::MatrixXd action(spec.actions, envs);
@@ -167,7 +170,7 @@ void Trainer::collect() {
     const Eigen::RowVectorXd logp = GaussianLogProb::value(action, mean, logStd);
     const int first = t * envs;
     b.obs.middleCols(first, envs) = x;
-    b.rawObs.middleCols(first, envs) = raw;
+    if (shrinking) b.rawObs.middleCols(first, envs) = raw;
     b.actions.middleCols(first, envs) = action;
     b.mean.middleCols(first, envs) = mean;
     b.logStd.middleCols(first, envs) = logStd;
@@ -191,9 +194,9 @@ void Trainer::collect() {
     }
     normalized(after, next);
     b.nextObs.middleCols(first, envs) = next;
-    b.rawNextObs.middleCols(first, envs) = after;
+    if (shrinking) b.rawNextObs.middleCols(first, envs) = after;
   }
-  if (shrinkingScaler()) {
+  if (shrinking) {
     // As PPO-CMA's code does: the scaler learns from the iteration's states, and the
     // critic and the policy then train on them scaled by the updated scale.
     scaler_.update(b.rawObs);
@@ -360,7 +363,7 @@ double Trainer::updatePpoCma() {
     const auto idx = minibatchIndices(static_cast<int>(s.weights.size()), config_.cmaMinibatch);
     Eigen::MatrixXd x = columns(s.obs, idx);
     const Eigen::MatrixXd a = columns(s.actions, idx);
-    if (variance && shrinkingScaler()) normalized(Eigen::MatrixXd(x), x);
+    if (variance && shrinkingScaler()) obsNorm_.normalize(x, x);  // coefficient-wise: in place is safe
     const Eigen::RowVectorXd w = entries(s.weights, idx).transpose();
     policy_.forward(x, mean, logStd);
     GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);

@@ -107,7 +107,7 @@ class Trainer {
  private:
   struct Batch {
     Eigen::MatrixXd obs, nextObs, actions, mean, logStd;  // columns: t * envs + env
-    Eigen::MatrixXd rawObs, rawNextObs;                   // before scaling
+    Eigen::MatrixXd rawObs, rawNextObs;                   // before scaling (shrinking scaler only)
     Eigen::VectorXd logProb, values, rewards;
     std::vector<char> ends, terminated;
     std::vector<double> advantages, returns;
