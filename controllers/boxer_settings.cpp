@@ -61,14 +61,17 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   nlohmann::json json = JsonField::parseDocument(JsonField::readFile(path), path);
   JsonField doc(json, path, "");
   doc.requireFormat("sparring-controller");
-  doc.allowOnlyKeys({"format", "version", "description", "horizon_s", "tick_hz", "optimizer", "population",
+  // The match rules own the tick rate and the damage rule (see loadContent()).
+  for (const char* moved : {"tick_hz", "match_rules"})
+    if (doc.optional(moved))
+      doc[moved].fail("is no longer a controller setting: the match rules file owns the tick rate (match.tick_hz) "
+                      "and the damage rule, so that a match and its planners use one of each");
+  doc.allowOnlyKeys({"format", "version", "description", "horizon_s", "optimizer", "population",
                      "sigma_deg", "punch_sigma_deg", "eigen_gap", "seeding", "budget", "opponent_plan_s", "planning_model", "costs",
-                     "guard_offset", "hands", "match_rules", "seed", "punch_margin", "punch_radius_m", "keep_distribution"});
+                     "guard_offset", "hands", "seed", "punch_margin", "punch_radius_m", "keep_distribution"});
   ControllerSettings s = defaultControllerSettings(character);
   s.horizon = doc.positiveNumber("horizon_s", s.horizon);
   if (s.horizon < 0.1 || s.horizon > 5) doc["horizon_s"].fail("must be between 0.1 and 5 seconds");
-  s.tickHz = doc.positiveNumber("tick_hz", s.tickHz);
-  if (s.tickHz < 5 || s.tickHz > 240) doc["tick_hz"].fail("must be between 5 and 240");
   if (auto o = doc.optional("optimizer")) {
     try {
       s.optimizer = parseOptimizerKind(o->string());
@@ -102,7 +105,6 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   if (auto f = doc.optional("planning_model")) {
     f->allowOnlyKeys({"rate_hz", "solver_iterations"});
     s.planning.rateHz = f->positiveNumber("rate_hz", s.planning.rateHz);
-    if (s.planning.rateHz < s.tickHz) (*f)["rate_hz"].fail("must be at least the tick rate");
     s.planning.solverIterations = f->integer("solver_iterations", s.planning.solverIterations);
     if (s.planning.solverIterations < 1 || s.planning.solverIterations > 500)
       (*f)["solver_iterations"].fail("must be between 1 and 500");
@@ -143,10 +145,6 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
     for (size_t i = 0; i < 2; ++i)
       if (character.effectorIndex(s.hands[i]) < 0) e[i].fail("no effector named '" + s.hands[i] + "'");
   }
-  const std::string rules = doc["match_rules"].string();
-  const auto rulesPath = std::filesystem::path(path).parent_path() / rules;
-  if (!std::filesystem::exists(rulesPath)) doc["match_rules"].fail("file not found: " + rulesPath.string());
-  s.damage = loadDamageRule(rulesPath.string());
   if (auto sd = doc.optional("seed")) s.seed = static_cast<uint64_t>(sd->integer());
   return s;
 }

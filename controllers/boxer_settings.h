@@ -27,7 +27,10 @@ struct PlanningModel {
 
 struct ControllerSettings {
   double horizon = 0.6;                // s
+  // Not in the settings file: the match rules own these two, and whoever owns the
+  // match (loadContent(), MatchCore, a client after Welcome) sets them.
   double tickHz = 30;
+  DamageRule damage;
   OptimizerKind optimizer = OptimizerKind::CmaEs;
   int population = 15;
   double sigma = 0.1745;               // rad (10 deg), initial step size each tick (ready, move, guard)
@@ -55,7 +58,6 @@ struct ControllerSettings {
   CostWeights costs;
   Eigen::Vector3d guardOffset{0.17, 0.08, -0.05};  // from the head, character frame; y mirrored per hand
   std::vector<std::string> hands{"hand_l", "hand_r"};
-  DamageRule damage;
   uint64_t seed = 1;
 };
 

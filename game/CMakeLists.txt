@@ -5,7 +5,8 @@ add_library(sparring_game STATIC
   local_match.cpp
   scenarios.cpp
   match_rules.cpp
-  match_simulation.cpp
+  match_core.cpp
+  content.cpp
   net/net_common.cpp
   net/match_server.cpp
   net/net_player.cpp
@@ -20,7 +21,6 @@ add_executable(sparring-bench
   apps/bench_physics.cpp
   apps/bench_optimize.cpp
   apps/bench_control.cpp
-  apps/bench_match.cpp
   apps/bench_net.cpp
   apps/bench_learning.cpp
 )
@@ -30,6 +30,9 @@ target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann
 add_executable(sparring-lab apps/lab_main.cpp apps/lab_train.cpp apps/lab_tools.cpp apps/lab_plot.cpp apps/lab_csv.cpp)
 target_compile_definitions(sparring-lab PRIVATE SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sparring-lab PRIVATE sparring_controllers sparring_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(sparring-bot apps/bot_main.cpp)
+target_link_libraries(sparring-bot PRIVATE sparring_game CLI11::CLI11)
 
 add_executable(sparring-server apps/server_main.cpp)
 target_link_libraries(sparring-server PRIVATE sparring_game CLI11::CLI11)

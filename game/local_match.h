@@ -1,44 +1,50 @@
 #pragma once
-// Two boxers with their controllers in one process, stepped tick by tick: both plan
+// Two boxers with their controllers in one process over one MatchCore: both plan
 // from the same state (each knowing the other's previous plan), their actions are
-// applied and the scene advances one control tick. The headless core of practice
-// matches and of the duel benchmark.
+// applied and the core advances one control tick under the match rules. The headless
+// core of practice matches, the AI-vs-AI match and the controller scenarios.
 #include <memory>
 #include <vector>
 
 #include "controllers/boxer_controller.h"
-#include "game/hit_tracker.h"
+#include "game/match_core.h"
 
 namespace sparring {
 
 class LocalMatch {
  public:
-  LocalMatch(const SceneDef& scene, const ControllerSettings& red, const ControllerSettings& blue, int threads = 1);
+  // The controllers plan at the rules' tick rate and for the rules' damage rule,
+  // whatever their settings say.
+  LocalMatch(const SceneDef& scene, const MatchRules& rules, const ControllerSettings& red,
+             const ControllerSettings& blue, int threads = 1, Quantization quantization = Quantization::Off);
 
-  World& world() { return *world_; }
+  World& world() { return core_.world(); }
+  const MatchCore& core() const { return core_; }
+  const Match& match() const { return core_.match(); }
   BoxerController& controller(int c) { return *controllers_[c]; }
   const BoxerController& controller(int c) const { return *controllers_[c]; }
   void setCommand(int c, const BoxerCommand& command) { controllers_[c]->setCommand(command); }
   // Passive boxers hold their current targets instead of planning.
   void setPassive(int c, bool passive) { passive_[c] = passive; }
 
-  // Rewind to a state of this scene: plans and punch tracking start over.
+  // Rewind to a state of this scene: plans and punch tracking start over, the score stays.
   void restore(const WorldState& state);
+  // A fresh match from this state (also the opening of later rematches).
+  void restart(const WorldState& opening);
 
   // One control tick; returns the punches that landed during it.
   const std::vector<Hit>& tick();
-  const HitTracker& hits() const { return *hits_; }
-  long ticks() const { return ticks_; }
-  double tickSeconds() const { return controllers_[0]->tickSeconds(); }
+  const HitTracker& hits() const { return core_.hits(); }
+  long ticks() const { return core_.tickCount(); }
+  double tickSeconds() const { return core_.tickSeconds(); }
 
  private:
-  std::unique_ptr<World> world_;
+  MatchCore core_;
   std::unique_ptr<BoxerController> controllers_[2];
-  std::unique_ptr<HitTracker> hits_;
   bool passive_[2] = {false, false};
-  std::vector<Hit> landed_;
-  long ticks_ = 0;
-  int stepsPerTick_ = 2;
 };
+
+// Settings planned with under these rules: their tick rate and damage rule.
+ControllerSettings underRules(ControllerSettings settings, const MatchRules& rules);
 
 }  // namespace sparring

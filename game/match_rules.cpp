@@ -18,12 +18,14 @@ MatchRules loadMatchRules(const std::string& path) {
   r.damagePerMomentum = d.positiveNumber("damage_per_momentum", r.damagePerMomentum);
   r.headMultiplier = d.positiveNumber("head_multiplier", r.headMultiplier);
   auto m = doc["match"];
-  m.allowOnlyKeys({"health", "rounds", "round_seconds"});
+  m.allowOnlyKeys({"health", "rounds", "round_seconds", "tick_hz"});
   r.health = m["health"].positiveNumber();
   r.rounds = m["rounds"].integer();
   if (r.rounds < 1 || r.rounds > 99) m["rounds"].fail("must be between 1 and 99");
   r.roundSeconds = m["round_seconds"].positiveNumber();
   if (r.roundSeconds < 5 || r.roundSeconds > 3600) m["round_seconds"].fail("must be between 5 and 3600 seconds");
+  r.tickHz = m.integer("tick_hz", r.tickHz);
+  if (r.tickHz < 5 || r.tickHz > 240) m["tick_hz"].fail("must be a whole number of ticks per second, 5 to 240");
   return r;
 }
 

@@ -15,6 +15,9 @@ struct MatchRules {
   double health = 100;
   int rounds = 3;
   double roundSeconds = 60;
+  // Control ticks per simulated second: the match's one clock. Boxers plan once a
+  // tick, the server sends a snapshot a tick, and Welcome tells clients this rate.
+  int tickHz = 30;
 };
 
 // From assets/rules/match.json; throws AssetError naming the file and field.

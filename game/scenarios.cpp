@@ -31,7 +31,7 @@ struct TickLog {
 };
 
 ControllerSettings effective(const ScenarioConfig& c) {
-  ControllerSettings s = c.settings;
+  ControllerSettings s = underRules(c.settings, c.rules);
   if (c.speed > 0) applyGameSpeed(s, c.speed);
   return s;
 }
@@ -61,7 +61,7 @@ struct SoloTrials {
   std::vector<double> times;
 
   SoloTrials(const ScenarioConfig& c, const char* name)
-      : match(c.scene, effective(c), effective(c), c.threads), rng(c.seed) {
+      : match(c.scene, c.rules, effective(c), effective(c), c.threads), rng(c.seed) {
     start = settledState(match);
     match.setPassive(0, false);
     result.name = name;
@@ -85,6 +85,14 @@ struct SoloTrials {
 };
 
 }  // namespace
+
+ScenarioConfig scenarioConfig(const Content& content) {
+  ScenarioConfig c;
+  c.scene = content.scene;
+  c.rules = content.rules;
+  c.settings = content.controller;
+  return c;
+}
 
 void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProcess) {
   s.deadlineSeconds = (1.0 / s.tickHz) / speed / std::max(1, controllersInProcess);
@@ -183,7 +191,7 @@ ScenarioResult runGuard(const ScenarioConfig& c) {
   // Blue follows a script of commands: punch red's head, alternating hands. Red either
   // guards (its controller, commanded to guard) or holds the ready stance (baseline).
   const ControllerSettings s = effective(c);
-  LocalMatch m(c.scene, s, s, c.threads);
+  LocalMatch m(c.scene, c.rules, s, s, c.threads);
   const WorldState start = settledState(m);
   const int redHead = m.world().character(0).boneIndex("head");
   ScenarioResult r;
@@ -218,7 +226,7 @@ ScenarioResult runDuel(const ScenarioConfig& c) {
   const ControllerSettings s = effective(c);
   ControllerSettings blueSettings = s;
   blueSettings.seed = s.seed + 7;
-  LocalMatch m(c.scene, s, blueSettings, c.threads);
+  LocalMatch m(c.scene, c.rules, s, blueSettings, c.threads);
   settledState(m);
   m.setPassive(0, false);
   m.setPassive(1, false);
@@ -249,7 +257,7 @@ ScenarioResult runDuel(const ScenarioConfig& c) {
 
 ScenarioResult runThroughput(const ScenarioConfig& c) {
   const ControllerSettings s = effective(c);
-  LocalMatch m(c.scene, s, s, c.threads);
+  LocalMatch m(c.scene, c.rules, s, s, c.threads);
   settledState(m);
   m.setPassive(0, false);
   m.setPassive(1, true);

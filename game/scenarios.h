@@ -7,11 +7,13 @@
 
 #include "controllers/boxer_settings.h"
 #include "engine/scene_def.h"
+#include "game/content.h"
 
 namespace sparring {
 
 struct ScenarioConfig {
   SceneDef scene;                 // two boxers (the ring)
+  MatchRules rules;               // the tick rate and the damage rule
   ControllerSettings settings;    // budget, optimizer, planning model...
   int threads = 2;
   int trials = 20;
@@ -19,6 +21,9 @@ struct ScenarioConfig {
   double speed = 0;               // > 0: per-tick deadline from the game speed (see applyGameSpeed)
   double duelSeconds = 60;
 };
+
+// The scene, rules and controller settings of the content, the rest at its defaults.
+ScenarioConfig scenarioConfig(const Content& content);
 
 // At game speed s a control tick gets (1 / tick_hz) / s of wall time; with both
 // boxers' controllers in one process each gets half of it.

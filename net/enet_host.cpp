@@ -105,4 +105,9 @@ bool sendMessage(ENetPeer* peer, Channel channel, const Message& m, const Shape&
   return true;
 }
 
+bool deliveredAll(const ENetPeer* peer) {
+  return peer->reliableDataInTransit == 0 && enet_list_empty(&peer->outgoingCommands) &&
+         enet_list_empty(&peer->sentReliableCommands);
+}
+
 }  // namespace sparring::net

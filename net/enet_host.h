@@ -36,6 +36,9 @@ void configurePeer(ENetPeer* peer);
 // others. Returns false (and frees the packet) if ENet refused it.
 bool sendMessage(ENetPeer* peer, Channel channel, const Message& m, const Shape& shape);
 
+// True once the peer has acknowledged every reliable packet queued for it.
+bool deliveredAll(const ENetPeer* peer);
+
 constexpr uint16_t kDefaultPort = 27960;
 
 }  // namespace sparring::net

@@ -33,7 +33,7 @@ if(SPARRING_CLIENT)
   set_tests_properties(client_under_xvfb_punches_and_draws PROPERTIES TIMEOUT 900)
   add_test(NAME client_hosts_a_match_a_bot_joins
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_host_xvfb_test.py
-                   $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bench> ${CMAKE_CURRENT_SOURCE_DIR}/data/net_punch.script)
+                   $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bot> ${CMAKE_CURRENT_SOURCE_DIR}/data/net_punch.script)
   set_tests_properties(client_hosts_a_match_a_bot_joins PROPERTIES TIMEOUT 900)
 endif()
 

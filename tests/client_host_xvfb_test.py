@@ -3,7 +3,7 @@
 server), a headless AI bot joins it over UDP, and a scripted drag punches. Asserts from
 the client's report that the match is running with the bot as blue, that the punch
 reached the controller, and from the screenshot that the scene is drawn.
-Usage: client_host_xvfb_test.py SPARRING SPARRING_BENCH INPUT_SCRIPT"""
+Usage: client_host_xvfb_test.py SPARRING SPARRING_BOT INPUT_SCRIPT"""
 import json
 import os
 import shutil
@@ -22,7 +22,7 @@ def free_udp_port():
 
 
 def main():
-    client, bench, script = sys.argv[1], sys.argv[2], sys.argv[3]
+    client, bot_binary, script = sys.argv[1], sys.argv[2], sys.argv[3]
     if not shutil.which("xvfb-run"):
         print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
         return 1
@@ -35,7 +35,7 @@ def main():
                                  "--frames", "500", "--screenshot", shot, "--report", report, "--no-save"],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         # The bot retries its connect until the host listens (ENet resends the CONNECT).
-        bot = subprocess.Popen([bench, "bot", "--connect", f"127.0.0.1:{port}", "--name", "robo",
+        bot = subprocess.Popen([bot_binary, "--connect", f"127.0.0.1:{port}", "--name", "robo",
                                 "--evaluations", "8"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             out, err = host.communicate(timeout=600)

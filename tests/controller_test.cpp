@@ -16,9 +16,8 @@
 using namespace sparring;
 
 namespace {
-ControllerSettings boxerSettings(const SceneDef& scene) {
-  return loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
-}
+// The shipped settings, with the shipped rules' tick rate and damage rule.
+ControllerSettings boxerSettings() { return loadContent().controller; }
 
 TargetPlan randomPlan(int dofs, uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -71,7 +70,7 @@ TEST_CASE("shifting a plan by a tick keeps the curve bit for bit", "[controller]
 TEST_CASE("a tick never does worse than continuing the previous plan", "[controller]") {
   SceneDef scene = test::ringScene();
   World match(scene);
-  ControllerSettings s = boxerSettings(scene);
+  ControllerSettings s = boxerSettings();
   s.evaluationsPerTick = 29;  // exactly two generations: 15 + 14
   BoxerController ctl(scene, 0, s, 1);
   ctl.setCommand(BoxerCommand::moveHand(0, {0.4, 0.2, 1.4}));
@@ -92,7 +91,7 @@ TEST_CASE("a tick never does worse than continuing the previous plan", "[control
 TEST_CASE("the chosen plan's prediction is what the match then does", "[controller]") {
   SceneDef scene = test::ringScene();
   World match(scene);
-  ControllerSettings s = boxerSettings(scene);
+  ControllerSettings s = boxerSettings();
   s.evaluationsPerTick = 30;
   BoxerController ctl(scene, 0, s, 2);
   ctl.setCommand(BoxerCommand::punch(1, scene.characters[1].def.boneIndex("head")));
@@ -113,7 +112,7 @@ TEST_CASE("cost terms respond to the command on hand-made states", "[controller]
   World w(scene);
   for (int i = 0; i < 30; ++i) w.step();  // settle in the ready stance
   const WorldState now = w.capture();
-  ControllerSettings s = boxerSettings(scene);
+  ControllerSettings s = boxerSettings();
   BoxerController ctl(scene, 0, s, 1);
   const TargetPlan hold = holdPlan(w.targets(0), 6);
   const Eigen::Vector3d hand = w.effectorPosition(0, 0);
@@ -143,7 +142,7 @@ TEST_CASE("cost terms respond to the command on hand-made states", "[controller]
 
 TEST_CASE("chosen actions are identical at 1, 2 and 4 threads", "[controller][determinism]") {
   SceneDef scene = test::ringScene();
-  ControllerSettings s = boxerSettings(scene);
+  ControllerSettings s = boxerSettings();
   s.evaluationsPerTick = 45;
   std::vector<std::vector<double>> reference;
   for (int threads : {1, 2, 4}) {
@@ -166,7 +165,7 @@ TEST_CASE("chosen actions are identical at 1, 2 and 4 threads", "[controller][de
 
 TEST_CASE("a wall-clock deadline returns the best so far", "[controller]") {
   SceneDef scene = test::ringScene();
-  ControllerSettings s = boxerSettings(scene);
+  ControllerSettings s = boxerSettings();
   s.evaluationsPerTick = 0;
   s.deadlineSeconds = 0.002;
   BoxerController ctl(scene, 0, s, 1);
@@ -184,10 +183,8 @@ TEST_CASE("broken controller settings name the field", "[controller][settings]")
   const std::string path = "/tmp/sparring-test-controller.json";
   auto check = [&](const nlohmann::json& d, const std::string& expected) {
     std::ofstream(path) << d.dump();
-    // match_rules resolves relative to the settings file: point it at the shipped rules.
     CHECK_THROWS_WITH(loadControllerSettings(path, boxer), Catch::Contains(expected));
   };
-  doc["match_rules"] = assetPath("rules/match.json");
   auto d = doc;
   d["population"] = 2;
   check(d, "population: must be between 4 and 4096");
@@ -198,8 +195,8 @@ TEST_CASE("broken controller settings name the field", "[controller][settings]")
   d["optimizer"] = "adam";
   check(d, "optimizer: unknown optimizer 'adam'");
   d = doc;
-  d["match_rules"] = "/nonexistent/rules.json";
-  check(d, "match_rules: file not found");
+  d["tick_hz"] = 60;  // the match rules own the tick rate
+  check(d, "tick_hz: is no longer a controller setting: the match rules file owns the tick rate");
   d = doc;
   d["seeding"]["previous_best"] = 0.8;
   d["seeding"]["ready"] = 0.5;
@@ -212,7 +209,6 @@ TEST_CASE("broken controller settings name the field", "[controller][settings]")
 TEST_CASE("a punch explores with its own step size, the other commands with sigma_deg", "[controller][settings]") {
   const CharacterDef boxer = loadCharacter(assetPath("characters/boxer.json"));
   auto doc = nlohmann::json::parse(JsonField::readFile(assetPath("controllers/boxer.json")));
-  doc["match_rules"] = assetPath("rules/match.json");
   const std::string path = "/tmp/sparring-test-controller-sigma.json";
   doc["sigma_deg"] = 12;
   doc["punch_sigma_deg"] = 30;
@@ -258,8 +254,7 @@ TEST_CASE("the AI commander guards against an incoming punch", "[ai]") {
 
 TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[scenarios]") {
   ScenarioConfig c;
-  c.scene = test::ringScene();
-  c.settings = boxerSettings(c.scene);
+  c = scenarioConfig(loadContent());
   c.settings.evaluationsPerTick = 30;
   c.threads = 2;
   c.trials = 2;
@@ -305,9 +300,10 @@ TEST_CASE("after a rewind the same hand can score again", "[controller][scenario
   // Regression: punch tracking kept the previous trial's contact times across
   // LocalMatch::restore, so a hand that had scored could not score again.
   SceneDef scene = test::ringScene();
-  ControllerSettings s = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+  const Content content = loadContent();
+  ControllerSettings s = content.controller;
   s.evaluationsPerTick = 30;
-  LocalMatch m(scene, s, s, 2);
+  LocalMatch m(scene, content.rules, s, s, 2);
   m.setPassive(1, true);
   const WorldState start = m.world().capture();
   const int head = scene.characters[1].def.boneIndex("head");
@@ -327,11 +323,12 @@ TEST_CASE("in a local match neither boxer sees the plan the other makes in the s
   // reacted a tick early and won 9 of 10 AI-vs-AI matches. Change only red's command:
   // blue's plan of that tick must not change.
   SceneDef scene = test::ringScene();
-  ControllerSettings s = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+  const Content content = loadContent();
+  ControllerSettings s = content.controller;
   s.evaluationsPerTick = 15;
   const int head = scene.characters[1].def.boneIndex("head");
   auto blueAfterRedCommand = [&](const BoxerCommand& red) {
-    LocalMatch m(scene, s, s, 1);
+    LocalMatch m(scene, content.rules, s, s, 1);
     m.setCommand(1, BoxerCommand::punch(1, scene.characters[0].def.boneIndex("head")));  // red's motion matters to blue
     for (int t = 0; t < 3; ++t) m.tick();  // both boxers have plans
     m.setCommand(0, red);

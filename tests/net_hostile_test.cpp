@@ -20,23 +20,21 @@ using test::kQuiet;
 using test::now;
 
 struct Setup {
-  SceneDef scene = loadScene(assetPath("scenes/ring.json"));
-  uint64_t hash = contentHash(scene, assetPath("rules/match.json"));
+  Content content = loadContent();
+  uint64_t hash = content.hash;
   std::unique_ptr<MatchServer> server;
   explicit Setup(ServerOptions o = {}) {
     o.port = 0;
-    o.contentHash = hash;
-    server = std::make_unique<MatchServer>(scene, loadMatchRules(assetPath("rules/match.json")), o, kQuiet);
+    server = std::make_unique<MatchServer>(content, o, kQuiet);
   }
   ENetAddress address() const { return net::parseAddress("127.0.0.1", server->port()); }
-  net::Shape shape() const { return server->simulation().shape(); }
+  net::Shape shape() const { return server->core().shape(); }
   std::unique_ptr<NetPlayer> player() const {
-    ControllerSettings cs = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
-    cs.evaluationsPerTick = 4;
+    Content mine = content;
+    mine.controller.evaluationsPerTick = 4;
     NetPlayerOptions po;
-    po.contentHash = hash;
     po.autoReady = false;
-    return std::make_unique<NetPlayer>(scene, cs, po, kQuiet);
+    return std::make_unique<NetPlayer>(mine, po, kQuiet);
   }
 };
 

@@ -70,24 +70,22 @@ void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
 
 struct Server {
   explicit Server(ServerOptions o = {}) {
-    const SceneDef scene = loadScene(assetPath("scenes/ring.json"));
+    Content content = loadContent();
     o.port = 0;
-    o.contentHash = contentHash(scene, assetPath("rules/match.json"));
-    MatchRules rules = loadMatchRules(assetPath("rules/match.json"));
-    rules.rounds = 1;
-    rules.roundSeconds = 5;
-    server = std::make_unique<MatchServer>(scene, rules, o, kQuiet);
+    content.rules.rounds = 1;
+    content.rules.roundSeconds = 5;
+    server = std::make_unique<MatchServer>(content, o, kQuiet);
   }
   std::unique_ptr<MatchServer> server;
 };
 
-std::unique_ptr<NetPlayer> makePlayer(NetPlayerOptions po = {}) {
-  const SceneDef scene = loadScene(assetPath("scenes/ring.json"));
-  ControllerSettings cs = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
-  cs.evaluationsPerTick = 4;
-  cs.deadlineSeconds = 0;
-  if (po.contentHash == 0) po.contentHash = contentHash(scene, assetPath("rules/match.json"));
-  return std::make_unique<NetPlayer>(scene, cs, po, kQuiet);
+// contentHash: 0 keeps the content's own.
+std::unique_ptr<NetPlayer> makePlayer(NetPlayerOptions po = {}, uint64_t contentHash = 0) {
+  Content content = loadContent();
+  content.controller.evaluationsPerTick = 4;
+  content.controller.deadlineSeconds = 0;
+  if (contentHash) content.hash = contentHash;
+  return std::make_unique<NetPlayer>(content, po, kQuiet);
 }
 
 // Run the server and players until `done` or the timeout; false on timeout.
@@ -132,16 +130,17 @@ TEST_CASE("peers with another protocol, game version or content are refused with
     const char* what;
     NetPlayerOptions options;
     net::Reason reason;
+    uint64_t contentHash = 0;
   };
   NetPlayerOptions protocol, version, content;
   protocol.protocol = net::kProtocolVersion + 1;
   version.gameVersion = "0.0.1";
-  content.contentHash = 42;
+  
   for (const Case& c : {Case{"protocol", protocol, net::Reason::ProtocolMismatch},
                         Case{"game version", version, net::Reason::GameMismatch},
-                        Case{"content", content, net::Reason::ContentMismatch}}) {
+                        Case{"content", content, net::Reason::ContentMismatch, 42}}) {
     INFO(c.what);
-    auto p = makePlayer(c.options);
+    auto p = makePlayer(c.options, c.contentHash);
     p->connect(local(s.server->port()), now());
     REQUIRE(runUntil(*s.server, {p.get()}, 5, [&] { return p->status() == NetPlayer::Status::Refused; }));
     CHECK(p->refusal() == c.reason);
@@ -175,7 +174,7 @@ TEST_CASE("a player who drops out mid-match takes the slot back with its token",
   red->connect(local(s.server->port()), now());
   REQUIRE(runUntil(*s.server, {red.get()}, 5, [&] { return red->slot() == 0; }));
   blue->connect(local(s.server->port()), now());
-  REQUIRE(runUntil(*s.server, {red.get(), blue.get()}, 5, [&] { return s.server->simulation().tickCount() > 20; }));
+  REQUIRE(runUntil(*s.server, {red.get(), blue.get()}, 5, [&] { return s.server->core().tickCount() > 20; }));
   const uint64_t token = red->token();
   red->disconnect();
   REQUIRE(runUntil(*s.server, {blue.get()}, 5, [&] { return s.server->playersConnected() == 1; }));
@@ -199,7 +198,7 @@ TEST_CASE("a player who does not come back within the grace period forfeits", "[
   red->connect(local(s.server->port()), now());
   REQUIRE(runUntil(*s.server, {red.get()}, 5, [&] { return red->slot() == 0; }));
   blue->connect(local(s.server->port()), now());
-  REQUIRE(runUntil(*s.server, {red.get(), blue.get()}, 5, [&] { return s.server->simulation().tickCount() > 10; }));
+  REQUIRE(runUntil(*s.server, {red.get(), blue.get()}, 5, [&] { return s.server->core().tickCount() > 10; }));
   red->disconnect();
   REQUIRE(runUntil(*s.server, {blue.get()}, 5, [&] { return !s.server->results().empty(); }));
   CHECK(s.server->results()[0].forfeit);

@@ -9,7 +9,7 @@
 
 #include "controllers/boxer_settings.h"
 #include "game/ai_commander.h"
-#include "game/match_simulation.h"
+#include "game/match_core.h"
 #include "net/messages.h"
 #include "net/state_codec.h"
 #include "net_samples.h"
@@ -18,8 +18,8 @@ using namespace sparring;
 
 namespace {
 
-MatchSimulation ringSimulation(int ticks) {
-  MatchSimulation sim(loadScene(assetPath("scenes/ring.json")), loadMatchRules(assetPath("rules/match.json")));
+MatchCore ringSimulation(int ticks) {
+  MatchCore sim(loadScene(assetPath("scenes/ring.json")), loadMatchRules(assetPath("rules/match.json")), Quantization::On);
   // Move the boxers so that the state has velocities and non-trivial orientations.
   std::vector<double> a(sim.world().dofCount(0)), b(sim.world().dofCount(1));
   for (int t = 0; t < ticks; ++t) {
@@ -37,7 +37,7 @@ std::vector<uint8_t> heapCopy(const std::vector<uint8_t>& v, size_t n) {
 }  // namespace
 
 TEST_CASE("every message survives a round trip byte for byte", "[net]") {
-  const MatchSimulation sim = ringSimulation(20);
+  const MatchCore sim = ringSimulation(20);
   for (const net::Message& m : test::sampleMessages(sim)) {
     const auto bytes = net::encode(m, sim.shape());
     std::string error;
@@ -50,7 +50,7 @@ TEST_CASE("every message survives a round trip byte for byte", "[net]") {
 }
 
 TEST_CASE("decoded messages keep their fields", "[net]") {
-  const MatchSimulation sim = ringSimulation(20);
+  const MatchCore sim = ringSimulation(20);
   const auto messages = test::sampleMessages(sim);
   auto hello = std::get<net::Hello>(*net::decode(net::encode(messages[0], sim.shape()), sim.shape()));
   CHECK(hello.name == "alice");
@@ -69,14 +69,14 @@ TEST_CASE("decoded messages keep their fields", "[net]") {
 }
 
 TEST_CASE("a snapshot with both plans fits under the MTU budget", "[net]") {
-  const MatchSimulation sim = ringSimulation(30);
+  const MatchCore sim = ringSimulation(30);
   const auto bytes = net::encode(test::sampleMessages(sim)[6], sim.shape());
   INFO("snapshot bytes: " << bytes.size());
   CHECK(bytes.size() <= net::kSnapshotBudgetBytes);
 }
 
 TEST_CASE("truncated or extended packets are refused", "[net]") {
-  const MatchSimulation sim = ringSimulation(5);
+  const MatchCore sim = ringSimulation(5);
   for (const net::Message& m : test::sampleMessages(sim)) {
     const auto bytes = net::encode(m, sim.shape());
     for (size_t n = 0; n < bytes.size(); ++n) {
@@ -92,7 +92,7 @@ TEST_CASE("truncated or extended packets are refused", "[net]") {
 }
 
 TEST_CASE("out-of-range fields are refused", "[net]") {
-  const MatchSimulation sim = ringSimulation(5);
+  const MatchCore sim = ringSimulation(5);
   const net::Shape& shape = sim.shape();
   SECTION("too many actions in an input") {
     net::Input in;
@@ -138,7 +138,7 @@ TEST_CASE("out-of-range fields are refused", "[net]") {
 }
 
 TEST_CASE("random bytes never crash the decoder", "[net]") {
-  const MatchSimulation sim = ringSimulation(5);
+  const MatchCore sim = ringSimulation(5);
   const auto samples = test::sampleMessages(sim);
   std::mt19937_64 rng(5);
   long accepted = 0;
@@ -162,7 +162,7 @@ TEST_CASE("random bytes never crash the decoder", "[net]") {
 }
 
 TEST_CASE("the fuzz corpus replays without a crash", "[net]") {
-  const MatchSimulation sim = ringSimulation(5);
+  const MatchCore sim = ringSimulation(5);
   const std::filesystem::path dir = std::filesystem::path(SPARRING_TEST_DATA) / "net_corpus";
   REQUIRE(std::filesystem::is_directory(dir));
   int files = 0, valid = 0;
@@ -178,7 +178,7 @@ TEST_CASE("the fuzz corpus replays without a crash", "[net]") {
 
 // Writes the seed corpus (run by hand: sparring-tests "[.corpus]"). The fuzzer grows it.
 TEST_CASE("write the fuzz seed corpus", "[.corpus]") {
-  const MatchSimulation sim = ringSimulation(5);
+  const MatchCore sim = ringSimulation(5);
   const std::filesystem::path dir = std::filesystem::path(SPARRING_TEST_DATA) / "net_corpus";
   std::filesystem::create_directories(dir);
   int i = 0;
@@ -191,7 +191,7 @@ TEST_CASE("write the fuzz seed corpus", "[.corpus]") {
 
 TEST_CASE("a quantized state restores bit for bit and stays close to the exact one", "[net]") {
   World world(loadScene(assetPath("scenes/ring.json")));
-  const net::Shape shape = MatchSimulation::shapeOf(world);
+  const net::Shape shape = MatchCore::shapeOf(world);
   std::vector<double> a(world.dofCount(0));
   for (int s = 0; s < 40; ++s) {
     for (size_t d = 0; d < a.size(); ++d) a[d] = 1.0 * std::sin(0.1 * s + d);
@@ -216,7 +216,7 @@ TEST_CASE("quantizing is idempotent even where two quaternion components tie", "
   // continues from the decoded state and sends it encoded again: if that gave other
   // bytes, a client on a perfect link would report a divergence (4 in 10 such bodies did).
   World world(loadScene(assetPath("scenes/ring.json")));
-  const net::Shape shape = MatchSimulation::shapeOf(world);
+  const net::Shape shape = MatchCore::shapeOf(world);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> tiny(-1e-5, 1e-5), other(-0.3, 0.3);
   std::uniform_int_distribution<int> pick(0, 3);
@@ -241,9 +241,9 @@ TEST_CASE("quantizing is idempotent even where two quaternion components tie", "
 }
 
 TEST_CASE("the match simulation is a pure function of the targets", "[net]") {
-  const MatchSimulation a = ringSimulation(60), b = ringSimulation(60);
+  const MatchCore a = ringSimulation(60), b = ringSimulation(60);
   CHECK(a.checksum() == b.checksum());
-  MatchSimulation c = ringSimulation(60);
+  MatchCore c = ringSimulation(60);
   c.rematch();
   CHECK(c.tickCount() == 0);
   CHECK(c.checksum() == ringSimulation(0).checksum());
@@ -253,7 +253,7 @@ TEST_CASE("a client that restores a snapshot hashes to the server's checksum at 
   // What NetPlayer does with each snapshot: decode, restore into its own world, hash
   // what the world then holds. Any state that restore() does not reproduce bit for bit
   // (ODE renormalizes quaternions) would count as a divergence on a perfect link.
-  MatchSimulation sim(loadScene(assetPath("scenes/ring.json")), loadMatchRules(assetPath("rules/match.json")));
+  MatchCore sim(loadScene(assetPath("scenes/ring.json")), loadMatchRules(assetPath("rules/match.json")), Quantization::On);
   World client(loadScene(assetPath("scenes/ring.json")));
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> angle(-1.2, 1.2);

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "engine/world.h"
-#include "game/match_simulation.h"
+#include "game/match_core.h"
 #include "net/messages.h"
 
 namespace sparring::test {
@@ -23,7 +23,7 @@ inline net::PlanWire samplePlan(int dofs, uint32_t tick) {
   return p;
 }
 
-inline std::vector<net::Message> sampleMessages(const MatchSimulation& sim) {
+inline std::vector<net::Message> sampleMessages(const MatchCore& sim) {
   const net::Shape& shape = sim.shape();
   std::vector<net::Message> m;
   net::Hello hello;

@@ -5,6 +5,7 @@
 
 #include "controllers/boxer_settings.h"
 #include "game/apps/bench_common.h"
+#include "game/apps/content_options.h"
 #include "game/scenarios.h"
 
 namespace sparring::bench {
@@ -12,7 +13,8 @@ namespace sparring::bench {
 namespace {
 
 struct ControlOptions {
-  std::string scene = "scenes/ring.json", settings = "controllers/boxer.json", budget, optimizer, json;
+  ContentOptions content;
+  std::string budget, optimizer, json;
   int threads = 2, trials = 20, population = 0, planningIterations = 0;
   double speed = 0, planningRate = 0, duelSeconds = 60;
   uint64_t seed = 1;
@@ -39,9 +41,7 @@ void applyBudget(ControllerSettings& s, const std::string& budget) {
 }
 
 ScenarioConfig makeConfig(const ControlOptions& o) {
-  ScenarioConfig c;
-  c.scene = loadScene(assetPath(o.scene));
-  c.settings = loadControllerSettings(assetPath(o.settings), c.scene.characters[0].def);
+  ScenarioConfig c = scenarioConfig(o.content.load());
   applyBudget(c.settings, o.budget);
   if (!o.optimizer.empty()) c.settings.optimizer = parseOptimizerKind(o.optimizer);
   if (o.population > 0) c.settings.population = o.population;
@@ -113,8 +113,7 @@ void addCommon(CLI::App* cmd, const std::shared_ptr<ControlOptions>& o, bool tri
   cmd->add_option("--planning-iterations", o->planningIterations, "Solver iterations inside rollouts")->check(CLI::Range(1, 500));
   cmd->add_option("--seed", o->seed, "Seed")->capture_default_str();
   if (trials) cmd->add_option("--trials", o->trials, "Trials")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--scene", o->scene, "Scene")->capture_default_str();
-  cmd->add_option("--settings", o->settings, "Controller settings")->capture_default_str();
+  addContentOptions(*cmd, o->content);
   cmd->add_option("--json", o->json, "Also write the results to this JSON file");
 }
 

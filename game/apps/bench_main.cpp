@@ -4,7 +4,6 @@
 #include "game/apps/cli_main.h"
 #include "game/apps/bench_control.h"
 #include "game/apps/bench_learning.h"
-#include "game/apps/bench_match.h"
 #include "game/apps/bench_net.h"
 #include "game/apps/bench_optimize.h"
 #include "game/apps/bench_physics.h"
@@ -18,7 +17,6 @@ int main(int argc, char** argv) {
   sparring::bench::addOptimizeCommand(app);
   sparring::bench::addOverheadCommand(app);
   sparring::bench::addControlCommands(app);
-  sparring::bench::addMatchCommand(app);
   sparring::bench::addNetCommands(app);
   sparring::bench::addLearningCommand(app);
   return sparring::runCommandLine(app, "sparring-bench", [&] { app.parse(argc, argv); });

@@ -32,7 +32,7 @@ void runNetMatches(const NetOptions& o) {
     s.link = net::linkProfile(name);
     LogSink log = o.verbose ? stderrLog("netmatch") : LogSink([](const std::string&) {});
     const NetMatchReport r = runNetMatch(s, log);
-    const double playSeconds = r.result.ticks / 30.0 / s.speed;
+    const double playSeconds = r.result.ticks / double(r.rules.tickHz) / s.speed;
     std::vector<double> cpu = r.server.tickCpuSeconds;
     for (int c = 0; c < 2; ++c) {
       const auto& p = r.players[c];
@@ -76,16 +76,16 @@ struct SnapshotOptions {
 
 // What quantized snapshots cost and change, on the states of a real AI-vs-AI match.
 void runSnapshotFigures(const SnapshotOptions& o) {
-  const SceneDef scene = loadScene(assetPath("scenes/ring.json"));
-  ControllerSettings cs = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
+  const Content content = loadContent();
+  ControllerSettings cs = content.controller;
   cs.evaluationsPerTick = o.evaluations;
   cs.deadlineSeconds = 0;
   cs.seed = o.seed;
   ControllerSettings blue = cs;
   blue.seed = o.seed + 1;
-  LocalMatch local(scene, cs, blue, 1);
+  LocalMatch local(content.scene, content.rules, cs, blue, 1);
   AiCommander ai[2] = {AiCommander(0, o.seed, 0.8), AiCommander(1, o.seed + 1, 0.8)};
-  const net::Shape shape = MatchSimulation::shapeOf(local.world());
+  const net::Shape shape = MatchCore::shapeOf(local.world());
   std::vector<double> bytes, pos, ori, vel, angvel, encodeUs, decodeUs, drift;
   for (int t = 0; t < o.ticks; ++t) {
     for (int b = 0; b < 2; ++b) local.setCommand(b, ai[b].decide(local.world(), local.tickSeconds()));
@@ -133,49 +133,6 @@ void runSnapshotFigures(const SnapshotOptions& o) {
                      {"angular_velocity_error", median(angvel)}, {"drift_1s_m", median(drift)}, {"drift_1s_max_m", maxOf(drift)}});
 }
 
-struct BotOptions {
-  std::string server = "127.0.0.1", name = "bot", settings = "controllers/boxer.json", scene = "scenes/ring.json",
-              rules = "rules/match.json";
-  int evaluations = 30, matches = 1, threads = 1;
-  double difficulty = 0.8;
-  uint64_t seed = 1;
-  bool spectate = false;
-};
-
-// A headless AI player (or spectator) for a real server: for testing a hosted server.
-void runBot(const BotOptions& o) {
-  const SceneDef scene = loadScene(assetPath(o.scene));
-  ControllerSettings cs = loadControllerSettings(assetPath(o.settings), scene.characters[0].def);
-  cs.evaluationsPerTick = o.evaluations;
-  cs.deadlineSeconds = 0;
-  cs.seed = o.seed;
-  NetPlayerOptions po;
-  po.name = o.name;
-  po.role = o.spectate ? net::Role::Spectator : net::Role::Player;
-  po.threads = o.threads;
-  po.contentHash = contentHash(scene, assetPath(o.rules));
-  NetPlayer player(scene, cs, po, stderrLog(o.name));
-  std::unique_ptr<AiCommander> ai;
-  const auto start = Clock::now();
-  player.connect(net::parseAddress(o.server, net::kDefaultPort), 0);
-  int played = 0;
-  bool wasOver = false;
-  while (true) {
-    player.update(secondsSince(start));
-    if (!ai && player.slot() >= 0) {
-      ai = std::make_unique<AiCommander>(player.slot(), o.seed + 7, o.difficulty);
-      player.setCommandSource([a = ai.get()](const World& w, int, double dt) { return a->decide(w, dt); });
-    }
-    const bool over = player.matchOver().has_value();
-    if (over && !wasOver && ++played >= o.matches) break;
-    wasOver = over;
-    if (player.status() == NetPlayer::Status::Refused) throw std::runtime_error("refused: " + player.refusalText());
-    if (player.status() == NetPlayer::Status::Disconnected) throw std::runtime_error("disconnected from " + o.server);
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  player.disconnect();
-}
-
 }  // namespace
 
 void addNetCommands(CLI::App& app) {
@@ -186,18 +143,6 @@ void addNetCommands(CLI::App& app) {
   snap->add_option("--seed", so->seed, "Seed")->capture_default_str();
   snap->add_option("--json", so->json, "Also write the figures to this JSON file");
   snap->callback([so] { runSnapshotFigures(*so); });
-
-  auto b = std::make_shared<BotOptions>();
-  auto* bot = app.add_subcommand("bot", "Join a server as a headless AI player (or spectator) and play until the match ends");
-  bot->add_option("--connect", b->server, "Server, host[:port]")->capture_default_str();
-  bot->add_option("--name", b->name, "Player name")->capture_default_str();
-  bot->add_option("--evaluations", b->evaluations, "Evaluations per tick")->capture_default_str()->check(CLI::Range(1, 10000));
-  bot->add_option("--threads", b->threads, "Rollout threads")->capture_default_str()->check(CLI::Range(1, 64));
-  bot->add_option("--difficulty", b->difficulty, "AI difficulty, 0 to 1")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  bot->add_option("--matches", b->matches, "Matches to play before leaving")->capture_default_str()->check(CLI::Range(1, 100000));
-  bot->add_option("--seed", b->seed, "Seed")->capture_default_str();
-  bot->add_flag("--spectate", b->spectate, "Join as a spectator");
-  bot->callback([b] { runBot(*b); });
 
   auto o = std::make_shared<NetOptions>();
   auto* cmd = app.add_subcommand("netmatch", "A server and two AI bots in one process over loopback UDP, through a simulated link");

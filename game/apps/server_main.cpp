@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "game/apps/cli_main.h"
+#include "game/apps/content_options.h"
 #include "game/net/match_server.h"
 
 namespace {
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   using namespace sparring;
   CLI::App app{"sparring-server: hosts a Sparring match for two players and spectators on a UDP port"};
   ServerOptions o;
-  std::string scenePath = "scenes/ring.json", rulesPath = "rules/match.json";
+  ContentOptions content;
   int rounds = 0;
   double roundSeconds = 0;
   bool quiet = false;
@@ -27,8 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--bind", o.bindAddress, "Local address to listen on (default: all)");
   app.add_option("--name", o.name, "Server name shown to players")->capture_default_str();
   app.add_option("--speed", o.gameSpeed, "Game speed: simulated seconds per wall second")->capture_default_str()->check(CLI::Range(0.05, 4.0));
-  app.add_option("--scene", scenePath, "Scene asset")->capture_default_str();
-  app.add_option("--rules", rulesPath, "Match rules asset")->capture_default_str();
+  addContentOptions(app, content);
   app.add_option("--rounds", rounds, "Override the rules' number of rounds")->check(CLI::Range(1, 99));
   app.add_option("--round-seconds", roundSeconds, "Override the rules' round length (simulated s)")->check(CLI::Range(5.0, 3600.0));
   app.add_option("--spectators", o.maxSpectators, "Spectator seats")->capture_default_str()->check(CLI::Range(0, 256));
@@ -39,11 +39,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "Log only results and problems");
   return runCommandLine(app, "sparring-server", [&] {
     app.parse(argc, argv);
-    const SceneDef scene = loadScene(assetPath(scenePath));
-    MatchRules rules = loadMatchRules(assetPath(rulesPath));
-    if (rounds) rules.rounds = rounds;
-    if (roundSeconds > 0) rules.roundSeconds = roundSeconds;
-    o.contentHash = contentHash(scene, assetPath(rulesPath));
+    Content c = content.load();
+    if (rounds) c.rules.rounds = rounds;
+    if (roundSeconds > 0) c.rules.roundSeconds = roundSeconds;
     LogSink log = stderrLog("sparring-server");
     LogSink filtered = quiet ? LogSink([log](const std::string& l) {
       if (l.find(" over after ") != std::string::npos || l.find("refused") != std::string::npos ||
@@ -51,7 +49,7 @@ int main(int argc, char** argv) {
         log(l);
     })
                              : log;
-    MatchServer server(scene, rules, o, filtered);
+    MatchServer server(c, o, filtered);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const auto start = std::chrono::steady_clock::now();

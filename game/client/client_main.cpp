@@ -18,6 +18,7 @@
 
 #include "controllers/boxer_settings.h"
 #include "engine/asset_error.h"
+#include "game/apps/content_options.h"
 #include "game/client/game_session.h"
 #include "game/client/gl.h"
 #include "game/client/input_script.h"
@@ -41,6 +42,7 @@ struct Options {
   bool host = false, ready = false;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
+  ContentOptions content;
 };
 
 std::filesystem::path configFile() {
@@ -162,6 +164,7 @@ int main(int argc, char** argv) {
   app.add_option("--join", o.join, "Join a networked match at host[:port]");
   app.add_option("--name", o.name, "Your name in networked matches")->capture_default_str();
   app.add_flag("--ready", o.ready, "Networked: be ready as soon as you are in the lobby");
+  addContentOptions(app, o.content);
   CLI11_PARSE(app, argc, argv);
 
   std::vector<ScriptEvent> script;
@@ -177,13 +180,9 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  SceneDef scene;
-  ControllerSettings settings;
-  MatchRules rules;
+  Content content;
   try {
-    scene = loadScene(assetPath("scenes/ring.json"));
-    settings = loadControllerSettings(assetPath("controllers/boxer.json"), scene.characters[0].def);
-    rules = loadMatchRules(assetPath("rules/match.json"));
+    content = o.content.load();
   } catch (const AssetError& e) {
     std::fprintf(stderr, "sparring: broken asset: %s\n", e.what());
     return 2;
@@ -217,8 +216,10 @@ int main(int argc, char** argv) {
 
   int exitCode = 0;
   try {
+    const SceneDef& scene = content.scene;
+    const MatchRules& rules = content.rules;
     Renderer renderer(scene);
-    GameSession session(scene, settings, rules, o.difficulty, o.threads);
+    GameSession session(content, o.difficulty, o.threads);
     session.setSpeed(o.speed);
     const bool lockstep = o.frameTime > 0;  // scripted runs: the game advances with the frames
     if (!lockstep) session.start();
@@ -231,7 +232,6 @@ int main(int argc, char** argv) {
     auto last = std::chrono::steady_clock::now();
     const auto started = last;
     std::vector<double> frameSeconds;
-    const uint64_t content = contentHash(scene, assetPath("rules/match.json"));
     std::unique_ptr<NetSession> net;
     std::string netError;
     static char address[64] = "127.0.0.1:27960";
@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
       try {
         net.reset();
         session.setPaused(true);  // the practice match waits (and leaves the CPU to the planner)
-        net = std::make_unique<NetSession>(scene, settings, rules, content, p);
+        net = std::make_unique<NetSession>(content, p);
         netError.clear();
         inMenu = false;
       } catch (const std::exception& e) {

@@ -4,10 +4,13 @@
 
 namespace sparring::client {
 
-GameSession::GameSession(const SceneDef& scene, const ControllerSettings& settings, const MatchRules& rules,
-                         double difficulty, int threads)
-    : scene_(scene), local_(scene, settings, settings, threads), match_(rules), ai_(kAi, settings.seed + 17, difficulty),
-      settings_(settings), pendingSettings_(settings), published_(rules) {
+GameSession::GameSession(const Content& content, double difficulty, int threads)
+    : scene_(content.scene),
+      local_(content.scene, content.rules, content.controller, content.controller, threads),
+      ai_(kAi, content.controller.seed + 17, difficulty),
+      settings_(underRules(content.controller, content.rules)),
+      pendingSettings_(settings_),
+      published_(content.rules) {
   // Open with both guards up: half a second in the ready stance.
   local_.setPassive(0, true);
   local_.setPassive(1, true);
@@ -77,11 +80,10 @@ GameSession::View GameSession::view() const {
 // Simulation side: take what the render side asked for since the last tick.
 void GameSession::applyPending() {
   if (restartPending_.exchange(false)) {
-    local_.restore(opening_);
-    match_.rematch();
+    local_.restart(opening_);
     std::lock_guard lock(mutex_);
     previous_ = current_ = opening_;
-    published_ = match_;
+    published_ = local_.match();
     accumulator_ = 0;
     alpha_ = 1;
     path_.clear();
@@ -128,9 +130,8 @@ void GameSession::tick() {
   // The wall time one tick gets at this speed, shared by the two controllers.
   const double tickWall = local_.tickSeconds() / speed_;
   for (int c = 0; c < 2; ++c) local_.controller(c).setBudget(0, std::clamp(0.4 * tickWall, 0.002, 0.25));
-  local_.setCommand(kAi, match_.over() ? BoxerCommand::ready() : ai_.decide(local_.world(), local_.tickSeconds()));
-  for (const Hit& h : local_.tick()) match_.onHit(h);
-  match_.advance(local_.tickSeconds());
+  local_.setCommand(kAi, local_.match().over() ? BoxerCommand::ready() : ai_.decide(local_.world(), local_.tickSeconds()));
+  local_.tick();
   WorldState state = local_.world().capture();
   BoxerController& human = local_.controller(kHuman);
   const TickStats& st = human.stats();
@@ -142,7 +143,7 @@ void GameSession::tick() {
   std::lock_guard lock(mutex_);
   previous_ = std::move(current_);
   current_ = std::move(state);
-  published_ = match_;
+  published_ = local_.match();
   path_ = std::move(path);
   history_.push_back({st.evaluations, st.bestCost, st.wallSeconds * 1e3, st.bestTerms,
                       st.deadlineReached && st.generations <= 1});

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "game/ai_commander.h"
+#include "game/content.h"
 #include "game/local_match.h"
 #include "game/match_rules.h"
 
@@ -25,8 +26,7 @@ constexpr double kSpeeds[] = {0.12, 0.16, 0.2, 0.5, 1.0};
 
 class GameSession {
  public:
-  GameSession(const SceneDef& scene, const ControllerSettings& settings, const MatchRules& rules, double difficulty,
-              int threads);
+  GameSession(const Content& content, double difficulty, int threads);
 
   // Advance by wall seconds; runs the ticks that are due (at most 2, so a slow
   // machine slows the game instead of spiralling). Returns the ticks run.
@@ -77,7 +77,6 @@ class GameSession {
 
   SceneDef scene_;
   LocalMatch local_;
-  Match match_;
   AiCommander ai_;
   ControllerSettings settings_;
   WorldState opening_, previous_, current_;

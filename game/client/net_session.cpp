@@ -4,17 +4,15 @@
 
 namespace sparring::client {
 
-NetSession::NetSession(const SceneDef& scene, const ControllerSettings& settings, const MatchRules& rules,
-                       uint64_t contentHash, const NetParams& params) {
-  tickSeconds_ = 1.0 / settings.tickHz;
+NetSession::NetSession(const Content& content, const NetParams& params) {
+  tickSeconds_ = 1.0 / content.rules.tickHz;
   ENetAddress address;
   if (params.host) {
     ServerOptions o;
     o.port = params.port;
     o.name = params.name + "'s ring";
     o.gameSpeed = params.speed;
-    o.contentHash = contentHash;
-    server_ = std::make_unique<MatchServer>(scene, rules, o, [this](const std::string& l) { addLog("server: " + l); });
+    server_ = std::make_unique<MatchServer>(content, o, [this](const std::string& l) { addLog("server: " + l); });
     port_ = server_->port();
     address = net::parseAddress("127.0.0.1", port_);
   } else {
@@ -24,10 +22,10 @@ NetSession::NetSession(const SceneDef& scene, const ControllerSettings& settings
   NetPlayerOptions po;
   po.name = params.name;
   po.threads = params.threads;
-  po.contentHash = contentHash;
+  po.connectSeconds = params.connectSeconds;
   po.autoReady = params.autoReady;
   po.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing
-  player_ = std::make_unique<NetPlayer>(scene, settings, po, [this](const std::string& l) { addLog(l); });
+  player_ = std::make_unique<NetPlayer>(content, po, [this](const std::string& l) { addLog(l); });
   player_->setCommandSource([this](const World&, int, double) { return humanCommand(); });
   player_->connect(address, 0);
   thread_ = std::thread([this] { loop(); });

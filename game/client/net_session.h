@@ -25,13 +25,13 @@ struct NetParams {
   double speed = 0.5;             // Host: the game speed
   int threads = 2;                // rollout threads
   bool autoReady = false;
+  double connectSeconds = 10;     // Join: keep trying to reach the server this long
 };
 
 class NetSession {
  public:
   // Throws std::exception with a readable message (port in use, bad address).
-  NetSession(const SceneDef& scene, const ControllerSettings& settings, const MatchRules& rules, uint64_t contentHash,
-             const NetParams& params);
+  NetSession(const Content& content, const NetParams& params);
   ~NetSession();
 
   struct View {

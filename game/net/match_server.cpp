@@ -26,8 +26,9 @@ std::vector<double> readyTargets(const World& w, int c) {
 
 }  // namespace
 
-MatchServer::MatchServer(const SceneDef& scene, const MatchRules& rules, ServerOptions options, LogSink log)
-    : options_(std::move(options)), log_(std::move(log)), sim_(scene, rules) {
+MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink log)
+    : options_(std::move(options)), log_(std::move(log)), contentHash_(content.hash),
+      core_(content.scene, content.rules, Quantization::On) {
   if (!(options_.gameSpeed > 0 && options_.gameSpeed <= 10))
     throw std::invalid_argument("game speed must be in (0, 10], got " + std::to_string(options_.gameSpeed));
   // Two players, the spectators, and spare slots so that junk connects cannot take
@@ -36,7 +37,7 @@ MatchServer::MatchServer(const SceneDef& scene, const MatchRules& rules, ServerO
   host_ = net::createServerHost(options_.bindAddress, options_.port, peers);
   std::random_device rd;
   tokenSeed_ = (static_cast<uint64_t>(rd()) << 32) ^ rd();
-  for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(sim_.world(), c);
+  for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(core_.world(), c);
   char speed[32];
   std::snprintf(speed, sizeof speed, "%g", options_.gameSpeed);
   log_("listening on UDP port " + std::to_string(port()) + " (game " + gameVersion() + ", protocol " +
@@ -47,10 +48,24 @@ MatchServer::~MatchServer() { shutdown(); }
 
 uint16_t MatchServer::port() const { return net::boundPort(host_.get()); }
 
+bool MatchServer::finished() const {
+  if (options_.matches <= 0 || static_cast<int>(results_.size()) < options_.matches) return false;
+  if (lastNow_ - endedAt_ >= kResultDeliverySeconds) return true;
+  for (const auto& [p, peer] : peers_)
+    if (peer.state != Peer::State::Handshake && !net::deliveredAll(p)) return false;
+  return true;
+}
+
 void MatchServer::shutdown() {
   if (!host_) return;
-  for (auto& [p, peer] : peers_) enet_peer_disconnect(p, static_cast<uint32_t>(net::Reason::ServerShutdown));
-  enet_host_flush(host_.get());
+  // "Later": after what is queued (a result, say) has gone; then a moment for the
+  // goodbyes to be acknowledged, so that players hear why instead of timing out.
+  for (auto& [p, peer] : peers_) enet_peer_disconnect_later(p, static_cast<uint32_t>(net::Reason::ServerShutdown));
+  ENetEvent e;
+  for (int i = 0; i < 50 && !peers_.empty() && enet_host_service(host_.get(), &e, 10) >= 0; ++i) {
+    if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
+    if (e.type == ENET_EVENT_TYPE_DISCONNECT) peers_.erase(e.peer);
+  }
   host_.reset();
 }
 
@@ -84,11 +99,11 @@ void MatchServer::update(double now) {
   // unreliable snapshots tell the result even while the reliable MatchOver is retried.
   if (phase_ == net::Phase::Over && now < overUntil_ && now >= nextTickAt_) {
     broadcastSnapshot();
-    nextTickAt_ = now + sim_.tickSeconds() / options_.gameSpeed;
+    nextTickAt_ = now + core_.tickSeconds() / options_.gameSpeed;
   }
   if (phase_ == net::Phase::Over && now >= overUntil_) {
     phase_ = net::Phase::Lobby;
-    sim_.rematch();
+    core_.rematch();
     for (int c = 0; c < 2; ++c) {
       Slot& s = slots_[c];
       if (!s.peer) s = Slot{};  // a slot whose player left during the match is free again
@@ -96,7 +111,7 @@ void MatchServer::update(double now) {
       s.inputs.clear();
       s.plan = {};
       s.newestInput = 0;
-      s.held = readyTargets(sim_.world(), c);
+      s.held = readyTargets(core_.world(), c);
     }
     broadcastLobby();
   }
@@ -147,7 +162,7 @@ void MatchServer::onDisconnect(ENetPeer* p, double now) {
          std::to_string(static_cast<int>(options_.reconnectGrace)) + " s for a reconnect");
   } else {
     s = Slot{};
-    s.held = readyTargets(sim_.world(), peer.slot);
+    s.held = readyTargets(core_.world(), peer.slot);
   }
   broadcastLobby();
 }
@@ -168,7 +183,7 @@ void MatchServer::onPacket(ENetPeer* p, const ENetPacket* packet, double now) {
   peer.tokens -= 1;
 
   std::string error;
-  auto message = net::decode({packet->data, packet->dataLength}, sim_.shape(), &error);
+  auto message = net::decode({packet->data, packet->dataLength}, core_.shape(), &error);
   if (!message) {
     ++stats_.malformed;
     if (peer.state == Peer::State::Handshake) {
@@ -214,7 +229,7 @@ void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
   if (hello.gameVersion != gameVersion())
     return refuse(p, net::Reason::GameMismatch,
                   "this server runs Sparring " + std::string(gameVersion()) + ", the client " + hello.gameVersion);
-  if (hello.contentHash != options_.contentHash)
+  if (hello.contentHash != contentHash_)
     return refuse(p, net::Reason::ContentMismatch, "the scene or rules files differ from the server's");
   peer.name = hello.name.empty() ? "player" : hello.name;
 
@@ -241,7 +256,7 @@ void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
   net::Welcome w;
   w.slot = slot;
   w.gameSpeed = options_.gameSpeed;
-  w.tickHz = static_cast<uint16_t>(std::lround(1.0 / sim_.tickSeconds()));
+  w.tickHz = static_cast<uint16_t>(core_.tickHz());
   w.inputDelayTicks = static_cast<uint16_t>(options_.inputDelayTicks);
   w.serverName = options_.name.substr(0, net::kMaxNameLength);
   if (slot >= 0) {
@@ -273,7 +288,7 @@ void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
 }
 
 void MatchServer::onInput(Slot& slot, const net::Input& input) {
-  const uint32_t now = sim_.tickCount();
+  const uint32_t now = core_.tickCount();
   const uint64_t last = static_cast<uint64_t>(input.firstTick) + input.actions.size() - 1;
   if (last > static_cast<uint64_t>(now) + kMaxTicksAhead) {
     ++stats_.inputsFuture;
@@ -297,7 +312,7 @@ void MatchServer::onInput(Slot& slot, const net::Input& input) {
 }
 
 void MatchServer::send(ENetPeer* p, net::Channel ch, const net::Message& m) {
-  net::sendMessage(p, ch, m, sim_.shape());
+  net::sendMessage(p, ch, m, core_.shape());
 }
 
 void MatchServer::refuse(ENetPeer* p, net::Reason reason, const std::string& text) {
@@ -354,13 +369,13 @@ void MatchServer::dropStalePeers(double now) {
 }
 
 void MatchServer::startMatch(double now) {
-  sim_.rematch();
+  core_.rematch();
   applied_.clear();
   for (int c = 0; c < 2; ++c) {
     slots_[c].inputs.clear();
     slots_[c].plan = {};
     slots_[c].newestInput = 0;
-    slots_[c].held = readyTargets(sim_.world(), c);
+    slots_[c].held = readyTargets(core_.world(), c);
   }
   phase_ = net::Phase::Running;
   startAt_ = now + options_.countdown;
@@ -372,7 +387,7 @@ void MatchServer::startMatch(double now) {
 }
 
 void MatchServer::runTicks(double now) {
-  const double wallPerTick = sim_.tickSeconds() / options_.gameSpeed;
+  const double wallPerTick = core_.tickSeconds() / options_.gameSpeed;
   if (now < startAt_) {  // countdown: repeat the first snapshot at the tick rate
     if (now >= nextTickAt_) {
       broadcastSnapshot();
@@ -392,7 +407,7 @@ void MatchServer::runTicks(double now) {
 
 void MatchServer::simulateTick() {
   const double cpu0 = cpuSeconds();
-  const uint32_t t = sim_.tickCount();
+  const uint32_t t = core_.tickCount();
   AppliedTick record;
   record.tick = t;
   for (int c = 0; c < 2; ++c) {
@@ -408,18 +423,18 @@ void MatchServer::simulateTick() {
     s.inputs.erase(s.inputs.begin(), s.inputs.upper_bound(t));
     if (options_.recordTicks) record.targets[c] = s.held;
   }
-  sim_.tick(slots_[0].held, slots_[1].held);
-  record.checksum = sim_.checksum();
+  core_.tick(slots_[0].held, slots_[1].held);
+  record.checksum = core_.checksum();
   ++stats_.ticks;
   if (options_.recordTicks) applied_.push_back(std::move(record));
   broadcastSnapshot();
   stats_.tickCpuSeconds.push_back(cpuSeconds() - cpu0);
-  if (sim_.match().over()) endMatch(lastNow_, false, -1);
+  if (core_.match().over()) endMatch(lastNow_, false, -1);
 }
 
 void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   MatchResult r;
-  const Match& m = sim_.match();
+  const Match& m = core_.match();
   r.forfeit = forfeit;
   r.outcome = forfeit ? MatchOutcome::Points : m.outcome();
   r.winner = forfeit ? forfeitWinner : m.winner();
@@ -427,8 +442,8 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
     r.health[c] = m.health(c);
     r.landed[c] = m.punchesLanded(c);
   }
-  r.ticks = sim_.tickCount();
-  r.finalChecksum = sim_.checksum();
+  r.ticks = core_.tickCount();
+  r.finalChecksum = core_.checksum();
   results_.push_back(r);
   std::ostringstream text;
   text << "match " << results_.size() << " over after " << r.ticks << " ticks: ";
@@ -438,7 +453,7 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
        << " : " << r.health[1] << ", punches " << r.landed[0] << " : " << r.landed[1];
   log_(text.str());
   net::MatchOver over;
-  over.status = sim_.status();
+  over.status = core_.status();
   if (forfeit) {
     over.status.winner = forfeitWinner;
     over.status.outcome = static_cast<uint8_t>(MatchOutcome::Points);
@@ -450,6 +465,7 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   lastOver_ = over;
   for (int c = 0; c < 2; ++c) lastMatchTokens_[c] = slots_[c].token;
   phase_ = net::Phase::Over;
+  endedAt_ = now;
   overUntil_ = now + options_.overDuration;
   broadcastLobby();
 }
@@ -473,17 +489,17 @@ void MatchServer::broadcastSnapshot() {
   net::Snapshot s;
   // The match being played, or (after its end) the one just finished.
   s.match = static_cast<uint16_t>((results_.size() - (phase_ == net::Phase::Over ? 1 : 0)) & 0xffff);
-  s.tick = sim_.tickCount();
+  s.tick = core_.tickCount();
   s.phase = phase_;
-  s.status = sim_.status();
+  s.status = core_.status();
   for (int c = 0; c < 2; ++c) {
     s.newestInput[c] = slots_[c].newestInput;
     s.inputSlack[c] = slots_[c].slack;
     s.plans[c] = slots_[c].plan;
   }
-  s.state = sim_.state();
-  s.checksum = sim_.checksum();
-  const std::vector<uint8_t> bytes = net::encode(s, sim_.shape());
+  s.state = core_.state();
+  s.checksum = core_.checksum();
+  const std::vector<uint8_t> bytes = net::encode(s, core_.shape());
   for (auto& [p, peer] : peers_) {
     if (peer.state == Peer::State::Handshake) continue;
     ENetPacket* packet = enet_packet_create(bytes.data(), bytes.size(), 0);

@@ -1,9 +1,9 @@
 #pragma once
 // The authoritative server for one match between two players, plus spectators.
 //
-// Lobby until both players are ready; then 30 ticks per simulated second, paced by
-// the game speed: each tick applies both players' actions for that tick (a missing
-// one is replaced by holding the player's last targets), steps the MatchSimulation
+// Lobby until both players are ready; then the rules' ticks per simulated second, paced
+// by the game speed: each tick applies both players' actions for that tick (a missing
+// one is replaced by holding the player's last targets), steps the MatchCore
 // and sends every peer a snapshot. After the match, back to the lobby for a rematch.
 //
 // Everything from the network is hostile: packets are decoded with bounds checks,
@@ -21,7 +21,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "game/match_simulation.h"
+#include "game/content.h"
+#include "game/match_core.h"
 #include "game/net/net_common.h"
 #include "net/enet_host.h"
 
@@ -40,7 +41,6 @@ struct ServerOptions {
   double overDuration = 2.0;           // s between the end of a match and the lobby
   double countdown = 1.0;              // s between the start and the first tick: clients fill their input queues
   int matches = 0;                     // stop after this many matches (0: serve forever)
-  uint64_t contentHash = 0;
   bool recordTicks = false;            // keep every applied action (tests, replays)
 };
 
@@ -73,7 +73,8 @@ struct MatchResult {
 
 class MatchServer {
  public:
-  MatchServer(const SceneDef& scene, const MatchRules& rules, ServerOptions options, LogSink log);
+  // Plays the content as given (the caller may have changed its rules, e.g. the rounds).
+  MatchServer(const Content& content, ServerOptions options, LogSink log);
   ~MatchServer();
   MatchServer(const MatchServer&) = delete;
   MatchServer& operator=(const MatchServer&) = delete;
@@ -83,10 +84,13 @@ class MatchServer {
   // Tell every peer, flush, close (the destructor also does this).
   void shutdown();
 
-  bool finished() const { return options_.matches > 0 && static_cast<int>(results_.size()) >= options_.matches; }
+  // The last of options.matches is over and its result reached every connected peer
+  // (acknowledged), or kResultDeliverySeconds passed trying.
+  bool finished() const;
+  static constexpr double kResultDeliverySeconds = 5;
   net::Phase phase() const { return phase_; }
   const ServerStats& stats() const { return stats_; }
-  const MatchSimulation& simulation() const { return sim_; }
+  const MatchCore& core() const { return core_; }
   const std::vector<MatchResult>& results() const { return results_; }
   const std::vector<AppliedTick>& applied() const { return applied_; }
   int playersConnected() const;
@@ -135,13 +139,14 @@ class MatchServer {
 
   ServerOptions options_;
   LogSink log_;
-  MatchSimulation sim_;
+  uint64_t contentHash_;
+  MatchCore core_;
   net::HostPtr host_;
   std::unordered_map<ENetPeer*, Peer> peers_;
   std::unordered_map<ENetPeer*, double> halfOpen_;  // ENet-level connects in progress, first seen
   Slot slots_[2];
   net::Phase phase_ = net::Phase::Lobby;
-  double nextTickAt_ = 0, overUntil_ = 0, lastNow_ = 0, startAt_ = 0;
+  double nextTickAt_ = 0, overUntil_ = 0, lastNow_ = 0, startAt_ = 0, endedAt_ = 0;
   std::vector<MatchResult> results_;
   std::optional<net::MatchOver> lastOver_;  // for a player who reconnects just after the end
   uint64_t lastMatchTokens_[2] = {0, 0};

@@ -11,27 +11,27 @@
 namespace sparring {
 namespace {
 
-MatchRules rulesFor(const NetMatchSetup& setup) {
-  MatchRules rules = loadMatchRules(assetPath(setup.rules));
-  rules.rounds = setup.rounds;
-  rules.roundSeconds = setup.roundSeconds;
-  return rules;
+// The setup's content with its rounds.
+Content contentFor(const NetMatchSetup& setup) {
+  Content content = loadContent(setup.files, setup.assets);
+  content.rules.rounds = setup.rounds;
+  content.rules.roundSeconds = setup.roundSeconds;
+  return content;
 }
 
 }  // namespace
 
 NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
   NetMatchReport report;
-  const SceneDef scene = loadScene(assetPath(setup.scene));
-  report.rules = rulesFor(setup);
+  const Content content = contentFor(setup);
+  report.rules = content.rules;
   ServerOptions so;
   so.port = 0;
   so.gameSpeed = setup.speed;
   so.matches = 1;
   so.recordTicks = true;
   so.overDuration = 0.5;
-  so.contentHash = contentHash(scene, assetPath(setup.rules));
-  MatchServer server(scene, report.rules, so, [&](const std::string& l) { log("server: " + l); });
+  MatchServer server(content, so, [&](const std::string& l) { log("server: " + l); });
 
   ENetAddress serverAddress = net::parseAddress("127.0.0.1", server.port());
   std::unique_ptr<net::LinkProxy> proxy;
@@ -45,16 +45,16 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
   const auto start = std::chrono::steady_clock::now();
   auto clock = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   for (int b = 0; b < 2; ++b) {
-    ControllerSettings cs = loadControllerSettings(assetPath(setup.settings), scene.characters[b].def);
+    Content mine = content;
+    ControllerSettings& cs = mine.controller;
     cs.evaluationsPerTick = setup.evaluations;
     cs.deadlineSeconds = 0;
     cs.seed = setup.seed + b;
     if (setup.population > 0) cs.population = setup.population;
     NetPlayerOptions po;
     po.name = b == 0 ? "bot-red" : "bot-blue";
-    po.contentHash = so.contentHash;
     po.recordActions = true;
-    bots[b] = std::make_unique<NetPlayer>(scene, cs, po, [&log, b](const std::string& l) {
+    bots[b] = std::make_unique<NetPlayer>(mine, po, [&log, b](const std::string& l) {
       log(std::string(b == 0 ? "red bot: " : "blue bot: ") + l);
     });
     bots[b]->connect(serverAddress, clock());
@@ -162,8 +162,8 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
 }
 
 MatchResult replayLocally(const NetMatchSetup& setup, const NetMatchReport& report) {
-  const SceneDef scene = loadScene(assetPath(setup.scene));
-  MatchSimulation sim(scene, report.rules);
+  const Content content = contentFor(setup);
+  MatchCore sim(content.scene, report.rules, Quantization::On);
   std::vector<double> held[2];
   for (int c = 0; c < 2; ++c) {
     auto t = sim.world().targets(c);

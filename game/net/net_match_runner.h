@@ -14,7 +14,8 @@
 namespace sparring {
 
 struct NetMatchSetup {
-  std::string scene = "scenes/ring.json", settings = "controllers/boxer.json", rules = "rules/match.json";
+  ContentFiles files;
+  std::string assets = assetDir();
   net::LinkProfile link;            // "perfect": the bots talk to the server directly
   uint64_t seed = 1;
   int evaluations = 8;              // per controller tick, each bot
@@ -48,7 +49,7 @@ struct NetMatchReport {
 NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log);
 
 // The match replayed without a network: the actions each bot sent (held targets where
-// the server had none in time) through a fresh MatchSimulation. Returns its result.
+// the server had none in time) through a fresh MatchCore. Returns its result.
 MatchResult replayLocally(const NetMatchSetup& setup, const NetMatchReport& report);
 
 }  // namespace sparring

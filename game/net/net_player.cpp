@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
+#include "game/local_match.h"
 #include "net/state_codec.h"
 
 namespace sparring {
@@ -47,11 +49,10 @@ const char* statusName(NetPlayer::Status s) {
   return "?";
 }
 
-NetPlayer::NetPlayer(const SceneDef& scene, const ControllerSettings& settings, NetPlayerOptions options, LogSink log)
-    : scene_(scene), settings_(settings), options_(std::move(options)), log_(std::move(log)),
-      world_(std::make_unique<World>(scene)) {
-  shape_ = net::Shape{world_->bodyCount(), {world_->dofCount(0), world_->dofCount(1)}};
-  stepsPerTick_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.tickHz * scene.timestep))));
+NetPlayer::NetPlayer(const Content& content, NetPlayerOptions options, LogSink log)
+    : content_(content), settings_(underRules(content.controller, content.rules)), options_(std::move(options)),
+      log_(std::move(log)), predictor_(content.scene, content.rules, Quantization::Off),
+      shape_(predictor_.shape()) {
   options_.redundancy = std::clamp(options_.redundancy, 1, net::kMaxInputsPerPacket);
 }
 
@@ -60,13 +61,17 @@ NetPlayer::~NetPlayer() { disconnect(); }
 void NetPlayer::connect(const ENetAddress& server, double now) {
   server_ = server;
   connectUntil_ = now + options_.connectSeconds;
+  connectStartedAt_ = now;
   lastUpdate_ = now;
+  attempts_ = 0;
+  failure_.clear();
   openConnection();
   log_("connecting to " + net::addressText(server));
 }
 
 void NetPlayer::openConnection() {
   connected_ = false;
+  ++attempts_;
   attemptStartedAt_ = lastUpdate_;
   host_ = net::createClientHost();
   peer_ = enet_host_connect(host_.get(), &server_, net::kChannelCount, 0);
@@ -100,6 +105,21 @@ void NetPlayer::disconnect() {
   if (status_ != Status::Refused) status_ = Status::Disconnected;
 }
 
+std::string NetPlayer::noAnswerText(double now) const {
+  char text[200];
+  std::snprintf(text, sizeof text, "no server answers at %s (%d attempt%s over %.0f s)", net::addressText(server_).c_str(),
+                attempts_, attempts_ == 1 ? "" : "s", now - connectStartedAt_);
+  return text;
+}
+
+void NetPlayer::giveUp(const std::string& why) {
+  closeHost();
+  reconnectAt_ = -1;
+  status_ = Status::Disconnected;
+  failure_ = why;
+  log_(why);
+}
+
 void NetPlayer::connectionLost(uint32_t reasonData, double now) {
   closeHost();
   if (status_ == Status::Refused) return;
@@ -107,9 +127,13 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
   const bool serverSaidWhy = reasonData != 0;
   // Not in yet (no answer, or the handshake took too long on a bad link): try again for a while.
   const bool retryable = !serverSaidWhy || reason == net::Reason::HandshakeTimeout;
-  if (retryable && !welcome_ && now < connectUntil_) {
-    reconnectAt_ = now + 0.5;
-    return;
+  if (retryable && !welcome_) {
+    if (now < connectUntil_) {
+      reconnectAt_ = now + 0.5;
+      return;
+    }
+    return giveUp(connected_ ? "the server at " + net::addressText(server_) + " did not finish the handshake"
+                             : noAnswerText(now));
   }
   // A player who loses the link (not one the server sent away) tries to take the slot back.
   if (!serverSaidWhy && token() != 0 && options_.reconnectSeconds > 0) {
@@ -125,9 +149,7 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
       return;
     }
   }
-  reconnectAt_ = -1;
-  status_ = Status::Disconnected;
-  log_(std::string("disconnected: ") + (serverSaidWhy ? net::reasonText(reason) : "connection lost or timed out"));
+  giveUp(std::string("disconnected: ") + (serverSaidWhy ? net::reasonText(reason) : "connection lost or timed out"));
 }
 
 void NetPlayer::setReady(bool ready) {
@@ -149,12 +171,27 @@ void NetPlayer::update(double now) {
   // On a lossy link one connect attempt can hang in ENet's backoff for many seconds; a
   // fresh attempt starts over at the short retransmission timeout.
   const double deadline = status_ == Status::Reconnecting ? reconnectUntil_ : connectUntil_;
-  if (host_ && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline &&
-      (status_ == Status::Connecting || status_ == Status::Reconnecting)) {
+  const bool connecting = status_ == Status::Connecting || status_ == Status::Reconnecting;
+  if (host_ && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline && connecting) {
     closeHost();
     ++stats_.reconnects;
+    if (status_ == Status::Connecting) {
+      char text[160];
+      std::snprintf(text, sizeof text, "no answer from %s yet; trying again (%.0f s left)",
+                    net::addressText(server_).c_str(), deadline - now);
+      log_(text);
+    }
     openConnection();
   }
+  // Not in by the deadline: say so now rather than wait out ENet's own timeout.
+  if (!welcome_ && now >= connectUntil_ && (status_ == Status::Connecting || status_ == Status::Handshake)) {
+    return giveUp(status_ == Status::Handshake ? "the server at " + net::addressText(server_) +
+                                                     " did not finish the handshake"
+                                               : noAnswerText(now));
+  }
+  if (status_ == Status::Reconnecting && !connected_ && now >= reconnectUntil_)
+    return giveUp("connection lost; could not get back into " + net::addressText(server_) + " within " +
+                  std::to_string(static_cast<int>(options_.reconnectSeconds)) + " s");
   if (!host_) return;
   ENetEvent e;
   for (int i = 0; i < 1024 && host_ && enet_host_service(host_.get(), &e, 0) > 0; ++i) {
@@ -166,7 +203,7 @@ void NetPlayer::update(double now) {
         net::Hello h;
         h.protocol = options_.protocol;
         h.gameVersion = options_.gameVersion;
-        h.contentHash = options_.contentHash;
+        h.contentHash = content_.hash;
         h.role = options_.role;
         h.reconnectToken = options_.reconnectToken;
         h.name = options_.name;
@@ -202,6 +239,15 @@ void NetPlayer::update(double now) {
 
 void NetPlayer::onMessage(const net::Message& m, double now) {
   if (auto* w = std::get_if<net::Welcome>(&m)) {
+    if (w->tickHz != predictor_.tickHz()) {  // the content hash covers the rules, so only a broken server gets here
+      status_ = Status::Refused;
+      refusal_ = net::Reason::ContentMismatch;
+      refusalText_ = "the server ticks at " + std::to_string(w->tickHz) + " Hz, this client's rules at " +
+                     std::to_string(predictor_.tickHz()) + " Hz";
+      log_("refused: " + refusalText_);
+      disconnect();
+      return;
+    }
     welcome_ = *w;
     status_ = w->slot >= 0 ? Status::Lobby : Status::Spectating;
     log_(w->slot >= 0 ? std::string("joined '") + w->serverName + "' as " + (w->slot == 0 ? "red" : "blue")
@@ -209,13 +255,13 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
     if (w->slot >= 0 && (!controller_ || controller_->self() != w->slot)) {
       if (options_.deadlineFraction > 0) {
         settings_.evaluationsPerTick = 0;
-        settings_.deadlineSeconds = options_.deadlineFraction / (settings_.tickHz * w->gameSpeed);
+        settings_.deadlineSeconds = options_.deadlineFraction / ticksPerSecond();
       }
-      controller_ = std::make_unique<BoxerController>(scene_, w->slot, settings_, options_.threads);
+      controller_ = std::make_unique<BoxerController>(content_.scene, w->slot, settings_, options_.threads);
       const int opp = 1 - w->slot;
       oppLo_.clear();
       oppHi_.clear();
-      for (const auto& j : scene_.characters[opp].def.joints)
+      for (const auto& j : content_.scene.characters[opp].def.joints)
         for (const auto& d : j.dofs) oppLo_.push_back(d.lo), oppHi_.push_back(d.hi);
     }
   } else if (auto* r = std::get_if<net::Refuse>(&m)) {
@@ -281,8 +327,8 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
     clockValid_ = true;
   }
   // Resync: the state is the server's bit for bit, which the checksum confirms.
-  world_->restore(s.state);
-  if (hashState(world_->capture()) != s.checksum) {
+  predictor_.restore(s.state, s.tick);
+  if (predictor_.checksum() != s.checksum) {
     if (stats_.divergences++ == 0) log_("state diverged from the server at tick " + std::to_string(s.tick));
   }
   if (auto it = predictedAt_.find(s.tick); it != predictedAt_.end())
@@ -325,18 +371,19 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
 
 void NetPlayer::predictTo(uint32_t tick) {
   const net::Snapshot& s = *snapshot_;
-  world_->restore(s.state);
+  predictor_.restore(s.state, s.tick);
   const int self = slot(), opp = 1 - self;
   const TargetPlan oppPlan = planFromWire(s.plans[opp]);
   std::vector<double> oppTargets(oppLo_.size());
   for (uint32_t t = s.tick; t < tick; ++t) {
-    if (auto it = sent_.find(t); it != sent_.end()) world_->setTargets(self, it->second);
+    std::span<const double> targets[2];  // empty: that boxer holds its targets
+    if (auto it = sent_.find(t); it != sent_.end()) targets[self] = it->second;
     if (!oppPlan.empty() && s.plans[opp].tick <= t) {
       const double ahead = std::min<double>(t - s.plans[opp].tick + 1, oppPlan.horizonTicks());
       evaluatePlan(oppPlan, ahead, oppLo_, oppHi_, oppTargets);
-      world_->setTargets(opp, oppTargets);
+      targets[opp] = oppTargets;
     }
-    for (int k = 0; k < stepsPerTick_; ++k) world_->step();
+    predictor_.tick(targets[0], targets[1]);
   }
 }
 
@@ -352,7 +399,7 @@ void NetPlayer::planNextTick(double now) {
   if (!planning_) {
     // First guess of the lead: a round trip in ticks plus the input delay.
     planning_ = true;
-    const double msPerTick = 1000.0 / (welcome_->tickHz * welcome_->gameSpeed);
+    const double msPerTick = 1000.0 / ticksPerSecond();
     lead_ = std::min(maxLead(), welcome_->inputDelayTicks + static_cast<int>(std::ceil(roundTripMs() / msPerTick)));
     snapshotsSinceAdjust_ = 0;
     minSlack_ = INT32_MAX;
@@ -382,10 +429,10 @@ void NetPlayer::planNextTick(double now) {
   const uint32_t t = nextTick_;
   const auto t0 = std::chrono::steady_clock::now();
   predictTo(t);
-  const WorldState predicted = world_->capture();
+  const WorldState predicted = predictor_.state();
   predictedAt_[t] = predicted;
   const int self = slot(), opp = 1 - self;
-  if (source_) controller_->setCommand(source_(*world_, self, controller_->tickSeconds()));
+  if (source_) controller_->setCommand(source_(predictor_.world(), self, controller_->tickSeconds()));
   OpponentModel model;
   if (snapshot_->plans[opp].present && snapshot_->plans[opp].tick <= t) {
     model.plan = planFromWire(snapshot_->plans[opp]);

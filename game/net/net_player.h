@@ -3,7 +3,7 @@
 // by the game client and by bots.
 //
 // It resyncs to every server snapshot (the state arrives bit-exact, see
-// MatchSimulation), predicts ahead from it to the tick it plans for (its own sent
+// MatchCore), predicts ahead from it to the tick it plans for (its own sent
 // actions, the opponent's received plan), runs its own boxer's controller there and
 // sends the action tagged with that tick, with the previous few as redundancy and its
 // current plan. How far ahead it plans (the lead) adapts to what the server reports:
@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "controllers/boxer_controller.h"
+#include "game/content.h"
+#include "game/match_core.h"
 #include "game/net/net_common.h"
 #include "net/enet_host.h"
 
@@ -31,15 +33,14 @@ struct NetPlayerOptions {
   bool autoReady = true;               // say Ready in the lobby at once (bots)
   int redundancy = 4;                  // actions per input packet
   int threads = 1;                     // rollout threads of the controller
-  uint64_t contentHash = 0;
   std::string gameVersion = sparring::gameVersion();
   uint16_t protocol = net::kProtocolVersion;
   bool recordActions = false;          // keep every sent action (tests, replays)
   // Planning budget per tick as this fraction of the tick's wall time at the server's
   // game speed (0: keep the settings' budget). Interactive clients use a deadline.
   double deadlineFraction = 0;
-  double reconnectSeconds = 15;
-  double connectSeconds = 20;          // keep trying to get in this long (ENet gives up on one attempt sooner)        // after losing the connection, try to take the slot back this long (0: never)
+  double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
+  double connectSeconds = 20;          // keep trying to get in this long, then give up (status Disconnected, failure())
 };
 
 // Decides the boxer's command for the tick being planned, from the predicted world.
@@ -57,7 +58,9 @@ class NetPlayer {
  public:
   enum class Status { Idle, Connecting, Handshake, Lobby, Playing, Spectating, Reconnecting, Refused, Disconnected };
 
-  NetPlayer(const SceneDef& scene, const ControllerSettings& settings, NetPlayerOptions options, LogSink log);
+  // Plays with the content's scene, rules and controller settings (content.hash goes
+  // in the Hello).
+  NetPlayer(const Content& content, NetPlayerOptions options, LogSink log);
   ~NetPlayer();
   NetPlayer(const NetPlayer&) = delete;
   NetPlayer& operator=(const NetPlayer&) = delete;
@@ -76,9 +79,11 @@ class NetPlayer {
   const std::optional<net::Snapshot>& snapshot() const { return snapshot_; }
   const std::optional<net::MatchOver>& matchOver() const { return over_; }
   net::Reason refusal() const { return refusal_; }
+  // Why the player is Disconnected, for the user (empty while it is not).
+  const std::string& failure() const { return failure_; }
   const std::string& refusalText() const { return refusalText_; }
   // The world as predicted for the tick being planned (what a player should see).
-  const World& predicted() const { return *world_; }
+  const World& predicted() const { return predictor_.world(); }
   const BoxerController* controller() const { return controller_.get(); }
   int lead() const { return lead_; }
   double roundTripMs() const { return peer_ ? peer_->roundTripTime : 0; }
@@ -97,15 +102,16 @@ class NetPlayer {
   void openConnection();
   void closeHost();
   void connectionLost(uint32_t reasonData, double now);
+  void giveUp(const std::string& why);
+  std::string noAnswerText(double now) const;
 
-  SceneDef scene_;
+  Content content_;
   ControllerSettings settings_;
   NetPlayerOptions options_;
   LogSink log_;
   CommandSource source_;
-  std::unique_ptr<World> world_;
+  MatchCore predictor_;                // the snapshot's state stepped ahead to the tick being planned
   net::Shape shape_;
-  int stepsPerTick_ = 2;
   std::vector<double> oppLo_, oppHi_;
   std::unique_ptr<BoxerController> controller_;
   net::HostPtr host_;
@@ -114,6 +120,9 @@ class NetPlayer {
   double reconnectAt_ = -1, reconnectUntil_ = 0, connectUntil_ = 0;
   double attemptStartedAt_ = 0, lastUpdate_ = 0;
   bool connected_ = false;             // the current attempt reached ENet's CONNECT
+  int attempts_ = 0;
+  double connectStartedAt_ = 0;
+  std::string failure_;
   Status status_ = Status::Idle;
   std::optional<net::Welcome> welcome_;
   net::LobbyStatus lobby_;
@@ -134,7 +143,7 @@ class NetPlayer {
   bool clockValid_ = false;
   double lastPing_ = -1;
   double clockOffset_ = 0;  // server tick = now * ticksPerSecond() + clockOffset_
-  double ticksPerSecond() const { return welcome_ ? welcome_->tickHz * welcome_->gameSpeed : 30.0; }
+  double ticksPerSecond() const { return predictor_.tickHz() * (welcome_ ? welcome_->gameSpeed : 1.0); }
   uint32_t nextTick_ = 0;
   bool planning_ = false;
   std::map<uint32_t, std::vector<double>> sent_;   // recent actions, for prediction and redundancy

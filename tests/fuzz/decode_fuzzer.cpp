@@ -8,14 +8,14 @@
 
 #include "engine/scene_def.h"
 #include "engine/world.h"
-#include "game/match_simulation.h"
+#include "game/match_core.h"
 #include "net/messages.h"
 
 namespace {
 const sparring::net::Shape& ringShape() {
   static const sparring::net::Shape shape = [] {
     sparring::World world(sparring::loadScene(sparring::assetPath("scenes/ring.json")));
-    return sparring::MatchSimulation::shapeOf(world);
+    return sparring::MatchCore::shapeOf(world);
   }();
   return shape;
 }

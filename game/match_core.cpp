@@ -1,0 +1,93 @@
+#include "game/match_core.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "net/state_codec.h"
+
+namespace sparring {
+
+net::Shape MatchCore::shapeOf(const World& world) {
+  if (world.characterCount() != 2)
+    throw std::invalid_argument("a match needs a scene with exactly two boxers, '" + world.def().sourceFile +
+                                "' has " + std::to_string(world.characterCount()));
+  if (world.dofCount(0) != world.dofCount(1))
+    throw std::invalid_argument("a match needs two boxers with the same number of DOFs ('" +
+                                world.def().sourceFile + "')");
+  net::Shape s;
+  s.bodies = world.bodyCount();
+  s.dofs[0] = world.dofCount(0);
+  s.dofs[1] = world.dofCount(1);
+  return s;
+}
+
+MatchCore::MatchCore(const SceneDef& scene, const MatchRules& rules, Quantization quantization)
+    : rules_(rules),
+      world_(std::make_unique<World>(scene)),
+      opening_(world_->capture()),
+      hits_(*world_, rules.damage),
+      match_(rules),
+      quantization_(quantization),
+      stepsPerTick_(std::max(1, static_cast<int>(std::lround(1.0 / (rules.tickHz * scene.timestep))))),
+      shape_(shapeOf(*world_)) {
+  settle();
+}
+
+void MatchCore::settle() {
+  state_ = world_->capture();
+  if (quantization_ == Quantization::On) {
+    state_ = net::quantizeState(state_, shape_);
+    world_->restore(state_);
+  }
+  checksum_ = hashState(state_);
+}
+
+const std::vector<Hit>& MatchCore::tick(std::span<const double> red, std::span<const double> blue) {
+  if (!red.empty()) world_->setTargets(0, red);
+  if (!blue.empty()) world_->setTargets(1, blue);
+  landed_.clear();
+  for (int s = 0; s < stepsPerTick_; ++s) {
+    world_->step();
+    for (const Hit& h : hits_.update(*world_)) {
+      match_.onHit(h);
+      landed_.push_back(h);
+    }
+  }
+  match_.advance(tickSeconds());
+  ++ticks_;
+  settle();
+  return landed_;
+}
+
+void MatchCore::rematch() { restart(opening_); }
+
+void MatchCore::restart(const WorldState& opening) {
+  opening_ = opening;
+  world_->restore(opening_);
+  hits_.reset();
+  match_.rematch();
+  ticks_ = 0;
+  settle();
+}
+
+void MatchCore::restore(const WorldState& state, uint32_t tick) {
+  world_->restore(state);
+  hits_.reset();
+  ticks_ = tick;
+  settle();
+}
+
+net::MatchStatus MatchCore::status() const {
+  net::MatchStatus s;
+  for (int i = 0; i < 2; ++i) {
+    s.health[i] = match_.health(i);
+    s.landed[i] = static_cast<uint16_t>(std::min(match_.punchesLanded(i), 65535));
+  }
+  s.round = static_cast<uint8_t>(match_.round());
+  s.roundTimeLeft = match_.roundTimeLeft();
+  s.outcome = static_cast<uint8_t>(match_.outcome());
+  s.winner = match_.winner();
+  return s;
+}
+
+}  // namespace sparring
