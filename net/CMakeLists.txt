@@ -6,6 +6,8 @@ add_library(sparring_net STATIC
   state_codec.cpp
   enet_host.cpp
   link_proxy.cpp
+  enet_transport.cpp
+  sim_transport.cpp
 )
 target_include_directories(sparring_net PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_net PUBLIC sparring_engine PkgConfig::ENET)

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "net/messages.h"
+#include "net/transport.h"
 
 namespace sparring::net {
 
@@ -39,6 +40,5 @@ bool sendMessage(ENetPeer* peer, Channel channel, const Message& m, const Shape&
 // True once the peer has acknowledged every reliable packet queued for it.
 bool deliveredAll(const ENetPeer* peer);
 
-constexpr uint16_t kDefaultPort = 27960;
 
 }  // namespace sparring::net

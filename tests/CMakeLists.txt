@@ -15,10 +15,11 @@ add_executable(sparring-tests
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-# The networked tests run in real time over loopback: alone, so that a CPU-heavy test
-# beside them cannot make their bots miss ticks.
-catch_discover_tests(sparring-tests TEST_SPEC "~[net]")
-catch_discover_tests(sparring-tests TEST_SPEC "[net]" PROPERTIES RUN_SERIAL TRUE)
+# The few networked tests over real UDP run in wall time: alone, so that a CPU-heavy
+# test beside them cannot make their bots miss ticks. The rest of the network logic
+# runs over the simulated network in virtual time ([netsim]) beside everything else.
+catch_discover_tests(sparring-tests TEST_SPEC "~[udp]")
+catch_discover_tests(sparring-tests TEST_SPEC "[udp]" PROPERTIES RUN_SERIAL TRUE)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lab_trains_resumes_rolls_out_and_plots

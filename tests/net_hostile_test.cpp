@@ -75,7 +75,7 @@ bool pump(MatchServer& server, std::vector<RawPeer*> raws, std::vector<NetPlayer
 
 }  // namespace
 
-TEST_CASE("a real player gets in within 3 s through junk connects and garbage datagrams", "[net][flood]") {
+TEST_CASE("a real player gets in within 3 s through junk connects and garbage datagrams", "[net][udp][flood]") {
   Setup s;
   // Half-open connects: a CONNECT is sent, the host is never serviced again.
   std::vector<net::HostPtr> halfOpen;
@@ -119,7 +119,7 @@ TEST_CASE("a real player gets in within 3 s through junk connects and garbage da
   enet_socket_destroy(junk);
 }
 
-TEST_CASE("half-open connects that fill every slot are cleared after the handshake timeout", "[net][flood]") {
+TEST_CASE("half-open connects that fill every slot are cleared after the handshake timeout", "[net][udp][flood]") {
   Setup s;
   std::vector<net::HostPtr> halfOpen;
   for (int i = 0; i < 120; ++i) {  // more than the server has peer slots
@@ -139,7 +139,7 @@ TEST_CASE("half-open connects that fill every slot are cleared after the handsha
   CHECK(s.server->stats().halfOpenDropped > 50);
 }
 
-TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted", "[net][hostile]") {
+TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted", "[net][udp][hostile]") {
   Setup s;
   auto red = s.player();
   red->connect(s.address(), now());
@@ -183,7 +183,7 @@ TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted"
   CHECK(s.server->playersConnected() == 2);
 }
 
-TEST_CASE("a peer that floods is rate limited and then dropped", "[net][hostile]") {
+TEST_CASE("a peer that floods is rate limited and then dropped", "[net][udp][hostile]") {
   ServerOptions o;
   o.packetsPerSecond = 100;
   Setup s(o);

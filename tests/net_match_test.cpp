@@ -1,6 +1,7 @@
-// Networked matches end to end over real UDP on loopback: a server and two bot
-// players, over a clean link and over simulated bad ones; handshake refusals,
-// spectators, reconnects; hostile peers and floods.
+// Networked matches: end to end over real UDP on loopback (a clean link and a lossy
+// proxy), and the game logic over the in-process simulated network in virtual time
+// (impaired links, handshake refusals, spectators, reconnects, forfeits, the end of a
+// server's last match, giving up on an absent server): fast and deterministic.
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <thread>
@@ -68,14 +69,29 @@ void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
   CHECK(local.health[1] == r.result.health[1]);
 }
 
-struct Server {
-  explicit Server(ServerOptions o = {}) {
+// A server on the in-process simulated network, driven in virtual time.
+struct Ring {
+  explicit Ring(ServerOptions o = {}, const std::string& link = "perfect", uint64_t seed = 5)
+      : network(net::linkProfile(link), seed) {
     Content content = loadContent();
-    o.port = 0;
     content.rules.rounds = 1;
     content.rules.roundSeconds = 5;
-    server = std::make_unique<MatchServer>(content, o, kQuiet);
+    server = std::make_unique<MatchServer>(content, o, kQuiet, network.listen());
   }
+  void join(NetPlayer& p) { p.connect(network.client(), clock); }
+  // Run the server and players until `done` or `seconds` of virtual time; false on timeout.
+  template <class Done>
+  bool runUntil(std::vector<NetPlayer*> players, double seconds, Done done) {
+    for (const double until = clock + seconds; clock < until;) {
+      clock += 1e-3;
+      server->update(clock);
+      for (NetPlayer* p : players) p->update(clock);
+      if (done()) return true;
+    }
+    return false;
+  }
+  net::SimNetwork network;
+  double clock = 0;
   std::unique_ptr<MatchServer> server;
 };
 
@@ -88,24 +104,9 @@ std::unique_ptr<NetPlayer> makePlayer(NetPlayerOptions po = {}, uint64_t content
   return std::make_unique<NetPlayer>(content, po, kQuiet);
 }
 
-// Run the server and players until `done` or the timeout; false on timeout.
-template <class Done>
-bool runUntil(MatchServer& server, std::vector<NetPlayer*> players, double seconds, Done done) {
-  const double until = now() + seconds;
-  while (now() < until) {
-    server.update(now());
-    for (NetPlayer* p : players) p->update(now());
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::microseconds(300));
-  }
-  return false;
-}
-
-ENetAddress local(uint16_t port) { return net::parseAddress("127.0.0.1", port); }
-
 }  // namespace
 
-TEST_CASE("a networked match on loopback plays to the end like the same match played locally", "[net][match]") {
+TEST_CASE("a networked match on loopback plays to the end like the same match played locally", "[net][udp][match]") {
   const NetMatchSetup setup = shortMatch("perfect");
   const NetMatchReport r = runNetMatch(setup, kQuiet);
   checkMatch(setup, r);
@@ -114,9 +115,33 @@ TEST_CASE("a networked match on loopback plays to the end like the same match pl
   CHECK(r.server.missingInputs[1] <= 8);
 }
 
-TEST_CASE("matches complete and converge over impaired links", "[net][match][link]") {
+TEST_CASE("over real UDP through a lossy proxy a match completes and converges", "[net][udp][match][link]") {
+  const NetMatchSetup setup = shortMatch("bad");
+  const NetMatchReport r = runNetMatch(setup, kQuiet);
+  checkMatch(setup, r);
+  CHECK(r.link.dropped > 0);
+  CHECK(r.link.duplicated > 0);
+}
+
+TEST_CASE("over the simulated network a match equals its local replay and is the same every run", "[netsim][match]") {
+  NetMatchSetup setup = shortMatch("perfect");
+  setup.transport = NetMatchSetup::Transport::Simulated;
+  setup.speed = 1;
+  const NetMatchReport a = runNetMatch(setup, kQuiet), b = runNetMatch(setup, kQuiet);
+  checkMatch(setup, a);
+  CHECK(a.server.missingInputs[0] == 0);
+  CHECK(a.server.missingInputs[1] == 0);
+  // Virtual time: the same setup gives the same match, bit for bit.
+  CHECK(a.result.finalChecksum == b.result.finalChecksum);
+  CHECK(a.result.ticks == b.result.ticks);
+  CHECK(a.sent[0] == b.sent[0]);
+  CHECK(a.sent[1] == b.sent[1]);
+}
+
+TEST_CASE("matches complete and converge over impaired simulated links", "[netsim][match][link]") {
   for (const char* link : {"wan", "bad", "stress"}) {
-    const NetMatchSetup setup = shortMatch(link);
+    NetMatchSetup setup = shortMatch(link);
+    setup.transport = NetMatchSetup::Transport::Simulated;
     const NetMatchReport r = runNetMatch(setup, kQuiet);
     checkMatch(setup, r);
     CHECK(r.link.dropped > 0);
@@ -124,8 +149,8 @@ TEST_CASE("matches complete and converge over impaired links", "[net][match][lin
   }
 }
 
-TEST_CASE("peers with another protocol, game version or content are refused with the reason", "[net]") {
-  Server s;
+TEST_CASE("peers with another protocol, game version or content are refused with the reason", "[netsim]") {
+  Ring s;
   struct Case {
     const char* what;
     NetPlayerOptions options;
@@ -141,25 +166,25 @@ TEST_CASE("peers with another protocol, game version or content are refused with
                         Case{"content", content, net::Reason::ContentMismatch, 42}}) {
     INFO(c.what);
     auto p = makePlayer(c.options, c.contentHash);
-    p->connect(local(s.server->port()), now());
-    REQUIRE(runUntil(*s.server, {p.get()}, 5, [&] { return p->status() == NetPlayer::Status::Refused; }));
+    s.join(*p);
+    REQUIRE(s.runUntil({p.get()}, 5, [&] { return p->status() == NetPlayer::Status::Refused; }));
     CHECK(p->refusal() == c.reason);
     CHECK_FALSE(p->refusalText().empty());
   }
   CHECK(s.server->playersConnected() == 0);
 }
 
-TEST_CASE("a third player becomes a spectator, or is refused when the seats are full", "[net]") {
+TEST_CASE("a third player becomes a spectator, or is refused when the seats are full", "[netsim]") {
   ServerOptions o;
   o.maxSpectators = 1;
-  Server s(o);
+  Ring s(o);
   NetPlayerOptions po;
   po.autoReady = false;
   auto a = makePlayer(po), b = makePlayer(po), c = makePlayer(po), d = makePlayer(po);
   std::vector<NetPlayer*> all{a.get(), b.get(), c.get(), d.get()};
   for (NetPlayer* p : all) {
-    p->connect(local(s.server->port()), now());
-    runUntil(*s.server, all, 5, [&] { return p->welcome().has_value() || p->status() == NetPlayer::Status::Refused; });
+    s.join(*p);
+    s.runUntil(all, 5, [&] { return p->welcome().has_value() || p->status() == NetPlayer::Status::Refused; });
   }
   CHECK(a->slot() == 0);
   CHECK(b->slot() == 1);
@@ -168,41 +193,87 @@ TEST_CASE("a third player becomes a spectator, or is refused when the seats are 
   CHECK(d->refusal() == net::Reason::MatchFull);
 }
 
-TEST_CASE("a player who drops out mid-match takes the slot back with its token", "[net]") {
-  Server s;
+TEST_CASE("a player who drops out mid-match takes the slot back with its token", "[netsim]") {
+  Ring s;
   auto red = makePlayer(), blue = makePlayer();
-  red->connect(local(s.server->port()), now());
-  REQUIRE(runUntil(*s.server, {red.get()}, 5, [&] { return red->slot() == 0; }));
-  blue->connect(local(s.server->port()), now());
-  REQUIRE(runUntil(*s.server, {red.get(), blue.get()}, 5, [&] { return s.server->core().tickCount() > 20; }));
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return s.server->core().tickCount() > 20; }));
   const uint64_t token = red->token();
   red->disconnect();
-  REQUIRE(runUntil(*s.server, {blue.get()}, 5, [&] { return s.server->playersConnected() == 1; }));
+  REQUIRE(s.runUntil({blue.get()}, 5, [&] { return s.server->playersConnected() == 1; }));
   NetPlayerOptions back;
   back.reconnectToken = token;
   auto again = makePlayer(back);
-  again->connect(local(s.server->port()), now());
-  REQUIRE(runUntil(*s.server, {again.get(), blue.get()}, 5,
+  s.join(*again);
+  REQUIRE(s.runUntil({again.get(), blue.get()}, 5,
                    [&] { return again->status() == NetPlayer::Status::Playing; }));
   CHECK(again->slot() == 0);
-  REQUIRE(runUntil(*s.server, {again.get(), blue.get()}, 30, [&] { return !s.server->results().empty(); }));
+  REQUIRE(s.runUntil({again.get(), blue.get()}, 30, [&] { return !s.server->results().empty(); }));
   CHECK_FALSE(s.server->results()[0].forfeit);
   CHECK(s.server->results()[0].ticks == 150);
 }
 
-TEST_CASE("a player who does not come back within the grace period forfeits", "[net]") {
+TEST_CASE("a player who does not come back within the grace period forfeits", "[netsim]") {
   ServerOptions o;
   o.reconnectGrace = 0.5;
-  Server s(o);
+  Ring s(o);
   auto red = makePlayer(), blue = makePlayer();
-  red->connect(local(s.server->port()), now());
-  REQUIRE(runUntil(*s.server, {red.get()}, 5, [&] { return red->slot() == 0; }));
-  blue->connect(local(s.server->port()), now());
-  REQUIRE(runUntil(*s.server, {red.get(), blue.get()}, 5, [&] { return s.server->core().tickCount() > 10; }));
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return s.server->core().tickCount() > 10; }));
   red->disconnect();
-  REQUIRE(runUntil(*s.server, {blue.get()}, 5, [&] { return !s.server->results().empty(); }));
+  REQUIRE(s.runUntil({blue.get()}, 5, [&] { return !s.server->results().empty(); }));
   CHECK(s.server->results()[0].forfeit);
   CHECK(s.server->results()[0].winner == 1);
-  REQUIRE(runUntil(*s.server, {blue.get()}, 5, [&] { return blue->matchOver().has_value(); }));
+  REQUIRE(s.runUntil({blue.get()}, 5, [&] { return blue->matchOver().has_value(); }));
   CHECK(blue->matchOver()->forfeit);
+}
+
+TEST_CASE("a server that stops after its last match first delivers the result to every player", "[netsim]") {
+  // Regression: with --matches 1 the server closed as soon as the match ended, and on
+  // a lossy link players saw "the server is shutting down" instead of the result.
+  ServerOptions o;
+  o.matches = 1;
+  o.overDuration = 0;  // nothing after the result but the shutdown
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    INFO("seed " << seed);
+    Ring s(o, "stress", seed);
+    auto red = makePlayer(), blue = makePlayer();
+    s.join(*red);
+    REQUIRE(s.runUntil({red.get()}, 20, [&] { return red->slot() == 0; }));
+    s.join(*blue);
+    // What sparring-server's main loop does: update until finished(), then shut down.
+    REQUIRE(s.runUntil({red.get(), blue.get()}, 60, [&] { return s.server->finished(); }));
+    REQUIRE(s.server->results().size() == 1);
+    s.server->shutdown();
+    s.runUntil({red.get(), blue.get()}, 10, [&] {
+      return red->status() == NetPlayer::Status::Disconnected && blue->status() == NetPlayer::Status::Disconnected;
+    });
+    for (NetPlayer* p : {red.get(), blue.get()}) {
+      REQUIRE(p->matchOver().has_value());
+      CHECK_FALSE(p->matchOver()->text.empty());  // the full result, not only the last snapshot's status
+    }
+  }
+}
+
+TEST_CASE("with no server to reach a player keeps trying, then gives up naming the address", "[netsim]") {
+  net::SimNetwork nobody(net::linkProfile("perfect"), 1);  // nothing listens on its ports
+  NetPlayerOptions po;
+  po.connectSeconds = 7;
+  std::vector<std::string> log;
+  Content content = loadContent();
+  NetPlayer p(content, po, [&](const std::string& l) { log.push_back(l); });
+  double clock = 0;
+  p.connect(nobody.client(), clock);
+  while (clock < 6.5) p.update(clock += 1e-3);
+  CHECK(p.status() == NetPlayer::Status::Connecting);
+  int retries = 0;
+  for (const auto& l : log) retries += l.find("no answer from sim:") != std::string::npos;
+  CHECK(retries == 2);  // told every 3 s
+  while (clock < 7.5) p.update(clock += 1e-3);
+  CHECK(p.status() == NetPlayer::Status::Disconnected);
+  CHECK(p.failure() == "no server answers at sim:27960 (3 attempts over 7 s)");
 }

@@ -36,7 +36,7 @@ std::vector<uint8_t> heapCopy(const std::vector<uint8_t>& v, size_t n) {
 
 }  // namespace
 
-TEST_CASE("every message survives a round trip byte for byte", "[net]") {
+TEST_CASE("every message survives a round trip byte for byte", "[protocol]") {
   const MatchCore sim = ringSimulation(20);
   for (const net::Message& m : test::sampleMessages(sim)) {
     const auto bytes = net::encode(m, sim.shape());
@@ -49,7 +49,7 @@ TEST_CASE("every message survives a round trip byte for byte", "[net]") {
   }
 }
 
-TEST_CASE("decoded messages keep their fields", "[net]") {
+TEST_CASE("decoded messages keep their fields", "[protocol]") {
   const MatchCore sim = ringSimulation(20);
   const auto messages = test::sampleMessages(sim);
   auto hello = std::get<net::Hello>(*net::decode(net::encode(messages[0], sim.shape()), sim.shape()));
@@ -68,14 +68,14 @@ TEST_CASE("decoded messages keep their fields", "[net]") {
   CHECK(hashState(snap.state) == sim.checksum());  // the server's state, bit for bit
 }
 
-TEST_CASE("a snapshot with both plans fits under the MTU budget", "[net]") {
+TEST_CASE("a snapshot with both plans fits under the MTU budget", "[protocol]") {
   const MatchCore sim = ringSimulation(30);
   const auto bytes = net::encode(test::sampleMessages(sim)[6], sim.shape());
   INFO("snapshot bytes: " << bytes.size());
   CHECK(bytes.size() <= net::kSnapshotBudgetBytes);
 }
 
-TEST_CASE("truncated or extended packets are refused", "[net]") {
+TEST_CASE("truncated or extended packets are refused", "[protocol]") {
   const MatchCore sim = ringSimulation(5);
   for (const net::Message& m : test::sampleMessages(sim)) {
     const auto bytes = net::encode(m, sim.shape());
@@ -91,7 +91,7 @@ TEST_CASE("truncated or extended packets are refused", "[net]") {
   }
 }
 
-TEST_CASE("out-of-range fields are refused", "[net]") {
+TEST_CASE("out-of-range fields are refused", "[protocol]") {
   const MatchCore sim = ringSimulation(5);
   const net::Shape& shape = sim.shape();
   SECTION("too many actions in an input") {
@@ -137,7 +137,7 @@ TEST_CASE("out-of-range fields are refused", "[net]") {
   }
 }
 
-TEST_CASE("random bytes never crash the decoder", "[net]") {
+TEST_CASE("random bytes never crash the decoder", "[protocol]") {
   const MatchCore sim = ringSimulation(5);
   const auto samples = test::sampleMessages(sim);
   std::mt19937_64 rng(5);
@@ -161,7 +161,7 @@ TEST_CASE("random bytes never crash the decoder", "[net]") {
   SUCCEED("accepted " << accepted << " of 20000 mutated packets as valid messages");
 }
 
-TEST_CASE("the fuzz corpus replays without a crash", "[net]") {
+TEST_CASE("the fuzz corpus replays without a crash", "[protocol]") {
   const MatchCore sim = ringSimulation(5);
   const std::filesystem::path dir = std::filesystem::path(SPARRING_TEST_DATA) / "net_corpus";
   REQUIRE(std::filesystem::is_directory(dir));
@@ -189,7 +189,7 @@ TEST_CASE("write the fuzz seed corpus", "[.corpus]") {
   }
 }
 
-TEST_CASE("a quantized state restores bit for bit and stays close to the exact one", "[net]") {
+TEST_CASE("a quantized state restores bit for bit and stays close to the exact one", "[protocol]") {
   World world(loadScene(assetPath("scenes/ring.json")));
   const net::Shape shape = MatchCore::shapeOf(world);
   std::vector<double> a(world.dofCount(0));
@@ -211,7 +211,7 @@ TEST_CASE("a quantized state restores bit for bit and stays close to the exact o
   CHECK(e.target <= net::kAngleStep / 2 + 1e-12);
 }
 
-TEST_CASE("quantizing is idempotent even where two quaternion components tie", "[net][determinism]") {
+TEST_CASE("quantizing is idempotent even where two quaternion components tie", "[protocol][determinism]") {
   // A body turned 90 degrees about an axis has two equal largest components. The server
   // continues from the decoded state and sends it encoded again: if that gave other
   // bytes, a client on a perfect link would report a divergence (4 in 10 such bodies did).
@@ -240,7 +240,7 @@ TEST_CASE("quantizing is idempotent even where two quaternion components tie", "
   CHECK(worst < 1e-4);  // the tie-break costs at most a quantum or two
 }
 
-TEST_CASE("the match simulation is a pure function of the targets", "[net]") {
+TEST_CASE("the match simulation is a pure function of the targets", "[protocol]") {
   const MatchCore a = ringSimulation(60), b = ringSimulation(60);
   CHECK(a.checksum() == b.checksum());
   MatchCore c = ringSimulation(60);
@@ -249,7 +249,7 @@ TEST_CASE("the match simulation is a pure function of the targets", "[net]") {
   CHECK(c.checksum() == ringSimulation(0).checksum());
 }
 
-TEST_CASE("a client that restores a snapshot hashes to the server's checksum at every tick", "[net][determinism]") {
+TEST_CASE("a client that restores a snapshot hashes to the server's checksum at every tick", "[protocol][determinism]") {
   // What NetPlayer does with each snapshot: decode, restore into its own world, hash
   // what the world then holds. Any state that restore() does not reproduce bit for bit
   // (ODE renormalizes quaternions) would count as a divergence on a perfect link.

@@ -154,6 +154,13 @@ void addNetCommands(CLI::App& app) {
   cmd->add_option("--population", o->setup.population, "Bots' CMA-ES population (a tick runs at least one generation)")->check(CLI::Range(4, 4096));
   cmd->add_option("--round-seconds", o->setup.roundSeconds, "Simulated seconds per round")->capture_default_str()->check(CLI::Range(5.0, 3600.0));
   cmd->add_option("--rounds", o->setup.rounds, "Rounds")->capture_default_str()->check(CLI::Range(1, 99));
+  cmd->add_option("--transport", o->setup.transport,
+                  "udp: real ENet on loopback in wall time; simulated: the in-process link in virtual time "
+                  "(deterministic; bandwidth and latency figures are then of virtual time)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, NetMatchSetup::Transport>{
+          {"udp", NetMatchSetup::Transport::Udp}, {"simulated", NetMatchSetup::Transport::Simulated}}))
+      ->capture_default_str();
+  cmd->add_option("--assets", o->setup.assets, "Assets folder")->capture_default_str();
   cmd->add_flag("--verbose", o->verbose, "Print the server's and bots' logs");
   cmd->add_option("--json", o->json, "Also write the figures to this JSON file");
   cmd->callback([o] {

@@ -7,6 +7,8 @@
 #include <random>
 #include <sstream>
 
+#include "net/enet_transport.h"
+
 namespace sparring {
 namespace {
 
@@ -26,15 +28,18 @@ std::vector<double> readyTargets(const World& w, int c) {
 
 }  // namespace
 
-MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink log)
+MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink log,
+                         std::unique_ptr<net::ServerTransport> transport)
     : options_(std::move(options)), log_(std::move(log)), contentHash_(content.hash),
-      core_(content.scene, content.rules, Quantization::On) {
+      core_(content.scene, content.rules, Quantization::On), transport_(std::move(transport)) {
   if (!(options_.gameSpeed > 0 && options_.gameSpeed <= 10))
     throw std::invalid_argument("game speed must be in (0, 10], got " + std::to_string(options_.gameSpeed));
   // Two players, the spectators, and spare slots so that junk connects cannot take
   // the last free one while we wait to time them out.
   const size_t peers = 2 + options_.maxSpectators + 64;
-  host_ = net::createServerHost(options_.bindAddress, options_.port, peers);
+  if (!transport_)
+    transport_ = std::make_unique<net::EnetServerTransport>(options_.bindAddress, options_.port, peers,
+                                                            options_.handshakeTimeout);
   std::random_device rd;
   tokenSeed_ = (static_cast<uint64_t>(rd()) << 32) ^ rd();
   for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(core_.world(), c);
@@ -46,27 +51,21 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
 
 MatchServer::~MatchServer() { shutdown(); }
 
-uint16_t MatchServer::port() const { return net::boundPort(host_.get()); }
+uint16_t MatchServer::port() const { return transport_ ? transport_->port() : 0; }
 
 bool MatchServer::finished() const {
   if (options_.matches <= 0 || static_cast<int>(results_.size()) < options_.matches) return false;
   if (lastNow_ - endedAt_ >= kResultDeliverySeconds) return true;
   for (const auto& [p, peer] : peers_)
-    if (peer.state != Peer::State::Handshake && !net::deliveredAll(p)) return false;
+    if (peer.state != Peer::State::Handshake && !transport_->deliveredAll(p)) return false;
   return true;
 }
 
 void MatchServer::shutdown() {
-  if (!host_) return;
-  // "Later": after what is queued (a result, say) has gone; then a moment for the
-  // goodbyes to be acknowledged, so that players hear why instead of timing out.
-  for (auto& [p, peer] : peers_) enet_peer_disconnect_later(p, static_cast<uint32_t>(net::Reason::ServerShutdown));
-  ENetEvent e;
-  for (int i = 0; i < 50 && !peers_.empty() && enet_host_service(host_.get(), &e, 10) >= 0; ++i) {
-    if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
-    if (e.type == ENET_EVENT_TYPE_DISCONNECT) peers_.erase(e.peer);
-  }
-  host_.reset();
+  if (!transport_) return;
+  transport_->shutdown(static_cast<uint32_t>(net::Reason::ServerShutdown));
+  transport_.reset();
+  peers_.clear();
 }
 
 int MatchServer::playersConnected() const {
@@ -79,9 +78,9 @@ int MatchServer::spectators() const {
   return n;
 }
 
-std::string MatchServer::who(ENetPeer* p) const {
+std::string MatchServer::who(net::PeerId p) const {
   auto it = peers_.find(p);
-  if (it == peers_.end()) return net::addressText(p->address);
+  if (it == peers_.end()) return transport_->address(p);
   const Peer& peer = it->second;
   std::string s = peer.address;
   if (!peer.name.empty()) s = "'" + peer.name + "' (" + s + ")";
@@ -90,7 +89,7 @@ std::string MatchServer::who(ENetPeer* p) const {
 }
 
 void MatchServer::update(double now) {
-  if (!host_) return;
+  if (!transport_) return;
   lastNow_ = now;
   service(now);
   dropStalePeers(now);
@@ -115,37 +114,33 @@ void MatchServer::update(double now) {
     }
     broadcastLobby();
   }
-  enet_host_flush(host_.get());
+  transport_->flush();
 }
 
 void MatchServer::service(double now) {
-  ENetEvent e;
+  net::TransportEvent e;
   // Bounded, so that a flood cannot keep update() from returning.
-  for (int i = 0; i < 4096 && enet_host_service(host_.get(), &e, 0) > 0; ++i) {
+  for (int i = 0; i < 4096 && transport_ && transport_->poll(now, e); ++i) {
     switch (e.type) {
-      case ENET_EVENT_TYPE_CONNECT: onConnect(e.peer, now); break;
-      case ENET_EVENT_TYPE_DISCONNECT: onDisconnect(e.peer, now); break;
-      case ENET_EVENT_TYPE_RECEIVE:
-        onPacket(e.peer, e.packet, now);
-        enet_packet_destroy(e.packet);
-        break;
-      case ENET_EVENT_TYPE_NONE: break;
+      case net::TransportEvent::Type::Connect: onConnect(e.peer, now); break;
+      case net::TransportEvent::Type::Disconnect: onDisconnect(e.peer, now); break;
+      case net::TransportEvent::Type::Receive: onPacket(e.peer, e.bytes, now); break;
+      case net::TransportEvent::Type::None: break;
     }
   }
+  stats_.halfOpenDropped = transport_->halfOpenDropped();
 }
 
-void MatchServer::onConnect(ENetPeer* p, double now) {
-  halfOpen_.erase(p);
-  net::configurePeer(p);
+void MatchServer::onConnect(net::PeerId p, double now) {
   Peer peer;
   peer.connectedAt = now;
-  peer.address = net::addressText(p->address);
+  peer.address = transport_->address(p);
   peer.tokens = options_.packetsPerSecond;
   peer.lastRefill = now;
   peers_[p] = peer;
 }
 
-void MatchServer::onDisconnect(ENetPeer* p, double now) {
+void MatchServer::onDisconnect(net::PeerId p, double now) {
   auto it = peers_.find(p);
   if (it == peers_.end()) return;
   const Peer peer = it->second;
@@ -154,7 +149,7 @@ void MatchServer::onDisconnect(ENetPeer* p, double now) {
   log_(std::string(peer.state == Peer::State::Player ? "player " : "spectator ") + (peer.name.empty() ? peer.address : "'" + peer.name + "' (" + peer.address + ")") + " left");
   if (peer.slot < 0) return;
   Slot& s = slots_[peer.slot];
-  s.peer = nullptr;
+  s.peer = 0;
   s.ready = false;
   if (phase_ == net::Phase::Running) {
     s.disconnectedAt = now;
@@ -167,7 +162,7 @@ void MatchServer::onDisconnect(ENetPeer* p, double now) {
   broadcastLobby();
 }
 
-void MatchServer::onPacket(ENetPeer* p, const ENetPacket* packet, double now) {
+void MatchServer::onPacket(net::PeerId p, std::span<const uint8_t> bytes, double now) {
   ++stats_.packets;
   auto it = peers_.find(p);
   if (it == peers_.end()) return;
@@ -183,7 +178,7 @@ void MatchServer::onPacket(ENetPeer* p, const ENetPacket* packet, double now) {
   peer.tokens -= 1;
 
   std::string error;
-  auto message = net::decode({packet->data, packet->dataLength}, core_.shape(), &error);
+  auto message = net::decode(bytes, core_.shape(), &error);
   if (!message) {
     ++stats_.malformed;
     if (peer.state == Peer::State::Handshake) {
@@ -220,7 +215,7 @@ void MatchServer::onPacket(ENetPeer* p, const ENetPacket* packet, double now) {
   }
 }
 
-void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
+void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello) {
   if (hello.magic != net::kProtocolMagic || hello.protocol != net::kProtocolVersion) {
     return refuse(p, net::Reason::ProtocolMismatch,
                   "this server speaks protocol " + std::to_string(net::kProtocolVersion) + ", the client " +
@@ -239,11 +234,11 @@ void MatchServer::onHello(ENetPeer* p, Peer& peer, const net::Hello& hello) {
       if (hello.reconnectToken && slots_[c].occupied && slots_[c].token == hello.reconnectToken) slot = c;
     // The player may be back before we noticed its old connection die: the token wins.
     if (slot >= 0 && slots_[slot].peer && slots_[slot].peer != p) {
-      ENetPeer* stale = slots_[slot].peer;
+      const net::PeerId stale = slots_[slot].peer;
       log_("replacing the stale connection of " + who(stale));
       peers_.erase(stale);
-      slots_[slot].peer = nullptr;
-      enet_peer_disconnect_now(stale, static_cast<uint32_t>(net::Reason::None));
+      slots_[slot].peer = 0;
+      transport_->disconnect(stale, static_cast<uint32_t>(net::Reason::None), net::Transport::Close::Now);
     }
     if (slot < 0 && phase_ == net::Phase::Lobby)
       for (int c = 0; c < 2 && slot < 0; ++c)
@@ -311,52 +306,35 @@ void MatchServer::onInput(Slot& slot, const net::Input& input) {
     slot.plan = input.plan;
 }
 
-void MatchServer::send(ENetPeer* p, net::Channel ch, const net::Message& m) {
-  net::sendMessage(p, ch, m, core_.shape());
+void MatchServer::send(net::PeerId p, net::Channel ch, const net::Message& m) {
+  transport_->sendMessage(p, ch, m, core_.shape());
 }
 
-void MatchServer::refuse(ENetPeer* p, net::Reason reason, const std::string& text) {
+void MatchServer::refuse(net::PeerId p, net::Reason reason, const std::string& text) {
   ++stats_.refused;
   log_("refused " + who(p) + ": " + text);
   send(p, net::kControlChannel, net::Refuse{reason, text.substr(0, net::kMaxTextLength)});
-  enet_peer_disconnect_later(p, static_cast<uint32_t>(reason));
+  transport_->disconnect(p, static_cast<uint32_t>(reason), net::Transport::Close::AfterQueued);
   peers_.erase(p);
 }
 
-void MatchServer::kick(ENetPeer* p, net::Reason reason, const std::string& why) {
+void MatchServer::kick(net::PeerId p, net::Reason reason, const std::string& why) {
   ++stats_.kicked;
   log_("dropping " + who(p) + ": " + why);
   if (peers_.count(p)) onDisconnect(p, lastNow_);  // frees or holds the slot, as a leave would
-  enet_peer_disconnect_now(p, static_cast<uint32_t>(reason));
+  transport_->disconnect(p, static_cast<uint32_t>(reason), net::Transport::Close::Now);
 }
 
 void MatchServer::dropStalePeers(double now) {
   // Connected at the ENet level but silent in our handshake.
-  std::vector<ENetPeer*> late;
+  std::vector<net::PeerId> late;
   for (auto& [p, peer] : peers_)
     if (peer.state == Peer::State::Handshake && now - peer.connectedAt > options_.handshakeTimeout) late.push_back(p);
-  for (ENetPeer* p : late) {
+  for (net::PeerId p : late) {
     ++stats_.handshakeTimeouts;
     log_("dropping " + who(p) + ": no handshake within " + std::to_string(options_.handshakeTimeout) + " s");
     peers_.erase(p);
-    enet_peer_disconnect_now(p, static_cast<uint32_t>(net::Reason::HandshakeTimeout));
-  }
-  // Half-open ENet connects: they take a peer slot with no event to us.
-  for (size_t i = 0; i < host_->peerCount; ++i) {
-    ENetPeer* p = &host_->peers[i];
-    const bool connecting = p->state == ENET_PEER_STATE_ACKNOWLEDGING_CONNECT ||
-                            p->state == ENET_PEER_STATE_CONNECTION_PENDING ||
-                            p->state == ENET_PEER_STATE_CONNECTION_SUCCEEDED;
-    if (!connecting) {
-      halfOpen_.erase(p);
-      continue;
-    }
-    auto [it, inserted] = halfOpen_.emplace(p, now);
-    if (!inserted && now - it->second > options_.handshakeTimeout) {
-      ++stats_.halfOpenDropped;
-      halfOpen_.erase(it);
-      enet_peer_reset(p);
-    }
+    transport_->disconnect(p, static_cast<uint32_t>(net::Reason::HandshakeTimeout), net::Transport::Close::Now);
   }
   // Players who did not come back in time forfeit.
   if (phase_ == net::Phase::Running)
@@ -475,7 +453,7 @@ void MatchServer::broadcastLobby() {
   l.phase = phase_;
   for (int c = 0; c < 2; ++c) {
     l.occupied[c] = slots_[c].occupied;
-    l.connected[c] = slots_[c].peer != nullptr;
+    l.connected[c] = slots_[c].peer != 0;
     l.ready[c] = slots_[c].ready;
     l.names[c] = slots_[c].name;
   }
@@ -502,8 +480,7 @@ void MatchServer::broadcastSnapshot() {
   const std::vector<uint8_t> bytes = net::encode(s, core_.shape());
   for (auto& [p, peer] : peers_) {
     if (peer.state == Peer::State::Handshake) continue;
-    ENetPacket* packet = enet_packet_create(bytes.data(), bytes.size(), 0);
-    if (enet_peer_send(p, net::kSnapshotChannel, packet) != 0) enet_packet_destroy(packet);
+    transport_->send(p, net::kSnapshotChannel, bytes);
     ++stats_.snapshotsSent;
     stats_.snapshotBytes += static_cast<long>(bytes.size());
   }

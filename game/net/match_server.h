@@ -13,7 +13,9 @@
 // has a packet rate limit. A player who drops out mid-match may reconnect to the
 // slot with its token within a grace period; after that the match is forfeited.
 //
-// Time is passed in (seconds of any monotonic clock); update() never blocks.
+// Time is passed in (seconds of any monotonic clock); update() never blocks. The game
+// logic speaks to a net::ServerTransport: ENet over UDP by default, or an in-process
+// simulated link (virtual time, deterministic) in tests and benches.
 #include <map>
 #include <memory>
 #include <optional>
@@ -24,7 +26,7 @@
 #include "game/content.h"
 #include "game/match_core.h"
 #include "game/net/net_common.h"
-#include "net/enet_host.h"
+#include "net/transport.h"
 
 namespace sparring {
 
@@ -74,7 +76,9 @@ struct MatchResult {
 class MatchServer {
  public:
   // Plays the content as given (the caller may have changed its rules, e.g. the rounds).
-  MatchServer(const Content& content, ServerOptions options, LogSink log);
+  // transport: null listens on options.bindAddress:options.port over UDP (ENet).
+  MatchServer(const Content& content, ServerOptions options, LogSink log,
+              std::unique_ptr<net::ServerTransport> transport = nullptr);
   ~MatchServer();
   MatchServer(const MatchServer&) = delete;
   MatchServer& operator=(const MatchServer&) = delete;
@@ -107,7 +111,7 @@ class MatchServer {
   };
   struct Slot {
     bool occupied = false;
-    ENetPeer* peer = nullptr;            // null while disconnected
+    net::PeerId peer = 0;                // 0 while disconnected
     uint64_t token = 0;
     std::string name;
     bool ready = false;
@@ -120,13 +124,13 @@ class MatchServer {
   };
 
   void service(double now);
-  void onConnect(ENetPeer* p, double now);
-  void onDisconnect(ENetPeer* p, double now);
-  void onPacket(ENetPeer* p, const ENetPacket* packet, double now);
-  void onHello(ENetPeer* p, Peer& peer, const net::Hello& hello);
+  void onConnect(net::PeerId p, double now);
+  void onDisconnect(net::PeerId p, double now);
+  void onPacket(net::PeerId p, std::span<const uint8_t> bytes, double now);
+  void onHello(net::PeerId p, Peer& peer, const net::Hello& hello);
   void onInput(Slot& slot, const net::Input& input);
-  void refuse(ENetPeer* p, net::Reason reason, const std::string& text);
-  void kick(ENetPeer* p, net::Reason reason, const std::string& why);
+  void refuse(net::PeerId p, net::Reason reason, const std::string& text);
+  void kick(net::PeerId p, net::Reason reason, const std::string& why);
   void dropStalePeers(double now);
   void startMatch(double now);
   void runTicks(double now);
@@ -134,16 +138,15 @@ class MatchServer {
   void endMatch(double now, bool forfeit, int forfeitWinner);
   void broadcastLobby();
   void broadcastSnapshot();
-  void send(ENetPeer* p, net::Channel ch, const net::Message& m);
-  std::string who(ENetPeer* p) const;
+  void send(net::PeerId p, net::Channel ch, const net::Message& m);
+  std::string who(net::PeerId p) const;
 
   ServerOptions options_;
   LogSink log_;
   uint64_t contentHash_;
   MatchCore core_;
-  net::HostPtr host_;
-  std::unordered_map<ENetPeer*, Peer> peers_;
-  std::unordered_map<ENetPeer*, double> halfOpen_;  // ENet-level connects in progress, first seen
+  std::unique_ptr<net::ServerTransport> transport_;
+  std::map<net::PeerId, Peer> peers_;  // ordered, so that broadcasts go out in one order
   Slot slots_[2];
   net::Phase phase_ = net::Phase::Lobby;
   double nextTickAt_ = 0, overUntil_ = 0, lastNow_ = 0, startAt_ = 0, endedAt_ = 0;

@@ -19,144 +19,217 @@ Content contentFor(const NetMatchSetup& setup) {
   return content;
 }
 
-}  // namespace
-
-NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
-  NetMatchReport report;
-  const Content content = contentFor(setup);
-  report.rules = content.rules;
-  ServerOptions so;
-  so.port = 0;
-  so.gameSpeed = setup.speed;
-  so.matches = 1;
-  so.recordTicks = true;
-  so.overDuration = 0.5;
-  MatchServer server(content, so, [&](const std::string& l) { log("server: " + l); });
-
-  ENetAddress serverAddress = net::parseAddress("127.0.0.1", server.port());
+// Everything of one networked match: the server, the link and the bots.
+struct Rig {
+  const NetMatchSetup& setup;
+  const LogSink& log;
+  Content content;
+  std::unique_ptr<net::SimNetwork> network;  // Simulated only
+  std::unique_ptr<MatchServer> server;
   std::unique_ptr<net::LinkProxy> proxy;
-  if (setup.link.name != "perfect") {
-    proxy = std::make_unique<net::LinkProxy>(serverAddress, setup.link, setup.seed);
-    serverAddress.port = proxy->port();
-  }
-
+  ENetAddress serverAddress{};
   std::unique_ptr<NetPlayer> bots[2];
   std::unique_ptr<AiCommander> ai[2];
-  const auto start = std::chrono::steady_clock::now();
-  auto clock = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  for (int b = 0; b < 2; ++b) {
-    Content mine = content;
-    ControllerSettings& cs = mine.controller;
-    cs.evaluationsPerTick = setup.evaluations;
-    cs.deadlineSeconds = 0;
-    cs.seed = setup.seed + b;
-    if (setup.population > 0) cs.population = setup.population;
-    NetPlayerOptions po;
-    po.name = b == 0 ? "bot-red" : "bot-blue";
-    po.recordActions = true;
-    bots[b] = std::make_unique<NetPlayer>(mine, po, [&log, b](const std::string& l) {
-      log(std::string(b == 0 ? "red bot: " : "blue bot: ") + l);
-    });
-    bots[b]->connect(serverAddress, clock());
-    // Connect one after the other so the slots are assigned in order.
-    for (double until = clock() + 20; clock() < until && bots[b]->status() != NetPlayer::Status::Lobby;) {
-      server.update(clock());
-      if (proxy) proxy->pump(clock() * 1e3);
-      for (int j = 0; j <= b; ++j) bots[j]->update(clock());
-      std::this_thread::sleep_for(std::chrono::microseconds(500));
-    }
-    if (bots[b]->status() != NetPlayer::Status::Lobby) {
-      report.failure = std::string("bot ") + po.name + " could not join (" + statusName(bots[b]->status()) + ")";
-      return report;
+
+  Rig(const NetMatchSetup& s, const LogSink& l) : setup(s), log(l), content(contentFor(s)) {
+    ServerOptions so;
+    so.port = 0;
+    so.gameSpeed = setup.speed;
+    so.matches = 1;
+    so.recordTicks = true;
+    so.overDuration = 0.5;
+    LogSink serverLog = [this](const std::string& line) { log("server: " + line); };
+    if (simulated()) {
+      network = std::make_unique<net::SimNetwork>(setup.link, setup.seed);
+      server = std::make_unique<MatchServer>(content, so, serverLog, network->listen());
+    } else {
+      server = std::make_unique<MatchServer>(content, so, serverLog);
+      serverAddress = net::parseAddress("127.0.0.1", server->port());
+      if (setup.link.name != "perfect") {
+        proxy = std::make_unique<net::LinkProxy>(serverAddress, setup.link, setup.seed);
+        serverAddress.port = proxy->port();
+      }
     }
   }
-  for (int b = 0; b < 2; ++b) {
-    const int self = bots[b]->slot();
-    ai[b] = std::make_unique<AiCommander>(self, setup.seed + 10 + b, setup.difficulty);
-    AiCommander* commander = ai[b].get();
-    bots[b]->setCommandSource([commander](const World& w, int, double dt) { return commander->decide(w, dt); });
+  bool simulated() const { return setup.transport == NetMatchSetup::Transport::Simulated; }
+
+  void pumpLink(double now) {
+    if (proxy) proxy->pump(now * 1e3);
   }
 
-  // Each bot plans on its own thread, as on its own machine; the server and the link
-  // run here. Each NetPlayer and the server own their ENet host, so nothing is shared.
+  // The bots join one after the other, so that red and blue are assigned in order.
+  bool join(const std::function<double()>& clock, const std::function<void()>& wait, std::string& failure) {
+    for (int b = 0; b < 2; ++b) {
+      Content mine = content;
+      ControllerSettings& cs = mine.controller;
+      cs.evaluationsPerTick = setup.evaluations;
+      cs.deadlineSeconds = 0;
+      cs.seed = setup.seed + b;
+      if (setup.population > 0) cs.population = setup.population;
+      NetPlayerOptions po;
+      po.name = b == 0 ? "bot-red" : "bot-blue";
+      po.recordActions = true;
+      bots[b] = std::make_unique<NetPlayer>(mine, po, [this, b](const std::string& l) {
+        log(std::string(b == 0 ? "red bot: " : "blue bot: ") + l);
+      });
+      if (simulated()) bots[b]->connect(network->client(), clock());
+      else bots[b]->connect(serverAddress, clock());
+      for (double until = clock() + 20; clock() < until && bots[b]->status() != NetPlayer::Status::Lobby;) {
+        server->update(clock());
+        pumpLink(clock());
+        for (int j = 0; j <= b; ++j) bots[j]->update(clock());
+        wait();
+      }
+      if (bots[b]->status() != NetPlayer::Status::Lobby) {
+        failure = std::string("bot ") + po.name + " could not join (" + statusName(bots[b]->status()) + ")";
+        return false;
+      }
+    }
+    for (int b = 0; b < 2; ++b) {
+      ai[b] = std::make_unique<AiCommander>(bots[b]->slot(), setup.seed + 10 + b, setup.difficulty);
+      AiCommander* commander = ai[b].get();
+      bots[b]->setCommandSource([commander](const World& w, int, double dt) { return commander->decide(w, dt); });
+    }
+    return true;
+  }
+
+  bool heard(int b) const { return bots[b]->matchOver().has_value(); }
+  bool lost(int b) const {
+    return bots[b]->status() == NetPlayer::Status::Disconnected || bots[b]->status() == NetPlayer::Status::Refused;
+  }
+  bool reconnecting(int b) const { return bots[b]->status() == NetPlayer::Status::Reconnecting; }
+  bool matchRunning() const { return !server->finished() || server->phase() == net::Phase::Running; }
+};
+
+// Virtual time: one thread steps the clock by a millisecond and gives everyone a turn.
+void playSimulated(Rig& rig, double& clock, std::string& failure) {
+  const double dt = 1e-3;
+  auto step = [&] {
+    clock += dt;
+    rig.server->update(clock);
+    for (int b = 0; b < 2; ++b)
+      if (!rig.heard(b) && !rig.lost(b)) rig.bots[b]->update(clock);
+  };
+  while (rig.matchRunning()) {
+    if (clock > rig.setup.timeoutSeconds) {
+      failure = "the match did not finish within " + std::to_string(rig.setup.timeoutSeconds) + " s";
+      return;
+    }
+    if (rig.lost(0) || rig.lost(1)) {
+      failure = "a bot lost its connection";
+      return;
+    }
+    step();
+  }
+  for (double until = clock + 10; clock < until && !(rig.heard(0) && rig.heard(1));) step();
+}
+
+// Wall time: each bot plans on its own thread, as on its own machine; the server and
+// the link run here. Each NetPlayer and the server own their ENet host, so nothing is shared.
+void playOverUdp(Rig& rig, const std::function<double()>& clock, std::string& failure) {
   std::atomic<bool> stop{false};
   std::atomic<int> lost{0};
   // What the main thread may know of a bot while its thread runs.
   std::atomic<bool> heard[2] = {false, false}, reconnecting[2] = {false, false};
   std::vector<std::thread> threads;
   for (int i = 0; i < 2; ++i)
-    threads.emplace_back([&, i, bot = bots[i].get()] {
+    threads.emplace_back([&, i] {
       while (!stop) {
-        bot->update(clock());
-        reconnecting[i] = bot->status() == NetPlayer::Status::Reconnecting;
-        if (bot->matchOver().has_value()) {
+        rig.bots[i]->update(clock());
+        reconnecting[i] = rig.reconnecting(i);
+        if (rig.heard(i)) {
           heard[i] = true;
           return;
         }
-        if (bot->status() == NetPlayer::Status::Disconnected || bot->status() == NetPlayer::Status::Refused) {
+        if (rig.lost(i)) {
           ++lost;
           return;
         }
         std::this_thread::sleep_for(std::chrono::microseconds(300));
       }
     });
-  while (!server.finished() || server.phase() == net::Phase::Running) {
+  while (rig.matchRunning()) {
     const double now = clock();
-    if (now > setup.timeoutSeconds) {
-      report.failure = "the match did not finish within " + std::to_string(setup.timeoutSeconds) + " s";
+    if (now > rig.setup.timeoutSeconds) {
+      failure = "the match did not finish within " + std::to_string(rig.setup.timeoutSeconds) + " s";
       break;
     }
     if (lost) {
-      report.failure = "a bot lost its connection";
+      failure = "a bot lost its connection";
       break;
     }
-    server.update(now);
-    if (proxy) proxy->pump(now * 1e3);
-    if (setup.everyLoop) setup.everyLoop(now);
+    rig.server->update(now);
+    rig.pumpLink(now);
+    if (rig.setup.everyLoop) rig.setup.everyLoop(now);
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   // The bots hear the result (reliable, so through any loss).
-  for (double until = clock() + 10; clock() < until && report.failure.empty();) {
+  for (double until = clock() + 10; clock() < until && failure.empty();) {
     if (lost) break;
     if ((heard[0] || reconnecting[0]) && (heard[1] || reconnecting[1]) && clock() > until - 5) break;
     if (heard[0] && heard[1]) break;
-    server.update(clock());
-    if (proxy) proxy->pump(clock() * 1e3);
+    rig.server->update(clock());
+    rig.pumpLink(clock());
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   stop = true;
   for (auto& t : threads) t.join();
+}
+
+}  // namespace
+
+NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
+  NetMatchReport report;
+  Rig rig(setup, log);
+  report.rules = rig.content.rules;
+  const auto start = std::chrono::steady_clock::now();
+  double virtualClock = 0;
+  std::function<double()> clock = [&] {
+    return rig.simulated() ? virtualClock : std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::function<void()> wait = [&] {
+    if (rig.simulated()) virtualClock += 1e-3;
+    else std::this_thread::sleep_for(std::chrono::microseconds(500));
+  };
+  if (!rig.join(clock, wait, report.failure)) return report;
+  if (rig.simulated()) playSimulated(rig, virtualClock, report.failure);
+  else playOverUdp(rig, clock, report.failure);
+
   // A bot still reconnecting (its link died on a very lossy profile) did not fail the
   // match; one that is connected must have heard the result.
   for (int i = 0; i < 2; ++i)
-    if (report.failure.empty() && !heard[i] && bots[i]->status() != NetPlayer::Status::Reconnecting)
+    if (report.failure.empty() && !rig.heard(i) && !rig.reconnecting(i))
       report.failure = "a bot never heard the match result";
+  const MatchServer& server = *rig.server;
   report.wallSeconds = clock();
   report.completed = report.failure.empty() && !server.results().empty();
   if (!server.results().empty()) report.result = server.results().back();
   report.server = server.stats();
   report.applied = server.applied();
-  if (proxy) report.link = proxy->stats();
+  if (rig.proxy) report.link = rig.proxy->stats();
+  if (rig.network) report.link = rig.network->stats();
   for (int b = 0; b < 2; ++b) {
-    const int c = bots[b]->slot();
+    const NetPlayer& bot = *rig.bots[b];
+    const int c = bot.slot();
     if (c < 0) continue;
-    report.players[c] = bots[b]->stats();
-    if (!bots[b]->sentLog().empty()) report.sent[c] = bots[b]->sentLog().back();
-    if (bots[b]->snapshot()) {
-      report.lastSnapshotTick[c] = bots[b]->snapshot()->tick;
-      report.lastSnapshotChecksum[c] = bots[b]->snapshot()->checksum;
+    report.players[c] = bot.stats();
+    if (!bot.sentLog().empty()) report.sent[c] = bot.sentLog().back();
+    if (bot.snapshot()) {
+      report.lastSnapshotTick[c] = bot.snapshot()->tick;
+      report.lastSnapshotChecksum[c] = bot.snapshot()->checksum;
     }
-    report.bytesSent[c] = bots[b]->bytesSent();
-    report.bytesReceived[c] = bots[b]->bytesReceived();
-    report.lead[c] = bots[b]->lead();
-    report.roundTripMs[c] = bots[b]->roundTripMs();
+    report.bytesSent[c] = bot.bytesSent();
+    report.bytesReceived[c] = bot.bytesReceived();
+    report.lead[c] = bot.lead();
+    report.roundTripMs[c] = bot.roundTripMs();
   }
-  for (auto& b : bots) b->disconnect();
+  for (auto& b : rig.bots) b->disconnect();
   // Let the server see the goodbyes.
   for (int i = 0; i < 20; ++i) {
-    server.update(clock());
-    if (proxy) proxy->pump(clock() * 1e3);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    wait();
+    rig.server->update(clock());
+    rig.pumpLink(clock());
+    if (!rig.simulated()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   return report;
 }

@@ -1,7 +1,10 @@
 #pragma once
-// A whole networked match in one process: the server, two bot players (AI commander
-// + controller) and, for an impaired link, a LinkProxy between them, all over real
-// UDP on loopback. The tests and `sparring-bench netmatch` share it.
+// A whole networked match in one process: the server and two bot players (AI
+// commander + controller). Over real UDP on loopback (for an impaired link through a
+// LinkProxy), each bot on a thread of its own and all in wall time; or over the
+// in-process simulated network in virtual time, on one thread, where the same setup
+// gives the same match bit for bit and a match runs as fast as the bots can plan.
+// The tests and `sparring-bench netmatch` share it.
 #include <functional>
 #include <map>
 #include <string>
@@ -10,6 +13,7 @@
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
 #include "net/link_proxy.h"
+#include "net/sim_transport.h"
 
 namespace sparring {
 
@@ -17,6 +21,7 @@ struct NetMatchSetup {
   ContentFiles files;
   std::string assets = assetDir();
   net::LinkProfile link;            // "perfect": the bots talk to the server directly
+  enum class Transport { Udp, Simulated } transport = Transport::Udp;
   uint64_t seed = 1;
   int evaluations = 8;              // per controller tick, each bot
   int population = 0;               // CMA-ES population of the bots (0: the settings'); one generation is the least a tick runs
@@ -24,8 +29,8 @@ struct NetMatchSetup {
   int rounds = 1;
   double roundSeconds = 5;
   double difficulty = 0.8;
-  double timeoutSeconds = 120;      // wall clock
-  std::function<void(double now)> everyLoop;  // extra work per loop (e.g. a flood)
+  double timeoutSeconds = 120;      // of the match's clock (wall or virtual)
+  std::function<void(double now)> everyLoop;  // extra work per loop (e.g. a flood; UDP only)
 };
 
 struct NetMatchReport {
@@ -41,7 +46,7 @@ struct NetMatchReport {
   uint64_t bytesSent[2] = {0, 0}, bytesReceived[2] = {0, 0};
   int lead[2] = {0, 0};
   double roundTripMs[2] = {0, 0};
-  double wallSeconds = 0;
+  double wallSeconds = 0;           // of the match's clock
   net::LinkStats link;
   MatchRules rules;
 };

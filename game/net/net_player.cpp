@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "game/local_match.h"
+#include "net/enet_transport.h"
 #include "net/state_codec.h"
 
 namespace sparring {
@@ -59,61 +60,56 @@ NetPlayer::NetPlayer(const Content& content, NetPlayerOptions options, LogSink l
 NetPlayer::~NetPlayer() { disconnect(); }
 
 void NetPlayer::connect(const ENetAddress& server, double now) {
-  server_ = server;
+  connect(std::make_unique<net::EnetClientTransport>(server), now);
+}
+
+void NetPlayer::connect(std::unique_ptr<net::ClientTransport> link, double now) {
+  link_ = std::move(link);
   connectUntil_ = now + options_.connectSeconds;
   connectStartedAt_ = now;
   lastUpdate_ = now;
   attempts_ = 0;
   failure_.clear();
   openConnection();
-  log_("connecting to " + net::addressText(server));
+  log_("connecting to " + link_->serverAddress());
 }
 
 void NetPlayer::openConnection() {
   connected_ = false;
   ++attempts_;
   attemptStartedAt_ = lastUpdate_;
-  host_ = net::createClientHost();
-  peer_ = enet_host_connect(host_.get(), &server_, net::kChannelCount, 0);
-  if (!peer_) throw std::runtime_error("cannot start a connection to " + net::addressText(server_));
+  link_->open(lastUpdate_);
   if (status_ != Status::Reconnecting) status_ = Status::Connecting;
 }
 
-void NetPlayer::closeHost() {
-  if (host_) {
-    stats_.bytesSent += host_->totalSentData;
-    stats_.bytesReceived += host_->totalReceivedData;
-  }
-  host_.reset();
-  peer_ = nullptr;
+void NetPlayer::closeLink() {
+  if (link_) link_->close();
+  connected_ = false;
 }
+
+bool NetPlayer::linkOpen() const { return link_ && link_->isOpen(); }
 
 void NetPlayer::disconnect() {
   reconnectAt_ = -1;
-  if (!host_) {
+  if (!linkOpen()) {
     if (status_ == Status::Reconnecting) status_ = Status::Disconnected;
     return;
   }
-  if (peer_ && (status_ != Status::Disconnected && status_ != Status::Refused)) {
-    enet_peer_disconnect(peer_, static_cast<uint32_t>(net::Reason::ClientQuit));
-    // Give the disconnect a moment to leave, without waiting for the reply.
-    ENetEvent e;
-    for (int i = 0; i < 3 && enet_host_service(host_.get(), &e, 10) >= 0; ++i)
-      if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
-  }
-  closeHost();
+  if (status_ != Status::Disconnected && status_ != Status::Refused)
+    link_->disconnect(link_->server(), static_cast<uint32_t>(net::Reason::ClientQuit), net::Transport::Close::AfterQueued);
+  closeLink();
   if (status_ != Status::Refused) status_ = Status::Disconnected;
 }
 
 std::string NetPlayer::noAnswerText(double now) const {
   char text[200];
-  std::snprintf(text, sizeof text, "no server answers at %s (%d attempt%s over %.0f s)", net::addressText(server_).c_str(),
+  std::snprintf(text, sizeof text, "no server answers at %s (%d attempt%s over %.0f s)", link_->serverAddress().c_str(),
                 attempts_, attempts_ == 1 ? "" : "s", now - connectStartedAt_);
   return text;
 }
 
 void NetPlayer::giveUp(const std::string& why) {
-  closeHost();
+  closeLink();
   reconnectAt_ = -1;
   status_ = Status::Disconnected;
   failure_ = why;
@@ -121,7 +117,7 @@ void NetPlayer::giveUp(const std::string& why) {
 }
 
 void NetPlayer::connectionLost(uint32_t reasonData, double now) {
-  closeHost();
+  closeLink();
   if (status_ == Status::Refused) return;
   const auto reason = static_cast<net::Reason>(std::min<uint32_t>(reasonData, static_cast<uint32_t>(net::Reason::Count)));
   const bool serverSaidWhy = reasonData != 0;
@@ -132,7 +128,7 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
       reconnectAt_ = now + 0.5;
       return;
     }
-    return giveUp(connected_ ? "the server at " + net::addressText(server_) + " did not finish the handshake"
+    return giveUp(connected_ ? "the server at " + link_->serverAddress() + " did not finish the handshake"
                              : noAnswerText(now));
   }
   // A player who loses the link (not one the server sent away) tries to take the slot back.
@@ -154,16 +150,16 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
 
 void NetPlayer::setReady(bool ready) {
   ready_ = ready;
-  if (status_ == Status::Lobby && peer_) send(net::kControlChannel, net::Ready{ready});
+  if (status_ == Status::Lobby) send(net::kControlChannel, net::Ready{ready});
 }
 
 void NetPlayer::send(net::Channel ch, const net::Message& m) {
-  if (peer_) net::sendMessage(peer_, ch, m, shape_);
+  if (linkOpen() && connected_) link_->sendMessage(link_->server(), ch, m, shape_);
 }
 
 void NetPlayer::update(double now) {
   lastUpdate_ = now;
-  if (!host_ && reconnectAt_ >= 0 && now >= reconnectAt_) {
+  if (link_ && !link_->isOpen() && reconnectAt_ >= 0 && now >= reconnectAt_) {
     reconnectAt_ = -1;
     ++stats_.reconnects;
     openConnection();
@@ -172,33 +168,32 @@ void NetPlayer::update(double now) {
   // fresh attempt starts over at the short retransmission timeout.
   const double deadline = status_ == Status::Reconnecting ? reconnectUntil_ : connectUntil_;
   const bool connecting = status_ == Status::Connecting || status_ == Status::Reconnecting;
-  if (host_ && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline && connecting) {
-    closeHost();
+  if (linkOpen() && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline && connecting) {
+    closeLink();
     ++stats_.reconnects;
     if (status_ == Status::Connecting) {
       char text[160];
       std::snprintf(text, sizeof text, "no answer from %s yet; trying again (%.0f s left)",
-                    net::addressText(server_).c_str(), deadline - now);
+                    link_->serverAddress().c_str(), deadline - now);
       log_(text);
     }
     openConnection();
   }
   // Not in by the deadline: say so now rather than wait out ENet's own timeout.
   if (!welcome_ && now >= connectUntil_ && (status_ == Status::Connecting || status_ == Status::Handshake)) {
-    return giveUp(status_ == Status::Handshake ? "the server at " + net::addressText(server_) +
+    return giveUp(status_ == Status::Handshake ? "the server at " + link_->serverAddress() +
                                                      " did not finish the handshake"
                                                : noAnswerText(now));
   }
   if (status_ == Status::Reconnecting && !connected_ && now >= reconnectUntil_)
-    return giveUp("connection lost; could not get back into " + net::addressText(server_) + " within " +
+    return giveUp("connection lost; could not get back into " + link_->serverAddress() + " within " +
                   std::to_string(static_cast<int>(options_.reconnectSeconds)) + " s");
-  if (!host_) return;
-  ENetEvent e;
-  for (int i = 0; i < 1024 && host_ && enet_host_service(host_.get(), &e, 0) > 0; ++i) {
+  if (!linkOpen()) return;
+  net::TransportEvent e;
+  for (int i = 0; i < 1024 && linkOpen() && link_->poll(now, e); ++i) {
     switch (e.type) {
-      case ENET_EVENT_TYPE_CONNECT: {
+      case net::TransportEvent::Type::Connect: {
         connected_ = true;
-        net::configurePeer(peer_);
         if (status_ != Status::Reconnecting) status_ = Status::Handshake;
         net::Hello h;
         h.protocol = options_.protocol;
@@ -210,13 +205,12 @@ void NetPlayer::update(double now) {
         send(net::kControlChannel, h);
         break;
       }
-      case ENET_EVENT_TYPE_DISCONNECT:
+      case net::TransportEvent::Type::Disconnect:
         connectionLost(e.data, now);
         return;
-      case ENET_EVENT_TYPE_RECEIVE: {
+      case net::TransportEvent::Type::Receive: {
         std::string error;
-        auto m = net::decode({e.packet->data, e.packet->dataLength}, shape_, &error);
-        enet_packet_destroy(e.packet);
+        auto m = net::decode(e.bytes, shape_, &error);
         if (!m) {
           ++stats_.malformed;
           continue;
@@ -224,17 +218,17 @@ void NetPlayer::update(double now) {
         onMessage(*m, now);
         break;
       }
-      case ENET_EVENT_TYPE_NONE: break;
+      case net::TransportEvent::Type::None: break;
     }
   }
   // Until planning starts, ping often: ENet's round-trip estimate learns only from
   // acknowledged reliable packets, and the first guess of the lead depends on it.
-  if (peer_ && !planning_ && status_ != Status::Connecting && now - lastPing_ > 0.05) {
-    enet_peer_ping(peer_);
+  if (linkOpen() && connected_ && !planning_ && now - lastPing_ > 0.05) {
+    link_->ping();
     lastPing_ = now;
   }
   if (status_ == Status::Playing) planNextTick(now);
-  if (host_) enet_host_flush(host_.get());
+  if (linkOpen()) link_->flush();
 }
 
 void NetPlayer::onMessage(const net::Message& m, double now) {

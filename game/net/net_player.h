@@ -20,6 +20,7 @@
 #include "game/match_core.h"
 #include "game/net/net_common.h"
 #include "net/enet_host.h"
+#include "net/transport.h"
 
 namespace sparring {
 
@@ -48,7 +49,6 @@ using CommandSource = std::function<BoxerCommand(const World& predicted, int sel
 
 struct NetPlayerStats {
   long snapshots = 0, stale = 0, malformed = 0, divergences = 0, skippedTicks = 0, inputsSent = 0, reconnects = 0;
-  uint64_t bytesSent = 0, bytesReceived = 0;  // of connections already closed
   std::vector<double> inputLatency;     // s: sending tick T's action -> the first snapshot past T
   std::vector<double> predictionError;  // m: predicted vs authoritative body positions at the planned tick
   std::vector<double> planSeconds;      // wall time of each controller tick
@@ -65,7 +65,9 @@ class NetPlayer {
   NetPlayer(const NetPlayer&) = delete;
   NetPlayer& operator=(const NetPlayer&) = delete;
 
+  // Over UDP (ENet) to this address, or over any transport (a simulated link in tests).
   void connect(const ENetAddress& server, double now);
+  void connect(std::unique_ptr<net::ClientTransport> link, double now);
   void update(double now);
   void disconnect();
   void setReady(bool ready);
@@ -86,9 +88,9 @@ class NetPlayer {
   const World& predicted() const { return predictor_.world(); }
   const BoxerController* controller() const { return controller_.get(); }
   int lead() const { return lead_; }
-  double roundTripMs() const { return peer_ ? peer_->roundTripTime : 0; }
-  uint64_t bytesSent() const { return stats_.bytesSent + (host_ ? host_->totalSentData : 0); }
-  uint64_t bytesReceived() const { return stats_.bytesReceived + (host_ ? host_->totalReceivedData : 0); }
+  double roundTripMs() const { return linkOpen() ? link_->roundTripMs(link_->server()) : 0; }
+  uint64_t bytesSent() const { return link_ ? link_->bytesSent() : 0; }
+  uint64_t bytesReceived() const { return link_ ? link_->bytesReceived() : 0; }
   const NetPlayerStats& stats() const { return stats_; }
   // Every action sent, by tick, per match (recordActions).
   const std::vector<std::map<uint32_t, std::vector<double>>>& sentLog() const { return sentLog_; }
@@ -100,7 +102,8 @@ class NetPlayer {
   void predictTo(uint32_t tick);
   void send(net::Channel ch, const net::Message& m);
   void openConnection();
-  void closeHost();
+  void closeLink();
+  bool linkOpen() const;
   void connectionLost(uint32_t reasonData, double now);
   void giveUp(const std::string& why);
   std::string noAnswerText(double now) const;
@@ -114,12 +117,10 @@ class NetPlayer {
   net::Shape shape_;
   std::vector<double> oppLo_, oppHi_;
   std::unique_ptr<BoxerController> controller_;
-  net::HostPtr host_;
-  ENetPeer* peer_ = nullptr;
-  ENetAddress server_{};
+  std::unique_ptr<net::ClientTransport> link_;
   double reconnectAt_ = -1, reconnectUntil_ = 0, connectUntil_ = 0;
   double attemptStartedAt_ = 0, lastUpdate_ = 0;
-  bool connected_ = false;             // the current attempt reached ENet's CONNECT
+  bool connected_ = false;             // the current attempt reached the transport's Connect
   int attempts_ = 0;
   double connectStartedAt_ = 0;
   std::string failure_;

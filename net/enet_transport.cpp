@@ -1,0 +1,226 @@
+#include "net/enet_transport.h"
+
+#include <stdexcept>
+
+namespace sparring::net {
+namespace {
+
+bool send(ENetPeer* peer, Channel channel, std::span<const uint8_t> bytes) {
+  const uint32_t flags = channel == kControlChannel ? ENET_PACKET_FLAG_RELIABLE : 0;
+  ENetPacket* packet = enet_packet_create(bytes.data(), bytes.size(), flags);
+  if (!packet) return false;
+  if (enet_peer_send(peer, channel, packet) != 0) {
+    enet_packet_destroy(packet);
+    return false;
+  }
+  return true;
+}
+
+void takePacket(ENetEvent& e, TransportEvent& event) {
+  event.bytes.assign(e.packet->data, e.packet->data + e.packet->dataLength);
+  enet_packet_destroy(e.packet);
+}
+
+}  // namespace
+
+EnetServerTransport::EnetServerTransport(const std::string& bindAddress, uint16_t port, size_t peers,
+                                         double halfOpenSeconds)
+    : host_(createServerHost(bindAddress, port, peers)), halfOpenSeconds_(halfOpenSeconds) {}
+
+EnetServerTransport::~EnetServerTransport() = default;
+
+uint16_t EnetServerTransport::port() const { return boundPort(host_.get()); }
+
+ENetPeer* EnetServerTransport::find(PeerId id) const {
+  auto it = peers_.find(id);
+  return it == peers_.end() ? nullptr : it->second;
+}
+
+bool EnetServerTransport::poll(double now, TransportEvent& event) {
+  if (!host_) return false;
+  dropHalfOpen(now);
+  ENetEvent e;
+  // Events of peers we already let go are swallowed, so ids are never reused.
+  while (enet_host_service(host_.get(), &e, 0) > 0) {
+    event = TransportEvent{};
+    switch (e.type) {
+      case ENET_EVENT_TYPE_CONNECT: {
+        halfOpen_.erase(e.peer);
+        configurePeer(e.peer);
+        const PeerId id = next_++;
+        e.peer->data = reinterpret_cast<void*>(static_cast<uintptr_t>(id));
+        peers_[id] = e.peer;
+        event.type = TransportEvent::Type::Connect;
+        event.peer = id;
+        return true;
+      }
+      case ENET_EVENT_TYPE_DISCONNECT: {
+        const PeerId id = static_cast<PeerId>(reinterpret_cast<uintptr_t>(e.peer->data));
+        e.peer->data = nullptr;
+        if (!id || !peers_.erase(id)) continue;
+        event.type = TransportEvent::Type::Disconnect;
+        event.peer = id;
+        event.data = e.data;
+        return true;
+      }
+      case ENET_EVENT_TYPE_RECEIVE: {
+        const PeerId id = static_cast<PeerId>(reinterpret_cast<uintptr_t>(e.peer->data));
+        if (!id || !peers_.count(id)) {
+          enet_packet_destroy(e.packet);
+          continue;
+        }
+        event.type = TransportEvent::Type::Receive;
+        event.peer = id;
+        takePacket(e, event);
+        return true;
+      }
+      case ENET_EVENT_TYPE_NONE: break;
+    }
+  }
+  return false;
+}
+
+void EnetServerTransport::dropHalfOpen(double now) {
+  for (size_t i = 0; i < host_->peerCount; ++i) {
+    ENetPeer* p = &host_->peers[i];
+    const bool connecting = p->state == ENET_PEER_STATE_ACKNOWLEDGING_CONNECT ||
+                            p->state == ENET_PEER_STATE_CONNECTION_PENDING ||
+                            p->state == ENET_PEER_STATE_CONNECTION_SUCCEEDED;
+    if (!connecting) {
+      halfOpen_.erase(p);
+      continue;
+    }
+    auto [it, inserted] = halfOpen_.emplace(p, now);
+    if (!inserted && now - it->second > halfOpenSeconds_) {
+      ++halfOpenDropped_;
+      halfOpen_.erase(it);
+      enet_peer_reset(p);
+    }
+  }
+}
+
+void EnetServerTransport::send(PeerId peer, Channel channel, std::span<const uint8_t> bytes) {
+  if (ENetPeer* p = find(peer)) net::send(p, channel, bytes);
+}
+
+void EnetServerTransport::disconnect(PeerId peer, uint32_t reason, Close when) {
+  ENetPeer* p = find(peer);
+  if (!p) return;
+  if (when == Close::Now) {
+    p->data = nullptr;
+    peers_.erase(peer);
+    enet_peer_disconnect_now(p, reason);
+  } else {
+    enet_peer_disconnect_later(p, reason);
+  }
+}
+
+void EnetServerTransport::flush() {
+  if (host_) enet_host_flush(host_.get());
+}
+
+std::string EnetServerTransport::address(PeerId peer) const {
+  ENetPeer* p = find(peer);
+  return p ? addressText(p->address) : "(gone)";
+}
+
+double EnetServerTransport::roundTripMs(PeerId peer) const {
+  ENetPeer* p = find(peer);
+  return p ? p->roundTripTime : 0;
+}
+
+bool EnetServerTransport::deliveredAll(PeerId peer) const {
+  ENetPeer* p = find(peer);
+  return !p || net::deliveredAll(p);
+}
+
+void EnetServerTransport::shutdown(uint32_t reason) {
+  if (!host_) return;
+  // "Later": after what is queued (a result, say) has gone; then a moment for the
+  // goodbyes to be acknowledged, so that players hear why instead of timing out.
+  for (auto& [id, p] : peers_) enet_peer_disconnect_later(p, reason);
+  ENetEvent e;
+  for (int i = 0; i < 50 && !peers_.empty() && enet_host_service(host_.get(), &e, 10) >= 0; ++i) {
+    if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
+    if (e.type == ENET_EVENT_TYPE_DISCONNECT)
+      peers_.erase(static_cast<PeerId>(reinterpret_cast<uintptr_t>(e.peer->data)));
+  }
+  peers_.clear();
+  host_.reset();
+}
+
+EnetClientTransport::EnetClientTransport(const ENetAddress& server) : server_(server) { ensureEnet(); }
+
+EnetClientTransport::~EnetClientTransport() { close(); }
+
+void EnetClientTransport::open(double) {
+  close();
+  host_ = createClientHost();
+  peer_ = enet_host_connect(host_.get(), &server_, kChannelCount, 0);
+  if (!peer_) throw std::runtime_error("cannot start a connection to " + addressText(server_));
+}
+
+void EnetClientTransport::close() {
+  if (host_) {
+    closedSent_ += host_->totalSentData;
+    closedReceived_ += host_->totalReceivedData;
+  }
+  host_.reset();
+  peer_ = nullptr;
+  connected_ = false;
+}
+
+void EnetClientTransport::ping() {
+  if (peer_ && connected_) enet_peer_ping(peer_);
+}
+
+bool EnetClientTransport::poll(double, TransportEvent& event) {
+  if (!host_) return false;
+  ENetEvent e;
+  while (enet_host_service(host_.get(), &e, 0) > 0) {
+    event = TransportEvent{};
+    event.peer = 1;
+    switch (e.type) {
+      case ENET_EVENT_TYPE_CONNECT:
+        connected_ = true;
+        configurePeer(peer_);
+        event.type = TransportEvent::Type::Connect;
+        return true;
+      case ENET_EVENT_TYPE_DISCONNECT:
+        event.type = TransportEvent::Type::Disconnect;
+        event.data = e.data;
+        close();
+        return true;
+      case ENET_EVENT_TYPE_RECEIVE:
+        event.type = TransportEvent::Type::Receive;
+        takePacket(e, event);
+        return true;
+      case ENET_EVENT_TYPE_NONE: break;
+    }
+  }
+  return false;
+}
+
+void EnetClientTransport::send(PeerId, Channel channel, std::span<const uint8_t> bytes) {
+  if (peer_ && connected_) net::send(peer_, channel, bytes);
+}
+
+void EnetClientTransport::disconnect(PeerId, uint32_t reason, Close when) {
+  if (!host_ || !peer_) return;
+  if (when == Close::Now || !connected_) {
+    close();
+    return;
+  }
+  enet_peer_disconnect(peer_, reason);
+  // Give the goodbye a moment to leave, without waiting for the reply.
+  ENetEvent e;
+  for (int i = 0; i < 3 && enet_host_service(host_.get(), &e, 10) >= 0; ++i)
+    if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
+  close();
+}
+
+void EnetClientTransport::flush() {
+  if (host_) enet_host_flush(host_.get());
+}
+
+}  // namespace sparring::net

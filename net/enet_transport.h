@@ -1,0 +1,73 @@
+#pragma once
+// The transports over real UDP, through ENet set up as enet_host.h describes.
+#include <unordered_map>
+
+#include "net/enet_host.h"
+#include "net/transport.h"
+
+namespace sparring::net {
+
+class EnetServerTransport : public ServerTransport {
+ public:
+  // Throws std::runtime_error naming the address if the port cannot be bound.
+  // Connections that stay half-open longer than halfOpenSeconds are reset: they take a
+  // peer slot with no event to us.
+  EnetServerTransport(const std::string& bindAddress, uint16_t port, size_t peers, double halfOpenSeconds);
+  ~EnetServerTransport() override;
+
+  bool poll(double now, TransportEvent& event) override;
+  void send(PeerId peer, Channel channel, std::span<const uint8_t> bytes) override;
+  void disconnect(PeerId peer, uint32_t reason, Close when) override;
+  void flush() override;
+  std::string address(PeerId peer) const override;
+  double roundTripMs(PeerId peer) const override;
+  bool deliveredAll(PeerId peer) const override;
+  uint64_t bytesSent() const override { return host_ ? host_->totalSentData : 0; }
+  uint64_t bytesReceived() const override { return host_ ? host_->totalReceivedData : 0; }
+  uint16_t port() const override;
+  long halfOpenDropped() const override { return halfOpenDropped_; }
+  void shutdown(uint32_t reason) override;
+
+ private:
+  ENetPeer* find(PeerId id) const;
+  void dropHalfOpen(double now);
+
+  HostPtr host_;
+  double halfOpenSeconds_;
+  PeerId next_ = 1;
+  std::unordered_map<PeerId, ENetPeer*> peers_;
+  std::unordered_map<ENetPeer*, double> halfOpen_;  // ENet-level connects in progress, first seen
+  long halfOpenDropped_ = 0;
+};
+
+class EnetClientTransport : public ClientTransport {
+ public:
+  explicit EnetClientTransport(const ENetAddress& server);
+  ~EnetClientTransport() override;
+
+  void open(double now) override;
+  void close() override;
+  bool isOpen() const override { return host_ != nullptr; }
+  PeerId server() const override { return connected_ ? 1 : 0; }
+  void ping() override;
+  std::string serverAddress() const override { return addressText(server_); }
+
+  bool poll(double now, TransportEvent& event) override;
+  void send(PeerId peer, Channel channel, std::span<const uint8_t> bytes) override;
+  void disconnect(PeerId peer, uint32_t reason, Close when) override;
+  void flush() override;
+  std::string address(PeerId) const override { return addressText(server_); }
+  double roundTripMs(PeerId) const override { return peer_ ? peer_->roundTripTime : 0; }
+  bool deliveredAll(PeerId) const override { return !peer_ || net::deliveredAll(peer_); }
+  uint64_t bytesSent() const override { return closedSent_ + (host_ ? host_->totalSentData : 0); }
+  uint64_t bytesReceived() const override { return closedReceived_ + (host_ ? host_->totalReceivedData : 0); }
+
+ private:
+  ENetAddress server_;
+  HostPtr host_;
+  ENetPeer* peer_ = nullptr;
+  bool connected_ = false;
+  uint64_t closedSent_ = 0, closedReceived_ = 0;  // of connections already closed
+};
+
+}  // namespace sparring::net

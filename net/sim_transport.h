@@ -1,0 +1,38 @@
+#pragma once
+// An in-process network in virtual time: a server's transport and any number of
+// clients' transports joined by simulated links with a LinkProfile's latency, jitter,
+// loss and duplication (seeded). Like ENet: the control channel is reliable and
+// ordered (a lost packet arrives a retransmission later), the other channels are
+// unreliable and sequenced (an older packet than one already delivered is dropped),
+// a peer that vanishes without a word is noticed after a timeout, and a server that
+// shuts down loses what still needed a retransmission. Nothing reads a
+// clock: what is due is decided by the times the endpoints pass to poll(), so a match
+// over it is deterministic and runs as fast as the CPU allows. For tests and benches
+// of the game logic; the real transport is enet_transport.h.
+#include <memory>
+
+#include "net/link_profile.h"
+#include "net/transport.h"
+
+namespace sparring::net {
+
+class SimNetwork {
+ public:
+  SimNetwork(const LinkProfile& profile, uint64_t seed);
+  ~SimNetwork();
+
+  // The server's end at a port (one server per port).
+  std::unique_ptr<ServerTransport> listen(uint16_t port = kDefaultPort);
+  // A client's end that connects to that port on open().
+  std::unique_ptr<ClientTransport> client(uint16_t port = kDefaultPort);
+  const LinkStats& stats() const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<Impl> impl_;
+};
+
+constexpr double kSimPeerTimeoutSeconds = 5;  // a silent, vanished peer is noticed after this
+
+}  // namespace sparring::net

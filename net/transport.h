@@ -1,0 +1,78 @@
+#pragma once
+// What the game's network logic needs of a link, and nothing of ENet: peers that
+// connect, send and receive datagrams on the protocol's channels (control reliable
+// and ordered, input and snapshots unreliable), and disconnect with a reason.
+// MatchServer and NetPlayer speak only this, so they run the same over real UDP
+// (enet_transport.h) and over an in-process simulated link in virtual time
+// (sim_transport.h), where a whole match is fast and deterministic. Time is passed in.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "net/messages.h"
+
+namespace sparring::net {
+
+constexpr uint16_t kDefaultPort = 27960;
+
+using PeerId = uint32_t;  // unique per connection for the transport's lifetime; 0 is none
+
+struct TransportEvent {
+  enum class Type { None, Connect, Disconnect, Receive } type = Type::None;
+  PeerId peer = 0;
+  uint32_t data = 0;            // Disconnect: the reason the other side gave (0: none, or the link timed out)
+  std::vector<uint8_t> bytes;   // Receive
+};
+
+class Transport {
+ public:
+  virtual ~Transport() = default;
+  // The next event due by `now`, if any; never blocks.
+  virtual bool poll(double now, TransportEvent& event) = 0;
+  virtual void send(PeerId peer, Channel channel, std::span<const uint8_t> bytes) = 0;
+  enum class Close { AfterQueued, Now };
+  // Ask the peer to close with this reason: after what is queued for it, or at once
+  // (then no Disconnect event follows for it here).
+  virtual void disconnect(PeerId peer, uint32_t reason, Close when) = 0;
+  virtual void flush() = 0;
+  virtual std::string address(PeerId peer) const = 0;
+  virtual double roundTripMs(PeerId peer) const = 0;
+  // True once the peer has every reliable packet queued for it.
+  virtual bool deliveredAll(PeerId peer) const = 0;
+  virtual uint64_t bytesSent() const = 0;
+  virtual uint64_t bytesReceived() const = 0;
+
+  // Encodes and queues one message.
+  void sendMessage(PeerId peer, Channel channel, const Message& m, const Shape& shape) {
+    const std::vector<uint8_t> bytes = encode(m, shape);
+    send(peer, channel, bytes);
+  }
+};
+
+// The server's end: accepts peers.
+class ServerTransport : public Transport {
+ public:
+  virtual uint16_t port() const = 0;
+  // Connections stuck below the game's handshake (ENet's half-open ones) dropped so far.
+  virtual long halfOpenDropped() const { return 0; }
+  // Tell every peer the reason, give the goodbyes a moment to go out, close.
+  virtual void shutdown(uint32_t reason) = 0;
+};
+
+// A client's end: one connection attempt at a time to one server.
+class ClientTransport : public Transport {
+ public:
+  // Starts a fresh attempt (dropping any previous one); the peer is server() once
+  // the Connect event came.
+  virtual void open(double now) = 0;
+  // Drops the connection without a word (the server notices by timeout).
+  virtual void close() = 0;
+  virtual bool isOpen() const = 0;
+  virtual PeerId server() const = 0;
+  // Ask for a round-trip measurement (ENet learns RTT only from acknowledged packets).
+  virtual void ping() {}
+  virtual std::string serverAddress() const = 0;
+};
+
+}  // namespace sparring::net
