@@ -42,15 +42,22 @@ option(SPARRING_CLIENT "Build the sparring game client (needs GLFW, Dear ImGui, 
 if(SPARRING_CLIENT)
   pkg_check_modules(CLIENT_LIBS REQUIRED IMPORTED_TARGET imgui glfw3 gl)
   find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+  # What the client does without a window (sessions, pointer mapping, picking, input
+  # scripts): no GL, so the tests link it.
+  add_library(sparring_client_core STATIC
+    client/match_session.cpp
+    client/game_session.cpp
+    client/net_session.cpp
+    client/pointer_commands.cpp
+    client/picking.cpp
+    client/input_script.cpp
+  )
+  target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
+  target_link_libraries(sparring_client_core PUBLIC sparring_game)
   add_executable(sparring
     client/client_main.cpp
     client/renderer.cpp
-    client/picking.cpp
-    client/game_session.cpp
-    client/input_script.cpp
-    client/net_session.cpp
     client/stb_image_write.cpp
   )
-  target_include_directories(sparring PRIVATE ${GLM_INCLUDE_DIR})
-  target_link_libraries(sparring PRIVATE sparring_game PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(sparring PRIVATE sparring_client_core PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
 endif()

@@ -15,6 +15,10 @@ add_executable(sparring-tests
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(SPARRING_CLIENT)
+  target_sources(sparring-tests PRIVATE client_core_test.cpp)
+  target_link_libraries(sparring-tests PRIVATE sparring_client_core)
+endif()
 # The few networked tests over real UDP run in wall time: alone, so that a CPU-heavy
 # test beside them cannot make their bots miss ticks. The rest of the network logic
 # runs over the simulated network in virtual time ([netsim]) beside everything else.

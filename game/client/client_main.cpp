@@ -24,6 +24,7 @@
 #include "game/client/input_script.h"
 #include "game/client/net_session.h"
 #include "game/client/picking.h"
+#include "game/client/pointer_commands.h"
 #include "game/client/renderer.h"
 #include "game/stats.h"
 
@@ -80,12 +81,6 @@ bool writeScreenshot(const std::string& path, int w, int h) {
   stbi_flip_vertically_on_write(1);
   return stbi_write_png(path.c_str(), w, h, 3, pixels.data(), w * 3) != 0;
 }
-
-struct Pointer {
-  bool down[2] = {false, false};
-  double x = 0, y = 0;
-  double pressX[2] = {0, 0}, pressY[2] = {0, 0}, pressTime[2] = {0, 0};
-};
 
 struct Tutorial {
   bool moved = false, guarded = false, punched = false, dismissed = false;
@@ -225,7 +220,8 @@ int main(int argc, char** argv) {
     if (!lockstep) session.start();
     bool inMenu = !o.practice, showDebug = false, guardKey = false;
     double depth = 0.45, cameraYaw = 0.45, cameraDistance = 2.3, difficulty = o.difficulty;  // behind, above, a little to the side
-    Pointer pointer;
+    PointerFrame pointer;
+    PointerCommands pointerCommands;
     Tutorial tutorial;
     size_t nextEvent = 0;
     long frame = 0;
@@ -277,7 +273,6 @@ int main(int argc, char** argv) {
           if (e.type == "up") pointer.down[b] = false;
           if (e.type == "key") keys.push_back(e.arg);
           if (e.type == "wheel") wheel += e.x;
-          if (e.type == "down") pointer.pressX[b] = pointer.x, pointer.pressY[b] = pointer.y, pointer.pressTime[b] = frame;
         }
       } else if (!ImGui::GetIO().WantCaptureMouse) {
         double cx, cy;
@@ -286,11 +281,8 @@ int main(int argc, char** argv) {
         glfwGetWindowSize(window, &ww, &wh);
         pointer.x = cx * fbw / std::max(1, ww);
         pointer.y = cy * fbh / std::max(1, wh);
-        for (int b = 0; b < 2; ++b) {
-          const bool down = glfwGetMouseButton(window, b == 0 ? GLFW_MOUSE_BUTTON_LEFT : GLFW_MOUSE_BUTTON_RIGHT);
-          if (down && !pointer.down[b]) pointer.pressX[b] = pointer.x, pointer.pressY[b] = pointer.y, pointer.pressTime[b] = frame;
-          pointer.down[b] = down;
-        }
+        for (int b = 0; b < 2; ++b)
+          pointer.down[b] = glfwGetMouseButton(window, b == 0 ? GLFW_MOUSE_BUTTON_LEFT : GLFW_MOUSE_BUTTON_RIGHT);
       }
       if (script.empty() && !ImGui::GetIO().WantCaptureKeyboard) {
         static bool was[512] = {};
@@ -324,10 +316,11 @@ int main(int argc, char** argv) {
       depth = std::clamp(depth + 0.02 * wheel, 0.2, 0.8);
       wheel = 0;
 
-      // Networked: our boxer is the slot the server gave us.
+      // Practice or networked: the frame loop only sees the session's seam.
+      MatchSession& active = net ? static_cast<MatchSession&>(*net) : session;
       const NetSession::View netView = net ? net->view() : NetSession::View{};
-      const int self = net && netView.slot == 1 ? 1 : 0, opponent = 1 - self;
-      const int opponentHead = scene.characters[opponent].def.boneIndex("head");
+      const SessionView shown = active.sessionView();
+      const int self = shown.self, opponent = 1 - self;
 
       // Camera behind and above our boxer, orbiting about the ring centre.
       const glm::vec3 focus(0.45f, 0, 1.35f);
@@ -337,49 +330,27 @@ int main(int argc, char** argv) {
       const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
       const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 50.0f);
 
-      GameSession::View published = session.view();
-      if (net && netView.haveState) {
-        published.previous = netView.previous;
-        published.current = netView.current;
-        published.alpha = netView.alpha;
-        published.path.clear();
-      }
-      const Match& match = published.match;
-      // Commands from the pointer: a drag moves a hand on the target plane; onto
-      // the opponent it is a punch there; a quick flick is a jab at the head.
       if (!inMenu) {
-        BoxerCommand command = guardKey ? BoxerCommand::guard() : BoxerCommand::ready();
-        for (int b = 0; b < 2; ++b) {
-          if (!pointer.down[b]) continue;
-          const Ray ray = cursorRay(pointer.x, pointer.y, fbw, fbh, view, proj);
-          if (auto hit = pickBone(ray, session.scene(), published.current, opponent)) command = BoxerCommand::punch(b, hit->bone, hit->localOffset);
-          else command = BoxerCommand::moveHand(b, planePoint(ray, depth));
-        }
-        static bool wasDown[2] = {false, false};
-        for (int b = 0; b < 2; ++b) {
-          if (wasDown[b] && !pointer.down[b]) {
-            const double dx = pointer.x - pointer.pressX[b], dy = pointer.y - pointer.pressY[b];
-            if (frame - pointer.pressTime[b] < 15 && std::hypot(dx, dy) > 0.03 * fbh && dy < 0)
-              command = BoxerCommand::punch(b, opponentHead);  // flick up: jab at the head
-          }
-          wasDown[b] = pointer.down[b];
-        }
+        pointer.frame = frame;
+        pointer.width = fbw, pointer.height = fbh;
+        pointer.view = view, pointer.projection = proj;
+        pointer.depth = depth;
+        pointer.guard = guardKey;
+        const BoxerCommand command = pointerCommands.update(pointer, scene, shown.current, opponent);
         if (command.type == CommandType::MoveHand) tutorial.moved = true;
         if (command.type == CommandType::Guard) tutorial.guarded = true;
-        if (net) {
-          net->setHumanCommand(command);
-        } else {
-          session.setHumanCommand(command);
-          if (lockstep) session.update(o.frameTime);
-        }
-        if (match.punchesLanded(0) > 0) tutorial.punched = true;
+        active.setHumanCommand(command);
+        if (!net && lockstep) session.update(o.frameTime);
+        if (shown.landed[self] > 0) tutorial.punched = true;
       }
 
+      // Practice draws the practice match even from the menu; a networked view waits for its first state.
+      const SessionView& drawn = net && !shown.haveState ? session.sessionView() : shown;
       renderer.beginFrame(fbw, fbh, view, proj);
-      renderer.drawScene(published.previous, published.current, published.alpha);
-      const BoxerCommand cmd = net ? net->humanCommand() : session.humanCommand();
+      renderer.drawScene(drawn.previous, drawn.current, drawn.alpha);
+      const BoxerCommand cmd = active.humanCommand();
       if (!inMenu && cmd.type != CommandType::Ready) {
-        const auto& path = published.path;
+        const auto& path = drawn.path;
         std::vector<glm::vec3> points;
         for (const auto& p : path) points.emplace_back(p.x(), p.y(), p.z());
         renderer.drawPath(points, {1.0f, 0.85f, 0.2f});
@@ -411,6 +382,7 @@ int main(int argc, char** argv) {
       } else if (net) {
         drawNetHud(netView, *net, rules, fbw);
       } else {
+        const Match& match = session.view().match;
         ImGui::SetNextWindowPos(ImVec2(10, 10));
         ImGui::Begin("HUD", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
         ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "RED (you)");
@@ -419,7 +391,7 @@ int main(int argc, char** argv) {
         ImGui::ProgressBar(float(match.health(1) / rules.health), ImVec2(260, 0));
         ImGui::Text("Round %d/%d  %.0f s   speed %.2fx%s%s", match.round(), rules.rounds, match.roundTimeLeft(),
                     session.speed(), session.paused() ? "  PAUSED" : "",
-                    published.starved ? "  controller starved" : "");
+                    session.view().starved ? "  controller starved" : "");
         ImGui::Text("Command: %s", commandName(cmd.type));
         if (match.over())
           ImGui::Text("%s  (R: rematch)", match.winner() < 0 ? "Draw" : match.winner() == 0 ? "You win!" : "Blue wins");
@@ -493,7 +465,8 @@ int main(int argc, char** argv) {
 
     if (!o.report.empty()) {
       nlohmann::json commands = nlohmann::json::array();
-      for (const auto& c : net ? net->commandsReceived() : session.commandsReceived()) commands.push_back(commandName(c.type));
+      const MatchSession& active = net ? static_cast<MatchSession&>(*net) : session;
+      for (const auto& c : active.commandsReceived()) commands.push_back(commandName(c.type));
       const double medianFrame = median(frameSeconds);
       nlohmann::json report = {{"frames", frame}, {"ticks", session.ticks()}, {"commands_received", commands},
                                {"red_punches_landed", session.view().match.punchesLanded(0)},

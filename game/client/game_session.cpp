@@ -31,25 +31,6 @@ GameSession::~GameSession() {
 
 void GameSession::restart() { restartPending_ = true; }
 
-void GameSession::setHumanCommand(const BoxerCommand& c) {
-  std::lock_guard lock(mutex_);
-  const BoxerCommand& now = pending_;
-  const bool changed = c.type != now.type || c.hand != now.hand || c.targetBone != now.targetBone ||
-                       (c.point - now.point).norm() > 1e-9;
-  pending_ = c;
-  if (changed) received_.push_back(c);
-}
-
-BoxerCommand GameSession::humanCommand() const {
-  std::lock_guard lock(mutex_);
-  return pending_;
-}
-
-std::vector<BoxerCommand> GameSession::commandsReceived() const {
-  std::lock_guard lock(mutex_);
-  return received_;
-}
-
 std::deque<GameSession::TickRecord> GameSession::history() const {
   std::lock_guard lock(mutex_);
   return history_;
@@ -77,6 +58,23 @@ GameSession::View GameSession::view() const {
   return v;
 }
 
+SessionView GameSession::sessionView() const {
+  const View v = view();
+  SessionView s;
+  s.previous = v.previous;
+  s.current = v.current;
+  s.alpha = v.alpha;
+  s.haveState = true;
+  s.self = kHuman;
+  for (int c = 0; c < 2; ++c) s.health[c] = v.match.health(c), s.landed[c] = v.match.punchesLanded(c);
+  s.round = v.match.round();
+  s.roundTimeLeft = v.match.roundTimeLeft();
+  s.over = v.match.over();
+  s.winner = v.match.winner();
+  s.path = v.path;
+  return s;
+}
+
 // Simulation side: take what the render side asked for since the last tick.
 void GameSession::applyPending() {
   if (restartPending_.exchange(false)) {
@@ -89,8 +87,8 @@ void GameSession::applyPending() {
     path_.clear();
     history_.clear();
   }
+  local_.setCommand(kHuman, humanCommand());
   std::lock_guard lock(mutex_);
-  local_.setCommand(kHuman, pending_);
   if (settingsPending_) {
     local_.controller(kHuman).setSettings(pendingSettings_);
     ticksPerHorizon_ = local_.controller(kHuman).ticksPerHorizon();

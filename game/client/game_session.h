@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "game/ai_commander.h"
+#include "game/client/match_session.h"
 #include "game/content.h"
 #include "game/local_match.h"
 #include "game/match_rules.h"
@@ -24,7 +25,7 @@ namespace sparring::client {
 
 constexpr double kSpeeds[] = {0.12, 0.16, 0.2, 0.5, 1.0};
 
-class GameSession {
+class GameSession : public MatchSession {
  public:
   GameSession(const Content& content, double difficulty, int threads);
 
@@ -32,16 +33,12 @@ class GameSession {
   // machine slows the game instead of spiralling). Returns the ticks run.
   int update(double wallSeconds);
   void start();  // simulate on a thread of its own from now on
-  ~GameSession();
+  ~GameSession() override;
   void setSpeed(double speed) { speed_ = speed; }
   double speed() const { return speed_; }
   void setPaused(bool p) { paused_ = p; }
   bool paused() const { return paused_; }
   void restart();  // rematch from the opening state (applied before the next tick)
-
-  void setHumanCommand(const BoxerCommand& c);
-  BoxerCommand humanCommand() const;
-  std::vector<BoxerCommand> commandsReceived() const;
 
   // Published for rendering: the last two tick states and how far between them.
   struct View {
@@ -52,6 +49,7 @@ class GameSession {
     bool starved = false;
   };
   View view() const;
+  SessionView sessionView() const override;
   const SceneDef& scene() const { return scene_; }
   // Live tuning from the debug panel, applied before the next tick.
   ControllerSettings humanSettings() const;
@@ -90,10 +88,8 @@ class GameSession {
   mutable std::mutex mutex_;  // guards what follows
   std::chrono::steady_clock::time_point lastTick_;
   double alpha_ = 1;
-  BoxerCommand pending_;
   bool settingsPending_ = false;
   ControllerSettings pendingSettings_;
-  std::vector<BoxerCommand> received_;
   std::vector<Eigen::Vector3d> path_;
   std::deque<TickRecord> history_;
   Match published_{MatchRules{}};

@@ -44,24 +44,6 @@ void NetSession::addLog(const std::string& line) {
   while (published_.log.size() > 6) published_.log.pop_front();
 }
 
-void NetSession::setHumanCommand(const BoxerCommand& c) {
-  std::lock_guard lock(mutex_);
-  const bool changed = c.type != command_.type || c.hand != command_.hand || c.targetBone != command_.targetBone ||
-                       (c.point - command_.point).norm() > 1e-9;
-  command_ = c;
-  if (changed) received_.push_back(c);
-}
-
-std::vector<BoxerCommand> NetSession::commandsReceived() const {
-  std::lock_guard lock(mutex_);
-  return received_;
-}
-
-BoxerCommand NetSession::humanCommand() const {
-  std::lock_guard lock(mutex_);
-  return command_;
-}
-
 void NetSession::setReady(bool ready) { readyRequest_ = ready ? 1 : 0; }
 
 NetSession::View NetSession::view() const {
@@ -70,6 +52,22 @@ NetSession::View NetSession::view() const {
   const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPublish_).count();
   v.alpha = std::clamp(since * speed_ / tickSeconds_, 0.0, 1.0);
   return v;
+}
+
+SessionView NetSession::sessionView() const {
+  const View v = view();
+  SessionView s;
+  s.previous = v.previous;
+  s.current = v.current;
+  s.alpha = v.alpha;
+  s.haveState = v.haveState;
+  s.self = v.slot == 1 ? 1 : 0;
+  for (int c = 0; c < 2; ++c) s.health[c] = v.match.health[c], s.landed[c] = v.match.landed[c];
+  s.round = v.match.round;
+  s.roundTimeLeft = v.match.roundTimeLeft;
+  s.over = v.over;
+  s.winner = v.match.winner;
+  return s;
 }
 
 void NetSession::loop() {

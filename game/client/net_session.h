@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "game/client/match_session.h"
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
 
@@ -28,11 +29,11 @@ struct NetParams {
   double connectSeconds = 10;     // Join: keep trying to reach the server this long
 };
 
-class NetSession {
+class NetSession : public MatchSession {
  public:
   // Throws std::exception with a readable message (port in use, bad address).
   NetSession(const Content& content, const NetParams& params);
-  ~NetSession();
+  ~NetSession() override;
 
   struct View {
     WorldState previous, current;
@@ -51,9 +52,7 @@ class NetSession {
     std::deque<std::string> log;
   };
   View view() const;
-  void setHumanCommand(const BoxerCommand& c);
-  BoxerCommand humanCommand() const;
-  std::vector<BoxerCommand> commandsReceived() const;
+  SessionView sessionView() const override;
   void setReady(bool ready);
   uint16_t port() const { return port_; }
   bool hosting() const { return server_ != nullptr; }
@@ -71,8 +70,6 @@ class NetSession {
   std::thread thread_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   mutable std::mutex mutex_;  // guards what follows
-  BoxerCommand command_;
-  std::vector<BoxerCommand> received_;
   View published_;
   std::chrono::steady_clock::time_point lastPublish_ = std::chrono::steady_clock::now();
 };

@@ -1,0 +1,54 @@
+#pragma once
+// What the client's frame loop needs of a match, whether practice against the AI
+// (GameSession) or networked play (NetSession): the human's command in, what to draw
+// out. Both run the simulation on a thread of their own; these calls are thread-safe.
+#include <Eigen/Core>
+#include <mutex>
+#include <vector>
+
+#include "controllers/boxer_command.h"
+#include "engine/world_state.h"
+
+namespace sparring::client {
+
+// The latest command and every change to it (for reports), behind a lock: the render
+// thread writes, the simulation thread reads.
+class CommandInbox {
+ public:
+  void set(const BoxerCommand& c);
+  BoxerCommand latest() const;
+  std::vector<BoxerCommand> received() const;
+
+ private:
+  mutable std::mutex mutex_;
+  BoxerCommand latest_;
+  std::vector<BoxerCommand> received_;
+};
+
+struct SessionView {
+  WorldState previous, current;    // the last two published states ...
+  double alpha = 1;                // ... and how far between them to draw
+  bool haveState = false;
+  int self = 0;                    // the boxer the human drives
+  double health[2] = {0, 0};
+  int landed[2] = {0, 0};
+  int round = 1;
+  double roundTimeLeft = 0;
+  bool over = false;
+  int winner = -1;                 // -1: none (running or draw)
+  std::vector<Eigen::Vector3d> path;  // the commanded hand's predicted path, where known
+};
+
+class MatchSession {
+ public:
+  virtual ~MatchSession() = default;
+  void setHumanCommand(const BoxerCommand& c) { commands_.set(c); }
+  BoxerCommand humanCommand() const { return commands_.latest(); }
+  std::vector<BoxerCommand> commandsReceived() const { return commands_.received(); }
+  virtual SessionView sessionView() const = 0;
+
+ protected:
+  CommandInbox commands_;
+};
+
+}  // namespace sparring::client

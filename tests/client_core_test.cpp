@@ -1,0 +1,157 @@
+// The client without a window: the pointer-to-command mapping, picking and the
+// cursor ray, input scripts and the practice session behind the session seam.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "game/client/game_session.h"
+#include "game/client/input_script.h"
+#include "game/client/picking.h"
+#include "game/client/pointer_commands.h"
+#include "game/content.h"
+#include "test_files.h"
+
+using namespace sparring;
+using namespace sparring::client;
+
+namespace {
+
+// The client's camera looking at the ring from behind red (as client_main sets it).
+PointerFrame cameraFrame() {
+  PointerFrame f;
+  f.width = 1280;
+  f.height = 720;
+  const glm::vec3 focus(0.45f, 0, 1.35f), eye = focus + glm::vec3(-2.3f * 0.9f, -2.3f * 0.43f, 0.35f * 2.3f);
+  f.view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
+  f.projection = glm::perspective(glm::radians(50.0f), 1280.0f / 720.0f, 0.05f, 50.0f);
+  return f;
+}
+
+// The pixel where a world point appears.
+std::pair<double, double> pixelOf(const PointerFrame& f, const Eigen::Vector3d& p) {
+  const glm::vec4 clip = f.projection * f.view * glm::vec4(float(p.x()), float(p.y()), float(p.z()), 1.0f);
+  return {(clip.x / clip.w * 0.5 + 0.5) * f.width, (1 - (clip.y / clip.w * 0.5 + 0.5)) * f.height};
+}
+
+struct Ring {
+  Content content = loadContent();
+  World world{content.scene};
+  WorldState state = world.capture();
+  int blueHead = content.scene.characters[1].def.boneIndex("head");
+  Eigen::Vector3d headCentre() const { return world.bonePosition(1, blueHead); }
+};
+
+}  // namespace
+
+TEST_CASE("the cursor ray passes through the point drawn under the cursor", "[client]") {
+  const PointerFrame f = cameraFrame();
+  const Eigen::Vector3d p(0.5, 0.1, 1.4);
+  const auto [x, y] = pixelOf(f, p);
+  const Ray r = cursorRay(x, y, f.width, f.height, f.view, f.projection);
+  CHECK(r.direction.norm() == Approx(1));
+  const Eigen::Vector3d toP = p - r.origin;
+  CHECK((toP - toP.dot(r.direction) * r.direction).norm() < 2e-3);  // the point is on the ray
+  CHECK(planePoint(r, 0.5).x() == Approx(0.5));
+  CHECK((planePoint(r, 0.5) - p).norm() < 2e-3);
+}
+
+TEST_CASE("picking finds the opponent's head under the cursor and misses beside it", "[client]") {
+  Ring ring;
+  const PointerFrame f = cameraFrame();
+  const auto [x, y] = pixelOf(f, ring.headCentre());
+  const auto hit = pickBone(cursorRay(x, y, f.width, f.height, f.view, f.projection), ring.content.scene, ring.state, 1);
+  REQUIRE(hit);
+  CHECK(hit->bone == ring.blueHead);
+  CHECK(hit->localOffset.norm() < 0.15);  // on the head, not far off it
+  const auto above = pickBone(cursorRay(x, y - 200, f.width, f.height, f.view, f.projection), ring.content.scene, ring.state, 1);
+  CHECK_FALSE(above);
+}
+
+TEST_CASE("a drag moves a hand, onto the opponent it punches, a flick jabs, G guards", "[client]") {
+  Ring ring;
+  PointerCommands commands;
+  PointerFrame f = cameraFrame();
+  auto at = [&](long frame, bool left, bool right, double x, double y) {
+    f.frame = frame;
+    f.down[0] = left, f.down[1] = right;
+    f.x = x, f.y = y;
+    return commands.update(f, ring.content.scene, ring.state, 1);
+  };
+  // Nothing held: ready, or guard with G.
+  CHECK(at(0, false, false, 100, 100).type == CommandType::Ready);
+  f.guard = true;
+  CHECK(at(1, false, false, 100, 100).type == CommandType::Guard);
+  f.guard = false;
+  // The left button held over empty space: the left hand to the plane point.
+  const Eigen::Vector3d target(0.45, 0.15, 1.3);
+  const auto [tx, ty] = pixelOf(f, target);
+  BoxerCommand c = at(2, true, false, tx, ty);
+  CHECK(c.type == CommandType::MoveHand);
+  CHECK(c.hand == 0);
+  CHECK((c.point - target).norm() < 5e-3);
+  // The right button over blue's head: a right-hand punch at the head.
+  at(3, false, false, tx, ty);
+  const auto [hx, hy] = pixelOf(f, ring.headCentre());
+  c = at(40, false, true, hx, hy);
+  CHECK(c.type == CommandType::Punch);
+  CHECK(c.hand == 1);
+  CHECK(c.targetBone == ring.blueHead);
+  // A slow release is no jab; a quick upward flick is.
+  CHECK(at(80, false, false, hx, hy).type == CommandType::Ready);
+  at(100, true, false, 640, 500);
+  c = at(105, false, false, 640, 400);
+  CHECK(c.type == CommandType::Punch);
+  CHECK(c.hand == 0);
+  CHECK(c.targetBone == ring.blueHead);
+  // A quick flick down (or too short a one) is not.
+  at(120, true, false, 640, 400);
+  CHECK(at(125, false, false, 640, 500).type == CommandType::Ready);
+  at(130, true, false, 640, 400);
+  CHECK(at(131, false, false, 640, 390).type == CommandType::Ready);
+}
+
+TEST_CASE("input scripts parse, and a malformed line names the file and line", "[client]") {
+  test::TempDir dir;
+  const std::string good = dir.file("good.script");
+  std::ofstream(good) << "# a comment\n\n10 down left 0.5 0.25\n12 move 0.6 0.3\n20 up left\n21 key g\n22 wheel -1\n";
+  const auto events = loadInputScript(good);
+  REQUIRE(events.size() == 5);
+  CHECK(events[0].frame == 10);
+  CHECK(events[0].type == "down");
+  CHECK(events[0].arg == "left");
+  CHECK(events[0].x == 0.5);
+  CHECK(events[0].y == 0.25);
+  CHECK(events[3].arg == "g");
+  CHECK(events[4].x == -1);
+  for (const auto& [text, line] : std::vector<std::pair<std::string, int>>{
+           {"10 down left 0.5 0.25\n11 jump\n", 2}, {"x down left 0.5 0.5\n", 1}, {"1 down middle 0.5 0.5\n", 1},
+           {"\n\n3 move 0.5\n", 3}}) {
+    const std::string bad = dir.file("bad.script");
+    std::ofstream(bad) << text;
+    INFO(text);
+    CHECK_THROWS_WITH(loadInputScript(bad), Catch::StartsWith(bad + ":" + std::to_string(line) + ":"));
+  }
+  CHECK_THROWS_WITH(loadInputScript(dir.file("missing.script")), Catch::Contains("missing.script"));
+}
+
+TEST_CASE("the practice session plays the human's command and scores by the rules", "[client]") {
+  Content content = loadContent();
+  GameSession session(content, 0.5, 1);
+  session.setSpeed(1.0);
+  const SessionView opening = session.sessionView();
+  CHECK(opening.self == 0);
+  CHECK(opening.health[0] == content.rules.health);
+  CHECK(opening.round == 1);
+  session.setHumanCommand(BoxerCommand::guard());
+  session.setHumanCommand(BoxerCommand::guard());  // the same command again is no change
+  session.setHumanCommand(BoxerCommand::ready());
+  REQUIRE(session.commandsReceived().size() == 2);
+  CHECK(session.commandsReceived()[0].type == CommandType::Guard);
+  int ran = 0;
+  for (int frame = 0; frame < 10; ++frame) ran += session.update(1.0 / 30);
+  CHECK(ran == 10);
+  const SessionView after = session.sessionView();
+  CHECK(after.roundTimeLeft == Approx(content.rules.roundSeconds - 10.0 / content.rules.tickHz));
+  CHECK(after.current.stepCount > opening.current.stepCount);
+}
