@@ -80,6 +80,14 @@ try:
     seeds = sorted(glob.glob(os.path.join(grid, "quadratic2d", "*", "seed-*")))
     p = call("plot", "--group", *seeds, "--out", png)
     assert "(6 curves from 12 runs)" in p.stdout, p.stdout
+    # Every trainer parameter that grid may sweep is one the CLI knows (one declaration each).
+    g2 = os.path.join(tmp, "grid-critic")
+    call("grid", "--env", "quadratic2d", "--algo", "ppo", "--vary", "critic-loss=l1,l2", "--seeds", "1",
+         "--steps", "500", "--iteration-steps", "250", "--hidden", "8", "--out", g2)
+    swept = sorted(json.load(open(c))["critic_loss"] for c in glob.glob(os.path.join(g2, "quadratic2d", "*", "seed-1", "config.json")))
+    assert swept == ["l1", "l2"], swept
+    p = call("grid", "--vary", "seed=1,2", "--out", os.path.join(tmp, "g3"), expect=1)
+    assert "not a grid axis" in p.stderr, p.stderr
     call("--help")
     print("sparring-lab: train, resume, rollout, plot and errors OK")
 finally:

@@ -18,6 +18,7 @@
 #include "controllers/learning/vector_env.h"
 #include "game/apps/lab_csv.h"
 #include "game/apps/lab_train.h"
+#include "game/apps/train_parameters.h"
 
 namespace sparring::lab {
 
@@ -33,43 +34,17 @@ struct GridParameter {
   std::vector<std::string> values;
 };
 
-bool appliesTo(const std::string& parameter, const std::string& algo) {
-  if (parameter == "history" || parameter == "update-steps") return algo != "ppo";
-  if (parameter == "clip" || parameter == "epochs") return algo == "ppo";
-  return true;
-}
-
+// One grid axis's value, checked as the CLI option would check it.
 void setParameter(TrainOptions& o, const std::string& name, const std::string& value) {
-  auto number = [&] {
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != value.size() || !(v > 0)) throw std::invalid_argument("--vary " + name + ": '" + value + "' is not a positive number");
-    return v;
-  };
-  if (name == "observation-scaling") {
-    if (value != "running" && value != "shrinking")
-      throw std::invalid_argument("--vary observation-scaling: '" + value + "' is not running or shrinking");
-    o.observationScaling = value;
-  } else if (name == "iteration-steps") o.iterationSteps = static_cast<int>(number());
-  else if (name == "history") o.history = static_cast<int>(number());
-  else if (name == "clip") o.clip = number();
-  else if (name == "lr") o.learningRate = number();
-  else if (name == "gamma") o.gamma = number();
-  else if (name == "lambda") o.lambda = number();
-  else if (name == "return-lambda") o.returnLambda = std::min(1.0, number());
-  else if (name == "epochs") o.epochs = static_cast<int>(number());
-  else if (name == "minibatch") o.minibatch = static_cast<int>(number());
-  else if (name == "update-steps") o.updateSteps = static_cast<int>(number());
-  else if (name == "envs") o.envs = static_cast<int>(number());
-  else
-    throw std::invalid_argument("--vary: unknown parameter '" + name +
-                                "' (iteration-steps, history, clip, lr, gamma, lambda, return-lambda, observation-scaling,"
-                                " epochs, minibatch, update-steps, envs)");
+  const TrainParameter* p = nullptr;
+  try {
+    p = &trainParameter(name);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--vary: ") + e.what());
+  }
+  if (!p->sweepable)
+    throw std::invalid_argument("--vary: '" + name + "' is not a grid axis (" + sweepableParameterNames() + ")");
+  p->parse(o, value);
 }
 
 struct GridRun {
@@ -92,7 +67,7 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
   cmd->remove_option(cmd->get_option("--algo"));
   cmd->add_option("--env", envList, "Environments, comma separated")->capture_default_str();
   cmd->add_option("--algo", algoList, "Algorithms, comma separated (ppo, ppo-cma, ppo-cma-m)")->capture_default_str();
-  cmd->add_option("--vary", vary, "NAME=V1,V2,...: a grid axis (iteration-steps, history, clip, lr, ...); repeatable");
+  cmd->add_option("--vary", vary, "NAME=V1,V2,...: a grid axis (" + sweepableParameterNames() + "); repeatable");
   cmd->add_option("--seeds", seeds, "Seeds per configuration (1..K)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--jobs", jobs, "Runs in parallel")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--out", out, "Grid directory (finished runs in it are reused)")->required();
@@ -112,7 +87,7 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
         if (!parseAlgorithm(algo, a)) throw std::invalid_argument("--algo: unknown algorithm '" + algo + "'");
         std::vector<const GridParameter*> used;
         for (const auto& ax : axes)
-          if (appliesTo(ax.name, algo)) used.push_back(&ax);
+          if (trainParameter(ax.name).appliesTo(algo)) used.push_back(&ax);
         std::vector<size_t> pick(used.size(), 0);
         for (;;) {
           TrainOptions o = base;

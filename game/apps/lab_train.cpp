@@ -10,6 +10,7 @@
 
 #include "controllers/learning/policy_file.h"
 #include "engine/json_fields.h"
+#include "game/apps/train_parameters.h"
 
 namespace sparring::lab {
 
@@ -95,75 +96,22 @@ TrainerConfig TrainOptions::trainerConfig() const {
 }
 
 nlohmann::json TrainOptions::toJson() const {
-  return {{"format", "sparring-train"}, {"version", 1}, {"env", env}, {"algo", algo}, {"steps", steps}, {"seed", seed},
-          {"envs", envs}, {"threads", threads}, {"iteration_steps", iterationSteps}, {"history", history},
-          {"clip", clip}, {"learning_rate", learningRate}, {"gamma", gamma}, {"lambda", lambda}, {"critic_loss", criticLoss},
-          {"return_lambda", returnLambda}, {"observation_scaling", observationScaling}, {"epochs", epochs},
-          {"minibatch", minibatch}, {"update_steps", updateSteps}, {"hidden", hidden}, {"init_std", initStd}, {"eval_every", evalEvery},
-          {"eval_episodes", evalEpisodes}, {"snapshot_every", snapshotEvery}};
+  nlohmann::json j = {{"format", "sparring-train"}, {"version", 1}};
+  for (const auto& p : trainParameters()) j[p.json] = p.toJson(*this);
+  return j;
 }
 
 TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& file) {
   JsonField f(j, file, "");
   f.requireFormat("sparring-train");
   TrainOptions o;
-  o.env = f["env"].string();
-  o.algo = f["algo"].string();
-  o.steps = static_cast<long>(f["steps"].number());
-  o.seed = static_cast<uint64_t>(f["seed"].number());
-  o.envs = f["envs"].integer();
-  o.threads = f["threads"].integer();
-  o.iterationSteps = f["iteration_steps"].integer();
-  o.history = f["history"].integer();
-  o.clip = f["clip"].number();
-  o.learningRate = f["learning_rate"].number();
-  o.gamma = f["gamma"].number();
-  o.lambda = f["lambda"].number();
-  // Runs made before the critic options existed used what are still the defaults.
-  o.criticLoss = f.has("critic_loss") ? f["critic_loss"].string() : "";
-  o.returnLambda = f.has("return_lambda") ? f["return_lambda"].number() : -1;
-  o.observationScaling = f.has("observation_scaling") ? f["observation_scaling"].string() : "";
-  o.epochs = f["epochs"].integer();
-  o.minibatch = f["minibatch"].integer();
-  o.updateSteps = f["update_steps"].integer();
-  o.hidden = f["hidden"].string();
-  o.initStd = f["init_std"].number();
-  o.evalEvery = f["eval_every"].integer();
-  o.evalEpisodes = f["eval_episodes"].integer();
-  o.snapshotEvery = f["snapshot_every"].integer();
+  for (const auto& p : trainParameters())
+    if (p.inJsonSinceV1 || f.has(p.json.c_str())) p.fromJson(o, f[p.json.c_str()]);  // older runs: the default
   return o;
 }
 
 void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
-  std::string names;
-  for (const auto& n : envNames()) names += (names.empty() ? "" : ", ") + n;
-  cmd.add_option("--env", o.env, "Environment (" + names + ")")->capture_default_str();
-  cmd.add_option("--algo", o.algo, "ppo, ppo-cma or ppo-cma-m")->capture_default_str()->check(CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}));
-  cmd.add_option("--steps", o.steps, "Environment steps to train for")->capture_default_str()->check(CLI::Range(1L, 1000000000L));
-  cmd.add_option("--seed", o.seed, "Seed")->capture_default_str();
-  cmd.add_option("--envs", o.envs, "Parallel environments (default: 1)")->check(CLI::Range(1, 256));
-  cmd.add_option("--threads", o.threads, "Worker threads stepping the environments")->capture_default_str()->check(CLI::Range(1, 64));
-  cmd.add_option("--iteration-steps", o.iterationSteps, "N: steps per iteration (default: PPO 2048, PPO-CMA 4000)")->check(CLI::Range(1, 10000000));
-  cmd.add_option("--history", o.history, "H: PPO-CMA's variance history in iterations (default 9)")->check(CLI::Range(1, 1000));
-  cmd.add_option("--clip", o.clip, "PPO's clip epsilon (default 0.2)")->check(CLI::Range(1e-6, 10.0));
-  cmd.add_option("--lr", o.learningRate, "Adam learning rate (default: PPO 3e-4, PPO-CMA 5e-4)")->check(CLI::Range(1e-8, 1.0));
-  cmd.add_option("--gamma", o.gamma, "Discount (default 0.99)")->check(CLI::Range(1e-6, 1.0));
-  cmd.add_option("--lambda", o.lambda, "GAE lambda (default 0.95)")->check(CLI::Range(1e-6, 1.0));
-  cmd.add_option("--critic-loss", o.criticLoss, "Critic loss: l1 (PPO-CMA's code) or l2 (default)")->check(CLI::IsMember({"l1", "l2"}));
-  cmd.add_option("--return-lambda", o.returnLambda, "Lambda of the critic's targets, 1 = Monte Carlo (default: the GAE lambda)")
-      ->check(CLI::Range(0.0, 1.0));
-  cmd.add_option("--observation-scaling", o.observationScaling,
-                 "running (mean and sd, updated every step; default) or shrinking (PPO-CMA's code: no centring, a scale "
-                 "that only shrinks, updated once per iteration)")
-      ->check(CLI::IsMember({"running", "shrinking"}));
-  cmd.add_option("--epochs", o.epochs, "PPO epochs per iteration (default 10)")->check(CLI::Range(1, 1000));
-  cmd.add_option("--minibatch", o.minibatch, "Minibatch size (default: PPO 64, PPO-CMA 512)")->check(CLI::Range(1, 1000000));
-  cmd.add_option("--update-steps", o.updateSteps, "PPO-CMA Adam steps per network and iteration (default 100)")->check(CLI::Range(1, 100000));
-  cmd.add_option("--hidden", o.hidden, "Hidden layer widths, e.g. 64,64 (default: PPO 64,64; PPO-CMA 128,128)");
-  cmd.add_option("--init-std", o.initStd, "Initial policy std in half action ranges (default 0.5)")->check(CLI::Range(1e-4, 10.0));
-  cmd.add_option("--eval-every", o.evalEvery, "Deterministic evaluation every K iterations")->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd.add_option("--eval-episodes", o.evalEpisodes, "Episodes per evaluation")->capture_default_str()->check(CLI::Range(1, 10000));
-  cmd.add_option("--snapshot-every", o.snapshotEvery, "Policy snapshot every K iterations")->capture_default_str()->check(CLI::Range(1, 100000));
+  for (const auto& p : trainParameters()) p.addOption(cmd, o);
 }
 
 TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets) {

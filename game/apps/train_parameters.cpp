@@ -1,0 +1,153 @@
+#include "game/apps/train_parameters.h"
+
+#include <stdexcept>
+
+#include "controllers/learning/env.h"
+#include "game/apps/lab_train.h"
+
+namespace sparring::lab {
+namespace {
+
+template <class T>
+T parseValue(const std::string& name, const std::string& text) {
+  if constexpr (std::is_same_v<T, std::string>) {
+    return text;
+  } else {
+    size_t used = 0;
+    T v{};
+    try {
+      if constexpr (std::is_floating_point_v<T>) v = static_cast<T>(std::stod(text, &used));
+      else v = static_cast<T>(std::stoll(text, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (text.empty() || used != text.size())
+      throw std::invalid_argument("--" + name + ": '" + text + "' is not " +
+                                  (std::is_floating_point_v<T> ? "a number" : "a whole number"));
+    return v;
+  }
+}
+
+template <class T>
+T readJson(const JsonField& f) {
+  if constexpr (std::is_same_v<T, std::string>) return f.string();
+  else if constexpr (std::is_floating_point_v<T>) return static_cast<T>(f.number());
+  else if constexpr (std::is_same_v<T, int>) return f.integer();
+  else return static_cast<T>(f.number());  // long, uint64_t: beyond int
+}
+
+struct Declare {
+  std::vector<TrainParameter>& table;
+
+  // showDefault: the CLI help shows the member's default (otherwise it means "the algorithm's").
+  template <class T>
+  TrainParameter& operator()(const char* name, T TrainOptions::*member, const char* help, CLI::Validator check,
+                             bool showDefault = false) {
+    TrainParameter p;
+    p.name = name;
+    p.json = name;
+    for (char& c : p.json)
+      if (c == '-') c = '_';
+    p.help = help;
+    p.addOption = [name = std::string(name), member, help = std::string(help), check, showDefault](CLI::App& app,
+                                                                                                    TrainOptions& o) {
+      auto* opt = app.add_option("--" + name, o.*member, help)->check(check);
+      if (showDefault) opt->capture_default_str();
+    };
+    p.parse = [name = std::string(name), member, check](TrainOptions& o, const std::string& text) {
+      std::string checked = text;
+      if (const std::string error = check(checked); !error.empty())
+        throw std::invalid_argument("--" + name + ": " + error);
+      o.*member = parseValue<T>(name, text);
+    };
+    p.toJson = [member](const TrainOptions& o) { return nlohmann::json(o.*member); };
+    p.fromJson = [member](TrainOptions& o, const JsonField& f) { o.*member = readJson<T>(f); };
+    table.push_back(std::move(p));
+    return table.back();
+  }
+};
+
+std::vector<TrainParameter> declare() {
+  using S = TrainParameter::Scope;
+  std::vector<TrainParameter> t;
+  t.reserve(32);
+  Declare d{t};
+  std::string envs;
+  for (const auto& n : envNames()) envs += (envs.empty() ? "" : ", ") + n;
+  static const std::string envHelp = "Environment (" + envs + ")";
+  d("env", &TrainOptions::env, envHelp.c_str(), CLI::Validator(), true);  // checked by makeEnv, with the list
+  d("algo", &TrainOptions::algo, "ppo, ppo-cma or ppo-cma-m", CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}), true);
+  d("steps", &TrainOptions::steps, "Environment steps to train for", CLI::Range(1L, 1000000000L), true);
+  d("seed", &TrainOptions::seed, "Seed", CLI::Validator(), true);
+  d("envs", &TrainOptions::envs, "Parallel environments (default: 1)", CLI::Range(1, 256)).sweepable = true;
+  d("threads", &TrainOptions::threads, "Worker threads stepping the environments", CLI::Range(1, 64), true);
+  d("iteration-steps", &TrainOptions::iterationSteps, "N: steps per iteration (default: PPO 2048, PPO-CMA 4000)",
+    CLI::Range(1, 10000000)).sweepable = true;
+  auto& history = d("history", &TrainOptions::history, "H: PPO-CMA's variance history in iterations (default 9)",
+                    CLI::Range(1, 1000));
+  history.sweepable = true, history.scope = S::PpoCma;
+  auto& clip = d("clip", &TrainOptions::clip, "PPO's clip epsilon (default 0.2)", CLI::Range(1e-6, 10.0));
+  clip.sweepable = true, clip.scope = S::Ppo;
+  auto& lr = d("lr", &TrainOptions::learningRate, "Adam learning rate (default: PPO 3e-4, PPO-CMA 5e-4)",
+               CLI::Range(1e-8, 1.0));
+  lr.sweepable = true, lr.json = "learning_rate";
+  d("gamma", &TrainOptions::gamma, "Discount (default 0.99)", CLI::Range(1e-6, 1.0)).sweepable = true;
+  d("lambda", &TrainOptions::lambda, "GAE lambda (default 0.95)", CLI::Range(1e-6, 1.0)).sweepable = true;
+  auto& loss = d("critic-loss", &TrainOptions::criticLoss, "Critic loss: l1 (PPO-CMA's code) or l2 (default)",
+                 CLI::IsMember({"l1", "l2"}));
+  loss.sweepable = true, loss.inJsonSinceV1 = false;
+  auto& returnLambda = d("return-lambda", &TrainOptions::returnLambda,
+                         "Lambda of the critic's targets, 1 = Monte Carlo (default: the GAE lambda)", CLI::Range(0.0, 1.0));
+  returnLambda.sweepable = true, returnLambda.inJsonSinceV1 = false;
+  auto& scaling = d("observation-scaling", &TrainOptions::observationScaling,
+                    "running (mean and sd, updated every step; default) or shrinking (PPO-CMA's code: no centring, a "
+                    "scale that only shrinks, updated once per iteration)",
+                    CLI::IsMember({"running", "shrinking"}));
+  scaling.sweepable = true, scaling.inJsonSinceV1 = false;
+  auto& epochs = d("epochs", &TrainOptions::epochs, "PPO epochs per iteration (default 10)", CLI::Range(1, 1000));
+  epochs.sweepable = true, epochs.scope = S::Ppo;
+  d("minibatch", &TrainOptions::minibatch, "Minibatch size (default: PPO 64, PPO-CMA 512)", CLI::Range(1, 1000000))
+      .sweepable = true;
+  auto& updates = d("update-steps", &TrainOptions::updateSteps,
+                    "PPO-CMA Adam steps per network and iteration (default 100)", CLI::Range(1, 100000));
+  updates.sweepable = true, updates.scope = S::PpoCma;
+  d("hidden", &TrainOptions::hidden, "Hidden layer widths, e.g. 64,64 (default: PPO 64,64; PPO-CMA 128,128)",
+    CLI::Validator());
+  d("init-std", &TrainOptions::initStd, "Initial policy std in half action ranges (default 0.5)", CLI::Range(1e-4, 10.0))
+      .sweepable = true;
+  d("eval-every", &TrainOptions::evalEvery, "Deterministic evaluation every K iterations", CLI::Range(1, 100000), true);
+  d("eval-episodes", &TrainOptions::evalEpisodes, "Episodes per evaluation", CLI::Range(1, 10000), true);
+  d("snapshot-every", &TrainOptions::snapshotEvery, "Policy snapshot every K iterations", CLI::Range(1, 100000), true);
+  return t;
+}
+
+}  // namespace
+
+bool TrainParameter::appliesTo(const std::string& algo) const {
+  switch (scope) {
+    case Scope::All: return true;
+    case Scope::Ppo: return algo == "ppo";
+    case Scope::PpoCma: return algo != "ppo";
+  }
+  return true;
+}
+
+const std::vector<TrainParameter>& trainParameters() {
+  static const std::vector<TrainParameter> table = declare();
+  return table;
+}
+
+std::string sweepableParameterNames() {
+  std::string names;
+  for (const auto& p : trainParameters())
+    if (p.sweepable) names += (names.empty() ? "" : ", ") + p.name;
+  return names;
+}
+
+const TrainParameter& trainParameter(const std::string& name) {
+  for (const auto& p : trainParameters())
+    if (p.name == name) return p;
+  throw std::invalid_argument("unknown parameter '" + name + "' (" + sweepableParameterNames() + ")");
+}
+
+}  // namespace sparring::lab

@@ -1,0 +1,41 @@
+#pragma once
+// The hyperparameters of `sparring-lab train`, declared once each: the CLI option
+// (--NAME), the config.json key (NAME with '_' for '-'), the help text, the check a
+// value must pass, which algorithms read it, and whether `grid --vary NAME=...` may
+// sweep it. The CLI, config.json (written and read back) and grid all iterate this
+// table, so they cannot drift apart.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/json_fields.h"
+
+namespace sparring::lab {
+
+struct TrainOptions;
+
+struct TrainParameter {
+  enum class Scope { All, Ppo, PpoCma };  // PpoCma: both ppo-cma variants
+  std::string name, help;
+  std::string json;           // the config.json key
+  Scope scope = Scope::All;
+  bool sweepable = false;
+  bool inJsonSinceV1 = true;  // false: runs made before it lack the key and get the default
+
+  bool appliesTo(const std::string& algo) const;
+  // Bound to TrainOptions' member by trainParameters().
+  std::function<void(CLI::App&, TrainOptions&)> addOption;
+  std::function<void(TrainOptions&, const std::string&)> parse;  // throws std::invalid_argument naming --NAME
+  std::function<nlohmann::json(const TrainOptions&)> toJson;
+  std::function<void(TrainOptions&, const JsonField&)> fromJson;
+};
+
+const std::vector<TrainParameter>& trainParameters();
+// Throws std::invalid_argument naming the known ones if there is no such parameter.
+const TrainParameter& trainParameter(const std::string& name);
+// "a, b, c": the parameters grid may sweep.
+std::string sweepableParameterNames();
+
+}  // namespace sparring::lab
