@@ -41,7 +41,7 @@ case "${1:-}" in
     build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then exec ./build/game/sparring --practice "$@"; fi
     echo "dev.sh: no display, so the headless AI-vs-AI match runs instead (the client needs a desktop or xvfb-run)"
-    exec ./build/game/sparring-bench match
+    exec ./build/game/sparring-bot --local --rounds 1 --round-seconds 30 --threads 2
     ;;
   test)
     setup

@@ -96,10 +96,12 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
   switch (v.status) {
     case S::Idle:
     case S::Connecting:
-    case S::Handshake: ImGui::Text("Connecting..."); break;
+    case S::Handshake: ImGui::Text("Connecting... (the log on the right says what is tried)"); break;
     case S::Reconnecting: ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Connection lost, reconnecting..."); break;
     case S::Refused: ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "Refused: %s", v.refusal.c_str()); break;
-    case S::Disconnected: ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "Disconnected from the server."); break;
+    case S::Disconnected:
+      ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", v.failure.empty() ? "Disconnected from the server." : v.failure.c_str());
+      break;
     case S::Lobby:
     case S::Playing:
     case S::Spectating: {

@@ -105,6 +105,7 @@ void NetSession::loop() {
         speed_ = player_->welcome()->gameSpeed;
       }
       v.refusal = player_->refusalText();
+      v.failure = player_->failure();
       v.roundTripMs = player_->roundTripMs();
       v.tick = snap ? snap->tick : 0;
       v.lead = player_->lead();

@@ -45,6 +45,7 @@ class NetSession : public MatchSession {
     net::MatchStatus match;
     bool over = false;
     std::string overText, serverName, refusal;
+    std::string failure;        // why the connection ended (e.g. no server answers at ...)
     double roundTripMs = 0;
     int lead = 0;
     uint32_t tick = 0;          // of the newest snapshot
