@@ -170,9 +170,21 @@ TEST_CASE("a wall-clock deadline returns the best so far", "[controller]") {
   s.deadlineSeconds = 0.002;
   BoxerController ctl(scene, 0, s, 1);
   World w(scene);
-  auto a = ctl.tick(w.capture(), {});
+  ctl.setCommand(BoxerCommand::moveHand(0, {0.4, 0.2, 1.4}));
+  ctl.tick(w.capture(), {});  // a previous plan to continue
+  const WorldState now = w.capture();
+  const TargetPlan continued = shiftPlan(ctl.plan());
+  auto a = ctl.tick(now, {});
   CHECK(a.size() == 16);
   CHECK(ctl.stats().deadlineReached);
+  // What it returns is the plan it scored best, no worse than continuing the previous
+  // one (always among the candidates), and the action is that plan's first tick.
+  const double best = ctl.evaluate(now, {}, ctl.plan()).cost();
+  CHECK(best == ctl.stats().bestCost);
+  CHECK(best <= ctl.evaluate(now, {}, continued).cost());
+  std::vector<double> first(a.size());
+  evaluatePlan(ctl.plan(), 1, ctl.lowerLimits(), ctl.upperLimits(), first);
+  CHECK(std::vector<double>(a.begin(), a.end()) == first);
   CHECK(ctl.stats().evaluations >= 1);
   CHECK(ctl.stats().wallSeconds < 1.0);
 }
@@ -222,17 +234,29 @@ TEST_CASE("a punch explores with its own step size, the other commands with sigm
 }
 
 TEST_CASE("the AI commander is seeded and punches an opponent in reach", "[ai]") {
+  // Two commanders with one seed decide alike tick after tick, while the world moves
+  // (blue's arms swing); a third with another seed decides otherwise somewhere.
   SceneDef scene = test::ringScene();
   World w(scene);
-  AiCommander a(0, 5, 0.8), b(0, 5, 0.8);
+  AiCommander a(0, 5, 0.8), b(0, 5, 0.8), other(0, 6, 0.8);
   bool punched = false;
+  int differ = 0;
+  std::vector<double> swing(w.dofCount(1));
   for (int t = 0; t < 90; ++t) {
-    const BoxerCommand ca = a.decide(w, 1.0 / 30), cb = b.decide(w, 1.0 / 30);
+    const BoxerCommand ca = a.decide(w, 1.0 / 30), cb = b.decide(w, 1.0 / 30), co = other.decide(w, 1.0 / 30);
     REQUIRE(ca.type == cb.type);
+    REQUIRE(ca.hand == cb.hand);
     REQUIRE(ca.targetBone == cb.targetBone);
+    REQUIRE(ca.point == cb.point);
+    differ += co.type != ca.type || co.hand != ca.hand || co.targetBone != ca.targetBone || co.point != ca.point;
     punched = punched || ca.type == CommandType::Punch;
+    for (size_t d = 0; d < swing.size(); ++d) swing[d] = 0.6 * std::sin(0.3 * t + d);
+    w.setTargets(1, swing);
+    w.step();
+    w.step();
   }
   CHECK(punched);
+  CHECK(differ > 0);
 }
 
 TEST_CASE("the AI commander guards against an incoming punch", "[ai]") {
@@ -272,15 +296,21 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
     CHECK(r.extra.at("median_hit_momentum") >= c.settings.damage.minMomentum);
   }
   SECTION("guard") {
-    c.trials = 1;
+    // Guarding blocks punches at the head that the ready stance takes (20 trials at
+    // this budget: 11 hits guarded, 19 in the ready stance; 8 trials: 3 and 6).
+    c.settings.evaluationsPerTick = 15;
+    c.trials = 8;
     auto r = runGuard(c);
-    CHECK(r.trials == 1);
-    CHECK(r.extra.count("head_hits_ready_stance"));
+    CHECK(r.trials == 8);
+    const double guarded = r.extra.at("head_hits_guarded"), ready = r.extra.at("head_hits_ready_stance");
+    CHECK(guarded < ready);
+    CHECK(ready >= 4);  // the scripted punches do land on a boxer that does not guard
+    CHECK(r.successes == r.trials - guarded);
   }
   SECTION("duel") {
     c.duelSeconds = 2;
     auto r = runDuel(c);
-    CHECK(r.extra.at("red_hits") >= 0);
+    CHECK(r.extra.at("red_hits") + r.extra.at("blue_hits") >= 1);  // 2 s is long enough for a punch to land
     double redTicks = 0;
     for (const auto& [key, value] : r.extra)
       if (key.rfind("red_", 0) == 0 && key.size() > 6 && key.substr(key.size() - 6) == "_ticks") redTicks += value;
@@ -290,9 +320,9 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
     c.trials = 10;
     auto r = runThroughput(c);
     CHECK(r.extra.at("rollouts_per_s") > 0);
-    CHECK(r.extra.at("rollout_us") > 0);
-    CHECK(r.extra.at("rollout_physics_us") > 0);
-    CHECK(r.extra.at("rollout_overhead_vs_its_physics") > -0.5);  // physics is most of a rollout
+    CHECK(r.extra.at("rollout_us") > r.extra.at("rollout_physics_us") * 0.5);
+    // Physics is most of a rollout: costs and hit checks add a few percent (0.02 measured).
+    CHECK(r.extra.at("rollout_overhead_vs_its_physics") < 0.5);
   }
 }
 
@@ -339,4 +369,29 @@ TEST_CASE("in a local match neither boxer sees the plan the other makes in the s
   const auto [redGuard, blueGuard] = blueAfterRedCommand(BoxerCommand::guard());
   CHECK(redPunch != redGuard);    // red did change its plan
   CHECK(bluePunch == blueGuard);  // blue could not know yet
+}
+
+TEST_CASE("the controller's rollouts follow the opponent's known plan", "[controller]") {
+  // Blue's known plan swings its head away (waist) and its hands; red's punch at blue's
+  // head scores differently against it than against a blue that holds its pose.
+  SceneDef scene = test::ringScene();
+  World w(scene);
+  for (int i = 0; i < 30; ++i) w.step();
+  const WorldState now = w.capture();
+  ControllerSettings s = boxerSettings();
+  BoxerController red(scene, 0, s, 1), blue(scene, 1, s, 1);
+  red.setCommand(BoxerCommand::punch(0, scene.characters[1].def.boneIndex("head")));
+  std::vector<double> lo(blue.lowerLimits().begin(), blue.lowerLimits().end());
+  const TargetPlan redPlan = holdPlan(w.targets(0), 6);
+  // A plan that holds blue's current targets is what an empty model assumes.
+  OpponentModel holding{holdPlan(w.targets(1), 6), 0};
+  CHECK(red.evaluate(now, holding, redPlan).cost() == red.evaluate(now, {}, redPlan).cost());
+  // Blue ducks to its lower limits: red's rollout sees it.
+  OpponentModel ducking{holdPlan(lo, 6), 0};
+  const RolloutResult vsHold = red.evaluate(now, {}, redPlan), vsDuck = red.evaluate(now, ducking, redPlan);
+  CHECK(vsDuck.cost() != vsHold.cost());
+  // The plan's age decides which part of it blue follows.
+  TargetPlan swing = holdPlan(w.targets(1), 6);
+  for (int i = swing.knots.size() / 2; i < swing.knots.size(); ++i) swing.knots[i] = lo[i % lo.size()];
+  CHECK(red.evaluate(now, {swing, 0}, redPlan).cost() != red.evaluate(now, {swing, 12}, redPlan).cost());
 }

@@ -6,6 +6,9 @@
 #include "engine/asset_error.h"
 #include "engine/json_fields.h"
 #include "engine/scene_def.h"
+#include "engine/character_def.h"
+#include "engine/world.h"
+#include "game/hit_tracker.h"
 #include "game/match_rules.h"
 
 using namespace sparring;
@@ -93,4 +96,82 @@ TEST_CASE("broken rule files name the field", "[match]") {
   d = doc;
   d["match"].erase("health");
   expectError(d, "match.health: missing required field");
+}
+
+namespace {
+// A bare target: red is one anchored sphere named "head", blue one free sphere named
+// "hand_l" of 1 kg, in the air with no gravity, so a throw is a clean punch.
+struct PunchBag {
+  World w;
+  HitTracker hits;
+  static CharacterDef ball(const char* bone, bool anchored, double mass) {
+    nlohmann::json j = {{"format", "sparring-character"}, {"version", 1}, {"name", bone},
+                        {"root", {{"bone", bone}, {"anchored", anchored}}},
+                        {"bones", {{{"name", bone}, {"shape", {{"type", "sphere"}, {"radius", 0.1}}},
+                                    {"mass", mass}, {"position", {0, 0, 0}}}}},
+                        {"joints", nlohmann::json::array()}};
+    return parseCharacter(j.dump(), std::string(bone) + " (test)");
+  }
+  static SceneDef scene() {
+    SceneDef s;
+    s.sourceFile = "(punch bag)";
+    s.gravity = Eigen::Vector3d::Zero();
+    s.ground = false;
+    s.characters.push_back({"red", ball("head", true, 5), {0, 0, 1.5}, 0});
+    s.characters.push_back({"blue", ball("hand_l", false, 1), {0.5, 0, 1.5}, 0});
+    return s;
+  }
+  explicit PunchBag(double rearmSeconds) : w(scene()), hits(w, DamageRule{}, rearmSeconds) {}
+  // The hand driven from 0.5 m in front at `speed` m/s for 0.2 s (1 kg: momentum =
+  // speed; it keeps pressing into the head for several steps, as an arm does), then
+  // free for the rest of `seconds`; returns how many punches were counted meanwhile.
+  int throwAt(double speed, double seconds) {
+    WorldState s = w.capture();
+    // Back to the start position, keeping the clock (the state's step count).
+    const WorldState start = startState();
+    s.bodies = start.bodies;
+    w.restore(s);
+    int counted = 0;
+    for (int k = 0; k < static_cast<int>(std::lround(seconds / w.timestep())); ++k) {
+      if (k * w.timestep() < 0.2) dBodySetLinearVel(w.odeBody(1, 0), -speed, 0, 0);
+      w.step();
+      for (const Hit& h : hits.update(w)) {
+        CHECK(h.attacker == 1);
+        CHECK(h.region == HitRegion::Head);
+        ++counted;
+      }
+    }
+    return counted;
+  }
+  WorldState startState() const {
+    static const WorldState s = World(scene()).capture();
+    return s;
+  }
+};
+}  // namespace
+
+TEST_CASE("a punch counts once, the hand re-arms after its interval, light touches never count", "[match][hits]") {
+  PunchBag bag(0.25);
+  // A 3 m/s throw (3 kg m/s, over the 1.2 threshold) touches for several steps, counts once.
+  CHECK(bag.throwAt(3.0, 0.5) == 1);
+  CHECK(bag.hits.count(1) == 1);
+  CHECK(bag.hits.count(0) == 0);
+  // After more than the interval, the same hand scores again.
+  CHECK(bag.throwAt(3.0, 0.5) == 1);
+  CHECK(bag.hits.count(1) == 2);
+  // Light touches (0.5 kg m/s) never count, however many.
+  CHECK(bag.throwAt(0.5, 1.0) == 0);
+  CHECK(bag.throwAt(0.5, 1.0) == 0);
+  CHECK(bag.hits.count(1) == 2);
+  // ... and they do not block a real punch that follows at once.
+  CHECK(bag.throwAt(3.0, 0.5) == 1);
+}
+
+TEST_CASE("within the re-arm interval of its last damaging touch a hand does not score again", "[match][hits]") {
+  PunchBag bag(10.0);  // longer than the test
+  CHECK(bag.throwAt(3.0, 0.5) == 1);
+  CHECK(bag.throwAt(3.0, 0.5) == 0);
+  CHECK(bag.throwAt(3.0, 0.5) == 0);
+  bag.hits.reset();  // after a rewind: the touches are forgotten
+  CHECK(bag.throwAt(3.0, 0.5) == 1);
 }

@@ -140,7 +140,9 @@ TEST_CASE("half-open connects that fill every slot are cleared after the handsha
 }
 
 TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted", "[net][udp][hostile]") {
-  Setup s;
+  ServerOptions o;
+  o.recordTicks = true;
+  Setup s(o);
   auto red = s.player();
   red->connect(s.address(), now());
   REQUIRE(pump(*s.server, {}, {red.get()}, 5, [&] { return red->slot() == 0; }));
@@ -181,6 +183,20 @@ TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted"
   CHECK(st.unexpected == 30);
   CHECK(st.ticks > ticksBefore + 5);  // still ticking
   CHECK(s.server->playersConnected() == 2);
+  // The replays: the first copy stands, the 29 others are counted, none is applied again.
+  CHECK(st.inputsDuplicate == 29);
+  CHECK(st.inputsConflicting == 0);
+  const int evilSlot = 1 - red->slot();
+  const auto& applied = s.server->applied();
+  REQUIRE(applied.size() > 5);
+  const auto decoded = net::decode(valid, s.shape());
+  REQUIRE(decoded);
+  const auto& arrived = std::get<net::Input>(*decoded).actions;  // as the wire carries them
+  for (const AppliedTick& a : applied) {
+    INFO("tick " << a.tick);
+    CHECK(a.own[evilSlot] == (a.tick <= 1));  // the input covered ticks 0 and 1, and only those
+    if (a.tick <= 1) CHECK(a.targets[evilSlot] == arrived[a.tick]);
+  }
 }
 
 TEST_CASE("a peer that floods is rate limited and then dropped", "[net][udp][hostile]") {
