@@ -55,9 +55,11 @@ class World {
   Eigen::Vector3d centerOfMass(int c) const;
   Eigen::Vector3d centerOfMassVelocity(int c) const;
 
-  // Contacts created during the last step, with the impulses the solver applied.
+  // Contacts created during the last step, with the impulses the solver applied: the
+  // first kMaxContacts of them. Every contact acts in the simulation; those past the
+  // report's capacity are only counted.
   const std::vector<Contact>& contacts() const { return contacts_; }
-  int droppedContacts() const { return droppedContacts_; }
+  int droppedContacts() const { return droppedContacts_; }  // simulated, not reported, last step
 
   void capture(WorldState& out) const;
   WorldState capture() const;

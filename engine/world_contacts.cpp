@@ -30,10 +30,9 @@ void World::collide(dGeomID g1, dGeomID g2) {
   }
   const int n = dCollide(g1, g2, def_.contact.maxPerPair, contactScratch_, sizeof(dContactGeom));
   for (int k = 0; k < n; ++k) {
-    if (static_cast<int>(contacts_.size()) >= kMaxContacts) {
-      ++droppedContacts_;
-      continue;
-    }
+    // Past the report's capacity the contact still acts (a body whose contacts were
+    // skipped sank into the ground and was shot out of it); it is only not reported.
+    const bool reported = static_cast<int>(contacts_.size()) < kMaxContacts;
     dContact contact{};
     contact.geom = contactScratch_[k];
     contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM | (def_.contact.bounce > 0 ? dContactBounce : 0);
@@ -44,6 +43,10 @@ void World::collide(dGeomID g1, dGeomID g2) {
     contact.surface.soft_cfm = def_.contact.cfm;
     dJointID joint = dJointCreateContact(world_, contactGroup_, &contact);
     dJointAttach(joint, b1, b2);
+    if (!reported) {
+      ++droppedContacts_;
+      continue;
+    }
     dJointFeedback* fb = &feedback_[contacts_.size()];
     *fb = dJointFeedback{};
     dJointSetFeedback(joint, fb);

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "engine/joint_angles.h"
 #include "engine/observation.h"
 #include "engine/world.h"
@@ -243,4 +245,102 @@ TEST_CASE("a free-root character falls and lands on its feet", "[world]") {
   bool feetOnGround = false;
   for (const auto& c : w.contacts()) feetOnGround = feetOnGround || c.b.isGround();
   CHECK(feetOnGround);
+}
+
+namespace {
+// A box of 1 kg as a character of its own.
+CharacterDef boxCharacter(const std::string& name) {
+  nlohmann::json j = {{"format", "sparring-character"}, {"version", 1}, {"name", name},
+                      {"root", {{"bone", "box"}, {"anchored", false}}},
+                      {"bones", {{{"name", "box"}, {"shape", {{"type", "box"}, {"size", {0.2, 0.2, 0.2}}}},
+                                  {"mass", 1.0}, {"position", {0, 0, 0}}}}},
+                      {"joints", nlohmann::json::array()}};
+  return parseCharacter(j.dump(), name + " (test)");
+}
+}  // namespace
+
+TEST_CASE("past the contact limit contacts are dropped and counted, and the world steps on", "[world][contacts]") {
+  SceneDef s;
+  s.sourceFile = "(many boxes)";
+  s.contact.maxPerPair = 4;  // a box on the ground touches at its 4 corners
+  const CharacterDef box = boxCharacter("box");
+  for (int i = 0; i < 160; ++i)  // 640 corner contacts at rest, over the 512 limit
+    s.characters.push_back({"box" + std::to_string(i), box, {0.3 * (i % 16), 0.3 * (i / 16), 0.1}, 0});
+  World w(s);
+  for (int i = 0; i < 10; ++i) w.step();
+  CHECK(static_cast<int>(w.contacts().size()) == World::kMaxContacts);
+  CHECK(w.droppedContacts() == 640 - World::kMaxContacts);
+  for (int i = 0; i < 60; ++i) w.step();
+  for (int c = 0; c < w.characterCount(); ++c) {  // nothing blew up: every box still rests near the ground
+    const Eigen::Vector3d p = w.bonePosition(c, 0);
+    REQUIRE(p.allFinite());
+    CHECK(std::abs(p.z() - 0.1) < 0.05);
+  }
+  // Below the limit nothing is dropped.
+  SceneDef few = s;
+  few.characters.resize(10);
+  World w2(few);
+  for (int i = 0; i < 10; ++i) w2.step();
+  CHECK(w2.contacts().size() == 40);
+  CHECK(w2.droppedContacts() == 0);
+}
+
+TEST_CASE("the solver's iteration count changes the solution, and a clone keeps it", "[world]") {
+  const SceneDef scene = loadScene(assetPath("scenes/ring.json"));
+  World a(scene), b(scene);
+  b.setSolverIterations(3);
+  auto swing = [](World& w) {
+    std::vector<double> t(w.dofCount(0));
+    for (int k = 0; k < 60; ++k) {
+      for (size_t d = 0; d < t.size(); ++d) t[d] = 0.7 * std::sin(0.2 * k + d);
+      w.setTargets(0, t);
+      w.step();
+    }
+  };
+  const WorldState start = a.capture();
+  swing(a);
+  swing(b);
+  CHECK(hashState(a.capture()) != hashState(b.capture()));  // fewer iterations: another solution
+  // A clone of the 3-iteration world continues exactly as that world does.
+  b.restore(start);
+  auto copy = b.clone();
+  swing(b);
+  swing(*copy);
+  CHECK(hashState(b.capture()) == hashState(copy->capture()));
+}
+
+TEST_CASE("a universal joint drives both of its axes to their targets, right-handed", "[world][actuation]") {
+  // An arm hanging from an anchored block on a universal joint: first about x (fixed in
+  // the block), then about y (fixed in the arm).
+  nlohmann::json j = {
+      {"format", "sparring-character"}, {"version", 1}, {"name", "pendulum"},
+      {"root", {{"bone", "base"}, {"anchored", true}}},
+      {"bones",
+       {{{"name", "base"}, {"shape", {{"type", "box"}, {"size", {0.2, 0.2, 0.2}}}}, {"mass", 5.0}, {"position", {0, 0, 1.6}}},
+        {{"name", "arm"}, {"shape", {{"type", "capsule"}, {"radius", 0.04}, {"length", 0.4}}}, {"mass", 1.0},
+         {"position", {0, 0, 1.25}}}}},
+      {"joints",
+       {{{"name", "hip"}, {"type", "universal"}, {"parent", "base"}, {"child", "arm"}, {"anchor", {0, 0, 1.5}},
+         {"axes", {{1, 0, 0}, {0, 1, 0}}}, {"limits_deg", {{-60, 60}, {-60, 60}}}, {"max_torque", 60}, {"gain", 10}}}}};
+  World w(singleCharacterScene(parseCharacter(j.dump(), "universal (test)")));
+  REQUIRE(w.dofCount(0) == 2);
+  const std::vector<double> targets{30 * kDeg, -20 * kDeg};
+  w.setTargets(0, targets);
+  stepFor(w, 2.0);
+  const auto angles = anglesOf(w, 0);
+  CHECK(angles[0] == Approx(targets[0]).margin(2 * kDeg));
+  CHECK(angles[1] == Approx(targets[1]).margin(2 * kDeg));
+  // Right-hand rule: +30 deg about x swings the hanging arm toward +y, -20 deg about
+  // its own y toward -x.
+  const Eigen::Vector3d arm = w.bonePosition(0, 1) - Eigen::Vector3d(0, 0, 1.5);
+  const Eigen::Vector3d expected =
+      (Eigen::AngleAxisd(targets[0], Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(targets[1], Eigen::Vector3d::UnitY()))
+          .toRotationMatrix() * Eigen::Vector3d(0, 0, -0.25);
+  CHECK((arm - expected).norm() < 0.02);
+  // Beyond the limits the targets are clamped and the stops hold.
+  w.setTargets(0, std::vector<double>{120 * kDeg, -120 * kDeg});
+  stepFor(w, 2.0);
+  const auto held = anglesOf(w, 0);
+  CHECK(held[0] <= 61 * kDeg);
+  CHECK(held[1] >= -61 * kDeg);
 }

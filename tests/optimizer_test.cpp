@@ -213,3 +213,98 @@ TEST_CASE("termination criteria stop the run", "[optimizer]") {
   CHECK(f2->stopReason() == StopReason::TolFun);
   CHECK_THROWS_AS(f2->tell(constant), std::logic_error);  // tell without ask
 }
+
+namespace {
+// Runs ask/tell on f until the optimizer stops (at most 20000 generations).
+template <class F>
+void runToStop(Optimizer& opt, F f) {
+  Eigen::VectorXd fit(opt.populationSize());
+  for (int g = 0; g < 20000 && !opt.stopped(); ++g) {
+    const auto& pop = opt.ask();
+    for (int k = 0; k < fit.size(); ++k) fit[k] = f(pop.col(k));
+    opt.tell(fit);
+  }
+}
+}  // namespace
+
+TEST_CASE("each stop criterion stops the run for its own reason", "[optimizer]") {
+  auto sphere = [](const Eigen::VectorXd& x) { return evaluate(TestFunction::Sphere, x); };
+  SECTION("target") {
+    OptimizerOptions o;
+    o.targetFitness = 1e-6;
+    auto opt = makeOptimizer(OptimizerKind::CmaEs, 5, o);
+    opt->reset(Eigen::VectorXd::Ones(5), 0.5);
+    runToStop(*opt, sphere);
+    CHECK(opt->stopReason() == StopReason::Target);
+    CHECK(opt->bestFitness() <= 1e-6);
+  }
+  SECTION("max evaluations") {
+    OptimizerOptions o;
+    o.maxEvaluations = 50;
+    auto opt = makeOptimizer(OptimizerKind::LmMaEs, 5, o);
+    opt->reset(Eigen::VectorXd::Ones(5), 0.5);
+    runToStop(*opt, sphere);
+    CHECK(opt->stopReason() == StopReason::MaxEvaluations);
+    CHECK(opt->evaluations() >= 50);
+    CHECK(opt->evaluations() < 50 + opt->populationSize());  // the first generation past the limit
+  }
+  SECTION("tolx") {
+    OptimizerOptions o;
+    o.tolX = 1e-4;
+    o.tolFun = 0;  // off: the step size decides
+    auto opt = makeOptimizer(OptimizerKind::CmaEs, 5, o);
+    opt->reset(Eigen::VectorXd::Ones(5), 0.5);
+    runToStop(*opt, sphere);
+    CHECK(opt->stopReason() == StopReason::TolX);
+    CHECK(opt->sigma() < 1e-3);
+  }
+  SECTION("condition") {
+    OptimizerOptions o;
+    o.maxCondition = 1e3;  // the ellipsoid's Hessian has condition 1e6: C must grow past 1e3
+    o.tolFun = 0;
+    auto opt = makeOptimizer(OptimizerKind::CmaEs, 5, o);
+    opt->reset(Eigen::VectorXd::Ones(5), 0.5);
+    runToStop(*opt, [](const Eigen::VectorXd& x) { return evaluate(TestFunction::Ellipsoid, x); });
+    CHECK(opt->stopReason() == StopReason::Condition);
+  }
+}
+
+TEST_CASE("recenter keeps what CMA-ES learned and moves the search", "[optimizer]") {
+  OptimizerOptions o;
+  auto opt = makeOptimizer(OptimizerKind::CmaEs, 4, o);
+  opt->reset(Eigen::VectorXd::Zero(4), 1.0);
+  Eigen::VectorXd fit(opt->populationSize());
+  for (int g = 0; g < 30; ++g) {  // learn a step size on a sphere around 2
+    const auto& pop = opt->ask();
+    for (int k = 0; k < fit.size(); ++k) fit[k] = (pop.col(k).array() - 2).square().sum();
+    opt->tell(fit);
+  }
+  const double learned = opt->sigma();
+  REQUIRE(learned < 0.5);  // it did adapt
+  const Eigen::VectorXd there = Eigen::VectorXd::Constant(4, -3.0);
+  opt->recenter(there);
+  CHECK(opt->sigma() == learned);
+  CHECK((opt->mean().array() == there.array()).all());
+  CHECK(std::isinf(opt->bestFitness()));  // the old best belonged to the old place
+  CHECK_FALSE(opt->stopped());
+  // The next candidates come from around the new mean at the learned scale.
+  const auto& pop = opt->ask();
+  for (int k = 0; k < pop.cols(); ++k) CHECK((pop.col(k) - there).norm() < 10 * learned * 2);
+}
+
+TEST_CASE("misuse of ask, inject and tell is refused with a clear error", "[optimizer]") {
+  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
+    INFO(optimizerName(kind));
+    auto opt = makeOptimizer(kind, 3, OptimizerOptions{});
+    opt->reset(Eigen::VectorXd::Zero(3), 0.5);
+    CHECK_THROWS_WITH(opt->inject(0, Eigen::VectorXd::Zero(3)), "inject() before ask()");
+    opt->ask();
+    CHECK_THROWS_AS(opt->inject(0, Eigen::VectorXd::Zero(4)), std::invalid_argument);  // wrong size
+    CHECK_THROWS_AS(opt->inject(opt->populationSize(), Eigen::VectorXd::Zero(3)), std::invalid_argument);
+    CHECK_THROWS_WITH(opt->tell(Eigen::VectorXd::Zero(opt->populationSize() + 1)), "tell: one fitness per candidate");
+    CHECK(opt->generation() == 0);  // a refused tell changed nothing
+    opt->tell(Eigen::VectorXd::Zero(opt->populationSize()));
+    CHECK(opt->generation() == 1);
+    CHECK_THROWS_AS(opt->recenter(Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  }
+}
