@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <stdexcept>
 
 namespace sparring::net {
 
@@ -29,6 +30,7 @@ struct SimNetwork::Impl {
     double reliableDue[2] = {0, 0};            // [toServer]: the newest reliable packet's arrival
     uint64_t sent[2][kChannelCount] = {}, delivered[2][kChannelCount] = {};
     double silentSince = -1;                   // the client vanished: the server notices later
+    double severedAt = -1;                     // the cable was pulled: both sides notice later
   };
 
   LinkProfile profile;
@@ -39,6 +41,7 @@ struct SimNetwork::Impl {
   std::vector<Packet> inFlight;
   std::vector<Conn> conns;
   std::map<uint16_t, bool> listening;
+  std::vector<int> clientConn;                 // per client(): its current connection (-1: none)
   LinkStats stats;
 
   Impl(const LinkProfile& p, uint64_t seed) : profile(p), rng(seed) {}
@@ -50,6 +53,10 @@ struct SimNetwork::Impl {
   void post(Packet p) {
     const int dir = p.toServer ? 1 : 0;
     Conn& c = conns[p.conn];
+    if (c.severedAt >= 0) {
+      ++stats.dropped;
+      return;
+    }
     const bool reliable = p.kind != Kind::Data || p.channel == kControlChannel;
     if (reliable) {
       double due = now + delay();
@@ -118,8 +125,9 @@ class SimServer : public ServerTransport {
     // A vanished client is noticed after the timeout, like ENet's.
     for (size_t i = 0; i < net_->conns.size(); ++i) {
       Impl::Conn& c = net_->conns[i];
-      if (c.port == port_ && c.serverPeer && c.serverOpen && !c.clientOpen && c.silentSince >= 0 &&
-          now - c.silentSince >= kSimPeerTimeoutSeconds) {
+      const bool vanished = !c.clientOpen && c.silentSince >= 0 && now - c.silentSince >= kSimPeerTimeoutSeconds;
+      const bool severed = c.severedAt >= 0 && now - c.severedAt >= kSimPeerTimeoutSeconds;
+      if (c.port == port_ && c.serverPeer && c.serverOpen && (vanished || severed)) {
         c.serverOpen = false;
         e = TransportEvent{TransportEvent::Type::Disconnect, c.serverPeer, 0, {}};
         return true;
@@ -220,7 +228,10 @@ class SimServer : public ServerTransport {
 
 class SimClient : public ClientTransport {
  public:
-  SimClient(std::shared_ptr<Impl> net, uint16_t port) : net_(std::move(net)), port_(port) {}
+  SimClient(std::shared_ptr<Impl> net, uint16_t port)
+      : net_(std::move(net)), port_(port), index_(static_cast<int>(net_->clientConn.size())) {
+    net_->clientConn.push_back(-1);
+  }
   ~SimClient() override { close(); }
 
   void open(double now) override {
@@ -230,6 +241,7 @@ class SimClient : public ClientTransport {
     Impl::Conn c;
     c.port = port_;
     net_->conns.push_back(c);
+    net_->clientConn[index_] = conn_;
     connected_ = false;
     if (net_->listening.count(port_)) net_->post({0, 0, conn_, true, Impl::Kind::Connect});
     // No server there: the attempt goes unanswered, as on a real network.
@@ -250,6 +262,11 @@ class SimClient : public ClientTransport {
 
   bool poll(double now, TransportEvent& e) override {
     if (conn_ < 0) return false;
+    if (const double cut = net_->conns[conn_].severedAt; cut >= 0 && now - cut >= kSimPeerTimeoutSeconds) {
+      close();
+      e = TransportEvent{TransportEvent::Type::Disconnect, 1, 0, {}};  // timed out
+      return true;
+    }
     Impl::Packet p;
     while (net_->take(now, false, 0, conn_, p)) {
       Impl::Conn& c = net_->conns[conn_];
@@ -306,6 +323,7 @@ class SimClient : public ClientTransport {
  private:
   std::shared_ptr<Impl> net_;
   uint16_t port_;
+  int index_;
   int conn_ = -1;
   bool connected_ = false;
   uint64_t sent_ = 0, received_ = 0;
@@ -324,5 +342,17 @@ std::unique_ptr<ServerTransport> SimNetwork::listen(uint16_t port) {
 std::unique_ptr<ClientTransport> SimNetwork::client(uint16_t port) { return std::make_unique<SimClient>(impl_, port); }
 
 const LinkStats& SimNetwork::stats() const { return impl_->stats; }
+
+void SimNetwork::sever(int client, double now) {
+  if (client < 0 || client >= static_cast<int>(impl_->clientConn.size()))
+    throw std::invalid_argument("sim network: no client " + std::to_string(client));
+  const int conn = impl_->clientConn[client];
+  if (conn < 0) return;
+  impl_->now = std::max(impl_->now, now);
+  impl_->conns[conn].severedAt = impl_->now;
+  auto& flight = impl_->inFlight;
+  flight.erase(std::remove_if(flight.begin(), flight.end(), [&](const Impl::Packet& p) { return p.conn == conn; }),
+               flight.end());
+}
 
 }  // namespace sparring::net

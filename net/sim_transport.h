@@ -26,6 +26,9 @@ class SimNetwork {
   // A client's end that connects to that port on open().
   std::unique_ptr<ClientTransport> client(uint16_t port = kDefaultPort);
   const LinkStats& stats() const;
+  // Pull the cable of the k-th client made by client() (0-based), at `now`: its current
+  // connection carries nothing more, and each side notices by timeout.
+  void sever(int client, double now);
 
   struct Impl;
 
@@ -33,6 +36,6 @@ class SimNetwork {
   std::shared_ptr<Impl> impl_;
 };
 
-constexpr double kSimPeerTimeoutSeconds = 5;  // a silent, vanished peer is noticed after this
+constexpr double kSimPeerTimeoutSeconds = 2;  // a silent, vanished peer is noticed after this
 
 }  // namespace sparring::net

@@ -12,6 +12,7 @@
 #include "game/local_match.h"
 #include "game/scenarios.h"
 #include "test_scenes.h"
+#include "test_files.h"
 
 using namespace sparring;
 
@@ -192,7 +193,8 @@ TEST_CASE("a wall-clock deadline returns the best so far", "[controller]") {
 TEST_CASE("broken controller settings name the field", "[controller][settings]") {
   const CharacterDef boxer = loadCharacter(assetPath("characters/boxer.json"));
   auto doc = nlohmann::json::parse(JsonField::readFile(assetPath("controllers/boxer.json")));
-  const std::string path = "/tmp/sparring-test-controller.json";
+  const test::TempDir dir;
+  const std::string path = dir.file("sparring-test-controller.json");
   auto check = [&](const nlohmann::json& d, const std::string& expected) {
     std::ofstream(path) << d.dump();
     CHECK_THROWS_WITH(loadControllerSettings(path, boxer), Catch::Contains(expected));
@@ -221,7 +223,8 @@ TEST_CASE("broken controller settings name the field", "[controller][settings]")
 TEST_CASE("a punch explores with its own step size, the other commands with sigma_deg", "[controller][settings]") {
   const CharacterDef boxer = loadCharacter(assetPath("characters/boxer.json"));
   auto doc = nlohmann::json::parse(JsonField::readFile(assetPath("controllers/boxer.json")));
-  const std::string path = "/tmp/sparring-test-controller-sigma.json";
+  const test::TempDir dir;
+  const std::string path = dir.file("sparring-test-controller-sigma.json");
   doc["sigma_deg"] = 12;
   doc["punch_sigma_deg"] = 30;
   std::ofstream(path) << doc.dump();

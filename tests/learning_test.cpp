@@ -14,6 +14,7 @@
 #include "controllers/learning/trainer.h"
 #include "engine/asset_error.h"
 #include "engine/scene_def.h"
+#include "test_files.h"
 
 using namespace sparring;
 
@@ -44,7 +45,11 @@ double gradientError(Eigen::VectorXd& params, const Eigen::VectorXd& analytic, L
   return worst;
 }
 
-std::string tempFile(const std::string& name) { return (std::filesystem::temp_directory_path() / ("sparring-" + name)).string(); }
+// In a folder of this test process's own, so that two checkouts testing at once never collide.
+std::string tempFile(const std::string& name) {
+  static const test::TempDir dir;
+  return dir.file(name);
+}
 
 }  // namespace
 
@@ -322,9 +327,11 @@ TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close
   CHECK(cmaPeak > 2 * start);            // expands while far
   CHECK(cma.back() < 0.5 * cmaPeak);     // and contracts near the optimum
   CHECK(cmaReturn > -5.0);               // near the optimum (the start is -50)
-  // PPO never widens: its std only falls.
+  // PPO never widens: its std only falls, and by the end clearly so.
+  INFO("PPO std after 5 iterations " << ppo[5] << ", at the end " << ppo.back());
   CHECK(*std::max_element(ppo.begin() + 1, ppo.end()) < start);
   CHECK(ppo[5] < start);
+  CHECK(ppo.back() < 0.8 * start);
 }
 
 TEST_CASE("a small PPO run on pendulum improves its return; training is deterministic", "[learning]") {
@@ -350,7 +357,9 @@ TEST_CASE("a small PPO run on pendulum improves its return; training is determin
 TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", "[learning]") {
   TrainerConfig c = TrainerConfig::defaults(Algorithm::PpoCmaMirror);
   c.iterationSteps = 300;
-  c.updateSteps = 5;
+  // Enough critic steps for some advantages to be positive from the first iteration:
+  // at 5 every sample was mirrored and the variance network never trained.
+  c.updateSteps = 40;
   auto make = [] { return std::make_unique<QuadraticEnv>(); };
   Trainer a(c, make);
   a.iterate();
@@ -362,8 +371,34 @@ TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", 
   CHECK(b.steps() == a.steps());
   CHECK(b.iteration() == a.iteration());
   CHECK(b.policy().meanParameters() == a.policy().meanParameters());
+  CHECK(b.policy().stdParameters() == a.policy().stdParameters());
   CHECK(b.value().parameters() == a.value().parameters());
-  CHECK(b.meanAdam().secondMoment() == a.meanAdam().secondMoment());
+  const std::pair<Adam*, Adam*> adams[] = {{&a.meanAdam(), &b.meanAdam()}, {&a.stdAdam(), &b.stdAdam()},
+                                           {&a.valueAdam(), &b.valueAdam()}};
+  for (int k = 0; k < 3; ++k) {
+    auto [x, y] = adams[k];
+    INFO("Adam " << k << " (mean, std, value): " << x->steps() << " steps");
+    CHECK(y->firstMoment() == x->firstMoment());
+    CHECK(y->secondMoment() == x->secondMoment());
+    CHECK(y->steps() == x->steps());
+    CHECK(x->steps() > 0);  // each did train
+  }
+  CHECK(b.observationNormalizer().mean() == a.observationNormalizer().mean());
+  CHECK(b.observationNormalizer().variance() == a.observationNormalizer().variance());
+  CHECK(b.observationNormalizer().count() == a.observationNormalizer().count());
+  CHECK(b.returnNormalizer().variance() == a.returnNormalizer().variance());
+  CHECK(b.returnNormalizer().count() == a.returnNormalizer().count());
+  // What a resume does: it continues deterministically from the checkpoint (each
+  // iteration seeds its own sampling), but with fresh episodes and an empty variance
+  // history, so not as the uninterrupted run did.
+  Trainer b2(c, make);
+  loadCheckpoint(path, "quadratic2d", b2);
+  b.iterate();
+  b2.iterate();
+  a.iterate();
+  CHECK(b2.policy().meanParameters() == b.policy().meanParameters());
+  CHECK(a.policy().meanParameters() != b.policy().meanParameters());
+  CHECK(b.steps() == a.steps());
   CHECK_THROWS_WITH(loadCheckpoint(path, "pendulum", b), Catch::Contains("quadratic2d"));
   TrainerConfig ppo = TrainerConfig::defaults(Algorithm::Ppo);
   Trainer other(ppo, make);

@@ -10,6 +10,7 @@
 #include "engine/world.h"
 #include "game/hit_tracker.h"
 #include "game/match_rules.h"
+#include "test_files.h"
 
 using namespace sparring;
 
@@ -82,7 +83,8 @@ TEST_CASE("rounds run on the clock and the match ends on points", "[match]") {
 
 TEST_CASE("broken rule files name the field", "[match]") {
   auto doc = nlohmann::json::parse(JsonField::readFile(assetPath("rules/match.json")));
-  const std::string path = "/tmp/sparring-test-rules.json";
+  const test::TempDir dir;
+  const std::string path = dir.file("sparring-test-rules.json");
   auto expectError = [&](const nlohmann::json& d, const std::string& text) {
     std::ofstream(path) << d.dump();
     CHECK_THROWS_WITH(loadMatchRules(path), Catch::Contains(text));

@@ -277,3 +277,106 @@ TEST_CASE("with no server to reach a player keeps trying, then gives up naming t
   CHECK(p.status() == NetPlayer::Status::Disconnected);
   CHECK(p.failure() == "no server answers at sim:27960 (3 attempts over 7 s)");
 }
+
+TEST_CASE("a player whose link dies takes its slot back by itself and the match goes on", "[netsim]") {
+  Ring s;
+  auto red = makePlayer(), blue = makePlayer();
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 10, [&] { return s.server->core().tickCount() > 20; }));
+  s.network.sever(0, s.clock);  // red's cable
+  bool wasReconnecting = false;
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 30, [&] {
+    wasReconnecting = wasReconnecting || red->status() == NetPlayer::Status::Reconnecting;
+    return !s.server->results().empty();
+  }));
+  CHECK(wasReconnecting);
+  CHECK(red->stats().reconnects >= 1);
+  CHECK(red->slot() == 0);
+  CHECK_FALSE(s.server->results()[0].forfeit);
+  CHECK(s.server->results()[0].ticks == 150);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return red->matchOver() && blue->matchOver(); }));
+}
+
+TEST_CASE("a player who comes back after the match ended still learns the result", "[netsim]") {
+  Ring s;
+  auto red = makePlayer(), blue = makePlayer();
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  // Red's cable goes 0.7 s before the end of the 5 s round; it notices 2 s later, after the end.
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 10, [&] { return s.server->core().tickCount() >= 130; }));
+  s.network.sever(0, s.clock);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 20, [&] { return !s.server->results().empty(); }));
+  CHECK_FALSE(red->matchOver().has_value());
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 20, [&] { return red->matchOver().has_value(); }));
+  CHECK_FALSE(red->matchOver()->text.empty());  // the full result, sent on its reconnect
+  CHECK(red->slot() == 0);
+}
+
+TEST_CASE("after a match the server returns to the lobby, plays a rematch and counts its matches", "[netsim]") {
+  ServerOptions o;
+  o.matches = 2;
+  o.overDuration = 0.5;
+  Ring s(o);
+  auto red = makePlayer(), blue = makePlayer();
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  std::vector<net::Phase> phases{s.server->phase()};
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 60, [&] {
+    if (s.server->phase() != phases.back()) phases.push_back(s.server->phase());
+    return s.server->finished();
+  }));
+  using P = net::Phase;
+  CHECK(phases == std::vector<P>{P::Lobby, P::Running, P::Over, P::Lobby, P::Running, P::Over});
+  REQUIRE(s.server->results().size() == 2);
+  CHECK(s.server->results()[1].ticks == 150);
+  CHECK(s.server->core().tickCount() == 150);  // the rematch started from tick 0
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return red->matchOver() && blue->matchOver(); }));
+  CHECK(red->lobby().matchesPlayed == 2);
+  // Shutting down tells the players why.
+  s.server->shutdown();
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return red->status() == NetPlayer::Status::Disconnected; }));
+  CHECK(red->failure() == std::string("disconnected: ") + net::reasonText(net::Reason::ServerShutdown));
+}
+
+TEST_CASE("the input lead grows with the round trip and inputs arrive in time", "[netsim]") {
+  auto leadOver = [](const char* link) {
+    NetMatchSetup setup = shortMatch(link);
+    setup.transport = NetMatchSetup::Transport::Simulated;
+    setup.speed = 1;
+    const NetMatchReport r = runNetMatch(setup, kQuiet);
+    INFO(link << ": " << r.failure);
+    REQUIRE(r.completed);
+    for (int c = 0; c < 2; ++c) CHECK(r.server.missingInputs[c] <= 8);  // the lead covers the trip
+    return std::max(r.lead[0], r.lead[1]);
+  };
+  const int perfect = leadOver("perfect"), far = leadOver("rtt100");
+  // 100 ms round trip = 3 ticks at 30 Hz, on top of the input delay.
+  CHECK(perfect <= 3);
+  CHECK(far >= perfect + 3);
+}
+
+TEST_CASE("network set-up errors are clear exceptions", "[protocol]") {
+  CHECK_THROWS_WITH(net::parseAddress("no such host!", 27960), Catch::Contains("no such host!"));
+  CHECK_THROWS_WITH(net::parseAddress("127.0.0.1:99999", 27960), Catch::Contains("99999"));
+  CHECK_THROWS_WITH(net::linkProfile("lan"), Catch::Contains("unknown link profile 'lan'") && Catch::Contains("perfect"));
+  // A port already bound.
+  net::ensureEnet();
+  net::HostPtr first = net::createServerHost("127.0.0.1", 0, 4);
+  const uint16_t taken = net::boundPort(first.get());
+  CHECK_THROWS_WITH(net::createServerHost("127.0.0.1", taken, 4), Catch::Contains(std::to_string(taken)));
+  net::SimNetwork sim(net::linkProfile("perfect"), 1);
+  auto server = sim.listen(7);
+  CHECK_THROWS_WITH(sim.listen(7), Catch::Contains("port 7 is taken"));
+  // A scene that cannot be a match.
+  Content content = loadContent();
+  SceneDef one = content.scene;
+  one.characters.resize(1);
+  CHECK_THROWS_WITH(MatchCore(one, content.rules, Quantization::On), Catch::Contains("exactly two boxers"));
+  SceneDef uneven = content.scene;
+  uneven.characters[1].def = loadCharacter(assetPath("characters/hopper.json"));
+  CHECK_THROWS_WITH(MatchCore(uneven, content.rules, Quantization::On), Catch::Contains("same number of DOFs"));
+}

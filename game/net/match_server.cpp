@@ -240,9 +240,14 @@ void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello) {
       slots_[slot].peer = 0;
       transport_->disconnect(stale, static_cast<uint32_t>(net::Reason::None), net::Transport::Close::Now);
     }
-    if (slot < 0 && phase_ == net::Phase::Lobby)
+    // Between matches a free seat is anyone's; a player of the last match who lost the
+    // link near its end gets its own seat back if it is free (it was a spectator before).
+    if (slot < 0 && phase_ != net::Phase::Running) {
+      for (int c = 0; c < 2 && slot < 0; ++c)
+        if (hello.reconnectToken && hello.reconnectToken == lastMatchTokens_[c] && !slots_[c].occupied) slot = c;
       for (int c = 0; c < 2 && slot < 0; ++c)
         if (!slots_[c].occupied) slot = c;
+    }
   }
   if (slot < 0 && spectators() >= options_.maxSpectators)
     return refuse(p, net::Reason::MatchFull,
