@@ -76,6 +76,15 @@ try:
     configs = [l for l in table.splitlines() if l.startswith("| ppo")]
     assert len(configs) == 2 + 4, table  # ppo: 2 N; ppo-cma-m: 2 N x 2 H
     assert "1.00" in table and len(rows(os.path.join(grid, "grid.csv"))) == 12, table
+    # Every configuration has a score in [0, 1] for the env and as its mean, and every
+    # seed's raw score is a number.
+    for line in configs:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        env_score, mean = float(cells[1].split()[0]), float(cells[2])
+        assert 0 <= env_score <= 1 and 0 <= mean <= 1, line
+    for r in rows(os.path.join(grid, "grid.csv")):
+        assert r["score"] not in ("", "nan", "-nan"), r
+        float(r["score"])
     # One curve per configuration, median over its seeds.
     seeds = sorted(glob.glob(os.path.join(grid, "quadratic2d", "*", "seed-*")))
     p = call("plot", "--group", *seeds, "--out", png)

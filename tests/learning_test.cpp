@@ -4,6 +4,10 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <csignal>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "controllers/learning/gae.h"
 #include "controllers/learning/locomotion_env.h"
@@ -519,4 +523,134 @@ TEST_CASE("locomotion envs: deterministic per seed, falls terminate, bad env fil
   const std::string bad = tempFile("bad-env.json");
   std::ofstream(bad) << R"({"format": "sparring-env", "version": 1, "name": "x", "scene": "nowhere.json"})";
   CHECK_THROWS_WITH(loadLocomotionSpec(bad), Catch::Contains(bad) && Catch::Contains("scene") && Catch::Contains("not found"));
+}
+
+namespace {
+// One constant observation, reward 1 every step, cut by the time limit after 5 steps
+// and never terminated: the value of the state is 1 / (1 - gamma) only if the time
+// limit is bootstrapped (as a terminal it would be the mean return-to-go, about 2.6).
+class TimeLimitEnv : public Env {
+ public:
+  TimeLimitEnv() {
+    spec_.name = "time-limit";
+    spec_.observations = 1;
+    spec_.actions = 1;
+    spec_.low = Eigen::VectorXd::Constant(1, -1);
+    spec_.high = Eigen::VectorXd::Constant(1, 1);
+    spec_.maxSteps = 5;
+  }
+  const EnvSpec& spec() const override { return spec_; }
+  void reset(uint64_t, Eigen::Ref<Eigen::VectorXd> o) override { steps_ = 0, o[0] = 1; }
+  StepResult step(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> o) override {
+    o[0] = 1;
+    StepResult r;
+    r.reward = 1;
+    r.truncated = ++steps_ >= spec_.maxSteps;
+    return r;
+  }
+  std::vector<std::string> stateNames() const override { return {"t"}; }
+  std::vector<double> state() const override { return {double(steps_)}; }
+
+ private:
+  EnvSpec spec_;
+  int steps_ = 0;
+};
+}  // namespace
+
+TEST_CASE("time limits are bootstrapped: the critic learns the value past the cut", "[learning]") {
+  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+  c.gamma = 0.9;
+  c.iterationSteps = 500;
+  c.totalSteps = 500 * 40;
+  c.learningRate = 3e-3;
+  c.annealLearningRate = false;
+  c.normalizeObservations = c.normalizeRewards = false;
+  Trainer t(c, [] { return std::make_unique<TimeLimitEnv>(); });
+  while (t.steps() < c.totalSteps) t.iterate();
+  Eigen::VectorXd v(1);
+  t.value().infer(Eigen::VectorXd::Constant(1, 1), v);
+  INFO("V = " << v[0] << " (bootstrapped: 10; as if terminal: about 2.6)");
+  CHECK(v[0] == Approx(1 / (1 - c.gamma)).epsilon(0.1));
+}
+
+TEST_CASE("evaluatePolicy runs the mean action through the normalizer, episode after episode", "[learning]") {
+  // Pendulum's return depends on the start, so compare with the same episodes by hand.
+  PendulumEnv env;
+  std::mt19937_64 rng(3);
+  PolicyConfig pc;
+  pc.hidden = {8};
+  GaussianPolicy policy(3, env.spec().low, env.spec().high, pc, rng);
+  RunningNormalizer norm(3);
+  norm.mean() = Eigen::Vector3d(0.1, -0.2, 0.3);
+  norm.variance() = Eigen::Vector3d(0.5, 2.0, 4.0);
+  double byHand = 0;
+  Eigen::VectorXd obs(3), x(3), mean(1), logStd(1);
+  for (int e = 0; e < 3; ++e) {
+    env.reset(mixSeed(9, 0xE7, e), obs);
+    for (StepResult r; !r.done();) {
+      norm.normalize(obs, x);
+      policy.infer(x, mean, logStd);
+      r = env.step(mean, obs);
+      byHand += r.reward;
+    }
+  }
+  CHECK(evaluatePolicy(policy, &norm, env, 3, 9) == Approx(byHand / 3).epsilon(1e-12));
+  CHECK(evaluatePolicy(policy, nullptr, env, 3, 9) != Approx(byHand / 3).epsilon(1e-6));  // the normalizer matters
+  CHECK(evaluatePolicy(policy, &norm, env, 3, 10) != Approx(byHand / 3).epsilon(1e-6));   // and the seed
+}
+
+TEST_CASE("PPO-CMA without mirroring drops negative advantages and still finds the optimum", "[learning]") {
+  double plain = 0, mirrored = 0;
+  const auto stdPlain = quadraticStd(Algorithm::PpoCma, plain);
+  const auto stdMirrored = quadraticStd(Algorithm::PpoCmaMirror, mirrored);
+  INFO("final return: ppo-cma " << plain << ", ppo-cma-m " << mirrored);
+  CHECK(plain > -5.0);  // from -50 at the start
+  CHECK(*std::max_element(stdPlain.begin(), stdPlain.end()) > 2 * stdPlain.front());  // it widens too
+  CHECK(stdPlain != stdMirrored);  // mirroring is a different update
+}
+
+TEST_CASE("the locomotion reward is forward velocity + alive bonus - control cost, as the env file says", "[learning]") {
+  const auto file = nlohmann::json::parse(std::ifstream(assetPath("envs/hopper.json")));
+  const double forward = file["reward"]["forward"], alive = file["reward"]["alive"], control = file["reward"]["control"];
+  const double dt = file["frame_skip"].get<int>() / 250.0;  // scenes/hopper.json runs at 250 Hz
+  auto env = makeEnv("hopper", assetDir());
+  Eigen::VectorXd o(env->spec().observations);
+  env->reset(2, o);
+  const Eigen::Vector3d action(0.5, -2.0, 0.1);  // -2 is clipped to -1
+  const double x0 = env->state()[0];
+  const StepResult r = env->step(action, o);
+  const double x1 = env->state()[0];
+  REQUIRE_FALSE(r.done());
+  CHECK(r.reward == Approx(forward * (x1 - x0) / dt + alive - control * (0.25 + 1.0 + 0.01)).epsilon(1e-12));
+  // A fall: no alive bonus on the step that ends the episode.
+  StepResult last;
+  double xa = 0, xb = 0;
+  for (int k = 0; k < 1000 && !last.done(); ++k) {
+    xa = env->state()[0];
+    last = env->step(Eigen::Vector3d::Ones(), o);
+    xb = env->state()[0];
+  }
+  REQUIRE(last.terminated);
+  CHECK(last.reward == Approx(forward * (xb - xa) / dt - control * 3).epsilon(1e-12));
+}
+
+TEST_CASE("an atomic write killed at any moment leaves the old file or the new one, never a torn one", "[learning]") {
+  const std::string path = tempFile("atomic.json");
+  const std::string before(4 << 20, 'a'), after(4 << 20, 'b');
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    writeFileAtomically(path, before);
+    const pid_t child = fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      for (;;) writeFileAtomically(path, after);  // until killed
+    }
+    usleep(2000 + 3000 * attempt);  // kill at different points of a write
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    INFO("attempt " << attempt << ": " << text.size() << " bytes");
+    CHECK((text == before || text == after));
+  }
 }

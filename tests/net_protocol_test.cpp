@@ -49,23 +49,158 @@ TEST_CASE("every message survives a round trip byte for byte", "[protocol]") {
   }
 }
 
+namespace {
+// Encode then decode one message of type T.
+template <class T>
+T roundTrip(const T& m, const net::Shape& shape) {
+  const auto back = net::decode(net::encode(m, shape), shape);
+  REQUIRE(back);
+  REQUIRE(std::holds_alternative<T>(*back));
+  return std::get<T>(*back);
+}
+// A plan with every field away from its default; angles on the wire's grid.
+net::PlanWire distinctPlan(int dofs, uint32_t tick) {
+  net::PlanWire p;
+  p.present = true;
+  p.tick = tick;
+  p.knotTicks = 7;
+  p.phase = 5;
+  for (int d = 0; d < dofs; ++d) p.previous.push_back((d - 3) * 10 * net::kAngleStep), p.origin.push_back(d * 7 * net::kAngleStep);
+  for (int k = 0; k < 3 * dofs; ++k) p.knots.push_back((k % 11 - 5) * 13 * net::kAngleStep);
+  return p;
+}
+void checkPlan(const net::PlanWire& got, const net::PlanWire& want) {
+  CHECK(got.present == want.present);
+  CHECK(got.tick == want.tick);
+  CHECK(got.knotTicks == want.knotTicks);
+  CHECK(got.phase == want.phase);
+  REQUIRE(got.knots.size() == want.knots.size());
+  for (size_t i = 0; i < want.knots.size(); ++i) CHECK(got.knots[i] == Approx(want.knots[i]).margin(1e-12));
+  for (size_t i = 0; i < want.origin.size(); ++i) CHECK(got.origin[i] == Approx(want.origin[i]).margin(1e-12));
+  for (size_t i = 0; i < want.previous.size(); ++i) CHECK(got.previous[i] == Approx(want.previous[i]).margin(1e-12));
+}
+void checkStatus(const net::MatchStatus& got) {  // the values of distinctStatus()
+  CHECK(got.health[0] == 62.5f);
+  CHECK(got.health[1] == 12.25f);
+  CHECK(got.round == 3);
+  CHECK(got.roundTimeLeft == 41.5f);
+  CHECK(got.landed[0] == 17);
+  CHECK(got.landed[1] == 300);
+  CHECK(got.outcome == 2);
+  CHECK(got.winner == 1);
+}
+net::MatchStatus distinctStatus() {
+  net::MatchStatus m;
+  m.health[0] = 62.5, m.health[1] = 12.25, m.round = 3, m.roundTimeLeft = 41.5;
+  m.landed[0] = 17, m.landed[1] = 300, m.outcome = 2, m.winner = 1;
+  return m;
+}
+}  // namespace
+
 TEST_CASE("decoded messages keep their fields", "[protocol]") {
+  // Every field of every message set here, away from its default, and checked against
+  // these literals (not against serialize()'s own output).
   const MatchCore sim = ringSimulation(20);
-  const auto messages = test::sampleMessages(sim);
-  auto hello = std::get<net::Hello>(*net::decode(net::encode(messages[0], sim.shape()), sim.shape()));
-  CHECK(hello.name == "alice");
-  CHECK(hello.contentHash == 0x1234567890abcdefull);
-  CHECK(hello.reconnectToken == 77);
-  auto input = std::get<net::Input>(*net::decode(net::encode(messages[5], sim.shape()), sim.shape()));
-  CHECK(input.firstTick == 40);
-  REQUIRE(input.actions.size() == 4);
-  CHECK(input.actions[3][0] == Approx(0.55).margin(net::kAngleStep));
-  CHECK(input.plan.tick == 43);
-  auto snap = std::get<net::Snapshot>(*net::decode(net::encode(messages[6], sim.shape()), sim.shape()));
-  CHECK(snap.tick == 20);
-  CHECK(snap.inputSlack[1] == -3);
-  CHECK(snap.checksum == sim.checksum());
-  CHECK(hashState(snap.state) == sim.checksum());  // the server's state, bit for bit
+  const net::Shape& shape = sim.shape();
+  SECTION("hello") {
+    net::Hello m;
+    m.magic = 0x01020304, m.protocol = 9, m.gameVersion = "7.8.9", m.contentHash = 0xfedcba9876543210ull;
+    m.role = net::Role::Spectator, m.reconnectToken = 0x1122334455667788ull, m.name = "bob";
+    const auto got = roundTrip(m, shape);
+    CHECK(got.magic == 0x01020304u);
+    CHECK(got.protocol == 9);
+    CHECK(got.gameVersion == "7.8.9");
+    CHECK(got.contentHash == 0xfedcba9876543210ull);
+    CHECK(got.role == net::Role::Spectator);
+    CHECK(got.reconnectToken == 0x1122334455667788ull);
+    CHECK(got.name == "bob");
+  }
+  SECTION("welcome") {
+    net::Welcome m;
+    m.slot = 1, m.token = 0xabcdef0123ull, m.tickHz = 60, m.gameSpeed = 0.25, m.inputDelayTicks = 5, m.serverName = "arena";
+    const auto got = roundTrip(m, shape);
+    CHECK(got.slot == 1);
+    CHECK(got.token == 0xabcdef0123ull);
+    CHECK(got.tickHz == 60);
+    CHECK(got.gameSpeed == 0.25);
+    CHECK(got.inputDelayTicks == 5);
+    CHECK(got.serverName == "arena");
+    m.slot = -1;
+    CHECK(roundTrip(m, shape).slot == -1);
+  }
+  SECTION("refuse") {
+    const auto got = roundTrip(net::Refuse{net::Reason::MatchFull, "full"}, shape);
+    CHECK(got.reason == net::Reason::MatchFull);
+    CHECK(got.text == "full");
+  }
+  SECTION("lobby") {
+    net::LobbyStatus m;
+    m.phase = net::Phase::Over;
+    m.occupied[0] = true, m.occupied[1] = false, m.connected[0] = false, m.connected[1] = true;
+    m.ready[0] = false, m.ready[1] = true, m.names[0] = "red one", m.names[1] = "blue two";
+    m.spectators = 7, m.matchesPlayed = 1234;
+    const auto got = roundTrip(m, shape);
+    CHECK(got.phase == net::Phase::Over);
+    CHECK(got.occupied[0]);
+    CHECK_FALSE(got.occupied[1]);
+    CHECK_FALSE(got.connected[0]);
+    CHECK(got.connected[1]);
+    CHECK_FALSE(got.ready[0]);
+    CHECK(got.ready[1]);
+    CHECK(got.names[0] == "red one");
+    CHECK(got.names[1] == "blue two");
+    CHECK(got.spectators == 7);
+    CHECK(got.matchesPlayed == 1234);
+  }
+  SECTION("ready") {
+    CHECK_FALSE(roundTrip(net::Ready{false}, shape).ready);
+    CHECK(roundTrip(net::Ready{true}, shape).ready);
+  }
+  SECTION("input") {
+    net::Input m;
+    m.firstTick = 4000000000u;
+    for (int i = 0; i < 3; ++i) m.actions.push_back(std::vector<double>(shape.dofs[0], (i + 1) * 20 * net::kAngleStep));
+    m.plan = distinctPlan(shape.dofs[0], 4000000002u);
+    const auto got = roundTrip(m, shape);
+    CHECK(got.firstTick == 4000000000u);
+    REQUIRE(got.actions.size() == 3);
+    for (int i = 0; i < 3; ++i)
+      for (double a : got.actions[i]) CHECK(a == Approx((i + 1) * 20 * net::kAngleStep).margin(1e-12));
+    checkPlan(got.plan, m.plan);
+    m.plan = net::PlanWire{};  // no plan
+    CHECK_FALSE(roundTrip(m, shape).plan.present);
+  }
+  SECTION("snapshot") {
+    net::Snapshot m;
+    m.match = 65000, m.tick = 123456, m.phase = net::Phase::Over, m.status = distinctStatus();
+    m.newestInput[0] = 123460, m.newestInput[1] = 123458, m.inputSlack[0] = 4, m.inputSlack[1] = -9;
+    m.plans[0] = distinctPlan(shape.dofs[0], 123455);
+    m.state = sim.state();
+    m.checksum = 0x0badc0ffee0ddf00ull;
+    const auto got = roundTrip(m, shape);
+    CHECK(got.match == 65000);
+    CHECK(got.tick == 123456);
+    CHECK(got.phase == net::Phase::Over);
+    checkStatus(got.status);
+    CHECK(got.newestInput[0] == 123460);
+    CHECK(got.newestInput[1] == 123458);
+    CHECK(got.inputSlack[0] == 4);
+    CHECK(got.inputSlack[1] == -9);
+    checkPlan(got.plans[0], m.plans[0]);
+    CHECK_FALSE(got.plans[1].present);
+    CHECK(hashState(got.state) == sim.checksum());  // the server's (quantized) state, bit for bit
+    CHECK(got.checksum == 0x0badc0ffee0ddf00ull);
+  }
+  SECTION("match over") {
+    net::MatchOver m;
+    m.status = distinctStatus();
+    m.forfeit = true;
+    m.text = "red wins by forfeit";
+    const auto got = roundTrip(m, shape);
+    checkStatus(got.status);
+    CHECK(got.forfeit);
+    CHECK(got.text == "red wins by forfeit");
+  }
 }
 
 TEST_CASE("a snapshot with both plans fits under the MTU budget", "[protocol]") {
