@@ -42,6 +42,8 @@ struct SimNetwork::Impl {
   std::vector<Conn> conns;
   std::map<uint16_t, bool> listening;
   std::vector<int> clientConn;                 // per client(): its current connection (-1: none)
+  double reportedRoundTripMs = -1;             // < 0: the profile's true one
+  double roundTripMs() const { return reportedRoundTripMs >= 0 ? reportedRoundTripMs : 2 * profile.latencyMs; }
   LinkStats stats;
 
   Impl(const LinkProfile& p, uint64_t seed) : profile(p), rng(seed) {}
@@ -187,7 +189,7 @@ class SimServer : public ServerTransport {
 
   void flush() override {}
   std::string address(PeerId peer) const override { return "sim:" + std::to_string(find(peer)); }
-  double roundTripMs(PeerId) const override { return 2 * net_->profile.latencyMs; }
+  double roundTripMs(PeerId) const override { return net_->roundTripMs(); }
   bool deliveredAll(PeerId peer) const override {
     const int conn = find(peer);
     return conn < 0 || !net_->pendingReliable(conn, false);
@@ -315,7 +317,7 @@ class SimClient : public ClientTransport {
 
   void flush() override {}
   std::string address(PeerId) const override { return serverAddress(); }
-  double roundTripMs(PeerId) const override { return connected_ ? 2 * net_->profile.latencyMs : 0; }
+  double roundTripMs(PeerId) const override { return connected_ ? net_->roundTripMs() : 0; }
   bool deliveredAll(PeerId) const override { return conn_ < 0 || !net_->pendingReliable(conn_, true); }
   uint64_t bytesSent() const override { return sent_; }
   uint64_t bytesReceived() const override { return received_; }
@@ -342,6 +344,8 @@ std::unique_ptr<ServerTransport> SimNetwork::listen(uint16_t port) {
 std::unique_ptr<ClientTransport> SimNetwork::client(uint16_t port) { return std::make_unique<SimClient>(impl_, port); }
 
 const LinkStats& SimNetwork::stats() const { return impl_->stats; }
+
+void SimNetwork::setReportedRoundTrip(double ms) { impl_->reportedRoundTripMs = ms; }
 
 void SimNetwork::sever(int client, double now) {
   if (client < 0 || client >= static_cast<int>(impl_->clientConn.size()))

@@ -29,6 +29,10 @@ class SimNetwork {
   // Pull the cable of the k-th client made by client() (0-based), at `now`: its current
   // connection carries nothing more, and each side notices by timeout.
   void sever(int client, double now);
+  // What both ends report as the round trip (default: the profile's true 2 x latency).
+  // ENet's estimate starts at 500 ms and learns from acknowledgements; a wrong one
+  // tests that the lead adapts by what the server sees rather than trusting it.
+  void setReportedRoundTrip(double ms);
 
   struct Impl;
 

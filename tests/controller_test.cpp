@@ -76,10 +76,15 @@ TEST_CASE("a tick never does worse than continuing the previous plan", "[control
   BoxerController ctl(scene, 0, s, 1);
   ctl.setCommand(BoxerCommand::moveHand(0, {0.4, 0.2, 1.4}));
   for (int t = 0; t < 6; ++t) {
+    // At tick 3 the target jumps: continuing the old plan is now poor, and the tick must
+    // return a better candidate than that (the best it evaluated, not the first).
+    if (t == 3) ctl.setCommand(BoxerCommand::moveHand(0, {0.45, -0.1, 1.2}));
     const WorldState now = match.capture();
     const TargetPlan continued = ctl.plan().empty() ? TargetPlan{} : shiftPlan(ctl.plan());
     auto action = ctl.tick(now, {});
+    CHECK(ctl.evaluate(now, {}, ctl.plan()).cost() == ctl.stats().bestCost);
     if (!continued.empty()) CHECK(ctl.stats().bestCost <= ctl.evaluate(now, {}, continued).cost());
+    if (t == 3) CHECK(ctl.stats().bestCost < ctl.evaluate(now, {}, continued).cost());
     // 15 + 14 rollouts: the second generation's column 0 is the carried best, not re-simulated.
     CHECK(ctl.stats().evaluations == 29);
     CHECK(ctl.stats().generations == 2);

@@ -380,3 +380,22 @@ TEST_CASE("network set-up errors are clear exceptions", "[protocol]") {
   uneven.characters[1].def = loadCharacter(assetPath("characters/hopper.json"));
   CHECK_THROWS_WITH(MatchCore(uneven, content.rules, Quantization::On), Catch::Contains("same number of DOFs"));
 }
+
+TEST_CASE("the lead adapts to what the server sees, even when the round-trip estimate is wrong", "[netsim]") {
+  // A 100 ms round trip reported as 0: the first guess of the lead is the input delay
+  // alone, so inputs arrive late until the lead grows by the slack the server reports.
+  ServerOptions o;
+  Ring s(o, "rtt100");
+  s.network.setReportedRoundTrip(0);
+  auto red = makePlayer(), blue = makePlayer();
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 30, [&] { return !s.server->results().empty(); }));
+  INFO("leads " << red->lead() << ", " << blue->lead() << "; missing inputs " << s.server->stats().missingInputs[0] << ", "
+                << s.server->stats().missingInputs[1]);
+  CHECK(red->lead() >= 5);  // input delay 2 + the 3-tick round trip
+  CHECK(blue->lead() >= 5);
+  CHECK(s.server->stats().missingInputs[0] < 20);  // of 150 ticks: late only while it learned
+  CHECK(s.server->stats().missingInputs[1] < 20);
+}
