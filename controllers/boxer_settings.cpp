@@ -149,4 +149,11 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   return s;
 }
 
+ControllerSettings withEvaluationBudget(ControllerSettings s, int evaluations, uint64_t seed) {
+  s.evaluationsPerTick = evaluations;
+  s.deadlineSeconds = 0;
+  s.seed = seed;
+  return s;
+}
+
 }  // namespace sparring

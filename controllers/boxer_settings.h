@@ -65,5 +65,8 @@ struct ControllerSettings {
 ControllerSettings loadControllerSettings(const std::string& path, const CharacterDef& character);
 DamageRule loadDamageRule(const std::string& matchRulesPath);
 ControllerSettings defaultControllerSettings(const CharacterDef& character);
+// The settings with a fixed number of evaluations per tick (no wall-clock deadline) and
+// this seed: headless matches and benches, whose results must not depend on the machine.
+ControllerSettings withEvaluationBudget(ControllerSettings s, int evaluations, uint64_t seed);
 
 }  // namespace sparring

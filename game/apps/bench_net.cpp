@@ -77,12 +77,8 @@ struct SnapshotOptions {
 // What quantized snapshots cost and change, on the states of a real AI-vs-AI match.
 void runSnapshotFigures(const SnapshotOptions& o) {
   const Content content = loadContent();
-  ControllerSettings cs = content.controller;
-  cs.evaluationsPerTick = o.evaluations;
-  cs.deadlineSeconds = 0;
-  cs.seed = o.seed;
-  ControllerSettings blue = cs;
-  blue.seed = o.seed + 1;
+  const ControllerSettings cs = withEvaluationBudget(content.controller, o.evaluations, o.seed);
+  const ControllerSettings blue = withEvaluationBudget(cs, o.evaluations, o.seed + 1);
   LocalMatch local(content.scene, content.rules, cs, blue, 1);
   AiCommander ai[2] = {AiCommander(0, o.seed, 0.8), AiCommander(1, o.seed + 1, 0.8)};
   const net::Shape shape = MatchCore::shapeOf(local.world());

@@ -33,9 +33,7 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 
 void playOnServer(const BotOptions& o) {
   Content content = o.content.load();
-  content.controller.evaluationsPerTick = o.evaluations;
-  content.controller.deadlineSeconds = 0;
-  content.controller.seed = o.seed;
+  content.controller = withEvaluationBudget(content.controller, o.evaluations, o.seed);
   NetPlayerOptions po;
   po.name = o.name;
   po.role = o.spectate ? net::Role::Spectator : net::Role::Player;
@@ -68,12 +66,8 @@ void playLocally(const BotOptions& o) {
   Content content = o.content.load();
   if (o.rounds) content.rules.rounds = o.rounds;
   if (o.roundSeconds > 0) content.rules.roundSeconds = o.roundSeconds;
-  ControllerSettings red = content.controller;
-  red.evaluationsPerTick = o.evaluations;
-  red.deadlineSeconds = 0;
-  red.seed = o.seed;
-  ControllerSettings blue = red;
-  blue.seed = o.seed + 1;
+  const ControllerSettings red = withEvaluationBudget(content.controller, o.evaluations, o.seed);
+  const ControllerSettings blue = withEvaluationBudget(content.controller, o.evaluations, o.seed + 1);
   const MatchRules& rules = content.rules;
   LocalMatch local(content.scene, rules, red, blue, o.threads);
   AiCommander ai[2] = {AiCommander(0, o.seed, o.difficulty), AiCommander(1, o.seed + 1, o.difficulty)};

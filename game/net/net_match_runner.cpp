@@ -61,11 +61,8 @@ struct Rig {
   bool join(const std::function<double()>& clock, const std::function<void()>& wait, std::string& failure) {
     for (int b = 0; b < 2; ++b) {
       Content mine = content;
-      ControllerSettings& cs = mine.controller;
-      cs.evaluationsPerTick = setup.evaluations;
-      cs.deadlineSeconds = 0;
-      cs.seed = setup.seed + b;
-      if (setup.population > 0) cs.population = setup.population;
+      mine.controller = withEvaluationBudget(content.controller, setup.evaluations, setup.seed + b);
+      if (setup.population > 0) mine.controller.population = setup.population;
       NetPlayerOptions po;
       po.name = b == 0 ? "bot-red" : "bot-blue";
       po.recordActions = true;
