@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -19,6 +20,10 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
     return std::make_unique<LocomotionEnv>(loadLocomotionSpec(file));
   std::string known;
   for (const auto& n : envNames()) known += (known.empty() ? "" : ", ") + n;
+  const auto names = envNames();
+  if (std::find(names.begin(), names.end(), name) != names.end())  // a shipped env, but not in this folder
+    throw std::invalid_argument("no env file " + file + " (assets folder '" + assetsDir +
+                                "': set it with --assets or SPARRING_ASSETS)");
   throw std::invalid_argument("unknown environment '" + name + "' (known: " + known + ")");
 }
 
