@@ -327,7 +327,8 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
   SECTION("throughput") {
     c.trials = 10;
     auto r = runThroughput(c);
-    CHECK(r.extra.at("rollouts_per_s") > 0);
+    CHECK(r.trials == 30);                      // control ticks run: max(30, 3 x trials)
+    CHECK(r.evaluationsPerTick == Approx(29));  // each spent its budget (15 + 14)
     CHECK(r.extra.at("rollout_us") > r.extra.at("rollout_physics_us") * 0.5);
     // Physics is most of a rollout: costs and hit checks add a few percent (0.02 measured).
     CHECK(r.extra.at("rollout_overhead_vs_its_physics") < 0.5);

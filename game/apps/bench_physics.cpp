@@ -7,6 +7,7 @@
 #include "engine/reference_motion.h"
 #include "engine/world.h"
 #include "game/apps/bench_common.h"
+#include "game/content.h"
 
 namespace sparring::bench {
 
@@ -59,7 +60,7 @@ struct RawOdeLoop {
 };
 
 struct PhysicsOptions {
-  std::string scene = "scenes/ring.json";
+  std::string scene = ContentFiles{}.scene;  // the match scene
   int steps = 600;
   int repeats = 15;
   std::string json;
@@ -128,7 +129,7 @@ void runPhysics(const PhysicsOptions& o) {
 }
 
 struct SceneOptions {
-  std::string scene = "scenes/ring.json";
+  std::string scene = ContentFiles{}.scene;  // the match scene
   double seconds = 10;
 };
 
@@ -165,7 +166,7 @@ void runScene(const SceneOptions& o) {
 }
 
 struct RatesOptions {
-  std::string scene = "scenes/ring.json";
+  std::string scene = ContentFiles{}.scene;  // the match scene
   std::vector<double> rates{30, 60, 120, 240};
   double reference = 960;
   int starts = 8;

@@ -117,6 +117,7 @@ void NetPlayer::giveUp(const std::string& why) {
 }
 
 void NetPlayer::connectionLost(uint32_t reasonData, double now) {
+  const bool wasConnected = connected_;
   closeLink();
   if (status_ == Status::Refused) return;
   const auto reason = static_cast<net::Reason>(std::min<uint32_t>(reasonData, static_cast<uint32_t>(net::Reason::Count)));
@@ -128,7 +129,7 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
       reconnectAt_ = now + 0.5;
       return;
     }
-    return giveUp(connected_ ? "the server at " + link_->serverAddress() + " did not finish the handshake"
+    return giveUp(wasConnected ? "the server at " + link_->serverAddress() + " did not finish the handshake"
                              : noAnswerText(now));
   }
   // A player who loses the link (not one the server sent away) tries to take the slot back.
