@@ -55,6 +55,7 @@ if(SPARRING_CLIENT)
   target_link_libraries(sparring_client_core PUBLIC sparring_game)
   add_executable(sparring
     client/client_main.cpp
+    client/hud.cpp
     client/renderer.cpp
     client/stb_image_write.cpp
   )

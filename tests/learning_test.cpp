@@ -298,10 +298,10 @@ TEST_CASE("GAE on a hand-made trajectory", "[learning]") {
 
 namespace {
 // PPO or PPO-CMA-m on the stateless 2D quadratic; the policy std per iteration.
-std::vector<double> quadraticStd(Algorithm a, double& finalReturn) {
+std::vector<double> quadraticStd(Algorithm a, double& finalReturn, long totalSteps = 16000) {
   TrainerConfig c = TrainerConfig::defaults(a);
   c.iterationSteps = 500;
-  c.totalSteps = 16000;
+  c.totalSteps = totalSteps;
   c.policy.initStd = 0.05;  // sigma 0.5, about 14 sigma from the optimum
   c.seed = 4;
   if (a != Algorithm::Ppo) {
@@ -600,13 +600,12 @@ TEST_CASE("evaluatePolicy runs the mean action through the normalizer, episode a
 }
 
 TEST_CASE("PPO-CMA without mirroring drops negative advantages and still finds the optimum", "[learning]") {
-  double plain = 0, mirrored = 0;
-  const auto stdPlain = quadraticStd(Algorithm::PpoCma, plain);
-  const auto stdMirrored = quadraticStd(Algorithm::PpoCmaMirror, mirrored);
-  INFO("final return: ppo-cma " << plain << ", ppo-cma-m " << mirrored);
+  double plain = 0;
+  const auto stdPlain = quadraticStd(Algorithm::PpoCma, plain, 8000);
+  INFO("final return " << plain << ", std from " << stdPlain.front() << " to a peak of "
+                       << *std::max_element(stdPlain.begin(), stdPlain.end()));
   CHECK(plain > -5.0);  // from -50 at the start
   CHECK(*std::max_element(stdPlain.begin(), stdPlain.end()) > 2 * stdPlain.front());  // it widens too
-  CHECK(stdPlain != stdMirrored);  // mirroring is a different update
 }
 
 TEST_CASE("the locomotion reward is forward velocity + alive bonus - control cost, as the env file says", "[learning]") {

@@ -23,6 +23,7 @@ NetMatchSetup shortMatch(const std::string& link) {
   NetMatchSetup s;
   s.link = net::linkProfile(link);
   s.evaluations = 4;
+  s.population = 4;  // the least CMA-ES takes: these tests are about the network, not the planning
   s.speed = 0.5;
   s.roundSeconds = 5;
   s.rounds = 1;
@@ -99,6 +100,7 @@ struct Ring {
 std::unique_ptr<NetPlayer> makePlayer(NetPlayerOptions po = {}, uint64_t contentHash = 0) {
   Content content = loadContent();
   content.controller.evaluationsPerTick = 4;
+  content.controller.population = 4;
   content.controller.deadlineSeconds = 0;
   if (contentHash) content.hash = contentHash;
   return std::make_unique<NetPlayer>(content, po, kQuiet);

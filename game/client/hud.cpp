@@ -1,0 +1,137 @@
+#include "game/client/hud.h"
+
+#include <cfloat>
+#include <cmath>
+#include <imgui.h>
+#include <vector>
+
+namespace sparring::client {
+
+// The networked match's overlay: connection state, lobby, health and result.
+void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw) {
+  const char* colour[2] = {"RED", "BLUE"};
+  ImGui::SetNextWindowPos(ImVec2(10, 10));
+  ImGui::Begin("Network", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
+  using S = NetPlayer::Status;
+  switch (v.status) {
+    case S::Idle:
+    case S::Connecting:
+    case S::Handshake: ImGui::Text("Connecting... (the log on the right says what is tried)"); break;
+    case S::Reconnecting: ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Connection lost, reconnecting..."); break;
+    case S::Refused: ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "Refused: %s", v.refusal.c_str()); break;
+    case S::Disconnected:
+      ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", v.failure.empty() ? "Disconnected from the server." : v.failure.c_str());
+      break;
+    case S::Lobby:
+    case S::Playing:
+    case S::Spectating: {
+      ImGui::Text("%s%s  -  you are %s", v.serverName.c_str(), net.hosting() ? "" : "",
+                  v.slot < 0 ? "a spectator" : colour[v.slot]);
+      if (net.hosting()) ImGui::TextDisabled("hosting on UDP port %u", unsigned(net.port()));
+      for (int c = 0; c < 2; ++c) {
+        const std::string who = v.lobby.occupied[c] ? v.lobby.names[c] : std::string("(waiting for a player)");
+        ImGui::TextColored(c == 0 ? ImVec4(1, 0.4f, 0.4f, 1) : ImVec4(0.5f, 0.6f, 1, 1), "%s  %s%s%s", colour[c], who.c_str(),
+                           v.lobby.occupied[c] && !v.lobby.connected[c] ? "  (reconnecting)" : "",
+                           v.lobby.phase == net::Phase::Lobby && v.lobby.ready[c] ? "  ready" : "");
+        if (v.lobby.phase != net::Phase::Lobby || v.over)
+          ImGui::ProgressBar(float(v.match.health[c] / rules.health), ImVec2(260, 0));
+      }
+      if (v.lobby.phase == net::Phase::Running)
+        ImGui::Text("Round %d/%d  %.0f s   RTT %.0f ms, input lead %d ticks", v.match.round, rules.rounds,
+                    v.match.roundTimeLeft, v.roundTripMs, v.lead);
+      if (v.over) ImGui::Text("%s", v.overText.c_str());
+      if (v.slot >= 0 && v.lobby.phase == net::Phase::Lobby) {
+        bool ready = v.lobby.ready[v.slot];
+        if (ImGui::Checkbox(v.over ? "Ready for a rematch" : "Ready", &ready)) net.setReady(ready);
+      }
+      break;
+    }
+  }
+  ImGui::TextDisabled("Esc: leave");
+  ImGui::End();
+  if (!v.log.empty()) {
+    ImGui::SetNextWindowPos(ImVec2(fbw - 10.0f, 10), ImGuiCond_Always, ImVec2(1, 0));
+    ImGui::Begin("Log", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
+    for (const std::string& l : v.log) ImGui::TextDisabled("%s", l.c_str());
+    ImGui::End();
+  }
+}
+
+void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd) {
+  const GameSession::View view = session.view();
+  const Match& match = view.match;
+  const MatchRules& rules = match.rules();
+  ImGui::SetNextWindowPos(ImVec2(10, 10));
+  ImGui::Begin("HUD", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
+  ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "RED (you)");
+  ImGui::ProgressBar(float(match.health(0) / rules.health), ImVec2(260, 0));
+  ImGui::TextColored(ImVec4(0.5f, 0.6f, 1, 1), "BLUE (AI %.1f)", difficulty);
+  ImGui::ProgressBar(float(match.health(1) / rules.health), ImVec2(260, 0));
+  ImGui::Text("Round %d/%d  %.0f s   speed %.2fx%s%s", match.round(), rules.rounds, match.roundTimeLeft(),
+              session.speed(), session.paused() ? "  PAUSED" : "",
+              view.starved ? "  controller starved" : "");
+  ImGui::Text("Command: %s", commandName(cmd.type));
+  if (match.over())
+    ImGui::Text("%s  (R: rematch)", match.winner() < 0 ? "Draw" : match.winner() == 0 ? "You win!" : "Blue wins");
+  ImGui::End();
+}
+
+void drawTutorial(Tutorial& tutorial, int fbw) {
+  ImGui::SetNextWindowPos(ImVec2(fbw - 10.0f, 10), ImGuiCond_Always, ImVec2(1, 0));
+  ImGui::Begin("First minute", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::Text("%s Hold the left mouse button and drag: your left hand follows", tutorial.moved ? "[x]" : "[ ]");
+  ImGui::Text("%s Hold G to guard your head", tutorial.guarded ? "[x]" : "[ ]");
+  ImGui::Text("%s Drag onto the blue boxer's head to punch (or flick up: jab)", tutorial.punched ? "[x]" : "[ ]");
+  ImGui::TextDisabled("Wheel: target depth. Arrows, +/-: camera. 1-5: speed. F1: debug.");
+  if (ImGui::Button("Got it")) tutorial.dismissed = true;
+  ImGui::End();
+}
+
+void drawControllerPanel(GameSession& session) {
+  ImGui::Begin("Controller (F1)");
+  const auto h = session.history();
+  std::vector<float> evals, cost, ms;
+  for (const auto& r : h) evals.push_back(float(r.evaluations)), cost.push_back(float(r.bestCost)), ms.push_back(float(r.ms));
+  if (!h.empty()) {
+    ImGui::Text("evaluations/tick %d, best cost %.2f, %.1f ms/tick", h.back().evaluations, h.back().bestCost, h.back().ms);
+    ImGui::Text("pose %.2f move %.2f guard %.2f punch %.2f effort %.2f", h.back().terms.pose, h.back().terms.move,
+                h.back().terms.guard, h.back().terms.punch, h.back().terms.effort);
+    ImGui::PlotLines("evaluations", evals.data(), int(evals.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
+    ImGui::PlotLines("best cost", cost.data(), int(cost.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
+    const char* termNames[5] = {"pose", "move", "guard", "punch", "effort"};
+    for (int term = 0; term < 5; ++term) {
+      std::vector<float> v;
+      for (const auto& r : h) {
+        const double t[5] = {r.terms.pose, r.terms.move, r.terms.guard, r.terms.punch, r.terms.effort};
+        v.push_back(float(t[term]));
+      }
+      ImGui::PlotLines(termNames[term], v.data(), int(v.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 30));
+    }
+    ImGui::Text("physics steps/s in rollouts: %.0f", h.back().ms > 0 ? 1000.0 * h.back().evaluations *
+                session.ticksPerHorizon() * 2 / h.back().ms : 0.0);
+    ImGui::PlotLines("ms/tick", ms.data(), int(ms.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
+  }
+  ControllerSettings s = session.humanSettings();
+  bool changed = false;
+  float w[4] = {float(s.costs.pose), float(s.costs.move), float(s.costs.punchDistance), float(s.costs.effort)};
+  changed |= ImGui::SliderFloat("pose weight", &w[0], 0, 10);
+  changed |= ImGui::SliderFloat("move weight", &w[1], 0, 1000);
+  changed |= ImGui::SliderFloat("punch weight", &w[2], 0, 1000);
+  changed |= ImGui::SliderFloat("effort weight", &w[3], 0, 5);
+  int pop = s.population;
+  changed |= ImGui::SliderInt("population", &pop, 4, 64);
+  float sigma = float(s.sigma * 180 / M_PI);
+  changed |= ImGui::SliderFloat("sigma (deg)", &sigma, 1, 40);
+  float horizon = float(s.horizon);
+  changed |= ImGui::SliderFloat("horizon (s)", &horizon, 0.3f, 1.2f);
+  if (changed) {
+    s.costs.pose = w[0], s.costs.move = w[1], s.costs.punchDistance = w[2], s.costs.effort = w[3];
+    s.population = pop;
+    s.sigma = sigma * M_PI / 180;
+    s.horizon = horizon;
+    session.setHumanSettings(s);
+  }
+  ImGui::End();
+}
+
+}  // namespace sparring::client
