@@ -49,17 +49,9 @@ LinkProxy::~LinkProxy() {
 }
 
 void LinkProxy::enqueue(ENetSocket out, const ENetAddress& to, const uint8_t* data, size_t n, double nowMs) {
-  std::uniform_real_distribution<double> unit(0, 1);
-  if (unit(rng_) < profile_.loss) {
-    ++stats_.dropped;
-    return;
-  }
-  const int copies = unit(rng_) < profile_.duplicate ? 2 : 1;
-  if (copies == 2) ++stats_.duplicated;
-  for (int c = 0; c < copies; ++c) {
-    const double delay = std::max(0.0, profile_.latencyMs + profile_.jitterMs * (2 * unit(rng_) - 1));
-    queue_.push_back({nowMs + delay, out, to, std::vector<uint8_t>(data, data + n)});
-  }
+  const int copies = copiesDelivered(profile_, rng_, stats_);
+  for (int c = 0; c < copies; ++c)
+    queue_.push_back({nowMs + oneWayDelayMs(profile_, rng_), out, to, std::vector<uint8_t>(data, data + n)});
 }
 
 void LinkProxy::drain(ENetSocket s, double nowMs, Route* route) {

@@ -12,11 +12,11 @@ namespace sparring::net {
 struct SimNetwork::Impl {
   enum class Kind { Connect, Accept, Data, Close };
   struct Packet {
-    double due;
-    uint64_t order;          // ties at one due time keep the sending order
-    int conn;
-    bool toServer;
-    Kind kind;
+    double due = 0;
+    uint64_t order = 0;      // ties at one due time keep the sending order
+    int conn = 0;
+    bool toServer = false;
+    Kind kind = Kind::Data;
     Channel channel = kControlChannel;
     uint32_t reason = 0;
     uint64_t sequence = 0;   // unreliable channels: per connection, direction and channel
@@ -48,11 +48,16 @@ struct SimNetwork::Impl {
 
   Impl(const LinkProfile& p, uint64_t seed) : profile(p), rng(seed) {}
 
-  double delay() { return std::max(0.0, profile.latencyMs + profile.jitterMs * (2 * unit(rng) - 1)) / 1000; }
+  double delay() { return oneWayDelayMs(profile, rng) / 1000; }
   // A reliable packet is never lost: each loss costs it a retransmission timeout.
   double retransmission() const { return std::max(0.2, (2 * profile.latencyMs + 4 * profile.jitterMs) / 1000); }
 
-  void post(Packet p) {
+  // Sends a packet on connection `conn` at the network's current time.
+  void post(int conn, bool toServer, Kind kind, Channel channel = kControlChannel, uint32_t reason = 0,
+            std::span<const uint8_t> bytes = {}) {
+    Packet p;
+    p.conn = conn, p.toServer = toServer, p.kind = kind, p.channel = channel, p.reason = reason;
+    p.bytes.assign(bytes.begin(), bytes.end());
     const int dir = p.toServer ? 1 : 0;
     Conn& c = conns[p.conn];
     if (c.severedAt >= 0) {
@@ -75,12 +80,7 @@ struct SimNetwork::Impl {
       return;
     }
     p.sequence = ++c.sent[dir][p.channel];
-    if (unit(rng) < profile.loss) {
-      ++stats.dropped;
-      return;
-    }
-    const int copies = unit(rng) < profile.duplicate ? 2 : 1;
-    if (copies == 2) ++stats.duplicated;
+    const int copies = copiesDelivered(profile, rng, stats);
     for (int k = 0; k < copies; ++k) {
       Packet q = p;
       q.due = now + delay();
@@ -144,7 +144,7 @@ class SimServer : public ServerTransport {
           if (c.serverPeer) continue;  // a duplicate
           c.serverPeer = next_++;
           byPeer_[c.serverPeer] = p.conn;
-          net_->post({0, 0, p.conn, false, Impl::Kind::Accept});
+          net_->post(p.conn, false, Impl::Kind::Accept);
           e = TransportEvent{TransportEvent::Type::Connect, c.serverPeer, 0, {}};
           return true;
         }
@@ -174,7 +174,7 @@ class SimServer : public ServerTransport {
     const int conn = find(peer);
     if (conn < 0 || !net_->conns[conn].clientOpen) return;
     sent_ += bytes.size();
-    net_->post({0, 0, conn, false, Impl::Kind::Data, channel, 0, 0, {bytes.begin(), bytes.end()}});
+    net_->post(conn, false, Impl::Kind::Data, channel, 0, bytes);
   }
 
   void disconnect(PeerId peer, uint32_t reason, Close) override {
@@ -184,7 +184,7 @@ class SimServer : public ServerTransport {
     // Disconnect event comes back here.
     net_->conns[conn].serverOpen = false;
     byPeer_.erase(peer);
-    if (net_->conns[conn].clientOpen) net_->post({0, 0, conn, false, Impl::Kind::Close, kControlChannel, reason});
+    if (net_->conns[conn].clientOpen) net_->post(conn, false, Impl::Kind::Close, kControlChannel, reason);
   }
 
   void flush() override {}
@@ -245,7 +245,7 @@ class SimClient : public ClientTransport {
     net_->conns.push_back(c);
     net_->clientConn[index_] = conn_;
     connected_ = false;
-    if (net_->listening.count(port_)) net_->post({0, 0, conn_, true, Impl::Kind::Connect});
+    if (net_->listening.count(port_)) net_->post(conn_, true, Impl::Kind::Connect);
     // No server there: the attempt goes unanswered, as on a real network.
   }
 
@@ -303,12 +303,12 @@ class SimClient : public ClientTransport {
   void send(PeerId, Channel channel, std::span<const uint8_t> bytes) override {
     if (conn_ < 0 || !connected_) return;
     sent_ += bytes.size();
-    net_->post({0, 0, conn_, true, Impl::Kind::Data, channel, 0, 0, {bytes.begin(), bytes.end()}});
+    net_->post(conn_, true, Impl::Kind::Data, channel, 0, bytes);
   }
 
   void disconnect(PeerId, uint32_t reason, Close) override {
     if (conn_ < 0) return;
-    if (connected_) net_->post({0, 0, conn_, true, Impl::Kind::Close, kControlChannel, reason});
+    if (connected_) net_->post(conn_, true, Impl::Kind::Close, kControlChannel, reason);
     net_->conns[conn_].clientOpen = false;
     net_->conns[conn_].silentSince = -1;  // it said goodbye: no timeout to wait for
     conn_ = -1;
