@@ -22,6 +22,11 @@ add_library(sparring_controllers STATIC
   learning/losses.cpp
   learning/trainer.cpp
   learning/policy_file.cpp
+  locomotion/gait_task.cpp
+  locomotion/gait_actor.cpp
+  locomotion/fdi_mcts.cpp
+  locomotion/cycle.cpp
+  locomotion/gait_run.cpp
 )
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

@@ -192,6 +192,36 @@ void parseReadyPose(CharacterDef& c, const JsonField& doc) {
   }
 }
 
+constexpr double kDefaultAngleToleranceDeg = 10;
+
+void parseLocomotion(CharacterDef& c, const JsonField& doc) {
+  c.locomotion.angleTolerance.assign(c.bones.size(), kDefaultAngleToleranceDeg * kDeg);
+  auto f = doc.optional("locomotion");
+  if (!f) return;
+  f->allowOnlyKeys({"feet", "fall_bones", "angle_tolerance_deg"});
+  LocomotionDef& l = c.locomotion;
+  l.present = true;
+  if (c.effectors.empty()) f->fail("a locomotion character needs effectors (its end effectors, e.g. feet)");
+  for (auto& foot : (*f)["feet"].elements(1)) {
+    const std::string name = foot.string();
+    const int e = c.effectorIndex(name);
+    if (e < 0) foot.fail("no effector named '" + name + "' (feet name effectors)");
+    l.feet.push_back(e);
+  }
+  for (auto& bone : (*f)["fall_bones"].elements(1)) l.fallBones.push_back(lookupBone(c, bone));
+  if (auto tol = f->optional("angle_tolerance_deg")) {
+    tol->requireObject();
+    for (const auto& item : tol->raw().items()) {
+      JsonField entry(item.value(), tol->file(), tol->path() + "." + item.key());
+      const int b = c.boneIndex(item.key());
+      if (b < 0) entry.fail("no bone named '" + item.key() + "'");
+      const double deg = entry.positiveNumber();
+      if (deg > 180) entry.fail("a tolerance above 180 degrees means nothing");
+      l.angleTolerance[b] = deg * kDeg;
+    }
+  }
+}
+
 }  // namespace
 
 int dofCountOf(JointType type) {
@@ -254,7 +284,7 @@ CharacterDef parseCharacter(const std::string& text, const std::string& source) 
   JsonField doc(json, source, "");
   doc.requireFormat("sparring-character");
   doc.allowOnlyKeys({"format", "version", "name", "root", "bones", "joints", "effectors", "ready_pose_deg",
-                     "self_collision", "description"});
+                     "self_collision", "locomotion", "description"});
 
   CharacterDef c;
   c.sourceFile = source;
@@ -302,6 +332,7 @@ CharacterDef parseCharacter(const std::string& text, const std::string& source) 
   }
   parseSelfCollision(c, doc);
   parseReadyPose(c, doc);
+  parseLocomotion(c, doc);
   return c;
 }
 

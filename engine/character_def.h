@@ -51,6 +51,17 @@ struct EffectorDef {
   Eigen::Vector3d offset{0, 0, 0};  // in the bone's local frame
 };
 
+// What gait optimization needs to know about a character (optional "locomotion" block):
+// which effectors are feet (balance is measured over them), which bones must never
+// touch the ground (a fall), and how far each bone's orientation may stray (the pose
+// cost's tolerance).
+struct LocomotionDef {
+  bool present = false;
+  std::vector<int> feet;              // effector indices
+  std::vector<int> fallBones;         // bone indices
+  std::vector<double> angleTolerance; // per bone, radians
+};
+
 struct CharacterDef {
   std::string name;
   std::string sourceFile;
@@ -64,6 +75,7 @@ struct CharacterDef {
   std::vector<JointDef> joints;
   std::vector<EffectorDef> effectors;
   std::vector<double> readyPose;   // one target angle per DOF, radians
+  LocomotionDef locomotion;
   // selfCollide[a * bones.size() + b]: do bones a and b of this character collide?
   std::vector<bool> selfCollide;
 

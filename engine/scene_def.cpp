@@ -30,7 +30,13 @@ SceneDef parseScene(const std::string& text, const std::string& source, const st
     s.timestep = 1.0 / hz;
   }
   if (auto f = doc.optional("solver")) {
-    f->allowOnlyKeys({"iterations", "sor", "erp", "cfm"});
+    f->allowOnlyKeys({"method", "iterations", "sor", "erp", "cfm"});
+    if (auto m = f->optional("method")) {
+      const std::string name = m->string();
+      if (name == "quick") s.solver.method = SolverParams::Method::Quick;
+      else if (name == "exact") s.solver.method = SolverParams::Method::Exact;
+      else m->fail("unknown solver method '" + name + "' (expected quick or exact)");
+    }
     s.solver.iterations = f->integer("iterations", s.solver.iterations);
     if (s.solver.iterations < 1 || s.solver.iterations > 500) (*f)["iterations"].fail("must be between 1 and 500");
     s.solver.sor = f->positiveNumber("sor", s.solver.sor);

@@ -18,6 +18,9 @@ struct ContactParams {
 };
 
 struct SolverParams {
+  // quick: ODE's iterative QuickStep (cheap, the default); exact: dWorldStep, the
+  // direct LCP solver (what the locomotion paper's code used at 30 Hz).
+  enum class Method { Quick, Exact } method = Method::Quick;
   int iterations = 20;      // QuickStep iterations
   double sor = 1.3;         // successive over-relaxation
   double erp = 0.2;         // joint error reduction

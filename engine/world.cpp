@@ -66,6 +66,13 @@ void World::build() {
     dGeomSetData(groundGeom_, nullptr);
   }
   for (int c = 0; c < static_cast<int>(def_.characters.size()); ++c) buildCharacter(c);
+  // Joint feedback for jointTorque(); sized once, so the pointers ODE keeps stay valid.
+  motorFeedback_.assign(joints_.size(), dJointFeedback{});
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    const RuntimeJoint& j = joints_[i];
+    if (j.type == JointType::Ball) dJointSetFeedback(j.motor, &motorFeedback_[i]);
+    else if (j.type != JointType::Fixed) dJointSetFeedback(j.joint, &motorFeedback_[i]);
+  }
   feedback_.resize(kMaxContacts);
   contacts_.reserve(kMaxContacts);
 }
@@ -349,12 +356,40 @@ void World::step() {
   droppedContacts_ = 0;
   dSpaceCollide(space_, this, &World::nearCallback);
   setSolverSeed(solverSeed_);
-  dWorldQuickStep(world_, def_.timestep);
+  if (def_.solver.method == SolverParams::Method::Exact)
+    dWorldStep(world_, def_.timestep);
+  else
+    dWorldQuickStep(world_, def_.timestep);
   projectPlanarRoots();
   solverSeed_ = solverSeed();
   finishContactReport();
   dJointGroupEmpty(contactGroup_);
   ++stepCount_;
+}
+
+Eigen::Vector3d World::jointTorque(int c, int joint) const {
+  const int i = characters_[c].firstJoint + joint;
+  const RuntimeJoint& j = joints_[i];
+  // ODE reports what the joint applied on body1, which is the child for every motored joint.
+  const Eigen::Vector3d t(motorFeedback_[i].t1[0], motorFeedback_[i].t1[1], motorFeedback_[i].t1[2]);
+  switch (j.type) {
+    case JointType::Fixed: return Eigen::Vector3d::Zero();
+    case JointType::Ball: return t;  // the AMotor's rows only: motors and stops
+    case JointType::Hinge: {
+      dVector3 a;
+      dJointGetHingeAxis(j.joint, a);
+      const Eigen::Vector3d axis(a[0], a[1], a[2]);
+      return axis * axis.dot(t);
+    }
+    case JointType::Universal: {
+      dVector3 a1, a2;
+      dJointGetUniversalAxis1(j.joint, a1);
+      dJointGetUniversalAxis2(j.joint, a2);
+      const Eigen::Vector3d u(a1[0], a1[1], a1[2]), v(a2[0], a2[1], a2[2]);
+      return u * u.dot(t) + v * v.dot(t);
+    }
+  }
+  return Eigen::Vector3d::Zero();
 }
 
 void World::jointAngles(int c, std::span<double> angles, std::span<double> rates) const {

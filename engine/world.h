@@ -54,6 +54,9 @@ class World {
   Eigen::Vector3d effectorVelocity(int c, int effector) const;
   Eigen::Vector3d centerOfMass(int c) const;
   Eigen::Vector3d centerOfMassVelocity(int c) const;
+  // The torque a joint's motors and stops applied on its child bone during the last
+  // step (world frame, N m; a hinge's part along its axis). Zero for fixed joints.
+  Eigen::Vector3d jointTorque(int c, int joint) const;
 
   // Contacts created during the last step, with the impulses the solver applied: the
   // first kMaxContacts of them. Every contact acts in the simulation; those past the
@@ -126,6 +129,7 @@ class World {
   std::vector<double> targets_, lo_, hi_;
   std::vector<Contact> contacts_;
   std::vector<dJointFeedback> feedback_;
+  std::vector<dJointFeedback> motorFeedback_;  // one per joint, for jointTorque()
   dContactGeom contactScratch_[16];
   int droppedContacts_ = 0;
   int solverIterations_ = 20;

@@ -12,6 +12,7 @@ add_executable(sparring-tests
   net_match_test.cpp
   net_hostile_test.cpp
   learning_test.cpp
+  locomotion_test.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

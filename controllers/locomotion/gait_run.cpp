@@ -1,0 +1,67 @@
+#include "controllers/locomotion/gait_run.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace sparring {
+
+GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& o, const std::function<void(const GaitProgress&)>& progress) {
+  if (scene.characters.size() != 1) throw std::invalid_argument("gait: the scene must hold exactly one character");
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  World world(scene);
+  const int c = 0;
+  GaitTask task(world, c, o.goal);
+  const WorldState initial = world.capture();
+  FdiMcts planner(world, task, o.planner, o.threads);
+  CycleRecorder recorder(world, c, o.maxCycleFrames);
+  GaitRunResult r;
+  const long steps = std::lround(o.seconds / world.timestep());
+  const long settleStep = std::lround(o.settleSeconds / world.timestep());
+  for (long s = 0; s < steps; ++s) {
+    planner.step(world);
+    if (task.fallen(world)) {
+      ++r.falls;
+      // A fall resets the character to the start (time keeps running, as released).
+      WorldState reset = initial;
+      reset.stepCount = world.stepCount();
+      world.restore(reset);
+      planner.forgetPlans();
+      if (!r.cycle) recorder = CycleRecorder(world, c, o.maxCycleFrames);
+    } else if (!r.cycle && s + 1 >= settleStep && recorder.add(world)) {
+      r.cycle = recorder.cycle();
+      r.cycleFoundAtSimSeconds = world.time();
+      r.cycleFoundAtWallSeconds = wall();
+    }
+    GaitRow row;
+    row.time = world.time();
+    row.speed = task.forwardSpeed(world);
+    row.position = task.forwardPosition(world);
+    row.height = world.centerOfMass(c).z();
+    row.falls = r.falls;
+    row.cost = planner.bestCost();
+    r.rows.push_back(row);
+    if (progress) progress(GaitProgress{r.rows.back(), wall(), r.cycle.has_value()});
+  }
+  r.cycleRestarts = recorder.restarts();
+  const double from = o.seconds - o.summarySeconds;
+  double speed = 0;
+  int n = 0, fallsBefore = 0;
+  for (const GaitRow& row : r.rows) {
+    if (row.time <= from + 1e-9) {
+      fallsBefore = row.falls;
+      continue;
+    }
+    speed += row.speed, ++n;
+  }
+  r.meanSpeedLastWindow = n ? speed / n : 0;
+  r.fallsLastWindow = r.falls - fallsBefore;
+  r.wallSeconds = wall();
+  r.timing = planner.timing();
+  r.brokenSteps = planner.broken();
+  r.actorTrainingCalls = planner.actor().trainingCalls();
+  r.actorValidationLoss = planner.actor().validationLoss();
+  return r;
+}
+
+}  // namespace sparring

@@ -1,0 +1,179 @@
+// `sparring-lab gait`: FDI-MCTS makes a character walk from nothing and cuts one cycle
+// of the gait out (self-imitation locomotion, part 1).
+#include "game/apps/lab_gait.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "controllers/learning/policy_file.h"
+#include "controllers/locomotion/gait_run.h"
+#include "engine/scene_def.h"
+
+namespace sparring::lab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct GaitOptions {
+  std::string character, out;
+  double seconds = 180, settle = 60;
+  uint64_t seed = 1;
+  int threads = 2, trajectories = 64, horizon = 36, maxCycleFrames = 150;
+  bool noActor = false, quiet = false;
+  std::string solver;  // empty: the scene's
+  int iterations = 0;  // 0: the scene's
+};
+
+std::string knownGaitCharacters(const fs::path& assets) {
+  std::string names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(assets / "scenes", ec)) {
+    if (e.path().extension() != ".json") continue;
+    try {
+      const SceneDef s = loadScene(e.path().string());
+      if (s.characters.size() == 1 && s.characters[0].def.locomotion.present)
+        names += (names.empty() ? "" : ", ") + s.characters[0].def.name;
+    } catch (const std::exception&) {
+    }
+  }
+  return names.empty() ? "none" : names;
+}
+
+// A gait scene is scenes/NAME.json holding that one character on flat ground.
+SceneDef gaitScene(const fs::path& assets, const std::string& name) {
+  const fs::path file = assets / "scenes" / (name + ".json");
+  if (!fs::exists(file))
+    throw std::invalid_argument("unknown character '" + name + "': no gait scene " + file.string() +
+                                " (characters with one: " + knownGaitCharacters(assets) + ")");
+  SceneDef scene = loadScene(file.string());
+  if (scene.characters.size() != 1 || scene.characters[0].def.name != name)
+    throw std::invalid_argument(file.string() + " is not a gait scene of '" + name + "' (it must hold exactly that one character)");
+  return scene;
+}
+
+std::string solverName(const SolverParams& s) {
+  return s.method == SolverParams::Method::Exact ? "exact" : "quick, " + std::to_string(s.iterations) + " iterations";
+}
+
+void writeCsv(const fs::path& file, const std::vector<GaitRow>& rows) {
+  std::ostringstream out;
+  out << "time_s,speed_mps,position_m,height_m,falls,cost\n";
+  char line[160];
+  for (const GaitRow& r : rows) {
+    std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f,%.4f,%d,%.6g\n", r.time, r.speed, r.position, r.height, r.falls, r.cost);
+    out << line;
+  }
+  writeFileAtomically(file.string(), out.str());
+}
+
+void run(const GaitOptions& o, const fs::path& assets) {
+  if (o.settle >= o.seconds)
+    throw std::invalid_argument("--settle-seconds (" + std::to_string(o.settle) + ") must be less than --seconds (" +
+                                std::to_string(o.seconds) + ")");
+  SceneDef scene = gaitScene(assets, o.character);
+  if (o.solver == "exact") scene.solver.method = SolverParams::Method::Exact;
+  if (o.solver == "quick") scene.solver.method = SolverParams::Method::Quick;
+  if (o.iterations > 0) scene.solver.iterations = o.iterations;
+  fs::create_directories(o.out);
+  GaitRunOptions r;
+  r.seconds = o.seconds;
+  r.settleSeconds = o.settle;
+  r.summarySeconds = std::min(60.0, o.seconds - o.settle);
+  r.maxCycleFrames = o.maxCycleFrames;
+  r.threads = o.threads;
+  r.planner.seed = o.seed;
+  r.planner.trajectories = o.trajectories;
+  r.planner.horizon = o.horizon;
+  r.planner.actor.enabled = !o.noActor;
+  const double rate = 1.0 / scene.timestep;
+  if (!o.quiet)
+    std::printf("gait: %s, %.0f s simulated at %.0f Hz (%s solver), %d trajectories x %d steps, %d threads, seed %llu -> %s\n",
+                o.character.c_str(), o.seconds, rate, solverName(scene.solver).c_str(), o.trajectories, o.horizon, o.threads,
+                static_cast<unsigned long long>(o.seed), o.out.c_str());
+  long printed = -1;
+  const GaitRunResult result = runGait(scene, r, [&](const GaitProgress& p) {
+    const long second = static_cast<long>(p.row.time);
+    if (o.quiet || second == printed || (second % 5 != 0 && p.row.time + 1e-9 < o.seconds)) return;
+    printed = second;
+    std::printf("  t %6.1f/%.0f s  x%.2f real time  speed %5.2f m/s  falls %d  best cost %.4g%s\n", p.row.time,
+                o.seconds, p.row.time / std::max(p.wallSeconds, 1e-9), p.row.speed, p.row.falls, p.row.cost,
+                p.cycleFound ? "  (cycle found)" : "");
+    std::fflush(stdout);
+  });
+  writeCsv(fs::path(o.out) / "gait.csv", result.rows);
+  const int frames = result.cycle ? static_cast<int>(result.cycle->frames.size()) : 0;
+  if (result.cycle) saveCycle(*result.cycle, (fs::path(o.out) / "cycle.json").string());
+  const double sim = o.seconds;
+  const FdiMctsTiming& t = result.timing;
+  nlohmann::json summary = {
+      {"character", o.character},
+      {"seconds", o.seconds},
+      {"settle_seconds", o.settle},
+      {"seed", o.seed},
+      {"threads", o.threads},
+      {"solver", solverName(scene.solver)},
+      {"rate_hz", rate},
+      {"trajectories", o.trajectories},
+      {"horizon_steps", o.horizon},
+      {"actor", !o.noActor},
+      {"cycle_found", result.cycle.has_value()},
+      {"cycle_frames", frames},
+      {"cycle_seconds", frames / rate},
+      {"cycle_found_at_sim_s", result.cycleFoundAtSimSeconds},
+      {"cycle_found_at_wall_s", result.cycleFoundAtWallSeconds},
+      {"cycle_restarts", result.cycleRestarts},
+      {"falls", result.falls},
+      {"summary_window_s", r.summarySeconds},
+      {"mean_speed_last_window_mps", result.meanSpeedLastWindow},
+      {"falls_last_window", result.fallsLastWindow},
+      {"wall_seconds", result.wallSeconds},
+      {"real_time_factor", sim / result.wallSeconds},
+      {"time_physics_s", t.physics},
+      {"time_sampling_s", t.sampling},
+      {"time_pruning_s", t.pruning},
+      {"time_actor_s", t.actor},
+      {"broken_planning_steps", result.brokenSteps},
+      {"actor_training_calls", result.actorTrainingCalls},
+      {"actor_validation_mse", result.actorValidationLoss},
+  };
+  writeFileAtomically((fs::path(o.out) / "summary.json").string(), summary.dump(2) + "\n");
+  std::printf("gait %s: cycle %s", o.character.c_str(), result.cycle ? "" : "NOT FOUND");
+  if (result.cycle)
+    std::printf("%d frames (%.2f s), found at %.1f s simulated / %.0f s wall", frames, frames / rate,
+                result.cycleFoundAtSimSeconds, result.cycleFoundAtWallSeconds);
+  std::printf("; last %.0f s: mean speed %.2f m/s, %d falls (%d in all); wall %.0f s (x%.2f real time: physics %.0f s, "
+              "sampling %.0f s, actor %.0f s)\n",
+              r.summarySeconds, result.meanSpeedLastWindow, result.fallsLastWindow, result.falls, result.wallSeconds,
+              sim / result.wallSeconds, t.physics, t.sampling, t.actor);
+  if (!result.cycle)
+    throw std::runtime_error("no gait cycle was found within " + std::to_string(static_cast<int>(o.seconds)) +
+                             " s (the run's gait.csv and summary.json are in " + o.out + ")");
+}
+
+}  // namespace
+
+void addGaitCommand(CLI::App& app, const std::string& assets) {
+  auto* cmd = app.add_subcommand("gait", "FDI-MCTS makes a character walk from nothing; writes gait.csv, cycle.json, summary.json");
+  static GaitOptions o;
+  cmd->add_option("--character", o.character, "A character with a gait scene (scenes/NAME.json): wolf, orc, mech")->required();
+  cmd->add_option("--seconds", o.seconds, "Simulated seconds")->capture_default_str()->check(CLI::Range(1.0, 36000.0));
+  cmd->add_option("--settle-seconds", o.settle, "Simulated seconds before the cycle is cut out")->capture_default_str()->check(CLI::Range(0.0, 36000.0));
+  cmd->add_option("--seed", o.seed, "Planner seed")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "Worker threads for the rollouts")->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--trajectories", o.trajectories, "Trajectories per control step")->capture_default_str()->check(CLI::Range(2, 4096));
+  cmd->add_option("--horizon", o.horizon, "Planning horizon in control steps")->capture_default_str()->check(CLI::Range(1, 600));
+  cmd->add_option("--max-cycle-frames", o.maxCycleFrames, "A cycle recording this long without a repeat starts over")->capture_default_str()->check(CLI::Range(11, 100000));
+  cmd->add_option("--solver", o.solver, "Override the scene's solver: exact (dWorldStep) or quick (QuickStep)")->check(CLI::IsMember({"exact", "quick"}));
+  cmd->add_option("--iterations", o.iterations, "Override the scene's QuickStep iterations")->check(CLI::Range(1, 500));
+  cmd->add_flag("--no-actor", o.noActor, "Do not train or use the online actor network");
+  cmd->add_flag("--quiet", o.quiet, "No progress lines");
+  cmd->add_option("--out", o.out, "Run directory")->required();
+  cmd->callback([&assets] { run(o, assets); });
+}
+
+}  // namespace sparring::lab
