@@ -50,12 +50,14 @@ if(SPARRING_CLIENT)
     client/pointer_commands.cpp
     client/picking.cpp
     client/input_script.cpp
+    client/cycle_playback.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
   target_link_libraries(sparring_client_core PUBLIC sparring_game)
   add_executable(sparring
     client/client_main.cpp
     client/hud.cpp
+    client/cycle_viewer.cpp
     client/renderer.cpp
     client/stb_image_write.cpp
   )

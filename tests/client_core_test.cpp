@@ -5,6 +5,7 @@
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "game/client/cycle_playback.h"
 #include "game/client/game_session.h"
 #include "game/client/input_script.h"
 #include "game/client/picking.h"
@@ -154,4 +155,28 @@ TEST_CASE("the practice session plays the human's command and scores by the rule
   const SessionView after = session.sessionView();
   CHECK(after.roundTimeLeft == Approx(content.rules.roundSeconds - 10.0 / content.rules.tickHz));
   CHECK(after.current.stepCount > opening.current.stepCount);
+}
+
+TEST_CASE("the gait viewer's playback loops the cycle, walking on by its stride", "[client]") {
+  const Cycle cycle = loadCycle(std::string(SPARRING_TEST_DATA) + "/mech-cycle.json");
+  const int n = static_cast<int>(cycle.frames.size());
+  CyclePlayback p(cycle);
+  CHECK(p.frame() == 1);
+  CHECK(p.previous().bodies[0].position[0] == cycle.frames[0].state.bodies[0].position[0]);
+  CHECK(p.stride().norm() > 0.2);  // the mech's cycle moves it forward (0.46 m)
+  const double dt = 1.0 / cycle.rateHz;
+  for (int i = 0; i < n; ++i) p.advance(dt);
+  // One whole cycle on: the same pose, shifted by one stride.
+  CHECK(p.pass() == 1);
+  CHECK(p.frame() == 1);
+  CHECK(p.current().bodies[3].position[0] == Approx(cycle.frames[1].state.bodies[3].position[0] + p.stride().x()));
+  CHECK(p.current().bodies[3].quaternion[0] == cycle.frames[1].state.bodies[3].quaternion[0]);
+  p.setPaused(true);
+  const double before = p.current().bodies[0].position[0];
+  p.advance(1.0);
+  CHECK(p.current().bodies[0].position[0] == before);
+  p.setPaused(false);
+  p.setSpeed(0.5);
+  p.advance(dt);  // half a frame
+  CHECK(p.alpha() == Approx(0.5).margin(1e-9));
 }

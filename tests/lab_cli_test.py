@@ -97,7 +97,25 @@ try:
     assert swept == ["l1", "l2"], swept
     p = call("grid", "--vary", "seed=1,2", "--out", os.path.join(tmp, "g3"), expect=1)
     assert "not a grid axis" in p.stderr, p.stderr
+    # Gaits: an unknown character is named with the ones that exist; a run too short to
+    # find a cycle says so, exits non-zero and still writes what it found.
+    p = call("gait", "--character", "dragon", "--seconds", "2", "--out", os.path.join(tmp, "dragon"), expect=1)
+    assert "unknown character 'dragon'" in p.stderr and "mech, orc, wolf" in p.stderr, p.stderr
+    p = call("gait", "--character", "hopper", "--seconds", "2", "--out", os.path.join(tmp, "hopper"), expect=1)
+    assert "hopper" in p.stderr and "no end effectors" in p.stderr, p.stderr
+    short = os.path.join(tmp, "gait")
+    p = call("gait", "--character", "mech", "--seconds", "1", "--settle-seconds", "0.5", "--trajectories", "6",
+             "--horizon", "4", "--out", short, expect=1)
+    assert "no gait cycle was found within 1 s" in p.stderr, p.stderr
+    assert "gait mech: cycle NOT FOUND" in p.stdout, p.stdout
+    g = rows(os.path.join(short, "gait.csv"))
+    assert len(g) == 30 and {"time_s", "speed_mps", "falls", "cost"} <= set(g[0]), g[:1]
+    assert abs(float(g[-1]["time_s"]) - 1.0) < 1e-6
+    summary = json.load(open(os.path.join(short, "summary.json")))
+    assert summary["cycle_found"] is False and summary["character"] == "mech", summary
+    assert not os.path.exists(os.path.join(short, "cycle.json"))
+    call("gait", "--help")
     call("--help")
-    print("sparring-lab: train, resume, rollout, plot and errors OK")
+    print("sparring-lab: train, resume, rollout, plot, gait and errors OK")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)

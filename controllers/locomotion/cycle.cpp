@@ -62,8 +62,6 @@ bool CycleRecorder::add(const World& w) {
     for (size_t e = 0; e < f.effectorPosition.size(); ++e)
       f.effectorVelocity[e] = 0.3 * last.effectorVelocity[e] + 0.7 * (f.effectorPosition[e] - last.effectorPosition[e]);
   }
-  if (frames.empty()) origin_ = f.com.head<2>();
-  f.com.head<2>() -= origin_;
   if (static_cast<int>(frames.size()) >= 10) {
     lastScore_ = score(frames.front(), f);
     if (lastScore_ >= 2 * cycle_.effectors - 1) return complete_ = true;
@@ -72,9 +70,9 @@ bool CycleRecorder::add(const World& w) {
     // No repeat of the first frame within maxFrames: start over from this one.
     ++restarts_;
     frames.clear();
-    origin_ = f.com.head<2>();
-    f.com.head<2>().setZero();
   }
+  if (frames.empty()) origin_ = f.com.head<2>();
+  f.com.head<2>() -= origin_;
   frames.push_back(std::move(f));
   return false;
 }

@@ -1,9 +1,41 @@
 #include "controllers/locomotion/gait_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 namespace sparring {
+
+std::string knownGaitCharacters(const std::filesystem::path& assets) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(assets / "scenes", ec)) {
+    if (e.path().extension() != ".json") continue;
+    try {
+      const SceneDef s = loadScene(e.path().string());
+      if (s.characters.size() == 1 && s.characters[0].def.locomotion.present) found.push_back(s.characters[0].def.name);
+    } catch (const std::exception&) {
+      // A broken scene is not a gait scene; its own loader names the problem when used.
+    }
+  }
+  std::sort(found.begin(), found.end());
+  std::string names;
+  for (const auto& n : found) names += (names.empty() ? "" : ", ") + n;
+  return names.empty() ? "none" : names;
+}
+
+// A gait scene is scenes/NAME.json holding that one character on flat ground.
+SceneDef loadGaitScene(const std::filesystem::path& assets, const std::string& name) {
+  const std::filesystem::path file = assets / "scenes" / (name + ".json");
+  if (!std::filesystem::exists(file))
+    throw std::invalid_argument("unknown character '" + name + "': no gait scene " + file.string() +
+                                " (characters with one: " + knownGaitCharacters(assets) + ")");
+  SceneDef scene = loadScene(file.string());
+  if (scene.characters.size() != 1 || scene.characters[0].def.name != name)
+    throw std::invalid_argument(file.string() + " is not a gait scene of '" + name + "' (it must hold exactly that one character)");
+  return scene;
+}
 
 GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& o, const std::function<void(const GaitProgress&)>& progress) {
   if (scene.characters.size() != 1) throw std::invalid_argument("gait: the scene must hold exactly one character");

@@ -3,6 +3,7 @@
 // FDI-MCTS controls one character of a scene for a number of simulated seconds; a fall
 // resets the character to the scene's start; after the settle time one cycle is cut
 // out of the gait. Each control step yields a row.
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -52,6 +53,12 @@ struct GaitRunResult {
   int actorTrainingCalls = 0;
   double actorValidationLoss = 0;
 };
+
+// The gait scene of a character: ASSETS/scenes/NAME.json, holding exactly that one
+// character on flat ground. Throws std::invalid_argument naming the file (and the
+// characters that have one) when there is none.
+SceneDef loadGaitScene(const std::filesystem::path& assets, const std::string& name);
+std::string knownGaitCharacters(const std::filesystem::path& assets);  // "mech, orc, wolf"
 
 // progress is called once per control step (cheap callers print every few steps).
 GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& options,

@@ -21,40 +21,13 @@ namespace {
 
 struct GaitOptions {
   std::string character, out;
-  double seconds = 180, settle = 60;
+  double seconds = 180, settle = 60;  // settle: the default becomes seconds / 3 for runs shorter than it
   uint64_t seed = 1;
   int threads = 2, trajectories = 64, horizon = 36, maxCycleFrames = 150;
   bool noActor = false, quiet = false;
   std::string solver;  // empty: the scene's
   int iterations = 0;  // 0: the scene's
 };
-
-std::string knownGaitCharacters(const fs::path& assets) {
-  std::string names;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(assets / "scenes", ec)) {
-    if (e.path().extension() != ".json") continue;
-    try {
-      const SceneDef s = loadScene(e.path().string());
-      if (s.characters.size() == 1 && s.characters[0].def.locomotion.present)
-        names += (names.empty() ? "" : ", ") + s.characters[0].def.name;
-    } catch (const std::exception&) {
-    }
-  }
-  return names.empty() ? "none" : names;
-}
-
-// A gait scene is scenes/NAME.json holding that one character on flat ground.
-SceneDef gaitScene(const fs::path& assets, const std::string& name) {
-  const fs::path file = assets / "scenes" / (name + ".json");
-  if (!fs::exists(file))
-    throw std::invalid_argument("unknown character '" + name + "': no gait scene " + file.string() +
-                                " (characters with one: " + knownGaitCharacters(assets) + ")");
-  SceneDef scene = loadScene(file.string());
-  if (scene.characters.size() != 1 || scene.characters[0].def.name != name)
-    throw std::invalid_argument(file.string() + " is not a gait scene of '" + name + "' (it must hold exactly that one character)");
-  return scene;
-}
 
 std::string solverName(const SolverParams& s) {
   return s.method == SolverParams::Method::Exact ? "exact" : "quick, " + std::to_string(s.iterations) + " iterations";
@@ -71,11 +44,12 @@ void writeCsv(const fs::path& file, const std::vector<GaitRow>& rows) {
   writeFileAtomically(file.string(), out.str());
 }
 
-void run(const GaitOptions& o, const fs::path& assets) {
+void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
+  SceneDef scene = loadGaitScene(assets, o.character);
+  if (!settleGiven && o.settle >= o.seconds) o.settle = o.seconds / 3;  // short runs: cut the cycle after a third
   if (o.settle >= o.seconds)
     throw std::invalid_argument("--settle-seconds (" + std::to_string(o.settle) + ") must be less than --seconds (" +
                                 std::to_string(o.seconds) + ")");
-  SceneDef scene = gaitScene(assets, o.character);
   if (o.solver == "exact") scene.solver.method = SolverParams::Method::Exact;
   if (o.solver == "quick") scene.solver.method = SolverParams::Method::Quick;
   if (o.iterations > 0) scene.solver.iterations = o.iterations;
@@ -173,7 +147,7 @@ void addGaitCommand(CLI::App& app, const std::string& assets) {
   cmd->add_flag("--no-actor", o.noActor, "Do not train or use the online actor network");
   cmd->add_flag("--quiet", o.quiet, "No progress lines");
   cmd->add_option("--out", o.out, "Run directory")->required();
-  cmd->callback([&assets] { run(o, assets); });
+  cmd->callback([&assets, cmd] { run(o, assets, cmd->count("--settle-seconds") > 0); });
 }
 
 }  // namespace sparring::lab

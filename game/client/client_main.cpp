@@ -5,7 +5,6 @@
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
-#include <stb_image_write.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -19,6 +18,7 @@
 #include "controllers/boxer_settings.h"
 #include "engine/asset_error.h"
 #include "game/apps/content_options.h"
+#include "game/client/cycle_viewer.h"
 #include "game/client/game_session.h"
 #include "game/client/hud.h"
 #include "game/client/gl.h"
@@ -38,7 +38,7 @@ struct Options {
   double speed = 0.5, difficulty = 0.5, frameTime = 0;
   int width = 1280, height = 720, threads = 2;
   long frames = 0;
-  std::string script, screenshot, report;
+  std::string script, screenshot, report, view;
   bool practice = false, noSave = false;
   // Networked play.
   bool host = false, ready = false;
@@ -75,13 +75,6 @@ void saveConfig(const Options& o, double speed, double difficulty) {
   if (out) out << nlohmann::json{{"speed", speed}, {"difficulty", difficulty}}.dump(2) << "\n";
 }
 
-bool writeScreenshot(const std::string& path, int w, int h) {
-  std::vector<unsigned char> pixels(size_t(w) * h * 3);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, pixels.data());
-  stbi_flip_vertically_on_write(1);
-  return stbi_write_png(path.c_str(), w, h, 3, pixels.data(), w * 3) != 0;
-}
 
 }  // namespace
 
@@ -95,6 +88,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "Rollout threads per controller")->check(CLI::Range(1, 64));
   app.add_option("--width", o.width, "Window width")->check(CLI::Range(320, 7680));
   app.add_option("--height", o.height, "Window height")->check(CLI::Range(240, 4320));
+  app.add_option("--view", o.view, "Show a gait cycle (a cycle.json of sparring-lab gait) in 3D instead of playing");
   app.add_flag("--practice", o.practice, "Skip the start menu and start a practice match");
   app.add_option("--input-script", o.script, "Play scripted input (see game/client/input_script.h)");
   app.add_option("--frames", o.frames, "Quit after this many frames")->check(CLI::Range(1L, 100000000L));
@@ -158,7 +152,9 @@ int main(int argc, char** argv) {
   ImGui_ImplOpenGL3_Init("#version 330");
 
   int exitCode = 0;
-  try {
+  if (!o.view.empty()) {
+    exitCode = runCycleViewer(window, ViewerOptions{o.view, o.content.assets, o.screenshot, o.frames, o.frameTime});
+  } else try {
     const SceneDef& scene = content.scene;
     const MatchRules& rules = content.rules;
     Renderer renderer(scene);

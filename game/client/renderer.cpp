@@ -1,5 +1,7 @@
 #include "game/client/renderer.h"
 
+#include <stb_image_write.h>
+
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -7,6 +9,15 @@
 #include <stdexcept>
 
 namespace sparring::client {
+
+bool writeScreenshot(const std::string& path, int w, int h) {
+  std::vector<unsigned char> pixels(size_t(w) * h * 3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, pixels.data());
+  stbi_flip_vertically_on_write(1);
+  return stbi_write_png(path.c_str(), w, h, 3, pixels.data(), w * 3) != 0;
+}
+
 
 namespace {
 
@@ -116,7 +127,7 @@ Mesh makeCube() {  // -0.5..0.5
 
 }  // namespace
 
-Renderer::Renderer(const SceneDef& scene) : scene_(scene) {
+Renderer::Renderer(const SceneDef& scene, Stage stage) : scene_(scene), stage_(stage) {
   program_ = glCreateProgram();
   GLuint vs = compile(GL_VERTEX_SHADER, kVertex), fs = compile(GL_FRAGMENT_SHADER, kFragment);
   glAttachShader(program_, vs);
@@ -187,14 +198,23 @@ void Renderer::drawMesh(const Mesh& m, const glm::mat4& model, const glm::vec3& 
 }
 
 void Renderer::drawScene(const WorldState& previous, const WorldState& current, double alpha) {
-  // The ring: a floor, a canvas and four corner posts.
-  drawMesh(cube_, glm::scale(glm::translate(glm::mat4(1), {0.45f, 0, -0.05f}), {8, 8, 0.1f}), {0.22f, 0.23f, 0.25f});
-  drawMesh(cube_, glm::scale(glm::translate(glm::mat4(1), {0.45f, 0, 0.005f}), {3.2f, 3.2f, 0.01f}),
-           {0.55f, 0.55f, 0.60f});
-  for (float x : {-1.15f, 2.05f})
-    for (float y : {-1.6f, 1.6f})
-      drawMesh(cylinder_, glm::scale(glm::translate(glm::mat4(1), {x, y, 0.6f}), {0.05f, 0.05f, 1.2f}),
-               {0.75f, 0.75f, 0.78f});
+  if (stage_ == Stage::Ground) {
+    // Tiles of 1 m, so that walking reads as motion against the ground.
+    const int cx = static_cast<int>(std::floor(groundX_)), cy = static_cast<int>(std::floor(groundY_));
+    for (int x = cx - 15; x < cx + 15; ++x)
+      for (int y = cy - 15; y < cy + 15; ++y)
+        drawMesh(cube_, glm::scale(glm::translate(glm::mat4(1), {x + 0.5f, y + 0.5f, -0.05f}), {1, 1, 0.1f}),
+                 ((x + y) & 1) == 0 ? glm::vec3(0.30f, 0.32f, 0.34f) : glm::vec3(0.22f, 0.23f, 0.25f));
+  } else {
+    // The ring: a floor, a canvas and four corner posts.
+    drawMesh(cube_, glm::scale(glm::translate(glm::mat4(1), {0.45f, 0, -0.05f}), {8, 8, 0.1f}), {0.22f, 0.23f, 0.25f});
+    drawMesh(cube_, glm::scale(glm::translate(glm::mat4(1), {0.45f, 0, 0.005f}), {3.2f, 3.2f, 0.01f}),
+             {0.55f, 0.55f, 0.60f});
+    for (float x : {-1.15f, 2.05f})
+      for (float y : {-1.6f, 1.6f})
+        drawMesh(cylinder_, glm::scale(glm::translate(glm::mat4(1), {x, y, 0.6f}), {0.05f, 0.05f, 1.2f}),
+                 {0.75f, 0.75f, 0.78f});
+  }
   size_t body = 0;
   for (const auto& placement : scene_.characters) {
     for (const auto& bone : placement.def.bones) {

@@ -17,15 +17,22 @@ struct Mesh {
   GLsizei count = 0;
 };
 
+// The current framebuffer as an RGB PNG; false if the file cannot be written.
+bool writeScreenshot(const std::string& path, int width, int height);
+
 class Renderer {
  public:
   // Throws std::runtime_error with the GL error log if shaders fail.
-  explicit Renderer(const SceneDef& scene);
+  // stage: the boxing ring, or plain ground with a tile grid (gait scenes).
+  enum class Stage { Ring, Ground };
+  explicit Renderer(const SceneDef& scene, Stage stage = Stage::Ring);
   ~Renderer();
 
   void beginFrame(int width, int height, const glm::mat4& view, const glm::mat4& projection);
   // alpha in [0, 1]: 0 draws `previous`, 1 draws `current`.
   void drawScene(const WorldState& previous, const WorldState& current, double alpha);
+  // Ground stage: the tiles are laid around this point (follow the camera's focus).
+  void setGroundCentre(double x, double y) { groundX_ = x, groundY_ = y; }
   void drawMarker(const glm::vec3& position, float radius, const glm::vec3& color);
   void drawPath(const std::vector<glm::vec3>& points, const glm::vec3& color);
 
@@ -36,6 +43,8 @@ class Renderer {
   void drawMesh(const Mesh& m, const glm::mat4& model, const glm::vec3& color, bool lit = true);
 
   SceneDef scene_;
+  Stage stage_;
+  double groundX_ = 0, groundY_ = 0;
   GLuint program_ = 0, lineVao_ = 0, lineVbo_ = 0;
   GLint uModel_, uViewProj_, uColor_, uLit_;
   Mesh sphere_, cylinder_, cube_;

@@ -1,0 +1,105 @@
+#include "game/client/cycle_viewer.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "controllers/locomotion/gait_run.h"
+#include "engine/asset_error.h"
+#include "game/client/cycle_playback.h"
+#include "game/client/renderer.h"
+
+namespace sparring::client {
+
+namespace {
+constexpr double kViewSpeeds[5] = {0.12, 0.25, 0.5, 1.0, 2.0};
+}
+
+int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
+  Cycle cycle;
+  SceneDef scene;
+  try {
+    cycle = loadCycle(o.file);
+    scene = loadGaitScene(o.assets, cycle.character);
+    World check(scene);
+    checkCycleFits(cycle, check, 0, o.file);
+  } catch (const AssetError& e) {
+    std::fprintf(stderr, "sparring: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sparring: cannot show %s: %s\n", o.file.c_str(), e.what());
+    return 2;
+  }
+  const int rootBody = scene.characters[0].def.rootBone;
+  CyclePlayback playback(std::move(cycle));
+  Renderer renderer(scene, Renderer::Stage::Ground);
+  double cameraYaw = -1.1, cameraDistance = 4.0;
+  long frame = 0;
+  int exitCode = 0;
+  auto last = std::chrono::steady_clock::now();
+  bool was[512] = {};
+  while (!glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames)) {
+    glfwPollEvents();
+    int fbw = 0, fbh = 0;
+    glfwGetFramebufferSize(window, &fbw, &fbh);
+    const auto now = std::chrono::steady_clock::now();
+    const double wall = std::chrono::duration<double>(now - last).count();
+    last = now;
+    auto pressed = [&](int k) {
+      const bool d = glfwGetKey(window, k) == GLFW_PRESS;
+      const bool edge = d && !was[k];
+      was[k] = d;
+      return edge;
+    };
+    if (pressed(GLFW_KEY_P) || pressed(GLFW_KEY_SPACE)) playback.setPaused(!playback.paused());
+    for (int i = 0; i < 5; ++i)
+      if (pressed(GLFW_KEY_1 + i)) playback.setSpeed(kViewSpeeds[i]);
+    if (pressed(GLFW_KEY_ESCAPE)) break;
+    if (glfwGetKey(window, GLFW_KEY_LEFT) == GLFW_PRESS) cameraYaw += 0.02;
+    if (glfwGetKey(window, GLFW_KEY_RIGHT) == GLFW_PRESS) cameraYaw -= 0.02;
+    if (glfwGetKey(window, GLFW_KEY_EQUAL) == GLFW_PRESS) cameraDistance = std::max(1.5, cameraDistance - 0.03);
+    if (glfwGetKey(window, GLFW_KEY_MINUS) == GLFW_PRESS) cameraDistance = std::min(12.0, cameraDistance + 0.03);
+    playback.advance(o.frameTime > 0 ? o.frameTime : std::min(wall, 0.1));
+
+    // Follow the root, at its height, from the side and a little behind and above.
+    const Eigen::Vector3d root = playback.rootPosition(rootBody);
+    const glm::vec3 focus(float(root.x()), float(root.y()), float(std::max(0.5, root.z() * 0.8)));
+    const glm::vec3 eye = focus + glm::vec3(std::cos(cameraYaw) * cameraDistance, std::sin(cameraYaw) * cameraDistance,
+                                            0.35f * cameraDistance);
+    const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
+    const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 100.0f);
+    renderer.beginFrame(fbw, fbh, view, proj);
+    renderer.setGroundCentre(root.x(), root.y());
+    renderer.drawScene(playback.previous(), playback.current(), playback.alpha());
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_Always);
+    ImGui::Begin("cycle", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoTitleBar);
+    const Cycle& c = playback.cycle();
+    ImGui::Text("%s: gait cycle of %zu frames (%.2f s), stride %.2f m", c.character.c_str(), c.frames.size(),
+                c.frames.size() / c.rateHz, playback.stride().norm());
+    ImGui::Text("frame %d  pass %ld  speed %.2fx%s", playback.frame(), playback.pass(), playback.speed(),
+                playback.paused() ? "  PAUSED" : "");
+    ImGui::TextDisabled("P/space pause, 1-5 speed, left/right orbit, +/- zoom, Esc quit");
+    ImGui::End();
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    ++frame;
+    if (!o.screenshot.empty() && o.frames > 0 && frame == o.frames && !writeScreenshot(o.screenshot, fbw, fbh)) {
+      std::fprintf(stderr, "sparring: cannot write %s\n", o.screenshot.c_str());
+      exitCode = 1;
+    }
+    glfwSwapBuffers(window);
+  }
+  return exitCode;
+}
+
+}  // namespace sparring::client

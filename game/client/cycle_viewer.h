@@ -1,0 +1,21 @@
+#pragma once
+// `sparring --view cycle.json`: the gait cycle in 3D with a follow camera.
+// Keys: P or space pause, 1-5 speed (0.12x to 2x), left/right orbit, +/- zoom, Esc quits.
+#include <string>
+
+#include "game/client/gl.h"
+
+struct GLFWwindow;
+
+namespace sparring::client {
+
+struct ViewerOptions {
+  std::string file, assets, screenshot;
+  long frames = 0;         // quit after this many (0: when the window closes)
+  double frameTime = 0;    // fixed seconds per frame (0: the clock)
+};
+
+// Returns the exit code (2: the file is broken or foreign, 1: another failure).
+int runCycleViewer(GLFWwindow* window, const ViewerOptions& options);
+
+}  // namespace sparring::client

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""The gait viewer as a person would use it: under Xvfb, `sparring --view cycle.json`
+draws the creature on the ground (the screenshot is not blank), and a broken or
+foreign file is refused with exit code 2 and a message naming it.
+Usage: client_view_xvfb_test.py SPARRING_BINARY CYCLE_JSON"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from client_xvfb_test import decode_png_rgb  # noqa: E402
+
+
+def run(binary, tmp, *args):
+    env = dict(os.environ, XDG_CONFIG_HOME=tmp, ASAN_OPTIONS="detect_leaks=0")
+    cmd = ["xvfb-run", "-a", "-s", "-screen 0 960x540x24", binary, "--width", "960", "--height", "540", "--no-save", *args]
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+
+
+def main():
+    binary, cycle = sys.argv[1], sys.argv[2]
+    if not shutil.which("xvfb-run"):
+        print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
+        return 1
+    with tempfile.TemporaryDirectory() as tmp:
+        shot = os.path.join(tmp, "view.png")
+        r = run(binary, tmp, "--view", cycle, "--frames", "30", "--frame-time", "0.0333", "--screenshot", shot)
+        assert r.returncode == 0, f"the viewer exited with {r.returncode}: {r.stderr}"
+        width, height, rows = decode_png_rgb(shot)
+        assert (width, height) == (960, 540), (width, height)
+        counts = {}
+        for row in rows[::4]:
+            for x in range(0, len(row), 12):
+                counts[row[x:x + 3]] = counts.get(row[x:x + 3], 0) + 1
+        reddish = sum(n for c, n in counts.items() if c[0] > c[1] + 40 and c[0] > c[2] + 40)
+        total = sum(counts.values())
+        print(f"screenshot: {len(counts)} colours, {reddish / total:.1%} of it the creature")
+        assert len(counts) >= 30, "the screenshot is nearly uniform: nothing was drawn"
+        assert reddish / total > 0.01, "no creature in the picture"
+
+        broken = os.path.join(tmp, "broken.json")
+        with open(cycle) as f:
+            doc = json.load(f)
+        doc["frames"][1]["bones"] = doc["frames"][1]["bones"][:-1]
+        with open(broken, "w") as f:
+            json.dump(doc, f)
+        r = run(binary, tmp, "--view", broken, "--frames", "2")
+        assert r.returncode == 2, f"a broken cycle file gave exit code {r.returncode}"
+        assert "broken.json" in r.stderr and "frames[1].bones" in r.stderr, r.stderr
+        print("broken file:", r.stderr.strip())
+        doc = json.load(open(cycle))
+        doc["character"] = "wolf"
+        with open(broken, "w") as f:
+            json.dump(doc, f)
+        r = run(binary, tmp, "--view", broken, "--frames", "2")
+        assert r.returncode == 2 and "but 'wolf' has" in r.stderr, (r.returncode, r.stderr)
+        print("foreign file:", r.stderr.strip())
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
