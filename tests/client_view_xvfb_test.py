@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The gait viewer as a person would use it: under Xvfb, `sparring --view cycle.json`
-draws the creature on the ground (the screenshot is not blank), and a broken or
+draws the creature on the ground (the screenshot is not blank), --strip writes six
+snapshots side by side, and a broken or
 foreign file is refused with exit code 2 and a message naming it.
 Usage: client_view_xvfb_test.py SPARRING_BINARY CYCLE_JSON"""
 import json
@@ -40,6 +41,12 @@ def main():
         print(f"screenshot: {len(counts)} colours, {reddish / total:.1%} of it the creature")
         assert len(counts) >= 30, "the screenshot is nearly uniform: nothing was drawn"
         assert reddish / total > 0.01, "no creature in the picture"
+
+        strip = os.path.join(tmp, "strip.png")
+        r = run(binary, tmp, "--view", cycle, "--strip", strip)
+        assert r.returncode == 0, f"--strip exited with {r.returncode}: {r.stderr}"
+        width, height, _ = decode_png_rgb(strip)
+        assert (width, height) == (6 * 320, 540), (width, height)
 
         broken = os.path.join(tmp, "broken.json")
         with open(cycle) as f:

@@ -38,7 +38,7 @@ struct Options {
   double speed = 0.5, difficulty = 0.5, frameTime = 0;
   int width = 1280, height = 720, threads = 2;
   long frames = 0;
-  std::string script, screenshot, report, view;
+  std::string script, screenshot, report, view, strip;
   bool practice = false, noSave = false;
   // Networked play.
   bool host = false, ready = false;
@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   app.add_option("--width", o.width, "Window width")->check(CLI::Range(320, 7680));
   app.add_option("--height", o.height, "Window height")->check(CLI::Range(240, 4320));
   app.add_option("--view", o.view, "Show a gait cycle (a cycle.json of sparring-lab gait) in 3D instead of playing");
+  app.add_option("--strip", o.strip, "With --view: write 6 snapshots across the cycle to this PNG and quit");
   app.add_flag("--practice", o.practice, "Skip the start menu and start a practice match");
   app.add_option("--input-script", o.script, "Play scripted input (see game/client/input_script.h)");
   app.add_option("--frames", o.frames, "Quit after this many frames")->check(CLI::Range(1L, 100000000L));
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
 
   int exitCode = 0;
   if (!o.view.empty()) {
-    exitCode = runCycleViewer(window, ViewerOptions{o.view, o.content.assets, o.screenshot, o.frames, o.frameTime});
+    exitCode = runCycleViewer(window, ViewerOptions{o.view, o.content.assets, o.screenshot, o.strip, o.frames, o.frameTime});
   } else try {
     const SceneDef& scene = content.scene;
     const MatchRules& rules = content.rules;

@@ -35,6 +35,11 @@ void CyclePlayback::advance(double seconds) {
   update();
 }
 
+void CyclePlayback::seekFrame(double frame) {
+  time_ = frame / cycle_.rateHz;
+  update();
+}
+
 void CyclePlayback::update() {
   const int n = static_cast<int>(cycle_.frames.size());
   const double frames = time_ * cycle_.rateHz;

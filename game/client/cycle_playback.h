@@ -14,6 +14,7 @@ class CyclePlayback {
   explicit CyclePlayback(Cycle cycle);
 
   void advance(double seconds);  // display time; scaled by speed, ignored while paused
+  void seekFrame(double frame);  // in cycle frames from the start (first pass)
   void setPaused(bool p) { paused_ = p; }
   bool paused() const { return paused_; }
   void setSpeed(double s) { speed_ = s; }

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
+#include <stb_image_write.h>
+#include <vector>
 
 #include "controllers/locomotion/gait_run.h"
 #include "engine/asset_error.h"
@@ -40,6 +42,43 @@ int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
   CyclePlayback playback(std::move(cycle));
   Renderer renderer(scene, Renderer::Stage::Ground);
   double cameraYaw = -1.1, cameraDistance = 4.0;
+  auto drawAt = [&](int fbw, int fbh) {
+    // Follow the root, at its height, from the side and a little behind and above.
+    const Eigen::Vector3d root = playback.rootPosition(rootBody);
+    const glm::vec3 focus(float(root.x()), float(root.y()), float(std::max(0.5, root.z() * 0.8)));
+    const glm::vec3 eye = focus + glm::vec3(std::cos(cameraYaw) * cameraDistance, std::sin(cameraYaw) * cameraDistance,
+                                            0.35f * cameraDistance);
+    const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
+    const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 100.0f);
+    renderer.beginFrame(fbw, fbh, view, proj);
+    renderer.setGroundCentre(root.x(), root.y());
+    renderer.drawScene(playback.previous(), playback.current(), playback.alpha());
+  };
+  if (!o.strip.empty()) {
+    // Six snapshots of one pass, the middle third of each view, side by side, a little closer.
+    cameraDistance = 3.2;
+    int fbw = 0, fbh = 0;
+    glfwGetFramebufferSize(window, &fbw, &fbh);
+    const int shots = 6, crop = fbw / 3, n = static_cast<int>(playback.cycle().frames.size());
+    std::vector<unsigned char> strip(size_t(crop) * shots * fbh * 3), view(size_t(fbw) * fbh * 3);
+    for (int k = 0; k < shots; ++k) {
+      playback.seekFrame(static_cast<double>(k) * n / shots);
+      drawAt(fbw, fbh);
+      glFinish();
+      glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      glReadPixels(0, 0, fbw, fbh, GL_RGB, GL_UNSIGNED_BYTE, view.data());
+      for (int y = 0; y < fbh; ++y)
+        std::copy_n(view.data() + (size_t(y) * fbw + crop) * 3, size_t(crop) * 3,
+                    strip.data() + (size_t(y) * crop * shots + size_t(k) * crop) * 3);
+    }
+    stbi_flip_vertically_on_write(1);
+    if (!stbi_write_png(o.strip.c_str(), crop * shots, fbh, 3, strip.data(), crop * shots * 3)) {
+      std::fprintf(stderr, "sparring: cannot write %s\n", o.strip.c_str());
+      return 1;
+    }
+    std::printf("sparring: wrote %s (%d snapshots across the %d-frame cycle)\n", o.strip.c_str(), shots, n);
+    return 0;
+  }
   long frame = 0;
   int exitCode = 0;
   auto last = std::chrono::steady_clock::now();
@@ -67,16 +106,7 @@ int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
     if (glfwGetKey(window, GLFW_KEY_MINUS) == GLFW_PRESS) cameraDistance = std::min(12.0, cameraDistance + 0.03);
     playback.advance(o.frameTime > 0 ? o.frameTime : std::min(wall, 0.1));
 
-    // Follow the root, at its height, from the side and a little behind and above.
-    const Eigen::Vector3d root = playback.rootPosition(rootBody);
-    const glm::vec3 focus(float(root.x()), float(root.y()), float(std::max(0.5, root.z() * 0.8)));
-    const glm::vec3 eye = focus + glm::vec3(std::cos(cameraYaw) * cameraDistance, std::sin(cameraYaw) * cameraDistance,
-                                            0.35f * cameraDistance);
-    const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
-    const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 100.0f);
-    renderer.beginFrame(fbw, fbh, view, proj);
-    renderer.setGroundCentre(root.x(), root.y());
-    renderer.drawScene(playback.previous(), playback.current(), playback.alpha());
+    drawAt(fbw, fbh);
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();

@@ -1,5 +1,6 @@
 #pragma once
 // `sparring --view cycle.json`: the gait cycle in 3D with a follow camera.
+// --strip writes 6 snapshots across one cycle side by side (for READMEs and notes).
 // Keys: P or space pause, 1-5 speed (0.12x to 2x), left/right orbit, +/- zoom, Esc quits.
 #include <string>
 
@@ -11,6 +12,7 @@ namespace sparring::client {
 
 struct ViewerOptions {
   std::string file, assets, screenshot;
+  std::string strip;       // write a strip of snapshots across one cycle to this PNG and quit
   long frames = 0;         // quit after this many (0: when the window closes)
   double frameTime = 0;    // fixed seconds per frame (0: the clock)
 };
