@@ -163,7 +163,7 @@ TEST_CASE("the gait viewer's playback loops the cycle, walking on by its stride"
   CyclePlayback p(cycle);
   CHECK(p.frame() == 1);
   CHECK(p.previous().bodies[0].position[0] == cycle.frames[0].state.bodies[0].position[0]);
-  CHECK(p.stride().norm() > 0.2);  // the mech's cycle moves it forward (0.46 m)
+  CHECK(p.stride().norm() > 0.2);  // the mech's cycle moves it forward (0.7 m in this one)
   const double dt = 1.0 / cycle.rateHz;
   for (int i = 0; i < n; ++i) p.advance(dt);
   // One whole cycle on: the same pose, shifted by one stride.

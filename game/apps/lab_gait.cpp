@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct GaitOptions {
-  std::string character, out;
+  std::string character, out, record;
   double seconds = 180, settle = 60;  // settle: the default becomes seconds / 3 for runs shorter than it
   uint64_t seed = 1;
   int threads = 2, trajectories = 64, horizon = 36, maxCycleFrames = 150;
@@ -28,6 +29,28 @@ struct GaitOptions {
   std::string solver;  // empty: the scene's
   int iterations = 0;  // 0: the scene's
 };
+
+// The lab has no GL: the strip is drawn by the client binary beside it (under xvfb-run
+// when there is no display). A failure here is reported, not fatal: the run's files stand.
+void recordStrip(const std::string& cycle, const std::string& png, const fs::path& assets) {
+  std::error_code ec;
+  const fs::path client = fs::read_symlink("/proc/self/exe", ec).parent_path() / "sparring";
+  if (ec || !fs::exists(client)) {
+    std::fprintf(stderr, "sparring-lab: --record: no client binary beside this one (%s), so no strip\n", client.c_str());
+    return;
+  }
+  auto quote = [](const std::string& t) {
+    std::string q = "'";
+    for (char c : t) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  const bool display = std::getenv("DISPLAY") && *std::getenv("DISPLAY");
+  const std::string cmd = std::string(display ? "" : "xvfb-run -a -s '-screen 0 960x540x24' ") + quote(client.string()) +
+                          " --view " + quote(cycle) + " --strip " + quote(png) + " --assets " + quote(assets.string()) +
+                          " --width 960 --height 540 --no-save";
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "sparring-lab: --record: the client could not draw the strip (command: %s)\n", cmd.c_str());
+}
 
 std::string solverName(const SolverParams& s) {
   return s.method == SolverParams::Method::Exact ? "exact" : "quick, " + std::to_string(s.iterations) + " iterations";
@@ -124,6 +147,7 @@ void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
               "sampling %.0f s, actor %.0f s)\n",
               r.summarySeconds, result.meanSpeedLastWindow, result.fallsLastWindow, result.falls, result.wallSeconds,
               sim / result.wallSeconds, t.physics, t.sampling, t.actor);
+  if (result.cycle && !o.record.empty()) recordStrip((fs::path(o.out) / "cycle.json").string(), o.record, assets);
   if (!result.cycle)
     throw std::runtime_error("no gait cycle was found within " + std::to_string(static_cast<int>(o.seconds)) +
                              " s (the run's gait.csv and summary.json are in " + o.out + ")");
@@ -144,6 +168,7 @@ void addGaitCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--max-cycle-frames", o.maxCycleFrames, "A cycle recording this long without a repeat starts over")->capture_default_str()->check(CLI::Range(11, 100000));
   cmd->add_option("--solver", o.solver, "Override the scene's solver: exact (dWorldStep) or quick (QuickStep)")->check(CLI::IsMember({"exact", "quick"}));
   cmd->add_option("--iterations", o.iterations, "Override the scene's QuickStep iterations")->check(CLI::Range(1, 500));
+  cmd->add_option("--record", o.record, "After the run, draw six snapshots across the cycle into this PNG (needs the client)");
   cmd->add_flag("--no-actor", o.noActor, "Do not train or use the online actor network");
   cmd->add_flag("--quiet", o.quiet, "No progress lines");
   cmd->add_option("--out", o.out, "Run directory")->required();
