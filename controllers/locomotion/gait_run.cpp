@@ -93,6 +93,7 @@ GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& o, const std:
   r.brokenSteps = planner.broken();
   r.actorTrainingCalls = planner.actor().trainingCalls();
   r.actorValidationLoss = planner.actor().validationLoss();
+  r.actorTrainingSeconds = planner.actor().trainingSeconds();
   return r;
 }
 

@@ -52,6 +52,7 @@ struct GaitRunResult {
   int brokenSteps = 0;
   int actorTrainingCalls = 0;
   double actorValidationLoss = 0;
+  double actorTrainingSeconds = 0;  // wall time of the training threads (beside the control loop)
 };
 
 // The gait scene of a character: ASSETS/scenes/NAME.json, holding exactly that one

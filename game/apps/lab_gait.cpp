@@ -137,6 +137,7 @@ void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
       {"broken_planning_steps", result.brokenSteps},
       {"actor_training_calls", result.actorTrainingCalls},
       {"actor_validation_mse", result.actorValidationLoss},
+      {"actor_training_thread_s", result.actorTrainingSeconds},
   };
   writeFileAtomically((fs::path(o.out) / "summary.json").string(), summary.dump(2) + "\n");
   std::printf("gait %s: cycle %s", o.character.c_str(), result.cycle ? "" : "NOT FOUND");
