@@ -193,6 +193,7 @@ const std::vector<double>& FdiMcts::plan(const World& world) {
       std::vector<int> survivors;
       for (int i = 0; i < n; ++i)
         if (trajectories_[i].cost <= limit) survivors.push_back(i);
+      if (survivors.empty()) continue;  // only if every cost were NaN; broken steps are charged, not NaN
       std::uniform_int_distribution<size_t> pick(0, survivors.size() - 1);
       for (int i = settings_.oldBest; i < n; ++i)
         if (trajectories_[i].cost > limit) {
