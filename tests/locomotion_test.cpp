@@ -286,3 +286,48 @@ TEST_CASE("a gait run counts falls, resets the creature and reports its rows", "
   for (size_t i = 1; i < r.rows.size(); ++i) CHECK(r.rows[i].falls >= r.rows[i - 1].falls);
   CHECK(r.timing.physics > 0);
 }
+
+namespace {
+
+// The whole character rolled about its forward axis through the root: heading unchanged.
+WorldState rolled(const World& w, double angle) {
+  WorldState s = w.capture();
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Quaterniond q(r);
+  const Eigen::Vector3d pivot = w.bonePosition(0, w.character(0).rootBone);
+  for (BodyState& b : s.bodies) {
+    const Eigen::Vector3d p = r * (Eigen::Vector3d(b.position[0], b.position[1], b.position[2]) - pivot) + pivot;
+    for (int k = 0; k < 3; ++k) b.position[k] = p[k];
+    const Eigen::Quaterniond o = (q * Eigen::Quaterniond(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3])).normalized();
+    b.quaternion[0] = o.w(), b.quaternion[1] = o.x(), b.quaternion[2] = o.y(), b.quaternion[3] = o.z();
+    const Eigen::Matrix3d m = o.toRotationMatrix();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j) b.rotation[i * 4 + j] = j < 3 ? m(i, j) : 0.0;
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("cycle frames remove the character's heading, whatever the root bone's own axes", "[locomotion]") {
+  // The wolf's pelvis capsule lies along the body (its x axis is vertical): heading must
+  // come from the character's rest-pose forward, or a little roll swings it by 90 degrees.
+  for (const char* name : {"wolf", "orc", "mech"}) {
+    INFO(name);
+    SceneDef straight = gaitScene(name), turned = straight;
+    turned.characters[0].yaw = 1.0;
+    World a(straight), b(turned);
+    const CycleFrame fa = CycleRecorder(a, 0).frame(a), fb = CycleRecorder(b, 0).frame(b);
+    for (size_t e = 0; e < fa.effectorPosition.size(); ++e)
+      CHECK((fa.effectorPosition[e] - fb.effectorPosition[e]).norm() < 1e-9);
+    for (size_t k = 0; k < fa.boneRotation.size(); ++k)
+      CHECK(fa.boneRotation[k].angularDistance(fb.boneRotation[k]) < 1e-9);
+    // Rolled by 5 degrees, the root-relative effectors move by the roll only (under 9 %
+    // of their distance), not by a turn.
+    World c(straight);
+    c.restore(rolled(a, 5 * M_PI / 180));
+    const CycleFrame fc = CycleRecorder(c, 0).frame(c);
+    for (size_t e = 0; e < fa.effectorPosition.size(); ++e)
+      CHECK((fa.effectorPosition[e] - fc.effectorPosition[e]).norm() < 0.09 * fa.effectorPosition[e].norm());
+  }
+}

@@ -29,8 +29,11 @@ CycleFrame CycleRecorder::frame(const World& w) const {
   CycleFrame f;
   w.capture(f.state);
   const int root = def.rootBone;
-  const Eigen::Matrix3d rootRotation = w.boneRotation(character_, root);
-  const Eigen::Quaterniond unturn(Eigen::AngleAxisd(-headingOf(rootRotation), Eigen::Vector3d::UnitZ()));
+  // The character's heading: where its rest-pose forward (+x) points now. (Not the root
+  // bone's own x axis: the wolf's pelvis capsule lies along the body, so its x axis is
+  // vertical and its ground heading is noise.)
+  const Eigen::Matrix3d facing = w.boneRotation(character_, root) * def.bones[root].rotation.toRotationMatrix().transpose();
+  const Eigen::Quaterniond unturn(Eigen::AngleAxisd(-headingOf(facing), Eigen::Vector3d::UnitZ()));
   const Eigen::Vector3d rootPosition = w.bonePosition(character_, root);
   for (int b = 0; b < static_cast<int>(def.bones.size()); ++b) {
     f.boneRotation.push_back((unturn * Eigen::Quaterniond(w.boneRotation(character_, b))).normalized());
