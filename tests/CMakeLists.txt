@@ -23,8 +23,10 @@ endif()
 # The few networked tests over real UDP run in wall time: alone, so that a CPU-heavy
 # test beside them cannot make their bots miss ticks. The rest of the network logic
 # runs over the simulated network in virtual time ([netsim]) beside everything else.
-catch_discover_tests(sparring-tests TEST_SPEC "~[udp]")
-catch_discover_tests(sparring-tests TEST_SPEC "[udp]" PROPERTIES RUN_SERIAL TRUE)
+# --warn NoTests: a test whose name CTest cannot pass back intact (a ';' splits it)
+# matches nothing, and must fail rather than pass without running.
+catch_discover_tests(sparring-tests TEST_SPEC "~[udp]" EXTRA_ARGS --warn NoTests)
+catch_discover_tests(sparring-tests TEST_SPEC "[udp]" EXTRA_ARGS --warn NoTests PROPERTIES RUN_SERIAL TRUE)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lab_trains_resumes_rolls_out_and_plots

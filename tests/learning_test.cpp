@@ -171,7 +171,7 @@ TEST_CASE("a clipped ratio stops the PPO gradient", "[learning]") {
   CHECK(d[1] == Approx(-1.05 / 2));       // inside the trust region
 }
 
-TEST_CASE("Adam minimizes a quadratic; gradient clipping bounds the joint norm", "[learning]") {
+TEST_CASE("Adam minimizes a quadratic, and gradient clipping bounds the joint norm", "[learning]") {
   Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 5), g;
   Adam adam(3, {0.1});
   for (int i = 0; i < 500; ++i) {
@@ -321,7 +321,7 @@ std::vector<double> quadraticStd(Algorithm a, double& finalReturn, long totalSte
 }
 }  // namespace
 
-TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close to it; PPO narrows it early", "[learning]") {
+TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close to it, PPO narrows it early", "[learning]") {
   double cmaReturn = 0, ppoReturn = 0;
   const auto cma = quadraticStd(Algorithm::PpoCmaMirror, cmaReturn);
   const auto ppo = quadraticStd(Algorithm::Ppo, ppoReturn);
@@ -338,7 +338,7 @@ TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close
   CHECK(ppo.back() < 0.8 * start);
 }
 
-TEST_CASE("a small PPO run on pendulum improves its return; training is deterministic", "[learning]") {
+TEST_CASE("a small PPO run on pendulum improves its return, and training is deterministic", "[learning]") {
   auto train = [] {
     TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
     c.envs = 4;

@@ -134,7 +134,7 @@ TEST_CASE("the gait cost is low at rest over the feet and grows with each term's
   CHECK(moving.velocity < 0.01);  // on target, but for the settling bodies' last mm/s
 }
 
-TEST_CASE("FDI-MCTS: the same seed gives the same gait at any thread count; another seed another", "[locomotion]") {
+TEST_CASE("FDI-MCTS: the same seed gives the same gait at any thread count, another seed another", "[locomotion]") {
   const SceneDef scene = gaitScene("mech");
   const auto one = plannedControls(scene, 3, 1, 12);
   CHECK(plannedControls(scene, 3, 2, 12) == one);

@@ -114,7 +114,7 @@ TEST_CASE("CMA-ES beats predictive sampling at equal budget", "[optimizer][sampl
   CHECK(cma.bestFitness < ps.bestFitness / 100);
 }
 
-TEST_CASE("the same seed gives the same candidates and result; another seed does not", "[optimizer]") {
+TEST_CASE("the same seed gives the same candidates and result, another seed does not", "[optimizer]") {
   for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
     OptimizerOptions o;
     o.seed = 42;
