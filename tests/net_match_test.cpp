@@ -31,8 +31,12 @@ NetMatchSetup shortMatch(const std::string& link) {
   return s;
 }
 
-// What every networked match must satisfy, whatever the link did.
+// What every networked match must satisfy, whatever the link did. How many ticks carry
+// a player's own action is a property of the link alone only in virtual time: on the
+// wall clock it also measures how fast this machine plans (a loaded sanitizer build
+// on CI planned 60 of 150 in time), so there the test asks only that actions arrive.
 void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
+  const bool virtualTime = setup.transport == NetMatchSetup::Transport::Simulated;
   INFO("link " << setup.link.name << ": " << r.failure);
   REQUIRE(r.completed);
   // The round runs its 150 ticks unless a knock-out ends it sooner.
@@ -60,7 +64,10 @@ void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
     REQUIRE(k >= 1);
     REQUIRE(k <= r.applied.size());
     CHECK(r.lastSnapshotChecksum[c] == r.applied[k - 1].checksum);
-    CHECK(own[c] > static_cast<long>(r.result.ticks) * 2 / 3);  // most ticks had the player's own action
+    // Every tick had the player's own action or was counted as missing.
+    CHECK(own[c] + r.server.missingInputs[c] == static_cast<long>(r.applied.size()));
+    if (virtualTime) CHECK(own[c] > static_cast<long>(r.result.ticks) * 2 / 3);  // most ticks had the player's own action
+    else CHECK(own[c] > 0);
   }
   // The same match without a network: the bots' actions through a fresh simulation.
   const MatchResult local = replayLocally(setup, r);
@@ -112,9 +119,8 @@ TEST_CASE("a networked match on loopback plays to the end like the same match pl
   const NetMatchSetup setup = shortMatch("perfect");
   const NetMatchReport r = runNetMatch(setup, kQuiet);
   checkMatch(setup, r);
-  // On a clean link (almost) every action arrives in time: the countdown fills the queues.
-  CHECK(r.server.missingInputs[0] <= 8);
-  CHECK(r.server.missingInputs[1] <= 8);
+  // That actions arrive in time on a clean link is pinned in virtual time (below), where
+  // it does not depend on this machine's speed.
 }
 
 TEST_CASE("over real UDP through a lossy proxy a match completes and converges", "[net][udp][match][link]") {
