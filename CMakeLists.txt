@@ -15,7 +15,9 @@ option(SPARRING_TESTS "Build the Catch2 test suite" ON)
 # at every optimisation level and in the sanitizer configuration.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 if(SPARRING_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 -g1 (line tables, all a sanitizer report needs) halve this build's compile time
+  # against -O2 -g (a test file: 71 s against 136 s); the bits stay the same (no FMA).
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # Fuzzing (clang only): every library gets coverage instrumentation for libFuzzer.
@@ -27,6 +29,20 @@ if(SPARRING_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address)
 endif()
+
+# Precompiled headers: Eigen, nlohmann/json, CLI11 and Catch2 are header-only, and
+# parsing them again in every file was most of the build's time (a 180-line file took
+# 14 s before its first line of code). Each target parses them once.
+option(SPARRING_PCH "Precompile the standard and third-party headers" ON)
+set(SPARRING_PCH_COMMON
+    <algorithm> <chrono> <cmath> <filesystem> <fstream> <functional> <map> <memory>
+    <mutex> <random> <sstream> <string> <thread> <vector> <Eigen/Core> <Eigen/Geometry>)
+# sparring_precompile(target [header...]): the common set plus what this target uses.
+function(sparring_precompile target)
+  if(SPARRING_PCH)
+    target_precompile_headers(${target} PRIVATE ${SPARRING_PCH_COMMON} ${ARGN})
+  endif()
+endfunction()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)

@@ -30,3 +30,4 @@ add_library(sparring_controllers STATIC
 )
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+sparring_precompile(sparring_controllers <nlohmann/json.hpp>)

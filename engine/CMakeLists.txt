@@ -15,6 +15,7 @@ target_include_directories(sparring_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_engine
   PUBLIC PkgConfig::ODE Eigen3::Eigen Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+sparring_precompile(sparring_engine <nlohmann/json.hpp>)
 # ODE's QuickStep draws from a process-wide RNG; the engine replaces it with a
 # per-thread one (see ode_runtime.cpp). Export the replacement so libode binds to it.
 target_link_options(sparring_engine INTERFACE

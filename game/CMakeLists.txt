@@ -14,6 +14,7 @@ add_library(sparring_game STATIC
 )
 target_include_directories(sparring_game PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_game PUBLIC sparring_controllers sparring_net sparring_engine PRIVATE nlohmann_json::nlohmann_json)
+sparring_precompile(sparring_game <nlohmann/json.hpp>)
 target_compile_definitions(sparring_game PRIVATE SPARRING_VERSION="${PROJECT_VERSION}")
 
 add_executable(sparring-bench
@@ -26,9 +27,11 @@ add_executable(sparring-bench
 )
 target_compile_definitions(sparring-bench PRIVATE SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)
+sparring_precompile(sparring-bench <nlohmann/json.hpp> <CLI/CLI.hpp>)
 
 add_executable(sparring-lab apps/lab_main.cpp apps/lab_train.cpp apps/lab_tools.cpp apps/lab_plot.cpp apps/lab_csv.cpp apps/lab_gait.cpp apps/train_parameters.cpp)
 target_link_libraries(sparring-lab PRIVATE sparring_controllers sparring_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+sparring_precompile(sparring-lab <nlohmann/json.hpp> <CLI/CLI.hpp>)
 
 add_executable(sparring-bot apps/bot_main.cpp)
 target_link_libraries(sparring-bot PRIVATE sparring_game CLI11::CLI11)
@@ -54,6 +57,7 @@ if(SPARRING_CLIENT)
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
   target_link_libraries(sparring_client_core PUBLIC sparring_game)
+  sparring_precompile(sparring_client_core)
   add_executable(sparring
     client/client_main.cpp
     client/hud.cpp
@@ -62,4 +66,5 @@ if(SPARRING_CLIENT)
     client/stb_image_write.cpp
   )
   target_link_libraries(sparring PRIVATE sparring_client_core PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
+  sparring_precompile(sparring <nlohmann/json.hpp> <CLI/CLI.hpp>)
 endif()

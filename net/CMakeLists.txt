@@ -11,3 +11,4 @@ add_library(sparring_net STATIC
 )
 target_include_directories(sparring_net PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_net PUBLIC sparring_engine PkgConfig::ENET)
+sparring_precompile(sparring_net)

@@ -15,6 +15,9 @@ add_executable(sparring-tests
   locomotion_test.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
+sparring_precompile(sparring-tests <nlohmann/json.hpp> <catch2/catch.hpp>)
+# main.cpp defines CATCH_CONFIG_MAIN before it includes Catch: a precompiled Catch would come first.
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(SPARRING_CLIENT)
   target_sources(sparring-tests PRIVATE client_core_test.cpp)
