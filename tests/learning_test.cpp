@@ -339,7 +339,8 @@ TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close
 }
 
 TEST_CASE("a small PPO run on pendulum improves its return, and training is deterministic", "[learning]") {
-  auto train = [] {
+  // iterations: how many of the run's 10 to do (the schedule is always the 10's).
+  auto train = [](int iterations, Eigen::VectorXd* afterTwo) {
     TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
     c.envs = 4;
     c.iterationSteps = 4096;
@@ -349,13 +350,19 @@ TEST_CASE("a small PPO run on pendulum improves its return, and training is dete
     c.seed = 1;
     Trainer t(c, [] { return std::make_unique<PendulumEnv>(); });
     std::vector<double> returns;
-    while (t.steps() < c.totalSteps) returns.push_back(t.iterate().meanReturn);
+    for (int i = 0; i < iterations; ++i) {
+      returns.push_back(t.iterate().meanReturn);
+      if (i == 1 && afterTwo) *afterTwo = t.policy().meanParameters();
+    }
     return std::make_pair(returns, Eigen::VectorXd(t.policy().meanParameters()));
   };
-  const auto [returns, params] = train();
+  Eigen::VectorXd afterTwo;
+  const auto [returns, params] = train(10, &afterTwo);
   INFO("first " << returns.front() << " last " << returns.back());
   CHECK(returns.back() > returns.front() + 200);
-  CHECK(train().second == params);
+  // The same seed again gives the same parameters bit for bit (two iterations show it;
+  // the whole run again cost the sanitizer build four minutes).
+  CHECK(train(2, nullptr).second == afterTwo);
 }
 
 TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", "[learning]") {
