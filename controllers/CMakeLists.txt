@@ -23,6 +23,7 @@ add_library(sparring_controllers STATIC
   learning/trainer.cpp
   learning/policy_file.cpp
   locomotion/gait_task.cpp
+  locomotion/imitation_env.cpp
   locomotion/gait_actor.cpp
   locomotion/fdi_mcts.cpp
   locomotion/cycle.cpp

@@ -115,7 +115,41 @@ try:
     assert summary["cycle_found"] is False and summary["character"] == "mech", summary
     assert not os.path.exists(os.path.join(short, "cycle.json"))
     call("gait", "--help")
+    # Imitation (self-imitation locomotion, part 2): train on the mech's cycle, roll the
+    # policy out for 2 s from a given frame; a reference that does not fit is refused
+    # before anything is written.
+    cycle = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "mech-cycle.json")
+    imit = os.path.join(tmp, "imitate")
+    call("train", "--env", "imitate", "--character", "mech", "--reference", cycle, "--preset", "sil", "--steps", "400",
+         "--iteration-steps", "200", "--hidden", "16,16", "--eval-every", "1", "--eval-episodes", "2", "--out", imit)
+    prog = rows(os.path.join(imit, "progress.csv"))
+    assert len(prog) == 2 and 0 < float(prog[-1]["eval_reward_per_step"]) <= 1, prog
+    config = json.load(open(os.path.join(imit, "config.json")))
+    assert config["termination"] == "curriculum" and config["character"] == "mech" and config["preset"] == "sil", config
+    policy = json.load(open(os.path.join(imit, "policy.json")))
+    assert "observation_normalizer" not in policy, "the sil preset reads raw observations"
+    assert policy["env_options"]["reference"] == cycle, policy["env_options"]
+    ep = os.path.join(tmp, "walk.csv")
+    call("rollout", "--policy", os.path.join(imit, "policy.json"), "--seconds", "2", "--start-frame", "3", "--out", ep)
+    walk = rows(ep)
+    assert {"time_s", "speed_mps", "fallen", "frame"} <= set(walk[0]), walk[:1]
+    # Each row holds the state after its step: the reference has moved on to frame 4.
+    assert walk[0]["frame"] == "4" and abs(float(walk[0]["time_s"]) - 1 / 30) < 1e-6 and 1 <= len(walk) <= 60, walk[0]
+    assert len(walk) == 60 or (walk[-1]["terminated"] == "1" and walk[-1]["fallen"] == "1"), walk[-1]
+    # A file that does not fit exits 2, as every bad file does; a missing option 1.
+    p = call("train", "--env", "imitate", "--character", "orc", "--reference", cycle, "--steps", "10",
+             "--out", os.path.join(tmp, "i2"), expect=2)
+    assert cycle in p.stderr and "'mech'" in p.stderr, p.stderr
+    assert not os.path.exists(os.path.join(tmp, "i2"))
+    p = call("train", "--env", "imitate", "--character", "mech", "--reference", os.path.join(tmp, "none.json"),
+             "--steps", "10", "--out", os.path.join(tmp, "i3"), expect=2)
+    assert "none.json" in p.stderr and "cannot open" in p.stderr, p.stderr
+    p = call("train", "--env", "imitate", "--character", "mech", "--steps", "10", "--out", os.path.join(tmp, "i4"), expect=1)
+    assert "--reference" in p.stderr, p.stderr
+    p = subprocess.run([lab, "train", "--env", "imitate", "--termination", "sometimes", "--out", os.path.join(tmp, "i5")],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode != 0 and "curriculum, none or constant:X" in p.stderr, p.stderr
     call("--help")
-    print("sparring-lab: train, resume, rollout, plot, gait and errors OK")
+    print("sparring-lab: train, resume, rollout, plot, gait, imitate and errors OK")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)

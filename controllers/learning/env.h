@@ -15,6 +15,7 @@ struct EnvSpec {
   int observations = 0, actions = 0;
   Eigen::VectorXd low, high;  // action bounds
   int maxSteps = 1000;        // the time limit: truncated after this many steps
+  double stepSeconds = 0;     // simulated seconds per step (0: the env has no physical time)
 };
 
 struct StepResult {
@@ -32,10 +33,25 @@ class Env {
   // The physical state as named columns, for rollout CSVs and viewers.
   virtual std::vector<std::string> stateNames() const = 0;
   virtual std::vector<double> state() const = 0;
+  // Curricula follow training: the trainer tells its envs each iteration's number
+  // before collecting (the imitation env's Termination Curriculum reads it).
+  virtual void setTrainingIteration(long /*iteration*/) {}
 };
 
-// A fresh environment by name; assetsDir holds the characters and scenes.
-std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir);
+// What an env needs beyond its name. Only `imitate` reads these today.
+struct EnvOptions {
+  std::string character;                  // imitate: the character (its gait scene, ASSETS/scenes/NAME.json)
+  std::string reference;                  // imitate: the cycle file (sparring-lab gait writes DIR/cycle.json)
+  std::string termination = "curriculum";  // imitate: curriculum, none or constant:X
+  long terminationIterations = 5000;      // imitate: the curriculum's length in training iterations
+  bool evaluation = false;                // evaluation episodes: no curriculum or early termination by reward
+  int startFrame = -1;                    // imitate: every episode at this cycle frame (-1: random)
+  int maxSteps = 0;                       // the time limit in steps (0: the env's own)
+};
+
+// A fresh environment by name; assetsDir holds the characters and scenes. Throws
+// std::invalid_argument (or AssetError naming a file) on an unknown name or bad options.
+std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir, const EnvOptions& options = {});
 std::vector<std::string> envNames();
 
 // Seeds for derived streams (env i's episode e, an iteration's sampling...):

@@ -6,18 +6,44 @@
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/pendulum_env.h"
 #include "controllers/learning/quadratic_env.h"
+#include "controllers/locomotion/gait_run.h"
+#include "controllers/locomotion/imitation_env.h"
 
 namespace sparring {
 
-std::vector<std::string> envNames() { return {"pendulum", "quadratic2d", "hopper", "walker2d", "halfcheetah", "humanoid"}; }
+std::vector<std::string> envNames() {
+  return {"pendulum", "quadratic2d", "hopper", "walker2d", "halfcheetah", "humanoid", "imitate"};
+}
 
-std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir) {
+namespace {
+
+std::unique_ptr<Env> makeImitationEnv(const std::string& assetsDir, const EnvOptions& o) {
+  if (o.character.empty()) throw std::invalid_argument("env 'imitate' needs a character (--character NAME)");
+  if (o.reference.empty()) throw std::invalid_argument("env 'imitate' needs a reference cycle (--reference FILE, from sparring-lab gait)");
+  ImitationSettings s;
+  s.termination = o.evaluation ? parseTermination("none") : parseTermination(o.termination);
+  if (o.terminationIterations < 1) throw std::invalid_argument("termination iterations must be at least 1");
+  s.termination.iterations = o.terminationIterations;
+  if (o.maxSteps > 0) s.maxSteps = o.maxSteps;
+  Cycle cycle = loadCycle(o.reference);  // before the scene: a missing file is named first
+  auto env = std::make_unique<ImitationEnv>(loadGaitScene(assetsDir, o.character), std::move(cycle), o.reference, s);
+  env->setStartFrame(o.startFrame);
+  return env;
+}
+
+}  // namespace
+
+std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir, const EnvOptions& options) {
   if (name == "pendulum") return std::make_unique<PendulumEnv>();
   if (name == "quadratic2d") return std::make_unique<QuadraticEnv>();
+  if (name == "imitate") return makeImitationEnv(assetsDir, options);
   // ODE envs: assets/envs/NAME.json.
   const std::string file = assetsDir + "/envs/" + name + ".json";
-  if (name.find('/') == std::string::npos && std::filesystem::exists(file))
-    return std::make_unique<LocomotionEnv>(loadLocomotionSpec(file));
+  if (name.find('/') == std::string::npos && std::filesystem::exists(file)) {
+    LocomotionSpec spec = loadLocomotionSpec(file);
+    if (options.maxSteps > 0) spec.maxSteps = options.maxSteps;
+    return std::make_unique<LocomotionEnv>(spec);
+  }
   std::string known;
   for (const auto& n : envNames()) known += (known.empty() ? "" : ", ") + n;
   const auto names = envNames();

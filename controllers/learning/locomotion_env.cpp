@@ -68,6 +68,7 @@ LocomotionEnv::LocomotionEnv(const LocomotionSpec& spec) : loco_(spec) {
   spec_.low = Eigen::VectorXd::Constant(dofs_, -1);
   spec_.high = Eigen::VectorXd::Constant(dofs_, 1);
   spec_.maxSteps = spec.maxSteps;
+  spec_.stepSeconds = spec.frameSkip * world_->timestep();
   spec_.observations = planar_ ? 2 + dofs_ + 3 + dofs_ : 5 + dofs_ + 6 + dofs_;
 }
 

@@ -68,7 +68,7 @@ void readAdam(const JsonField& f, Adam& a) {
   a.secondMoment() = readVector(f["v"], n);
 }
 
-json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNormalizer* norm) {
+json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNormalizer* norm, const EnvOptions& envOptions = {}) {
   const PolicyConfig& c = p.config();
   json j = {{"format", "sparring-policy"},
             {"version", 1},
@@ -85,12 +85,15 @@ json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNo
   if (c.std == StdMode::Free) j["log_std"] = vectorJson(p.freeLogStd());
   else j["std_net"] = mlpJson(p.stdNet());
   if (norm) j["observation_normalizer"] = normalizerJson(*norm);
+  if (!envOptions.character.empty() || !envOptions.reference.empty())
+    j["env_options"] = {{"character", envOptions.character}, {"reference", envOptions.reference}};
   return j;
 }
 
 PolicyFile readPolicy(const JsonField& f, std::initializer_list<const char*> extraKeys) {
   std::vector<const char*> keys{"format", "version", "env", "observations", "low", "high", "hidden", "activation",
-                                "std", "soft_clip", "init_std", "mean_net", "log_std", "std_net", "observation_normalizer"};
+                                "std", "soft_clip", "init_std", "mean_net", "log_std", "std_net", "observation_normalizer",
+                                "env_options"};
   keys.insert(keys.end(), extraKeys.begin(), extraKeys.end());
   for (const auto& item : f.raw().items()) {
     bool known = false;
@@ -99,6 +102,11 @@ PolicyFile readPolicy(const JsonField& f, std::initializer_list<const char*> ext
   }
   PolicyFile out;
   out.env = f["env"].string();
+  if (auto e = f.optional("env_options")) {
+    e->allowOnlyKeys({"character", "reference"});
+    out.envOptions.character = (*e)["character"].string();
+    out.envOptions.reference = (*e)["reference"].string();
+  }
   const int obs = f["observations"].integer();
   if (obs < 1 || obs > 100000) f["observations"].fail("must be between 1 and 100000");
   Eigen::VectorXd low = readVector(f["low"], -1), high = readVector(f["high"], static_cast<long>(low.size()));
@@ -152,8 +160,8 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
 }
 
 void savePolicy(const std::string& path, const std::string& env, const GaussianPolicy& policy,
-                const RunningNormalizer* normalizer) {
-  writeFileAtomically(path, policyJson(env, policy, normalizer).dump() + "\n");
+                const RunningNormalizer* normalizer, const EnvOptions& envOptions) {
+  writeFileAtomically(path, policyJson(env, policy, normalizer, envOptions).dump() + "\n");
 }
 
 PolicyFile loadPolicy(const std::string& path) {

@@ -9,6 +9,7 @@
 // Writing goes through a temporary file and a rename, so a crash leaves the old file.
 #include <string>
 
+#include "controllers/learning/env.h"
 #include "controllers/learning/gaussian_policy.h"
 #include "controllers/learning/running_norm.h"
 #include "controllers/learning/trainer.h"
@@ -17,13 +18,14 @@ namespace sparring {
 
 struct PolicyFile {
   std::string env;
+  EnvOptions envOptions;  // what the env was built with (character, reference): rollouts rebuild it
   GaussianPolicy policy;
   bool normalized = false;
   RunningNormalizer normalizer;
 };
 
 void savePolicy(const std::string& path, const std::string& env, const GaussianPolicy& policy,
-                const RunningNormalizer* normalizer);
+                const RunningNormalizer* normalizer, const EnvOptions& envOptions = {});
 PolicyFile loadPolicy(const std::string& path);
 
 void saveCheckpoint(const std::string& path, const std::string& env, Trainer& trainer);

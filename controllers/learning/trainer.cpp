@@ -128,6 +128,7 @@ std::vector<int> Trainer::minibatchIndices(int population, int size) {
 }
 
 void Trainer::collect() {
+  envs_.setTrainingIteration(iteration_);
   const int envs = envs_.count();
   const int perEnv = (config_.iterationSteps + envs - 1) / envs;
   const int n = perEnv * envs;
@@ -423,10 +424,11 @@ IterationReport Trainer::iterate() {
   return rep;
 }
 
-double evaluatePolicy(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed) {
+Evaluation evaluateEpisodes(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed) {
   const EnvSpec& spec = env.spec();
   Eigen::VectorXd obs(spec.observations), x(spec.observations), mean(spec.actions), logStd(spec.actions);
   double total = 0;
+  long steps = 0;
   for (int e = 0; e < episodes; ++e) {
     env.reset(mixSeed(seed, 0xE7, e), obs);
     for (;;) {
@@ -435,10 +437,14 @@ double evaluatePolicy(const GaussianPolicy& policy, const RunningNormalizer* nor
       policy.infer(x, mean, logStd);
       const StepResult r = env.step(mean, obs);
       total += r.reward;
+      ++steps;
       if (r.done()) break;
     }
   }
-  return total / std::max(1, episodes);
+  Evaluation out;
+  out.meanReturn = total / std::max(1, episodes);
+  out.meanLength = static_cast<double>(steps) / std::max(1, episodes);
+  return out;
 }
 
 }  // namespace sparring

@@ -148,7 +148,14 @@ class Trainer {
   bool envsReady_ = false;
 };
 
-// Mean return of deterministic (mean-action) episodes of a policy.
-double evaluatePolicy(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed);
+// Deterministic (mean-action) episodes of a policy: their mean return and length.
+struct Evaluation {
+  double meanReturn = 0, meanLength = 0;
+  double rewardPerStep() const { return meanLength > 0 ? meanReturn / meanLength : 0; }  // the imitation papers' measure
+};
+Evaluation evaluateEpisodes(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed);
+inline double evaluatePolicy(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed) {
+  return evaluateEpisodes(policy, normalizer, env, episodes, seed).meanReturn;
+}
 
 }  // namespace sparring

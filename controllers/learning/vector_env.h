@@ -34,6 +34,9 @@ class VectorEnv {
   const std::vector<StepResult>& results() const { return results_; }
   // Episodes finished since the last call.
   std::vector<EpisodeRecord> takeFinishedEpisodes();
+  void setTrainingIteration(long iteration) {
+    for (auto& e : envs_) e->setTrainingIteration(iteration);
+  }
   // Seconds spent stepping environments (the physics), for throughput reports.
   double stepSeconds() const { return stepSeconds_; }
 

@@ -90,7 +90,7 @@ void addPlotCommand(CLI::App& app) {
   static bool group = false;
   cmd->add_option("runs", runs, "Run directories (each with progress.csv)")->required();
   cmd->add_option("--out", out, "PNG file")->capture_default_str();
-  cmd->add_option("--y", column, "Column: mean_return, eval_return, policy_std, value_loss, steps_per_s")->capture_default_str();
+  cmd->add_option("--y", column, "Column: mean_return, eval_return, eval_reward_per_step, policy_std, value_loss, steps_per_s")->capture_default_str();
   cmd->add_option("--title", title, "Title");
   cmd->add_flag("--group", group, "One curve per configuration (runs in the same directory, as a grid writes them): median over seeds, band from min to max");
   cmd->callback([] {

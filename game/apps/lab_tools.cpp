@@ -191,10 +191,12 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
 }
 
 void addRolloutCommand(CLI::App& app, const std::string& assets) {
-  auto* cmd = app.add_subcommand("rollout", "Run one episode with a policy (or recorded actions) and write states, actions and rewards as CSV");
+  auto* cmd = app.add_subcommand("rollout", "Run one episode with a policy (or recorded actions) and write, per step, the observation, action and reward and the state after it, as CSV");
   static std::string env, policyFile, actionsFile, out;
   static uint64_t seed = 1;
   static bool stochastic = false;
+  static double seconds = 0;
+  static int startFrame = -1;
   cmd->add_option("--env", env, "Environment (default: the policy's)");
   auto* p = cmd->add_option("--policy", policyFile, "Policy file (sparring-lab train writes DIR/policy.json)");
   auto* a = cmd->add_option("--actions", actionsFile, "CSV of actions, one row per step (a header row is skipped)");
@@ -202,6 +204,10 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--seed", seed, "Episode seed")->capture_default_str();
   cmd->add_flag("--stochastic", stochastic, "Sample actions from the policy (default: its mean)");
   cmd->add_option("--out", out, "CSV file to write (default: stdout)");
+  cmd->add_option("--seconds", seconds, "Episode length in simulated seconds (default: the env's time limit)")
+      ->check(CLI::Range(1e-3, 1e6));
+  cmd->add_option("--start-frame", startFrame, "imitate: start at this cycle frame (default: a random one, from --seed)")
+      ->check(CLI::Range(0, 1000000));
   cmd->callback([&assets] {
     if (policyFile.empty() && actionsFile.empty()) throw std::invalid_argument("rollout needs --policy FILE or --actions FILE");
     std::optional<PolicyFile> policy;
@@ -212,7 +218,17 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
       env = policy->env;
     }
     if (env.empty()) throw std::invalid_argument("rollout --actions needs --env");
-    auto e = makeEnv(env, assets);
+    // An evaluation episode: no curriculum, no early end on a low reward.
+    EnvOptions options = policy ? policy->envOptions : EnvOptions{};
+    options.evaluation = true;
+    options.startFrame = startFrame;
+    if (startFrame >= 0 && env != "imitate") throw std::invalid_argument("--start-frame is for env 'imitate', not '" + env + "'");
+    if (seconds > 0) {
+      const double dt = makeEnv(env, assets, options)->spec().stepSeconds;
+      if (dt <= 0) throw std::invalid_argument("--seconds is for the physics envs; env '" + env + "' keeps its own episode length");
+      options.maxSteps = std::max(1, static_cast<int>(std::lround(seconds / dt)));
+    }
+    auto e = makeEnv(env, assets, options);
     const EnvSpec& spec = e->spec();
     if (policy && (policy->policy.observations() != spec.observations || policy->policy.actions() != spec.actions))
       throw std::invalid_argument(policyFile + " does not fit env '" + env + "' (observation or action size)");
@@ -267,9 +283,9 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
         if (steps >= static_cast<int>(actions.size())) break;
         act = actions[steps];
       }
-      const auto state = e->state();
       const Eigen::VectorXd before = obs;
       const StepResult r = e->step(act, obs);
+      const auto state = e->state();  // where the step led: a fall shows in the row that ended the episode
       total += r.reward;
       o << steps;
       for (double s : state) o << "," << s;
@@ -281,7 +297,7 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
         break;
       }
     }
-    std::fprintf(stderr, "rollout %s: %d steps, return %.2f\n", env.c_str(), steps, total);
+    std::fprintf(stderr, "rollout %s: %d steps, return %.2f, %.3f per step\n", env.c_str(), steps, total, total / std::max(1, steps));
   });
 }
 

@@ -44,12 +44,24 @@ std::string formatDuration(double s) {
   return buf;
 }
 
-// After a resume, the rows past the checkpoint are replayed: drop them first.
+const char* const kProgressHeader =
+    "iteration,steps,episodes,mean_return,eval_return,policy_std,value_loss,steps_per_s,env_fraction,eval_reward_per_step";
+
+// After a resume, the rows past the checkpoint are replayed: drop them first. A log of
+// an older version, with fewer columns, gets the new ones (empty in its old rows).
 void keepRowsUpTo(const fs::path& csv, long iteration) {
   std::ifstream in(csv);
-  std::string line, kept;
-  for (bool header = true; std::getline(in, line); header = false)
-    if (header || (!line.empty() && std::strtol(line.c_str(), nullptr, 10) <= iteration)) kept += line + "\n";
+  std::string line, kept, padding;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (header) {
+      const std::string current = kProgressHeader;
+      if (line != current && current.rfind(line + ",", 0) == 0)
+        for (size_t i = line.size(); i < current.size(); ++i) padding += current[i] == ',' ? "," : "";
+      kept += current + "\n";
+      continue;
+    }
+    if (!line.empty() && std::strtol(line.c_str(), nullptr, 10) <= iteration) kept += line + padding + "\n";
+  }
   in.close();
   writeFileAtomically(csv.string(), kept);
 }
@@ -69,6 +81,30 @@ TrainerConfig TrainOptions::trainerConfig() const {
   Algorithm a;
   if (!parseAlgorithm(algo, a)) throw std::invalid_argument("--algo: unknown algorithm '" + algo + "' (ppo, ppo-cma, ppo-cma-m)");
   TrainerConfig c = TrainerConfig::defaults(a);
+  if (preset == "sil") {
+    // Publication II's PPO as released (baselines ppo1, section A4). It differs in
+    // three ways: its lr and clip fall by max(1 - iteration / 5000, 1e-3) where here
+    // the lr falls linearly over --steps and the clip stays; it collects whole episodes
+    // until it has over 4096 steps where here an iteration is 4096 steps; and it gives
+    // every episode end the value 0 where here a time limit bootstraps.
+    if (a != Algorithm::Ppo) throw std::invalid_argument("--preset sil is PPO's settings: use it with --algo ppo");
+    c.iterationSteps = 4096;
+    c.learningRate = 1e-4;
+    c.clip = 0.2;
+    c.valueCoef = 1;
+    c.entropyCoef = 0;
+    c.epochs = 25;
+    c.minibatch = 256;
+    c.gamma = 0.99, c.lambda = 0.95;
+    c.maxGradNorm = 0;
+    c.normalizeObservations = c.normalizeRewards = false;
+    c.policy.hidden = c.valueHidden = {64, 64};
+    c.policy.activation = Activation::Tanh;
+    c.policy.softClip = true;  // a squashed mean, as its tanh
+    c.policy.initStd = 1.0;    // log-std 0 over the [-1, 1] action range
+  } else if (!preset.empty()) {
+    throw std::invalid_argument("--preset: unknown preset '" + preset + "' (sil)");
+  }
   c.seed = seed;
   c.totalSteps = steps;
   if (envs > 0) c.envs = envs;
@@ -95,6 +131,16 @@ TrainerConfig TrainOptions::trainerConfig() const {
   return c;
 }
 
+EnvOptions TrainOptions::envOptions(bool evaluation) const {
+  EnvOptions e;
+  e.character = character;
+  e.reference = reference;
+  e.termination = termination;
+  e.terminationIterations = terminationIterations;
+  e.evaluation = evaluation;
+  return e;
+}
+
 nlohmann::json TrainOptions::toJson() const {
   nlohmann::json j = {{"format", "sparring-train"}, {"version", 1}};
   for (const auto& p : trainParameters()) j[p.json] = p.toJson(*this);
@@ -114,14 +160,18 @@ void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
   for (const auto& p : trainParameters()) p.addOption(cmd, o);
 }
 
-TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets) {
+TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bool resume, bool progress, const std::string& assets) {
+  TrainOptions o = options;
+  // The run's files name the reference wherever the run is later resumed or rolled out from.
+  if (!o.reference.empty()) o.reference = fs::absolute(o.reference).lexically_normal().string();
   const TrainerConfig config = o.trainerConfig();
-  makeEnv(o.env, assets);  // an unknown env fails here, before anything is written
+  const EnvOptions envOptions = o.envOptions(false);
+  makeEnv(o.env, assets, envOptions);  // an unknown env or a bad reference fails here, before anything is written
   const fs::path root(dir), checkpoint = root / "checkpoint.json", csv = root / "progress.csv";
   if (!resume && fs::exists(checkpoint))
     throw std::runtime_error(dir + " already holds a run (checkpoint.json); use --resume to continue it or another --out");
   fs::create_directories(root / "snapshots");
-  Trainer trainer(config, [&] { return makeEnv(o.env, assets); });
+  Trainer trainer(config, [&] { return makeEnv(o.env, assets, envOptions); });
   if (resume && fs::exists(checkpoint)) {
     loadCheckpoint(checkpoint.string(), o.env, trainer);
     if (progress) std::fprintf(stderr, "resuming %s at %ld steps (iteration %ld)\n", dir.c_str(), trainer.steps(), trainer.iteration());
@@ -131,32 +181,37 @@ TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool res
   if (!fresh) keepRowsUpTo(csv, trainer.iteration());
   std::ofstream log(csv, fresh ? std::ios::trunc : std::ios::app);
   if (!log) throw std::runtime_error("cannot write " + csv.string());
-  if (fresh) log << "iteration,steps,episodes,mean_return,eval_return,policy_std,value_loss,steps_per_s,env_fraction\n";
-  auto evalEnv = makeEnv(o.env, assets);
+  if (fresh) log << kProgressHeader << "\n";
+  auto evalEnv = makeEnv(o.env, assets, o.envOptions(true));
+  // Without normalization the policy reads raw observations: evaluate and save it so.
+  const RunningNormalizer* normalizer = config.normalizeObservations ? &trainer.observationNormalizer() : nullptr;
   TrainSummary s;
   std::vector<double> returns;
   double wall = 0, envWall = 0;
   long stepsAtStart = trainer.steps();
-  double eval = std::nan(""), lastPrint = -1e9;
+  double eval = std::nan(""), evalPerStep = std::nan(""), lastPrint = -1e9;
   while (trainer.steps() < o.steps) {
     const long previousSteps = trainer.steps();
     const IterationReport r = trainer.iterate();
     wall += r.seconds;
     envWall += r.envSeconds;
     const bool evaluate = r.iteration % o.evalEvery == 0 || trainer.steps() >= o.steps;
-    if (evaluate) eval = evaluatePolicy(trainer.policy(), &trainer.observationNormalizer(), *evalEnv, o.evalEpisodes, o.seed);
+    if (evaluate) {
+      const Evaluation e = evaluateEpisodes(trainer.policy(), normalizer, *evalEnv, o.evalEpisodes, o.seed);
+      eval = e.meanReturn, evalPerStep = e.rewardPerStep();
+    }
     const double rate = (trainer.steps() - stepsAtStart) / std::max(1e-9, wall);
-    char line[256];
-    std::snprintf(line, sizeof line, "%ld,%ld,%d,%.6g,%s,%.6g,%.6g,%.1f,%.3f\n", r.iteration, r.steps, r.episodes, r.meanReturn,
+    char line[320];
+    std::snprintf(line, sizeof line, "%ld,%ld,%d,%.6g,%s,%.6g,%.6g,%.1f,%.3f,%s\n", r.iteration, r.steps, r.episodes, r.meanReturn,
                   evaluate ? std::to_string(eval).c_str() : "", r.policyStd, r.valueLoss, (r.steps - previousSteps) / std::max(1e-9, r.seconds),
-                  r.envSeconds / std::max(1e-9, r.seconds));
+                  r.envSeconds / std::max(1e-9, r.seconds), evaluate ? std::to_string(evalPerStep).c_str() : "");
     log << line << std::flush;
     if (std::isfinite(r.meanReturn)) returns.push_back(r.meanReturn);
     if (r.iteration % o.snapshotEvery == 0 || trainer.steps() >= o.steps) {
       saveCheckpoint(checkpoint.string(), o.env, trainer);
-      savePolicy((root / "policy.json").string(), o.env, trainer.policy(), &trainer.observationNormalizer());
+      savePolicy((root / "policy.json").string(), o.env, trainer.policy(), normalizer, envOptions);
       savePolicy((root / "snapshots" / ("policy-" + std::to_string(trainer.steps()) + ".json")).string(), o.env,
-                 trainer.policy(), &trainer.observationNormalizer());
+                 trainer.policy(), normalizer, envOptions);
     }
     // On a terminal the line redraws in place; in a log, a line every 5 s and at the end.
     const bool tty = isatty(fileno(stderr));
@@ -172,6 +227,7 @@ TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool res
   s.steps = trainer.steps();
   s.finalReturn = meanOfLastFifth(returns);
   s.finalEval = eval;
+  s.finalEvalPerStep = evalPerStep;
   s.stepsPerSecond = (trainer.steps() - stepsAtStart) / std::max(1e-9, wall);
   s.envFraction = envWall / std::max(1e-9, wall);
   return s;
@@ -195,9 +251,10 @@ void addTrainCommand(CLI::App& app, const std::string& assets) {
       run.steps = std::max(run.steps, o.steps);
     }
     const TrainSummary s = runTraining(run, out, resume, true, assets);
-    std::printf("%s %s seed %llu: %ld steps, final training return %.1f, deterministic eval %.1f, %.0f steps/s, %.0f %% in env steps\n",
+    std::printf("%s %s seed %llu: %ld steps, final training return %.1f, deterministic eval %.1f (%.3f per step), %.0f steps/s, "
+                "%.0f %% in env steps\n",
                 run.env.c_str(), run.algo.c_str(), static_cast<unsigned long long>(run.seed), s.steps, s.finalReturn, s.finalEval,
-                s.stepsPerSecond, 100 * s.envFraction);
+                s.finalEvalPerStep, s.stepsPerSecond, 100 * s.envFraction);
   });
 }
 

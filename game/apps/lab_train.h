@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/learning/env.h"
 #include "controllers/learning/trainer.h"
 
 namespace sparring::lab {
@@ -13,6 +14,7 @@ namespace sparring::lab {
 struct TrainOptions {
   std::string env = "pendulum";
   std::string algo = "ppo";
+  std::string preset;               // "sil": Publication II's PPO settings instead of the algorithm's defaults
   long steps = 200000;
   uint64_t seed = 1;
   int envs = 0, threads = 1;        // 0: the algorithm's default
@@ -28,8 +30,13 @@ struct TrainOptions {
   double initStd = 0;               // initial policy std in half action ranges (0: 0.5)
   int evalEvery = 5, evalEpisodes = 10;
   int snapshotEvery = 10;           // iterations
+  // env imitate: whose gait, which cycle file, and when a low step reward ends an episode.
+  std::string character, reference;
+  std::string termination = "curriculum";
+  long terminationIterations = 5000;
 
   TrainerConfig trainerConfig() const;  // the algorithm's defaults with these overrides
+  EnvOptions envOptions(bool evaluation) const;
   nlohmann::json toJson() const;
   static TrainOptions fromJson(const nlohmann::json& j, const std::string& file);
 };
@@ -38,6 +45,7 @@ struct TrainSummary {
   long steps = 0;
   double finalReturn = 0;   // mean training return over the last 20 % of the iterations
   double finalEval = 0;     // the last deterministic evaluation
+  double finalEvalPerStep = 0;  // its reward per step
   double stepsPerSecond = 0, envFraction = 0;
 };
 

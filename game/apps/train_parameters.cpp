@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "controllers/learning/env.h"
+#include "controllers/locomotion/imitation_env.h"
 #include "game/apps/lab_train.h"
 
 namespace sparring::lab {
@@ -77,6 +78,11 @@ std::vector<TrainParameter> declare() {
   static const std::string envHelp = "Environment (" + envs + ")";
   d("env", &TrainOptions::env, envHelp.c_str(), CLI::Validator(), true);  // checked by makeEnv, with the list
   d("algo", &TrainOptions::algo, "ppo, ppo-cma or ppo-cma-m", CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}), true);
+  d("preset", &TrainOptions::preset,
+    "Named settings in place of the algorithm's defaults: sil (Publication II's PPO: 64x64 tanh, N 4096, lr 1e-4, "
+    "25 epochs of 256, value weight 1, no normalization); other options still override it",
+    CLI::IsMember({"sil"}))
+      .inJsonSinceV1 = false;
   d("steps", &TrainOptions::steps, "Environment steps to train for", CLI::Range(1L, 1000000000L), true);
   d("seed", &TrainOptions::seed, "Seed", CLI::Validator(), true);
   d("envs", &TrainOptions::envs, "Parallel environments (default: 1)", CLI::Range(1, 256)).sweepable = true;
@@ -118,6 +124,29 @@ std::vector<TrainParameter> declare() {
   d("eval-every", &TrainOptions::evalEvery, "Deterministic evaluation every K iterations", CLI::Range(1, 100000), true);
   d("eval-episodes", &TrainOptions::evalEpisodes, "Episodes per evaluation", CLI::Range(1, 10000), true);
   d("snapshot-every", &TrainOptions::snapshotEvery, "Policy snapshot every K iterations", CLI::Range(1, 100000), true);
+  // env imitate (self-imitation locomotion, part 2).
+  d("character", &TrainOptions::character, "imitate: the character whose gait to imitate (wolf, orc, mech)", CLI::Validator())
+      .inJsonSinceV1 = false;
+  d("reference", &TrainOptions::reference, "imitate: the cycle file (sparring-lab gait writes DIR/cycle.json)", CLI::Validator())
+      .inJsonSinceV1 = false;
+  static const CLI::Validator termination(
+      [](std::string& text) {
+        try {
+          parseTermination(text);
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      },
+      "curriculum|none|constant:X");
+  auto& term = d("termination", &TrainOptions::termination,
+                 "imitate: end an episode on a low step reward: curriculum (0.75 falling to 0.5), none or constant:X",
+                 termination, true);
+  term.sweepable = true, term.inJsonSinceV1 = false;
+  auto& termIterations = d("termination-iterations", &TrainOptions::terminationIterations,
+                           "imitate: training iterations over which the curriculum falls (the paper's 5000)",
+                           CLI::Range(1L, 1000000000L), true);
+  termIterations.sweepable = true, termIterations.inJsonSinceV1 = false;
   return t;
 }
 
