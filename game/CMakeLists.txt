@@ -54,6 +54,7 @@ if(SPARRING_CLIENT)
     client/picking.cpp
     client/input_script.cpp
     client/cycle_playback.cpp
+    client/policy_playback.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
   target_link_libraries(sparring_client_core PUBLIC sparring_game)
@@ -62,6 +63,8 @@ if(SPARRING_CLIENT)
     client/client_main.cpp
     client/hud.cpp
     client/cycle_viewer.cpp
+    client/policy_viewer.cpp
+    client/follow_view.cpp
     client/renderer.cpp
     client/stb_image_write.cpp
   )

@@ -4,8 +4,11 @@
 #include <filesystem>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
+#include <random>
 
+#include "controllers/learning/policy_file.h"
 #include "game/client/cycle_playback.h"
+#include "game/client/policy_playback.h"
 #include "game/client/game_session.h"
 #include "game/client/input_script.h"
 #include "game/client/picking.h"
@@ -179,4 +182,72 @@ TEST_CASE("the gait viewer's playback loops the cycle, walking on by its stride"
   p.setSpeed(0.5);
   p.advance(dt);  // half a frame
   CHECK(p.alpha() == Approx(0.5).margin(1e-9));
+}
+
+namespace {
+
+// An untrained imitation policy for the mech (its mean is what the viewer plays).
+std::string mechPolicy(const test::TempDir& dir) {
+  EnvOptions options;
+  options.character = "mech";
+  options.reference = std::string(SPARRING_TEST_DATA) + "/mech-cycle.json";
+  auto env = makeEnv("imitate", assetDir(), options);
+  std::mt19937_64 rng(4);
+  PolicyConfig pc;
+  pc.hidden = {8};
+  GaussianPolicy policy(env->spec().observations, env->spec().low, env->spec().high, pc, rng);
+  const std::string path = dir.file("policy.json");
+  savePolicy(path, "imitate", policy, nullptr, options);
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("the policy viewer's playback steps the env in time and is pushed when asked", "[client]") {
+  test::TempDir dir;
+  const std::string path = mechPolicy(dir);
+  CHECK(isPolicyFile(path));
+  CHECK_FALSE(isPolicyFile(std::string(SPARRING_TEST_DATA) + "/mech-cycle.json"));
+  CHECK_FALSE(isPolicyFile(dir.file("missing.json")));
+
+  PolicyPlayback quiet(path, assetDir()), pushed(path, assetDir());
+  CHECK(quiet.envName() == "imitate");
+  CHECK(quiet.scene().characters.size() == 1);
+  // Ten display frames of 1/30 s at 1x: a third of a second of the env, whole steps.
+  for (int i = 0; i < 10; ++i) quiet.advance(1.0 / 30);
+  CHECK(quiet.episodeSeconds() == Approx(1.0 / 3).margin(1.0 / 30));
+  CHECK(quiet.speedTrace().size() == static_cast<size_t>(std::lround(quiet.episodeSeconds() / (1.0 / 30))));
+  // Paused, nothing moves.
+  const double t = quiet.episodeSeconds();
+  quiet.setPaused(true);
+  quiet.advance(1.0);
+  CHECK(quiet.episodeSeconds() == t);
+
+  // The same episode with a sideways shove at its start drifts sideways.
+  for (int i = 0; i < 3; ++i) pushed.advance(1.0 / 30);
+  PolicyPlayback again(path, assetDir());
+  for (int i = 0; i < 3; ++i) again.advance(1.0 / 30);
+  pushed.push(Eigen::Vector3d(0, 0.6, 0));
+  for (int i = 0; i < 5; ++i) pushed.advance(1.0 / 30), again.advance(1.0 / 30);
+  CHECK(pushed.pushes() == 1);
+  CHECK(pushed.rootPosition().y() - again.rootPosition().y() > 0.01);
+  // A restart begins a new episode from its start.
+  pushed.restart();
+  CHECK(pushed.episode() == 1);
+  CHECK(pushed.episodeSeconds() == 0);
+}
+
+TEST_CASE("the policy viewer refuses a policy without a world or of an unreadable env", "[client]") {
+  test::TempDir dir;
+  std::mt19937_64 rng(1);
+  PolicyConfig pc;
+  pc.hidden = {4};
+  GaussianPolicy p(3, Eigen::VectorXd::Constant(1, -2), Eigen::VectorXd::Constant(1, 2), pc, rng);
+  savePolicy(dir.file("pendulum.json"), "pendulum", p, nullptr);
+  CHECK_THROWS_WITH(PolicyPlayback(dir.file("pendulum.json"), assetDir()), Catch::Contains("no physical world"));
+  EnvOptions missing;
+  missing.character = "mech";
+  missing.reference = dir.file("gone.json");
+  savePolicy(dir.file("imitate.json"), "imitate", p, nullptr, missing);
+  CHECK_THROWS_WITH(PolicyPlayback(dir.file("imitate.json"), assetDir()), Catch::Contains("gone.json"));
 }

@@ -2,8 +2,9 @@
 """The gait viewer as a person would use it: under Xvfb, `sparring --view cycle.json`
 draws the creature on the ground (the screenshot is not blank), --strip writes six
 snapshots side by side, and a broken or
-foreign file is refused with exit code 2 and a message naming it.
-Usage: client_view_xvfb_test.py SPARRING_BINARY CYCLE_JSON"""
+foreign file is refused with exit code 2 and a message naming it. With the lab binary,
+`sparring --view policy.json` plays a (briefly) trained imitation policy the same way.
+Usage: client_view_xvfb_test.py SPARRING_BINARY CYCLE_JSON [SPARRING_LAB_BINARY]"""
 import json
 import os
 import shutil
@@ -21,8 +22,40 @@ def run(binary, tmp, *args):
     return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
 
 
+def check_creature_drawn(shot):
+    width, height, rows = decode_png_rgb(shot)
+    assert (width, height) == (960, 540), (width, height)
+    counts = {}
+    for row in rows[::4]:
+        for x in range(0, len(row), 12):
+            counts[row[x:x + 3]] = counts.get(row[x:x + 3], 0) + 1
+    reddish = sum(n for c, n in counts.items() if c[0] > c[1] + 40 and c[0] > c[2] + 40)
+    total = sum(counts.values())
+    print(f"{os.path.basename(shot)}: {len(counts)} colours, {reddish / total:.1%} of it the creature")
+    assert len(counts) >= 30, "the screenshot is nearly uniform: nothing was drawn"
+    assert reddish / total > 0.01, "no creature in the picture"
+
+
+def check_policy_view(binary, lab, cycle, tmp):
+    run_dir = os.path.join(tmp, "run")
+    r = subprocess.run([lab, "train", "--env", "imitate", "--character", "mech", "--reference", cycle,
+                        "--steps", "400", "--iteration-steps", "200", "--eval-every", "1", "--eval-episodes", "1",
+                        "--out", run_dir], capture_output=True, text=True, timeout=300,
+                       env=dict(os.environ, ASAN_OPTIONS="detect_leaks=0"))
+    assert r.returncode == 0, f"training the policy failed: {r.stderr}"
+    policy = os.path.join(run_dir, "policy.json")
+    shot = os.path.join(tmp, "policy.png")
+    r = run(binary, tmp, "--view", policy, "--frames", "45", "--frame-time", "0.0333", "--screenshot", shot)
+    assert r.returncode == 0, f"the policy viewer exited with {r.returncode}: {r.stderr}"
+    check_creature_drawn(shot)
+    r = run(binary, tmp, "--view", policy, "--strip", os.path.join(tmp, "no.png"))
+    assert r.returncode == 2 and "policy file" in r.stderr, (r.returncode, r.stderr)
+    print("policy --strip:", r.stderr.strip())
+
+
 def main():
     binary, cycle = sys.argv[1], sys.argv[2]
+    lab = sys.argv[3] if len(sys.argv) > 3 else None
     if not shutil.which("xvfb-run"):
         print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
         return 1
@@ -30,17 +63,7 @@ def main():
         shot = os.path.join(tmp, "view.png")
         r = run(binary, tmp, "--view", cycle, "--frames", "30", "--frame-time", "0.0333", "--screenshot", shot)
         assert r.returncode == 0, f"the viewer exited with {r.returncode}: {r.stderr}"
-        width, height, rows = decode_png_rgb(shot)
-        assert (width, height) == (960, 540), (width, height)
-        counts = {}
-        for row in rows[::4]:
-            for x in range(0, len(row), 12):
-                counts[row[x:x + 3]] = counts.get(row[x:x + 3], 0) + 1
-        reddish = sum(n for c, n in counts.items() if c[0] > c[1] + 40 and c[0] > c[2] + 40)
-        total = sum(counts.values())
-        print(f"screenshot: {len(counts)} colours, {reddish / total:.1%} of it the creature")
-        assert len(counts) >= 30, "the screenshot is nearly uniform: nothing was drawn"
-        assert reddish / total > 0.01, "no creature in the picture"
+        check_creature_drawn(shot)
 
         strip = os.path.join(tmp, "strip.png")
         r = run(binary, tmp, "--view", cycle, "--strip", strip)
@@ -65,6 +88,8 @@ def main():
         r = run(binary, tmp, "--view", broken, "--frames", "2")
         assert r.returncode == 2 and "but 'wolf' has" in r.stderr, (r.returncode, r.stderr)
         print("foreign file:", r.stderr.strip())
+        if lab:
+            check_policy_view(binary, lab, cycle, tmp)
     print("PASS")
     return 0
 

@@ -65,7 +65,7 @@ TEST_CASE("each episode starts exactly at a uniformly drawn cycle frame", "[imit
     REQUIRE(k < n);
     seen.insert(k);
     if (seed <= 5) {
-      CHECK(env.world().stateHash() == hashState(env.cycle().frames[k].state));  // restored bit for bit
+      CHECK(env.world()->stateHash() == hashState(env.cycle().frames[k].state));  // restored bit for bit
       CHECK(obs[obs.size() - 1] == Approx(static_cast<double>(k) / n));         // the phase
     }
   }
@@ -85,7 +85,7 @@ TEST_CASE("the reference advances one frame per step and wraps re-anchored to th
   env.reset(1, obs);
   // Hold the recorded targets: the character stays near its gait for a few steps.
   const auto& targets = cycle.frames[n - 3].state.targets;
-  const CharacterDef& c = env.world().character(0);
+  const CharacterDef& c = env.world()->character(0);
   int d = 0;
   for (const JointDef& j : c.joints)
     for (const DofDef& dof : j.dofs) {
@@ -95,7 +95,7 @@ TEST_CASE("the reference advances one frame per step and wraps re-anchored to th
   const double stride = (cycle.frames.back().com - cycle.frames.front().com).head<2>().norm() * n / (n - 1.0);
   REQUIRE(stride > 0.1);
   for (int s = 1; s <= 5; ++s) {
-    const Eigen::Vector2d before = env.world().centerOfMass(0).head<2>();
+    const Eigen::Vector2d before = env.world()->centerOfMass(0).head<2>();
     const StepResult r = env.step(hold, obs);
     REQUIRE_FALSE(r.done());
     CHECK(env.referenceFrame() == (n - 3 + s) % n);
@@ -194,4 +194,57 @@ TEST_CASE("a cycle of another character, or at another rate, is refused before t
   SceneDef faster = gaitScene("mech");
   faster.timestep = 1.0 / 60;
   CHECK_THROWS_WITH(ImitationEnv(faster, loadCycle(kMechCycle), kMechCycle), Catch::Contains("Hz"));
+}
+
+TEST_CASE("pushes parse from text and refuse bad ranges by name", "[imitate]") {
+  CHECK_FALSE(parsePushes("off").enabled);
+  const PushSettings on = parsePushes("on");
+  CHECK(on.enabled);
+  CHECK(on.minForce == 200);
+  CHECK(on.maxInterval == 150);
+  const PushSettings own = parsePushes("50:80:10:20");
+  CHECK(own.enabled);
+  CHECK(own.minForce == 50);
+  CHECK(own.maxForce == 80);
+  CHECK(own.minInterval == 10);
+  CHECK(own.maxInterval == 20);
+  for (const char* bad : {"sometimes", "50:80:10", "50:80:10:20:30", "80:50:10:20", "50:80:20:10", "50:80:0:20",
+                          "50:80:1.5:20", "50:x:10:20", "50:80:10:"})
+    CHECK_THROWS_WITH(parsePushes(bad), Catch::Contains(bad));
+}
+
+TEST_CASE("a push shoves the character during the next step only, and random pushes change the episode", "[imitate]") {
+  auto comVelocityAfter = [](bool pushed) {
+    ImitationEnv env = mechEnv(noTermination(40));
+    Eigen::VectorXd obs(env.spec().observations), a = Eigen::VectorXd::Zero(env.spec().actions);
+    env.setStartFrame(3);
+    env.reset(5, obs);
+    if (pushed) CHECK(env.push(Eigen::Vector3d(0, 4000, 0)));
+    env.step(a, obs);
+    return env.world()->centerOfMassVelocity(0);
+  };
+  const Eigen::Vector3d still = comVelocityAfter(false), shoved = comVelocityAfter(true);
+  CHECK(shoved.y() - still.y() > 0.1);  // sideways, as pushed
+  CHECK(std::abs(shoved.x() - still.x()) < std::abs(shoved.y() - still.y()));
+  ImitationEnv env = mechEnv();
+  Eigen::VectorXd obs(env.spec().observations);
+  CHECK_FALSE(env.push(Eigen::Vector3d(std::nan(""), 0, 0)));
+
+  // Released-style random pushes: the same seed and actions give another episode than without them.
+  auto rewards = [](const std::string& pushes) {
+    ImitationSettings s = noTermination(60);
+    s.pushes = parsePushes(pushes);
+    ImitationEnv e = mechEnv(s);
+    Eigen::VectorXd o(e.spec().observations), a = Eigen::VectorXd::Zero(e.spec().actions);
+    e.reset(7, o);
+    std::vector<double> r;
+    for (int t = 0; t < 60; ++t) {
+      const StepResult step = e.step(a, o);
+      r.push_back(step.reward);
+      if (step.done()) break;
+    }
+    return r;
+  };
+  CHECK(rewards("off") != rewards("3000:3000:5:5"));
+  CHECK(rewards("3000:3000:5:5") == rewards("3000:3000:5:5"));
 }

@@ -149,6 +149,17 @@ try:
     p = subprocess.run([lab, "train", "--env", "imitate", "--termination", "sometimes", "--out", os.path.join(tmp, "i5")],
                        capture_output=True, text=True, timeout=60)
     assert p.returncode != 0 and "curriculum, none or constant:X" in p.stderr, p.stderr
+    # Random pushes: a rollout under pushes is another episode than without; bad ranges
+    # and pushes on an env without them are refused.
+    pushed = os.path.join(tmp, "pushed.csv")
+    call("rollout", "--policy", os.path.join(imit, "policy.json"), "--seconds", "2", "--start-frame", "3",
+         "--pushes", "2500:2500:5:5", "--out", pushed)
+    assert [r["com_y"] for r in rows(pushed)] != [r["com_y"] for r in walk], "the pushes changed nothing"
+    p = subprocess.run([lab, "train", "--env", "imitate", "--pushes", "500:200:60:150", "--out", os.path.join(tmp, "i6")],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode != 0 and "FMIN <= FMAX" in p.stderr, p.stderr
+    p = call("train", "--env", "hopper", "--pushes", "on", "--steps", "10", "--out", os.path.join(tmp, "i7"), expect=1)
+    assert "pushes are for env 'imitate'" in p.stderr, p.stderr
     # Landscapes: the pendulum gain sweep's optimum, a slice of a trained policy's
     # weights, the Hessian of a trajectory, and clear errors.
     ls = os.path.join(tmp, "landscape")

@@ -484,7 +484,7 @@ TEST_CASE("a planar root stays in its plane and turns only about y", "[learning]
   for (int t = 0; t < 300; ++t) {
     for (int i = 0; i < a.size(); ++i) a[i] = u(rng);
     if (env.step(a, o).done()) env.reset(t, o);
-    const World& w = env.world();
+    const World& w = *env.world();
     for (int b = 0; b < static_cast<int>(w.character(0).bones.size()); ++b) {
       worstY = std::max(worstY, std::abs(w.bonePosition(0, b).y()));
       // Every bone's y axis stays the world's y axis (all joints are hinges about y).

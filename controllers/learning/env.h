@@ -10,6 +10,8 @@
 
 namespace sparring {
 
+class World;
+
 struct EnvSpec {
   std::string name;
   int observations = 0, actions = 0;
@@ -36,6 +38,11 @@ class Env {
   // Curricula follow training: the trainer tells its envs each iteration's number
   // before collecting (the imitation env's Termination Curriculum reads it).
   virtual void setTrainingIteration(long /*iteration*/) {}
+  // Viewers: the world the env simulates (nullptr: it has none), and a shove of the
+  // character's root by this force (N, world frame) during the next physics step;
+  // false where the env cannot be pushed.
+  virtual const World* world() const { return nullptr; }
+  virtual bool push(const Eigen::Vector3d& /*force*/) { return false; }
 };
 
 // What an env needs beyond its name.
@@ -49,6 +56,7 @@ struct EnvOptions {
   bool evaluation = false;                // evaluation episodes: no curriculum or early termination by reward
   int startFrame = -1;                    // imitate: every episode at this cycle frame (-1: random)
   int maxSteps = 0;                       // the time limit in steps (0: the env's own)
+  std::string pushes = "off";             // imitate: random pushes, off, on or FMIN:FMAX:IMIN:IMAX (N, steps)
 };
 
 // A fresh environment by name; assetsDir holds the characters and scenes. Throws

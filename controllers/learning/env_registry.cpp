@@ -25,6 +25,7 @@ std::unique_ptr<Env> makeImitationEnv(const std::string& assetsDir, const EnvOpt
   if (o.terminationIterations < 1) throw std::invalid_argument("termination iterations must be at least 1");
   s.termination.iterations = o.terminationIterations;
   if (o.maxSteps > 0) s.maxSteps = o.maxSteps;
+  s.pushes = parsePushes(o.pushes);
   Cycle cycle = loadCycle(o.reference);  // before the scene: a missing file is named first
   auto env = std::make_unique<ImitationEnv>(loadGaitScene(assetsDir, o.character), std::move(cycle), o.reference, s);
   env->setStartFrame(o.startFrame);
@@ -36,6 +37,8 @@ std::unique_ptr<Env> makeImitationEnv(const std::string& assetsDir, const EnvOpt
 std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir, const EnvOptions& options) {
   if (options.actions != "target" && options.actions != "torque")
     throw std::invalid_argument("unknown action mode '" + options.actions + "' (known: target, torque)");
+  if (options.pushes != "off" && name != "imitate")
+    throw std::invalid_argument("random pushes are for env 'imitate', not '" + name + "'");
   if (name == "pendulum") {
     if (!options.task.empty() && options.task != "default" && options.task != "thesis")
       throw std::invalid_argument("unknown pendulum task '" + options.task + "' (known: default, thesis)");

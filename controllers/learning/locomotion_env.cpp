@@ -108,6 +108,7 @@ void LocomotionEnv::observe(Eigen::Ref<Eigen::VectorXd> o) const {
 
 void LocomotionEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
   world_->restore(rest_);
+  queuedPush_.setZero();
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-loco_.resetNoise, loco_.resetNoise);
   for (int b = 0; b < static_cast<int>(world_->character(0).bones.size()); ++b) {
@@ -136,6 +137,10 @@ StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, 
   else
     world_->setTargets(0, targets_);
   const double x0 = world_->bonePosition(0, root_).x();
+  if (!queuedPush_.isZero()) {
+    dBodyAddForce(world_->odeBody(0, root_), queuedPush_.x(), queuedPush_.y(), queuedPush_.z());
+    queuedPush_.setZero();
+  }
   for (int s = 0; s < loco_.frameSkip; ++s) world_->step();
   const double x1 = world_->bonePosition(0, root_).x();
   ++steps_;
@@ -152,6 +157,12 @@ StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, 
   r.terminated = !alive && (loco_.minHeight > -1e9 || loco_.maxHeight < 1e9 || loco_.maxPitch < 1e9 || !finite);
   r.truncated = !r.terminated && steps_ >= spec_.maxSteps;
   return r;
+}
+
+bool LocomotionEnv::push(const Eigen::Vector3d& force) {
+  if (!force.allFinite()) return false;
+  queuedPush_ += force;
+  return true;
 }
 
 std::vector<std::string> LocomotionEnv::stateNames() const {

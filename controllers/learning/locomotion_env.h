@@ -47,7 +47,8 @@ class LocomotionEnv : public Env {
   StepResult step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) override;
   std::vector<std::string> stateNames() const override;
   std::vector<double> state() const override;
-  const World& world() const { return *world_; }
+  const World* world() const override { return world_.get(); }
+  bool push(const Eigen::Vector3d& force) override;  // on the root bone, during the next step's first physics step
 
  private:
   void observe(Eigen::Ref<Eigen::VectorXd> o) const;
@@ -63,6 +64,7 @@ class LocomotionEnv : public Env {
   std::vector<double> lo_, hi_, ready_, targets_, maxTorque_, torques_;
   mutable std::vector<double> angles_, rates_;  // observation scratch
   Eigen::Matrix3d restRotation_;
+  Eigen::Vector3d queuedPush_{0, 0, 0};
 };
 
 }  // namespace sparring

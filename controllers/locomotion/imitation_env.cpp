@@ -49,6 +49,34 @@ TerminationRule parseTermination(const std::string& text) {
   throw std::invalid_argument("unknown termination '" + text + "' (expected curriculum, none or constant:X)");
 }
 
+PushSettings parsePushes(const std::string& text) {
+  PushSettings p;
+  if (text == "off") return p;
+  p.enabled = true;
+  if (text == "on") return p;
+  // FMIN:FMAX:IMIN:IMAX
+  double v[4];
+  size_t start = 0;
+  int n = 0;
+  for (; n < 4 && start <= text.size(); ++n) {
+    const size_t colon = text.find(':', start);
+    const std::string field = text.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+    char* end = nullptr;
+    v[n] = std::strtod(field.c_str(), &end);
+    if (field.empty() || !end || *end != 0 || !std::isfinite(v[n])) break;
+    start = colon == std::string::npos ? text.size() + 1 : colon + 1;
+  }
+  if (n != 4 || start != text.size() + 1)
+    throw std::invalid_argument("pushes '" + text + "': expected off, on or FMIN:FMAX:IMIN:IMAX (newtons, steps)");
+  if (v[0] < 0 || v[1] < v[0] || v[1] > 1e5)
+    throw std::invalid_argument("pushes '" + text + "': the force range must satisfy 0 <= FMIN <= FMAX <= 100000 N");
+  if (v[2] < 1 || v[3] < v[2] || v[3] > 1e6 || v[2] != std::floor(v[2]) || v[3] != std::floor(v[3]))
+    throw std::invalid_argument("pushes '" + text + "': the interval must be whole steps with 1 <= IMIN <= IMAX");
+  p.minForce = v[0], p.maxForce = v[1];
+  p.minInterval = static_cast<int>(v[2]), p.maxInterval = static_cast<int>(v[3]);
+  return p;
+}
+
 double ImitationTerms::reward() const {
   return 0.65 * std::exp(-26 * pose / bones) + 0.1 * std::exp(-1.3 * velocity / bones) +
          0.15 * std::exp(-160 * effectors / effectorCount) + 0.1 * std::exp(-10 * com);
@@ -125,6 +153,7 @@ void ImitationEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation)
   fallen_ = false;
   terms_ = {};
   taskReward_ = 0;
+  queuedPush_.setZero();
   nextPush_ = settings_.pushes.enabled
                   ? std::uniform_int_distribution<int>(settings_.pushes.minInterval, settings_.pushes.maxInterval)(rng_)
                   : -1;
@@ -143,7 +172,13 @@ void ImitationEnv::advanceReference() {
   frame_ = 0;
 }
 
-void ImitationEnv::push() {
+bool ImitationEnv::push(const Eigen::Vector3d& force) {
+  if (!force.allFinite()) return false;
+  queuedPush_ += force;
+  return true;
+}
+
+void ImitationEnv::randomPush() {
   const PushSettings& p = settings_.pushes;
   std::uniform_real_distribution<double> force(p.minForce, p.maxForce), sign(-1, 1);
   const int bones = static_cast<int>(world_->character(0).bones.size());
@@ -161,7 +196,11 @@ StepResult ImitationEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, E
   }
   world_->setTargets(0, targets_);
   advanceReference();
-  if (nextPush_ >= 0 && steps_ >= nextPush_) push();
+  if (nextPush_ >= 0 && steps_ >= nextPush_) randomPush();
+  if (!queuedPush_.isZero()) {
+    dBodyAddForce(world_->odeBody(0, world_->character(0).rootBone), queuedPush_.x(), queuedPush_.y(), queuedPush_.z());
+    queuedPush_.setZero();
+  }
   const Eigen::Vector3d comBefore = world_->centerOfMass(0);
   world_->step();
   ++steps_;

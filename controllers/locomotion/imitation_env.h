@@ -53,6 +53,9 @@ struct PushSettings {
   double minForce = 200, maxForce = 500;  // N
   int minInterval = 60, maxInterval = 150;  // steps
 };
+// "off", "on" (the released ranges) or "FMIN:FMAX:IMIN:IMAX" (N, N, steps, steps);
+// throws std::invalid_argument naming the problem.
+PushSettings parsePushes(const std::string& text);
 
 struct ImitationSettings {
   TerminationRule termination;
@@ -83,6 +86,8 @@ class ImitationEnv : public Env {
   void setTrainingIteration(long iteration) override { threshold_ = settings_.termination.threshold(iteration); }
   std::vector<std::string> stateNames() const override;
   std::vector<double> state() const override;
+  const World* world() const override { return world_.get(); }
+  bool push(const Eigen::Vector3d& force) override;  // on the root bone, during the next step
 
   // Start the next episodes at this cycle frame instead of a random one (-1: random).
   void setStartFrame(int frame);
@@ -92,13 +97,12 @@ class ImitationEnv : public Env {
   double lastTaskReward() const { return taskReward_; }
   bool fallen() const { return fallen_; }
   const Cycle& cycle() const { return cycle_; }
-  const World& world() const { return *world_; }
   Eigen::Vector3d referenceCom() const;  // the current reference frame's COM, anchored
 
  private:
   void observe(Eigen::Ref<Eigen::VectorXd> o) const;
   void advanceReference();
-  void push();
+  void randomPush();
 
   ImitationSettings settings_;
   Cycle cycle_;
@@ -110,6 +114,7 @@ class ImitationEnv : public Env {
   Eigen::Vector2d anchor_{0, 0}, stride_{0, 0};
   std::mt19937_64 rng_;
   int frame_ = 0, startFrame_ = -1, steps_ = 0, nextPush_ = 0;
+  Eigen::Vector3d queuedPush_{0, 0, 0};
   double threshold_ = -std::numeric_limits<double>::infinity();
   ImitationTerms terms_;
   double taskReward_ = 0;

@@ -197,6 +197,7 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
   static bool stochastic = false;
   static double seconds = 0;
   static int startFrame = -1;
+  static std::string pushes = "off";
   cmd->add_option("--env", env, "Environment (default: the policy's)");
   auto* p = cmd->add_option("--policy", policyFile, "Policy file (sparring-lab train writes DIR/policy.json)");
   auto* a = cmd->add_option("--actions", actionsFile, "CSV of actions, one row per step (a header row is skipped)");
@@ -208,6 +209,8 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
       ->check(CLI::Range(1e-3, 1e6));
   cmd->add_option("--start-frame", startFrame, "imitate: start at this cycle frame (default: a random one, from --seed)")
       ->check(CLI::Range(0, 1000000));
+  cmd->add_option("--pushes", pushes, "imitate: random pushes during the episode: off, on (200-500 N every 60-150 steps) or FMIN:FMAX:IMIN:IMAX")
+      ->capture_default_str();
   cmd->callback([&assets] {
     if (policyFile.empty() && actionsFile.empty()) throw std::invalid_argument("rollout needs --policy FILE or --actions FILE");
     std::optional<PolicyFile> policy;
@@ -222,6 +225,7 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
     EnvOptions options = policy ? policy->envOptions : EnvOptions{};
     options.evaluation = true;
     options.startFrame = startFrame;
+    options.pushes = pushes;
     if (startFrame >= 0 && env != "imitate") throw std::invalid_argument("--start-frame is for env 'imitate', not '" + env + "'");
     if (seconds > 0) {
       const double dt = makeEnv(env, assets, options)->spec().stepSeconds;

@@ -34,6 +34,7 @@ struct TrainOptions {
   std::string character, reference;
   std::string termination = "curriculum";
   long terminationIterations = 5000;
+  std::string pushes = "off";       // imitate: random pushes while training (off, on, FMIN:FMAX:IMIN:IMAX)
 
   TrainerConfig trainerConfig() const;  // the algorithm's defaults with these overrides
   EnvOptions envOptions(bool evaluation) const;

@@ -37,6 +37,21 @@ T readJson(const JsonField& f) {
   else return static_cast<T>(f.number());  // long, uint64_t: beyond int
 }
 
+// A validator that accepts what a parser accepts, with the parser's message otherwise.
+template <class Parser>
+CLI::Validator parsedBy(Parser parse, const std::string& description) {
+  return CLI::Validator(
+      [parse](std::string& text) {
+        try {
+          parse(text);
+          return std::string();
+        } catch (const std::exception& e) {
+          return std::string(e.what());
+        }
+      },
+      description);
+}
+
 struct Declare {
   std::vector<TrainParameter>& table;
 
@@ -129,16 +144,7 @@ std::vector<TrainParameter> declare() {
       .inJsonSinceV1 = false;
   d("reference", &TrainOptions::reference, "imitate: the cycle file (sparring-lab gait writes DIR/cycle.json)", CLI::Validator())
       .inJsonSinceV1 = false;
-  static const CLI::Validator termination(
-      [](std::string& text) {
-        try {
-          parseTermination(text);
-          return std::string();
-        } catch (const std::exception& e) {
-          return std::string(e.what());
-        }
-      },
-      "curriculum|none|constant:X");
+  static const CLI::Validator termination = parsedBy(parseTermination, "curriculum|none|constant:X");
   auto& term = d("termination", &TrainOptions::termination,
                  "imitate: end an episode on a low step reward: curriculum (0.75 falling to 0.5), none or constant:X",
                  termination, true);
@@ -147,6 +153,12 @@ std::vector<TrainParameter> declare() {
                            "imitate: training iterations over which the curriculum falls (the paper's 5000)",
                            CLI::Range(1L, 1000000000L), true);
   termIterations.sweepable = true, termIterations.inJsonSinceV1 = false;
+  static const CLI::Validator pushes = parsedBy(parsePushes, "off|on|FMIN:FMAX:IMIN:IMAX");
+  auto& push = d("pushes", &TrainOptions::pushes,
+                 "imitate: random pushes while training: off, on (200-500 N every 60-150 steps, as released) or "
+                 "FMIN:FMAX:IMIN:IMAX (newtons, steps); evaluations are not pushed",
+                 pushes, true);
+  push.sweepable = true, push.inJsonSinceV1 = false;
   return t;
 }
 

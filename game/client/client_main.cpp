@@ -19,6 +19,7 @@
 #include "engine/asset_error.h"
 #include "game/apps/content_options.h"
 #include "game/client/cycle_viewer.h"
+#include "game/client/policy_playback.h"
 #include "game/client/game_session.h"
 #include "game/client/hud.h"
 #include "game/client/gl.h"
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "Rollout threads per controller")->check(CLI::Range(1, 64));
   app.add_option("--width", o.width, "Window width")->check(CLI::Range(320, 7680));
   app.add_option("--height", o.height, "Window height")->check(CLI::Range(240, 4320));
-  app.add_option("--view", o.view, "Show a gait cycle (a cycle.json of sparring-lab gait) in 3D instead of playing");
+  app.add_option("--view", o.view, "Show a gait cycle (a cycle.json of sparring-lab gait) or play a trained policy (a policy.json of sparring-lab train) in 3D instead of playing");
   app.add_option("--strip", o.strip, "With --view: write 6 snapshots across the cycle to this PNG and quit");
   app.add_flag("--practice", o.practice, "Skip the start menu and start a practice match");
   app.add_option("--input-script", o.script, "Play scripted input (see game/client/input_script.h)");
@@ -154,7 +155,8 @@ int main(int argc, char** argv) {
 
   int exitCode = 0;
   if (!o.view.empty()) {
-    exitCode = runCycleViewer(window, ViewerOptions{o.view, o.content.assets, o.screenshot, o.strip, o.frames, o.frameTime});
+    const ViewerOptions view{o.view, o.content.assets, o.screenshot, o.strip, o.frames, o.frameTime};
+    exitCode = isPolicyFile(o.view) ? runPolicyViewer(window, view) : runCycleViewer(window, view);
   } else try {
     const SceneDef& scene = content.scene;
     const MatchRules& rules = content.rules;

@@ -8,20 +8,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <glm/gtc/matrix_transform.hpp>
 #include <stb_image_write.h>
 #include <vector>
 
 #include "controllers/locomotion/gait_run.h"
 #include "engine/asset_error.h"
 #include "game/client/cycle_playback.h"
+#include "game/client/follow_view.h"
 #include "game/client/renderer.h"
 
 namespace sparring::client {
-
-namespace {
-constexpr double kViewSpeeds[5] = {0.12, 0.25, 0.5, 1.0, 2.0};
-}
 
 int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
   Cycle cycle;
@@ -41,22 +37,14 @@ int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
   const int rootBody = scene.characters[0].def.rootBone;
   CyclePlayback playback(std::move(cycle));
   Renderer renderer(scene, Renderer::Stage::Ground);
-  double cameraYaw = -1.1, cameraDistance = 4.0;
+  FollowCamera camera;
   auto drawAt = [&](int fbw, int fbh) {
-    // Follow the root, at its height, from the side and a little behind and above.
-    const Eigen::Vector3d root = playback.rootPosition(rootBody);
-    const glm::vec3 focus(float(root.x()), float(root.y()), float(std::max(0.5, root.z() * 0.8)));
-    const glm::vec3 eye = focus + glm::vec3(std::cos(cameraYaw) * cameraDistance, std::sin(cameraYaw) * cameraDistance,
-                                            0.35f * cameraDistance);
-    const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
-    const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 100.0f);
-    renderer.beginFrame(fbw, fbh, view, proj);
-    renderer.setGroundCentre(root.x(), root.y());
+    camera.begin(renderer, playback.rootPosition(rootBody), fbw, fbh);
     renderer.drawScene(playback.previous(), playback.current(), playback.alpha());
   };
   if (!o.strip.empty()) {
     // Six snapshots of one pass, the middle third of each view, side by side, a little closer.
-    cameraDistance = 3.2;
+    camera.distance = 3.2;
     int fbw = 0, fbh = 0;
     glfwGetFramebufferSize(window, &fbw, &fbh);
     const int shots = 6, crop = fbw / 3, n = static_cast<int>(playback.cycle().frames.size());
@@ -82,7 +70,7 @@ int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
   long frame = 0;
   int exitCode = 0;
   auto last = std::chrono::steady_clock::now();
-  bool was[512] = {};
+  KeyEdges keys;
   while (!glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames)) {
     glfwPollEvents();
     int fbw = 0, fbh = 0;
@@ -90,20 +78,12 @@ int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
     const auto now = std::chrono::steady_clock::now();
     const double wall = std::chrono::duration<double>(now - last).count();
     last = now;
-    auto pressed = [&](int k) {
-      const bool d = glfwGetKey(window, k) == GLFW_PRESS;
-      const bool edge = d && !was[k];
-      was[k] = d;
-      return edge;
-    };
+    auto pressed = [&](int k) { return keys.pressed(window, k); };
     if (pressed(GLFW_KEY_P) || pressed(GLFW_KEY_SPACE)) playback.setPaused(!playback.paused());
     for (int i = 0; i < 5; ++i)
       if (pressed(GLFW_KEY_1 + i)) playback.setSpeed(kViewSpeeds[i]);
     if (pressed(GLFW_KEY_ESCAPE)) break;
-    if (glfwGetKey(window, GLFW_KEY_LEFT) == GLFW_PRESS) cameraYaw += 0.02;
-    if (glfwGetKey(window, GLFW_KEY_RIGHT) == GLFW_PRESS) cameraYaw -= 0.02;
-    if (glfwGetKey(window, GLFW_KEY_EQUAL) == GLFW_PRESS) cameraDistance = std::max(1.5, cameraDistance - 0.03);
-    if (glfwGetKey(window, GLFW_KEY_MINUS) == GLFW_PRESS) cameraDistance = std::min(12.0, cameraDistance + 0.03);
+    camera.handleKeys(window);
     playback.advance(o.frameTime > 0 ? o.frameTime : std::min(wall, 0.1));
 
     drawAt(fbw, fbh);

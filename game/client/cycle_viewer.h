@@ -20,4 +20,9 @@ struct ViewerOptions {
 // Returns the exit code (2: the file is broken or foreign, 1: another failure).
 int runCycleViewer(GLFWwindow* window, const ViewerOptions& options);
 
+// `sparring --view policy.json`: the trained policy acting in its env (policy_viewer.cpp).
+// Keys as the cycle viewer's, and F / G push the character from the side / from behind,
+// R starts a new episode. Its HUD traces the forward speed of the last ten seconds.
+int runPolicyViewer(GLFWwindow* window, const ViewerOptions& options);
+
 }  // namespace sparring::client
