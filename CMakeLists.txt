@@ -10,6 +10,20 @@ endif()
 
 option(SPARRING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPARRING_TESTS "Build the Catch2 test suite" ON)
+option(SPARRING_PYTHON "Build the Python module sparring._sparring (needs pybind11 and the Python headers)" ON)
+if(SPARRING_PYTHON AND SPARRING_SANITIZE)
+  # A sanitized extension needs the sanitizer runtime preloaded into Python: not worth it.
+  message(STATUS "sparring: no Python module in the sanitizer build")
+  set(SPARRING_PYTHON OFF)
+endif()
+if(SPARRING_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND OR NOT Python3_Development.Module_FOUND)
+    message(WARNING "sparring: pybind11 or the Python headers are missing (apt-get install pybind11-dev python3-dev): no Python module")
+    set(SPARRING_PYTHON OFF)
+  endif()
+endif()
 
 # Determinism: no fused multiply-add contraction, so one build computes the same bits
 # at every optimisation level and in the sanitizer configuration.
@@ -60,4 +74,8 @@ add_subdirectory(game)
 if(SPARRING_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(SPARRING_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -9,7 +9,12 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build g++ pkg-config python3 libode-dev libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libboost-dev libenet-dev gnuplot-nox
-          libglfw3-dev libimgui-dev libstb-dev libglm-dev libgl-dev libgl1-mesa-dri xvfb xauth)
+          libglfw3-dev libimgui-dev libstb-dev libglm-dev libgl-dev libgl1-mesa-dri xvfb xauth
+          pybind11-dev python3-dev python3-venv)
+# The Python tests' interpreter: a virtual environment of Debian's Python with the
+# packages of python/requirements-test.txt (reinstalled when that file changes).
+VENV=.venv
+PYTHON=${PYTHON:-/usr/bin/python3}
 JOBS=${JOBS:-$(nproc)}
 
 setup() {
@@ -24,11 +29,20 @@ setup() {
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
   fi
+  if [ ! -x "$VENV/bin/python" ]; then
+    echo "dev.sh: making the Python environment $VENV"
+    "$PYTHON" -m venv "$VENV"
+  fi
+  if ! cmp -s python/requirements-test.txt "$VENV/requirements-test.txt"; then
+    echo "dev.sh: installing python/requirements-test.txt into $VENV"
+    "$VENV/bin/pip" install -q --disable-pip-version-check -r python/requirements-test.txt
+    cp python/requirements-test.txt "$VENV/requirements-test.txt"
+  fi
 }
 
 build() {  # build DIR [cmake args...]
   local dir=$1; shift
-  cmake -S . -B "$dir" -G Ninja "$@" >/dev/null
+  cmake -S . -B "$dir" -G Ninja -DPython3_EXECUTABLE="$PWD/$VENV/bin/python" "$@" >/dev/null
   cmake --build "$dir" -j "$JOBS"
 }
 

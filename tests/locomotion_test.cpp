@@ -264,6 +264,12 @@ TEST_CASE("a cycle file round-trips exactly and restores the world bit for bit",
     CHECK_THROWS_WITH(checkCycleFits(back, wolf, 0, "cycle.json"), Catch::Contains("cycle.json: character") &&
                                                                       Catch::Contains("'mech', not of 'wolf'"));
   }
+  SECTION("a file of an unknown version") {
+    nlohmann::json j = nlohmann::json::parse(JsonField::readFile(dir.file("cycle.json")));
+    j["version"] = 2;
+    std::ofstream(dir.file("future.json")) << j.dump();
+    CHECK_THROWS_WITH(loadCycle(dir.file("future.json")), Catch::Contains("future.json") && Catch::Contains("version"));
+  }
   SECTION("a file of another format") {
     std::ofstream(dir.file("policy.json")) << R"({"format": "sparring-policy", "version": 1})";
     CHECK_THROWS_WITH(loadCycle(dir.file("policy.json")), Catch::Contains("format"));

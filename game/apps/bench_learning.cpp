@@ -4,6 +4,9 @@
 #include <random>
 
 #include "controllers/learning/adam.h"
+#include "controllers/learning/env.h"
+#include "controllers/learning/vector_env.h"
+#include "engine/scene_def.h"
 #include "controllers/learning/gaussian_policy.h"
 #include "controllers/learning/losses.h"
 #include "game/apps/bench_common.h"
@@ -122,9 +125,47 @@ void runNn(const NnOptions& o) {
                      {"update_ms", update * 1e3}, {"batch", o.batch}});
 }
 
+struct EnvStepsOptions {
+  std::string env = "hopper", assets, json;
+  int envs = 1, threads = 1, steps = 20000, repeats = 5;
+};
+
+// Env steps per second with uniform random actions, through the trainer's VectorEnv
+// (episodes reset automatically): the baseline for the Python envs' figures.
+void runEnvSteps(const EnvStepsOptions& o) {
+  const std::string assets = o.assets.empty() ? assetDir() : o.assets;
+  VectorEnv envs([&] { return makeEnv(o.env, assets); }, o.envs, o.threads);
+  const int actions = envs.spec().actions, perCall = o.envs;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd a(actions, o.envs);
+  envs.reset(1);
+  const int calls = std::max(1, o.steps / perCall);
+  const double seconds = medianSeconds(o.repeats, calls, [&] {
+    for (int i = 0; i < a.size(); ++i) a.data()[i] = u(rng);
+    envs.step(a);
+  });
+  const double stepsPerSecond = perCall / seconds;
+  std::printf("envsteps %s: %d envs on %d threads, %.0f env steps/s (median of %d blocks of %d steps)\n", o.env.c_str(),
+              o.envs, o.threads, stepsPerSecond, o.repeats, calls * perCall);
+  writeJson(o.json, {{"env", o.env}, {"envs", o.envs}, {"threads", o.threads}, {"steps_per_s", stepsPerSecond}});
+}
+
 }  // namespace
 
 void addLearningCommand(CLI::App& app) {
+  {
+    auto* cmd = app.add_subcommand("envsteps", "Env steps/s of a lab env with random actions (the Python envs' baseline)");
+    static EnvStepsOptions o;
+    cmd->add_option("--env", o.env, "Environment")->capture_default_str();
+    cmd->add_option("--assets", o.assets, "Assets folder (default: SPARRING_ASSETS or the build's)");
+    cmd->add_option("--envs", o.envs, "Envs stepped together")->capture_default_str()->check(CLI::Range(1, 4096));
+    cmd->add_option("--threads", o.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
+    cmd->add_option("--steps", o.steps, "Env steps per timed block")->capture_default_str()->check(CLI::Range(1, 100000000));
+    cmd->add_option("--repeats", o.repeats, "Timed blocks (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
+    cmd->add_option("--json", o.json, "Also write the result to this JSON file");
+    cmd->callback([] { runEnvSteps(o); });
+  }
   auto* cmd = app.add_subcommand("nn", "Neural-network speed: single-state policy inference and a batch update");
   static NnOptions o;
   cmd->add_option("--observations", o.observations, "Observation size")->capture_default_str()->check(CLI::Range(1, 4096));

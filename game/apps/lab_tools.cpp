@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <iostream>
 #include <mutex>
@@ -264,6 +265,7 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
       if (!file) throw std::runtime_error("cannot write " + out);
     }
     std::ostream& o = out.empty() ? std::cout : file;
+    o << std::setprecision(17);  // every double exactly: a rollout can be replayed and compared bit for bit
     o << "step";
     for (const auto& n : e->stateNames()) o << "," << n;
     for (int i = 0; i < spec.observations; ++i) o << ",obs_" << i;

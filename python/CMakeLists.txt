@@ -1,0 +1,28 @@
+# The Python package: its native module (pybind11 from Debian) beside the package's
+# Python files in build/python/sparring, so PYTHONPATH=build/python imports the build.
+set(PYBIND11_FINDPYTHON ON)
+pybind11_add_module(_sparring MODULE src/sparring_module.cpp)
+target_link_libraries(_sparring PRIVATE sparring_controllers)
+# The libraries it links go into a shared object.
+set_target_properties(sparring_engine sparring_controllers PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(_sparring PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sparring)
+add_custom_target(sparring_python_files ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/sparring ${CMAKE_CURRENT_BINARY_DIR}/sparring
+  COMMENT "Python package files into ${CMAKE_CURRENT_BINARY_DIR}/sparring")
+
+# pip install . (scikit-build-core): the module and the package's files, and the
+# assets the envs load.
+install(TARGETS _sparring LIBRARY DESTINATION sparring COMPONENT python)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION sparring/assets COMPONENT python)
+
+# The pytest suite, with the interpreter of the project's virtual environment
+# (./dev.sh setup makes .venv with gymnasium, numpy and pytest).
+set(SPARRING_TEST_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with gymnasium and pytest, for the Python tests")
+if(SPARRING_TESTS AND EXISTS "${SPARRING_TEST_PYTHON}")
+  add_test(NAME python_gymnasium_envs
+           COMMAND ${SPARRING_TEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_gymnasium_envs PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SPARRING_LAB=$<TARGET_FILE:sparring-lab>;SPARRING_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data")
+elseif(SPARRING_TESTS)
+  message(STATUS "sparring: Python tests skipped, no ${SPARRING_TEST_PYTHON} (./dev.sh setup makes it)")
+endif()
