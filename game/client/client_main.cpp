@@ -333,14 +333,7 @@ int main(int argc, char** argv) {
         if (!tutorial.done() && !tutorial.dismissed) drawTutorial(tutorial, fbw);
         if (showDebug) drawControllerPanel(session);
       }
-      ImGui::Render();
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      ++frame;
-      if (!o.screenshot.empty() && o.frames > 0 && frame == o.frames && !writeScreenshot(o.screenshot, fbw, fbh)) {
-        std::fprintf(stderr, "sparring: cannot write %s\n", o.screenshot.c_str());
-        exitCode = 1;
-      }
-      glfwSwapBuffers(window);
+      if (!presentFrame(window, o.screenshot, o.frames, frame, fbw, fbh)) exitCode = 1;
     }
 
     if (!o.report.empty()) {

@@ -15,6 +15,7 @@
 #include "engine/asset_error.h"
 #include "game/client/cycle_playback.h"
 #include "game/client/follow_view.h"
+#include "game/client/hud.h"
 #include "game/client/renderer.h"
 
 namespace sparring::client {
@@ -100,14 +101,7 @@ int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
                 playback.paused() ? "  PAUSED" : "");
     ImGui::TextDisabled("P/space pause, 1-5 speed, left/right orbit, +/- zoom, Esc quit");
     ImGui::End();
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    ++frame;
-    if (!o.screenshot.empty() && o.frames > 0 && frame == o.frames && !writeScreenshot(o.screenshot, fbw, fbh)) {
-      std::fprintf(stderr, "sparring: cannot write %s\n", o.screenshot.c_str());
-      exitCode = 1;
-    }
-    glfwSwapBuffers(window);
+    if (!presentFrame(window, o.screenshot, o.frames, frame, fbw, fbh)) exitCode = 1;
   }
   return exitCode;
 }

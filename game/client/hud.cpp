@@ -1,9 +1,15 @@
 #include "game/client/hud.h"
 
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_opengl3.h>
+
 #include <cfloat>
+#include <cstdio>
 #include <cmath>
 #include <imgui.h>
 #include <vector>
+
+#include "game/client/renderer.h"
 
 namespace sparring::client {
 
@@ -132,6 +138,19 @@ void drawControllerPanel(GameSession& session) {
     session.setHumanSettings(s);
   }
   ImGui::End();
+}
+
+bool presentFrame(GLFWwindow* window, const std::string& screenshot, long frames, long& frame, int width, int height) {
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  ++frame;
+  bool written = true;
+  if (!screenshot.empty() && frames > 0 && frame == frames && !writeScreenshot(screenshot, width, height)) {
+    std::fprintf(stderr, "sparring: cannot write %s\n", screenshot.c_str());
+    written = false;
+  }
+  glfwSwapBuffers(window);
+  return written;
 }
 
 }  // namespace sparring::client

@@ -2,8 +2,12 @@
 // The client's Dear ImGui overlays: the networked match's status and lobby, the
 // practice match's health bars, the first-minute hints and the controller's debug
 // panel (F1). Called between ImGui::NewFrame() and ImGui::Render().
+#include <string>
+
 #include "game/client/game_session.h"
 #include "game/client/net_session.h"
+
+struct GLFWwindow;
 
 namespace sparring::client {
 
@@ -17,5 +21,10 @@ void drawPracticeHud(const GameSession& session, double difficulty, const BoxerC
 void drawTutorial(Tutorial& tutorial, int fbw);
 // Plots of the human's controller and sliders that tune it live.
 void drawControllerPanel(GameSession& session);
+
+// The end of every frame (after ImGui::NewFrame and the overlays): ImGui's draw data
+// onto the picture, the frame counted, on the last of `frames` the screenshot written,
+// the buffers swapped. False if the screenshot could not be written.
+bool presentFrame(GLFWwindow* window, const std::string& screenshot, long frames, long& frame, int width, int height);
 
 }  // namespace sparring::client

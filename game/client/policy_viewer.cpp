@@ -10,6 +10,7 @@
 #include "engine/asset_error.h"
 #include "game/client/cycle_viewer.h"
 #include "game/client/follow_view.h"
+#include "game/client/hud.h"
 #include "game/client/policy_playback.h"
 #include "game/client/renderer.h"
 
@@ -75,14 +76,7 @@ int runPolicyViewer(GLFWwindow* window, const ViewerOptions& o) {
                      -0.5f, 2.0f, ImVec2(360, 80));
     ImGui::TextDisabled("F push sideways, G push from behind, R restart, P pause, 1-5 speed, arrows orbit, +/- zoom");
     ImGui::End();
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    ++frame;
-    if (!o.screenshot.empty() && o.frames > 0 && frame == o.frames && !writeScreenshot(o.screenshot, fbw, fbh)) {
-      std::fprintf(stderr, "sparring: cannot write %s\n", o.screenshot.c_str());
-      exitCode = 1;
-    }
-    glfwSwapBuffers(window);
+    if (!presentFrame(window, o.screenshot, o.frames, frame, fbw, fbh)) exitCode = 1;
   }
   return exitCode;
 }
