@@ -5,7 +5,6 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <stb_image_write.h>
@@ -70,22 +69,16 @@ int runCycleViewer(GLFWwindow* window, const ViewerOptions& o) {
   }
   long frame = 0;
   int exitCode = 0;
-  auto last = std::chrono::steady_clock::now();
+  FrameClock clock(o.frameTime);
   KeyEdges keys;
   while (!glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames)) {
     glfwPollEvents();
     int fbw = 0, fbh = 0;
     glfwGetFramebufferSize(window, &fbw, &fbh);
-    const auto now = std::chrono::steady_clock::now();
-    const double wall = std::chrono::duration<double>(now - last).count();
-    last = now;
-    auto pressed = [&](int k) { return keys.pressed(window, k); };
-    if (pressed(GLFW_KEY_P) || pressed(GLFW_KEY_SPACE)) playback.setPaused(!playback.paused());
-    for (int i = 0; i < 5; ++i)
-      if (pressed(GLFW_KEY_1 + i)) playback.setSpeed(kViewSpeeds[i]);
-    if (pressed(GLFW_KEY_ESCAPE)) break;
+    handlePlaybackKeys(window, keys, playback);
+    if (keys.pressed(window, GLFW_KEY_ESCAPE)) break;
     camera.handleKeys(window);
-    playback.advance(o.frameTime > 0 ? o.frameTime : std::min(wall, 0.1));
+    playback.advance(clock.next());
 
     drawAt(fbw, fbh);
 

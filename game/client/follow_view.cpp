@@ -6,6 +6,9 @@
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "game/client/cycle_playback.h"
+#include "game/client/policy_playback.h"
+
 namespace sparring::client {
 
 void FollowCamera::handleKeys(GLFWwindow* window) {
@@ -25,11 +28,27 @@ void FollowCamera::begin(Renderer& renderer, const Eigen::Vector3d& root, int wi
   renderer.setGroundCentre(root.x(), root.y());
 }
 
+double FrameClock::next() {
+  const auto now = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  return fixed_ > 0 ? fixed_ : std::min(wall, 0.1);
+}
+
 bool KeyEdges::pressed(GLFWwindow* window, int key) {
   const bool down = glfwGetKey(window, key) == GLFW_PRESS;
   const bool edge = down && !was_[key];
   was_[key] = down;
   return edge;
 }
+
+template <class Playback>
+void handlePlaybackKeys(GLFWwindow* window, KeyEdges& keys, Playback& playback) {
+  if (keys.pressed(window, GLFW_KEY_P) || keys.pressed(window, GLFW_KEY_SPACE)) playback.setPaused(!playback.paused());
+  for (int i = 0; i < 5; ++i)
+    if (keys.pressed(window, GLFW_KEY_1 + i)) playback.setSpeed(kViewSpeeds[i]);
+}
+template void handlePlaybackKeys<CyclePlayback>(GLFWwindow*, KeyEdges&, CyclePlayback&);
+template void handlePlaybackKeys<PolicyPlayback>(GLFWwindow*, KeyEdges&, PolicyPlayback&);
 
 }  // namespace sparring::client

@@ -3,6 +3,7 @@
 // follows the character's root from the side, orbiting with the arrow keys and zooming
 // with +/-; key presses as edges; the playback speeds of keys 1-5.
 #include <Eigen/Core>
+#include <chrono>
 
 #include "game/client/gl.h"
 #include "game/client/renderer.h"
@@ -28,5 +29,22 @@ class KeyEdges {
  private:
   bool was_[512] = {};
 };
+
+// Display seconds to advance each frame: the fixed frame time of scripted runs (> 0),
+// else the wall time since the previous frame, at most 0.1 s.
+class FrameClock {
+ public:
+  explicit FrameClock(double fixedSeconds) : fixed_(fixedSeconds) {}
+  double next();
+
+ private:
+  double fixed_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// The playback keys both viewers share: P or space pause, 1-5 the speeds above.
+// Playback: anything with paused(), setPaused(bool) and setSpeed(double).
+template <class Playback>
+void handlePlaybackKeys(GLFWwindow* window, KeyEdges& keys, Playback& playback);
 
 }  // namespace sparring::client

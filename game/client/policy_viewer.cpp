@@ -3,7 +3,6 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
-#include <chrono>
 #include <cstdio>
 #include <memory>
 
@@ -41,23 +40,18 @@ int runPolicyViewer(GLFWwindow* window, const ViewerOptions& o) {
   KeyEdges keys;
   long frame = 0;
   int exitCode = 0;
-  auto last = std::chrono::steady_clock::now();
+  FrameClock clock(o.frameTime);
   while (!glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames)) {
     glfwPollEvents();
     int fbw = 0, fbh = 0;
     glfwGetFramebufferSize(window, &fbw, &fbh);
-    const auto now = std::chrono::steady_clock::now();
-    const double wall = std::chrono::duration<double>(now - last).count();
-    last = now;
-    if (keys.pressed(window, GLFW_KEY_P) || keys.pressed(window, GLFW_KEY_SPACE)) p.setPaused(!p.paused());
-    for (int i = 0; i < 5; ++i)
-      if (keys.pressed(window, GLFW_KEY_1 + i)) p.setSpeed(kViewSpeeds[i]);
+    handlePlaybackKeys(window, keys, p);
     if (keys.pressed(window, GLFW_KEY_F)) p.push(Eigen::Vector3d(0, kPushSpeed, 0));
     if (keys.pressed(window, GLFW_KEY_G)) p.push(Eigen::Vector3d(kPushSpeed, 0, 0));
     if (keys.pressed(window, GLFW_KEY_R)) p.restart();
     if (keys.pressed(window, GLFW_KEY_ESCAPE)) break;
     camera.handleKeys(window);
-    p.advance(o.frameTime > 0 ? o.frameTime : std::min(wall, 0.1));
+    p.advance(clock.next());
 
     camera.begin(renderer, p.rootPosition(), fbw, fbh);
     renderer.drawScene(p.previous(), p.current(), p.alpha());
