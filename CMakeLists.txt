@@ -24,6 +24,21 @@ if(SPARRING_PYTHON)
     set(SPARRING_PYTHON OFF)
   endif()
 endif()
+option(SPARRING_MPI "Data-parallel training across processes with MPI (needs libopenmpi-dev); without it the lab runs as one process" ON)
+if(SPARRING_MPI AND SPARRING_SANITIZE)
+  # Open MPI's own allocations would fail LeakSanitizer at every exit; the trainer's
+  # sharing is sanitized through the in-process ranks of data_parallel_test.cpp.
+  message(STATUS "sparring: no MPI in the sanitizer build")
+  set(SPARRING_MPI OFF)
+endif()
+if(SPARRING_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, called from C++
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "sparring: no MPI found (apt-get install libopenmpi-dev openmpi-bin): the lab trains in one process")
+    set(SPARRING_MPI OFF)
+  endif()
+endif()
 
 # Determinism: no fused multiply-add contraction, so one build computes the same bits
 # at every optimisation level and in the sanitizer configuration.

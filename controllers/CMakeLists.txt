@@ -20,6 +20,7 @@ add_library(sparring_controllers STATIC
   learning/vector_env.cpp
   learning/gae.cpp
   learning/losses.cpp
+  learning/communicator.cpp
   learning/trainer.cpp
   learning/policy_file.cpp
   locomotion/gait_task.cpp
@@ -35,3 +36,12 @@ add_library(sparring_controllers STATIC
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 sparring_precompile(sparring_controllers <nlohmann/json.hpp>)
+
+# MPI membership, only in the binaries that can run as a job (sparring-lab, tests):
+# the Python module and the game never link MPI.
+add_library(sparring_mpi STATIC learning/mpi_job.cpp)
+target_link_libraries(sparring_mpi PUBLIC sparring_controllers)
+if(SPARRING_MPI)
+  target_compile_definitions(sparring_mpi PRIVATE SPARRING_HAVE_MPI)
+  target_link_libraries(sparring_mpi PRIVATE MPI::MPI_CXX)
+endif()

@@ -15,6 +15,7 @@ add_executable(sparring-tests
   locomotion_test.cpp
   imitation_test.cpp
   landscape_test.cpp
+  data_parallel_test.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-tests <nlohmann/json.hpp> <catch2/catch.hpp>)
@@ -37,6 +38,12 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lab_trains_resumes_rolls_out_and_plots
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lab_cli_test.py $<TARGET_FILE:sparring-lab>)
 set_tests_properties(lab_trains_resumes_rolls_out_and_plots PROPERTIES TIMEOUT 600)
+if(SPARRING_MPI)
+  # Two ranks on two cores: alone, so that the ranks are not starved by other tests.
+  add_test(NAME lab_mpi_job_trains_as_one_process
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lab_mpi_test.py ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:sparring-lab>)
+  set_tests_properties(lab_mpi_job_trains_as_one_process PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
 
 if(SPARRING_CLIENT)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -85,8 +85,28 @@ TrainerConfig TrainerConfig::defaults(Algorithm a) {
   return c;
 }
 
-Trainer::Trainer(const TrainerConfig& config, const VectorEnv::Factory& make)
-    : config_(config), envs_(make, config.envs, config.threads), rng_(config.seed) {
+namespace {
+// This rank's share of the job's envs; the checks a data-parallel job needs first.
+int rankEnvs(const TrainerConfig& c, const Communicator& comm) {
+  const int ranks = comm.size();
+  if (ranks == 1) return c.envs;
+  if (c.algorithm != Algorithm::Ppo)
+    throw std::invalid_argument(std::string("data-parallel training runs PPO only, not ") + algorithmName(c.algorithm) + " (run it as one process)");
+  if (c.normalizeObservations && c.observationScaling == ObservationScaling::Shrinking)
+    throw std::invalid_argument("data-parallel training needs the running observation scaling, not the shrinking one");
+  if (c.envs % ranks != 0)
+    throw std::invalid_argument("--envs " + std::to_string(c.envs) + " cannot be split over " + std::to_string(ranks) +
+                                " ranks: give a multiple of the rank count (each rank steps envs / ranks)");
+  return c.envs / ranks;
+}
+}  // namespace
+
+Trainer::Trainer(const TrainerConfig& config, const VectorEnv::Factory& make, Communicator& comm)
+    : config_(config),
+      comm_(comm),
+      firstEnv_(comm.rank() * rankEnvs(config, comm)),
+      envs_(make, rankEnvs(config, comm), config.threads, firstEnv_),
+      rng_(config.seed) {
   if (config.iterationSteps < config.envs) throw std::invalid_argument("iteration steps must be at least the env count");
   if (!(config.returnLambda <= 1)) throw std::invalid_argument("the critic's return lambda must be at most 1 (< 0: the GAE lambda)");
   if (config.minibatch < 1 || config.cmaMinibatch < 1 || config.epochs < 1 || config.history < 1)
@@ -129,9 +149,9 @@ std::vector<int> Trainer::minibatchIndices(int population, int size) {
 
 void Trainer::collect() {
   envs_.setTrainingIteration(iteration_);
-  const int envs = envs_.count();
-  const int perEnv = (config_.iterationSteps + envs - 1) / envs;
-  const int n = perEnv * envs;
+  const int envs = envs_.count(), jobEnvs = config_.envs;
+  const int perEnv = (config_.iterationSteps + jobEnvs - 1) / jobEnvs;
+  const int n = perEnv * envs;  // this rank's columns
   const EnvSpec& spec = envs_.spec();
   Batch& b = batch_;
   b.obs.resize(spec.observations, n);
@@ -151,18 +171,23 @@ void Trainer::collect() {
   if (!envsReady_) {
     // Fresh episodes at the start of a run (or of a resumed one), seeded by the iteration.
     envs_.reset(mixSeed(config_.seed, 0xE5, iteration_));
-    discountedReturn_.assign(envs, 0.0);
+    discountedReturn_.assign(jobEnvs, 0.0);
+    gatherSteps(envs_.observations(), jobObservations_);
     envsReady_ = true;
   }
-  Eigen::MatrixXd x, mean, logStd, next;
+  Eigen::MatrixXd x, mean, logStd, next, mine(spec.observations + 2, envs), all;
   for (int t = 0; t < perEnv; ++t) {
     const Eigen::MatrixXd& raw = envs_.observations();
-    if (config_.normalizeObservations && !shrinking) obsNorm_.update(raw);
+    if (config_.normalizeObservations && !shrinking) obsNorm_.update(jobObservations_);
     normalized(raw, x);
     policy_.forward(x, mean, logStd);
     Eigen::MatrixXd action(spec.actions, envs);
-    for (int i = 0; i < envs; ++i)
-      for (int d = 0; d < spec.actions; ++d) action(d, i) = mean(d, i) + std::exp(logStd(d, i)) * normal_(rng_);
+    // The noise of every env of the job, in one process's order: this rank uses its own.
+    for (int i = 0; i < jobEnvs; ++i)
+      for (int d = 0; d < spec.actions; ++d) {
+        const double z = normal_(rng_);
+        if (ownsEnv(i)) action(d, i - firstEnv_) = mean(d, i - firstEnv_) + std::exp(logStd(d, i - firstEnv_)) * z;
+      }
     // PPO keeps the sampled action (the env clips it); PPO-CMA learns from the action
     // executed, clipped to the bounds, as its code does: otherwise samples beyond a
     // bound that acted like the bound itself would keep the variance wide.
@@ -177,21 +202,30 @@ void Trainer::collect() {
     b.logStd.middleCols(first, envs) = logStd;
     b.logProb.segment(first, envs) = logp.transpose();
     envs_.step(action);
+    // Every rank's rewards, ends and next observations: the scales learn from the job's.
+    const int o = spec.observations;
+    mine.topRows(o) = envs_.observations();
+    for (int i = 0; i < envs; ++i) mine(o, i) = envs_.results()[i].reward, mine(o + 1, i) = envs_.results()[i].done();
+    gatherSteps(mine, all);
+    jobObservations_ = all.topRows(o);
     // The state after the step: the final observation where an episode ended.
     Eigen::MatrixXd after = envs_.observations();
-    for (int i = 0; i < envs; ++i) {
-      const StepResult& r = envs_.results()[i];
-      if (r.done()) after.col(i) = envs_.finalObservations().col(i);
-      double reward = r.reward;
+    for (int i = 0; i < jobEnvs; ++i) {
+      double reward = all(o, i);
+      const bool done = all(o + 1, i) != 0;
       if (config_.normalizeRewards) {
         discountedReturn_[i] = discountedReturn_[i] * config_.gamma + reward;
         returnNorm_.update(Eigen::MatrixXd::Constant(1, 1, discountedReturn_[i]));
         reward /= std::sqrt(returnNorm_.variance()[0] + 1e-8);
-        if (r.done()) discountedReturn_[i] = 0;
+        if (done) discountedReturn_[i] = 0;
       }
-      b.rewards[first + i] = reward;
-      b.ends[first + i] = r.done();
-      b.terminated[first + i] = r.terminated;
+      if (!ownsEnv(i)) continue;
+      const int k = i - firstEnv_;
+      const StepResult& r = envs_.results()[k];
+      if (r.done()) after.col(k) = envs_.finalObservations().col(k);
+      b.rewards[first + k] = reward;
+      b.ends[first + k] = r.done();
+      b.terminated[first + k] = r.terminated;
     }
     normalized(after, next);
     b.nextObs.middleCols(first, envs) = next;
@@ -205,7 +239,23 @@ void Trainer::collect() {
     normalized(b.rawObs, b.obs);
     normalized(b.rawNextObs, b.nextObs);
   }
-  steps_ += n;
+  steps_ += static_cast<long>(perEnv) * jobEnvs;
+}
+
+void Trainer::gatherSteps(const Eigen::MatrixXd& local, Eigen::MatrixXd& all) {
+  // Column-major: rank r's block lands in the columns of its envs.
+  all.resize(local.rows(), local.cols() * comm_.size());
+  comm_.gather(local.data(), local.size(), all.data());
+}
+
+void Trainer::gatherAdvantages() {
+  const int n = static_cast<int>(batch_.advantages.size()), envs = envs_.count(), jobEnvs = config_.envs;
+  const int perEnv = n / envs;
+  std::vector<double> ranks(static_cast<size_t>(n) * comm_.size());
+  comm_.gather(batch_.advantages.data(), n, ranks.data());
+  jobAdvantages_.resize(ranks.size());
+  for (int t = 0; t < perEnv; ++t)
+    for (int i = 0; i < jobEnvs; ++i) jobAdvantages_[t * jobEnvs + i] = ranks[(i / envs) * n + t * envs + i % envs];
 }
 
 void Trainer::estimateAdvantages() {
@@ -257,40 +307,65 @@ double Trainer::trainCritic(int steps, int minibatch) {
 
 double Trainer::updatePpo() {
   const Batch& b = batch_;
-  const int n = static_cast<int>(b.obs.cols());
-  Eigen::VectorXd gMean(policy_.meanParameters().size()), gStd(policy_.stdParameters().size()), gValue(value_.parameterCount());
+  gatherAdvantages();
+  const int n = static_cast<int>(jobAdvantages_.size()), envs = envs_.count(), jobEnvs = config_.envs;
+  const long nMean = policy_.meanParameters().size(), nStd = policy_.stdParameters().size(), nValue = value_.parameterCount();
+  Eigen::VectorXd gMean(nMean), gStd(nStd), gValue(nValue), shares(nMean + nStd + nValue + 1);
   Eigen::MatrixXd mean, logStd, dMeanLp, dStdLp;
   double valueLoss = 0;
+  std::vector<int> idx;
   for (int epoch = 0; epoch < config_.epochs; ++epoch) {
-    std::vector<int> order = minibatchIndices(n, n);
+    std::vector<int> order = minibatchIndices(n, n);  // the job's columns, as one process draws them
     for (int start = 0; start < n; start += config_.minibatch) {
-      const std::vector<int> idx(order.begin() + start, order.begin() + std::min(n, start + config_.minibatch));
-      const double m = static_cast<double>(idx.size());
-      const Eigen::MatrixXd x = columns(b.obs, idx), a = columns(b.actions, idx);
-      Eigen::VectorXd adv(idx.size());
-      for (size_t k = 0; k < idx.size(); ++k) adv[k] = b.advantages[idx[k]];
-      if (idx.size() > 1) {
-        const double mu = adv.mean(), sd = std::sqrt((adv.array() - mu).square().sum() / (m - 1));
-        adv = (adv.array() - mu) / (sd + 1e-8);
+      const int end = std::min(n, start + config_.minibatch);
+      const double m = static_cast<double>(end - start);
+      Eigen::VectorXd all(end - start);
+      for (int k = start; k < end; ++k) all[k - start] = jobAdvantages_[order[k]];
+      if (end - start > 1) {
+        const double mu = all.mean(), sd = std::sqrt((all.array() - mu).square().sum() / (m - 1));
+        all = (all.array() - mu) / (sd + 1e-8);
       }
-      policy_.forward(x, mean, logStd);
-      const Eigen::RowVectorXd logp = GaussianLogProb::value(a, mean, logStd);
-      GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);
-      Eigen::RowVectorXd oldLogp(idx.size()), dLogp, dV;
-      for (size_t k = 0; k < idx.size(); ++k) oldLogp[k] = b.logProb[idx[k]];
-      clippedSurrogateLoss(logp, oldLogp, adv.transpose(), config_.clip, dLogp);
+      // This rank's columns of the minibatch; its gradient is their share of the mean.
+      idx.clear();
+      std::vector<double> mine;
+      for (int k = start; k < end; ++k) {
+        const int t = order[k] / jobEnvs, i = order[k] % jobEnvs;
+        if (!ownsEnv(i)) continue;
+        idx.push_back(t * envs + i - firstEnv_);
+        mine.push_back(all[k - start]);
+      }
+      const double share = idx.size() / m;
       gMean.setZero();
       gStd.setZero();
       gValue.setZero();
-      policy_.backwardMean(dMeanLp.array().rowwise() * dLogp.array(), gMean);
-      Eigen::MatrixXd dStd = dStdLp.array().rowwise() * dLogp.array();
-      dStd.array() -= config_.entropyCoef / m;  // - c_e * mean entropy; d entropy / d logStd = 1
-      policy_.backwardStd(dStd, gStd);
-      const Eigen::MatrixXd v = value_.forward(x);
-      Eigen::RowVectorXd ret(idx.size());
-      for (size_t k = 0; k < idx.size(); ++k) ret[k] = b.returns[idx[k]];
-      valueLoss = criticLoss(v.row(0), ret, dV);
-      value_.backward(config_.valueCoef * dV, gValue);
+      valueLoss = 0;
+      if (!idx.empty()) {
+        const Eigen::MatrixXd x = columns(b.obs, idx), a = columns(b.actions, idx);
+        const Eigen::Map<const Eigen::RowVectorXd> adv(mine.data(), mine.size());
+        policy_.forward(x, mean, logStd);
+        const Eigen::RowVectorXd logp = GaussianLogProb::value(a, mean, logStd);
+        GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);
+        Eigen::RowVectorXd oldLogp(idx.size()), dLogp, dV;
+        for (size_t k = 0; k < idx.size(); ++k) oldLogp[k] = b.logProb[idx[k]];
+        clippedSurrogateLoss(logp, oldLogp, adv, config_.clip, dLogp);
+        if (share != 1) dLogp *= share;
+        policy_.backwardMean(dMeanLp.array().rowwise() * dLogp.array(), gMean);
+        Eigen::MatrixXd dStd = dStdLp.array().rowwise() * dLogp.array();
+        dStd.array() -= config_.entropyCoef / m;  // - c_e * mean entropy; d entropy / d logStd = 1
+        policy_.backwardStd(dStd, gStd);
+        const Eigen::MatrixXd v = value_.forward(x);
+        Eigen::RowVectorXd ret(idx.size());
+        for (size_t k = 0; k < idx.size(); ++k) ret[k] = b.returns[idx[k]];
+        valueLoss = criticLoss(v.row(0), ret, dV);
+        if (share != 1) dV *= share, valueLoss *= share;
+        value_.backward(config_.valueCoef * dV, gValue);
+      }
+      if (comm_.size() > 1) {
+        shares << gMean, gStd, gValue, valueLoss;
+        comm_.sum(shares.data(), shares.size());
+        gMean = shares.head(nMean), gStd = shares.segment(nMean, nStd), gValue = shares.segment(nMean + nStd, nValue);
+        valueLoss = shares[shares.size() - 1];
+      }
       clipGradientNorm({&gMean, &gStd, &gValue}, config_.maxGradNorm);
       meanAdam_.step(policy_.meanParameters(), gMean);
       stdAdam_.step(policy_.stdParameters(), gStd);
@@ -406,22 +481,44 @@ IterationReport Trainer::iterate() {
   estimateAdvantages();
   rep.valueLoss = config_.algorithm == Algorithm::Ppo ? updatePpo() : updatePpoCma();
   ++iteration_;
-  const auto episodes = envs_.takeFinishedEpisodes();
+  if (comm_.size() > 1) shareFromRoot();
+  // The job's episodes and policy spread: sums over the ranks.
+  double totals[5] = {0, 0, 0, batch_.logStd.array().exp().sum(), static_cast<double>(batch_.logStd.size())};
+  for (const auto& e : envs_.takeFinishedEpisodes()) totals[0] += 1, totals[1] += e.reward, totals[2] += e.length;
+  comm_.sum(totals, 5);
   rep.iteration = iteration_;
   rep.steps = steps_;
-  rep.episodes = static_cast<int>(episodes.size());
+  rep.episodes = static_cast<int>(totals[0]);
   rep.meanReturn = std::numeric_limits<double>::quiet_NaN();
-  if (!episodes.empty()) {
-    double sum = 0, len = 0;
-    for (const auto& e : episodes) sum += e.reward, len += e.length;
-    rep.meanReturn = sum / episodes.size();
-    rep.meanLength = len / episodes.size();
+  if (rep.episodes > 0) {
+    rep.meanReturn = totals[1] / totals[0];
+    rep.meanLength = totals[2] / totals[0];
   }
-  rep.policyStd = batch_.logStd.array().exp().mean();
+  rep.policyStd = totals[3] / totals[4];
   rep.learningRate = lr;
   rep.seconds = secondsSince(t0);
   rep.envSeconds = envs_.stepSeconds() - envBefore;
   return rep;
+}
+
+void Trainer::shareFromRoot() {
+  auto share = [&](Eigen::VectorXd& v) { comm_.broadcast(v.data(), v.size()); };
+  share(policy_.meanParameters());
+  share(policy_.stdParameters());
+  share(value_.parameters());
+  for (Adam* adam : {&meanAdam_, &stdAdam_, &valueAdam_}) {
+    share(adam->firstMoment());
+    share(adam->secondMoment());
+  }
+  for (RunningNormalizer* norm : {&obsNorm_, &returnNorm_}) {
+    share(norm->mean());
+    share(norm->variance());
+    comm_.broadcast(&norm->count(), 1);
+  }
+  double counters[5] = {double(iteration_), double(steps_), double(meanAdam_.steps()), double(stdAdam_.steps()), double(valueAdam_.steps())};
+  comm_.broadcast(counters, 5);
+  iteration_ = long(counters[0]), steps_ = long(counters[1]);
+  meanAdam_.steps() = long(counters[2]), stdAdam_.steps() = long(counters[3]), valueAdam_.steps() = long(counters[4]);
 }
 
 Evaluation evaluateEpisodes(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed) {

@@ -15,12 +15,21 @@
 //        advantage-weighted likelihood, no clipping. Details follow the paper's code
 //        (ppocma/ppocma): the mirror kernel is the mean over action dimensions of
 //        exp(-0.5 ((a - mean) / std)^2), and the initial std is half the action range.
+//
+// Data-parallel PPO (a Communicator of K ranks, as OpenAI Baselines' MPI Adam): the
+// config's envs are the job's, each rank steps envs / K of them; the observation and
+// reward scales learn from every rank's steps (gathered each step, so they match one
+// process exactly); the action noise and the minibatches are drawn as one process
+// draws them, each rank computing its share of a minibatch's gradient; the shares
+// are summed, and every rank takes the same Adam step. The result equals a one-process
+// run with the same envs and seed up to the rounding of the split gradient sums.
 #include <deque>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "controllers/learning/adam.h"
+#include "controllers/learning/communicator.h"
 #include "controllers/learning/gaussian_policy.h"
 #include "controllers/learning/running_norm.h"
 #include "controllers/learning/shrinking_scaler.h"
@@ -86,7 +95,8 @@ struct IterationReport {
 
 class Trainer {
  public:
-  Trainer(const TrainerConfig& config, const VectorEnv::Factory& make);
+  // comm: the ranks this trainer is one of (PPO only when there are several).
+  Trainer(const TrainerConfig& config, const VectorEnv::Factory& make, Communicator& comm = singleProcess());
 
   IterationReport iterate();
   long steps() const { return steps_; }
@@ -103,6 +113,10 @@ class Trainer {
   Adam& valueAdam() { return valueAdam_; }
   // Continue from a checkpoint's counters (its networks are loaded separately).
   void resumeAt(long iteration, long steps) { iteration_ = iteration, steps_ = steps; }
+  // Rank 0's networks, Adam moments, scales and counters to every rank (after a
+  // checkpoint is loaded, and after each iteration so rounding never drifts apart).
+  void shareFromRoot();
+  Communicator& communicator() { return comm_; }
 
  private:
   struct Batch {
@@ -132,7 +146,13 @@ class Trainer {
   std::vector<int> minibatchIndices(int population, int size);
   void normalized(const Eigen::MatrixXd& raw, Eigen::MatrixXd& out) const;
 
+  void gatherSteps(const Eigen::MatrixXd& local, Eigen::MatrixXd& all);
+  void gatherAdvantages();
+  bool ownsEnv(int env) const { return env >= firstEnv_ && env < firstEnv_ + envs_.count(); }
+
   TrainerConfig config_;
+  Communicator& comm_;
+  int firstEnv_ = 0;       // the index of this rank's first env among the job's
   VectorEnv envs_;
   GaussianPolicy policy_;
   Mlp value_;
@@ -142,7 +162,9 @@ class Trainer {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0, 1};
   Batch batch_;
-  std::vector<double> discountedReturn_;  // per env, for reward normalization
+  std::vector<double> discountedReturn_;  // per env of the job, for reward normalization
+  Eigen::MatrixXd jobObservations_;       // every rank's current observations (env order)
+  std::vector<double> jobAdvantages_;     // every rank's advantages, in one process's column order
   std::deque<WeightedSamples> history_;
   long steps_ = 0, iteration_ = 0;
   bool envsReady_ = false;

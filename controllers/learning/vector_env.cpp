@@ -16,7 +16,7 @@ uint64_t mixSeed(uint64_t a, uint64_t b, uint64_t c) {
   return x ^ (x >> 31);
 }
 
-VectorEnv::VectorEnv(const Factory& make, int count, int threads) {
+VectorEnv::VectorEnv(const Factory& make, int count, int threads, int first) : first_(first) {
   if (count < 1) throw std::invalid_argument("a vector env needs at least one env");
   for (int i = 0; i < count; ++i) envs_.push_back(make());
   pool_ = std::make_unique<RolloutPool>(std::max(1, std::min(threads, count)));
@@ -33,7 +33,7 @@ void VectorEnv::reset(uint64_t seed) {
   for (int i = 0; i < count(); ++i) {
     episodes_[i] = 0;
     running_[i] = {};
-    envs_[i]->reset(mixSeed(seed_, i, episodes_[i]), obs_.col(i));
+    envs_[i]->reset(mixSeed(seed_, first_ + i, episodes_[i]), obs_.col(i));
   }
   finished_.clear();
 }
@@ -46,7 +46,7 @@ void VectorEnv::step(const Eigen::MatrixXd& actions) {
     results_[i] = env.step(actions.col(i), obs_.col(i));
     if (results_[i].done()) {
       final_.col(i) = obs_.col(i);
-      env.reset(mixSeed(seed_, i, episodes_[i] + 1), obs_.col(i));
+      env.reset(mixSeed(seed_, first_ + i, episodes_[i] + 1), obs_.col(i));
     }
   });
   stepSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

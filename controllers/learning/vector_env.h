@@ -1,7 +1,8 @@
 #pragma once
 // Several copies of an environment stepped together, on worker threads. Episodes
 // reset automatically; the observation that ended an episode is kept (truncated
-// episodes bootstrap from it). Env i's e-th episode is seeded from (seed, i, e), and
+// episodes bootstrap from it). Env i's e-th episode is seeded from (seed, first + i, e)
+// (first: the index of env 0 among all ranks' envs in data-parallel training), and
 // each env is stepped by exactly one task per step, so results do not depend on the
 // thread count.
 #include <functional>
@@ -21,7 +22,7 @@ struct EpisodeRecord {
 class VectorEnv {
  public:
   using Factory = std::function<std::unique_ptr<Env>()>;
-  VectorEnv(const Factory& make, int count, int threads);
+  VectorEnv(const Factory& make, int count, int threads, int first = 0);
 
   void reset(uint64_t seed);
   // actions: actions x count. Fills rewards, ends and the next observations.
@@ -44,6 +45,7 @@ class VectorEnv {
   std::vector<std::unique_ptr<Env>> envs_;
   std::unique_ptr<RolloutPool> pool_;
   uint64_t seed_ = 0;
+  int first_ = 0;
   std::vector<uint64_t> episodes_;
   std::vector<EpisodeRecord> running_, finished_;
   Eigen::MatrixXd obs_, final_;

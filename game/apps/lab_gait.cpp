@@ -10,8 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "controllers/learning/mpi_job.h"
 #include "controllers/learning/policy_file.h"
 #include "controllers/locomotion/gait_run.h"
+#include "engine/json_fields.h"
 #include "engine/scene_def.h"
 
 namespace sparring::lab {
@@ -26,6 +28,7 @@ struct GaitOptions {
   uint64_t seed = 1;
   int threads = 2, trajectories = 64, horizon = 36, maxCycleFrames = 150;
   bool noActor = false, quiet = false;
+  bool summaryLine = true;  // the run's result on stdout (an MPI job's rank 0 prints every rank's)
   std::string solver;  // empty: the scene's
   int iterations = 0;  // 0: the scene's
 };
@@ -140,11 +143,11 @@ void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
       {"actor_training_thread_s", result.actorTrainingSeconds},
   };
   writeFileAtomically((fs::path(o.out) / "summary.json").string(), summary.dump(2) + "\n");
-  std::printf("gait %s: cycle %s", o.character.c_str(), result.cycle ? "" : "NOT FOUND");
-  if (result.cycle)
+  if (o.summaryLine) std::printf("gait %s: cycle %s", o.character.c_str(), result.cycle ? "" : "NOT FOUND");
+  if (o.summaryLine && result.cycle)
     std::printf("%d frames (%.2f s), found at %.1f s simulated / %.0f s wall", frames, frames / rate,
                 result.cycleFoundAtSimSeconds, result.cycleFoundAtWallSeconds);
-  std::printf("; last %.0f s: mean speed %.2f m/s, %d falls (%d in all); wall %.0f s (x%.2f real time: physics %.0f s, "
+  if (o.summaryLine) std::printf("; last %.0f s: mean speed %.2f m/s, %d falls (%d in all); wall %.0f s (x%.2f real time: physics %.0f s, "
               "sampling %.0f s, actor %.0f s)\n",
               r.summarySeconds, result.meanSpeedLastWindow, result.fallsLastWindow, result.falls, result.wallSeconds,
               sim / result.wallSeconds, t.physics, t.sampling, t.actor);
@@ -154,9 +157,54 @@ void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
                              " s (the run's gait.csv and summary.json are in " + o.out + ")");
 }
 
+// K independent searches, one per rank (seeds seed .. seed + K - 1); rank 0 collects.
+void runJob(GaitOptions o, const fs::path& assets, bool settleGiven, Communicator& comm) {
+  const fs::path job = o.out;
+  const uint64_t firstSeed = o.seed;
+  o.seed = firstSeed + comm.rank();
+  o.out = (job / ("seed-" + std::to_string(o.seed))).string();
+  o.quiet = o.quiet || !comm.root();  // rank 0's progress stands for the job's
+  o.summaryLine = comm.root();
+  if (!o.record.empty() && !comm.root()) o.record.clear();
+  if (comm.root())
+    std::printf("gait: %d searches (seeds %llu-%llu), one per rank, into %s\n", comm.size(), static_cast<unsigned long long>(firstSeed),
+                static_cast<unsigned long long>(firstSeed + comm.size() - 1), job.c_str());
+  try {
+    run(o, assets, settleGiven);
+  } catch (const std::runtime_error& e) {  // no cycle: a result of this search, not of the job
+    if (!fs::exists(fs::path(o.out) / "summary.json")) throw;
+    std::fprintf(stderr, "gait: seed %llu: %s\n", static_cast<unsigned long long>(o.seed), e.what());
+  }
+  double barrier = 0;
+  comm.sum(&barrier, 1);  // every search has written its files
+  if (!comm.root()) return;
+  nlohmann::json searches = nlohmann::json::array();
+  std::string best;
+  double bestAt = INFINITY;
+  for (int r = 0; r < comm.size(); ++r) {
+    const fs::path dir = job / ("seed-" + std::to_string(firstSeed + r));
+    const std::string file = (dir / "summary.json").string();
+    nlohmann::json summary = nlohmann::json::parse(JsonField::readFile(file));
+    summary["dir"] = dir.string();
+    if (summary.value("cycle_found", false) && summary.value("cycle_found_at_sim_s", INFINITY) < bestAt)
+      bestAt = summary["cycle_found_at_sim_s"], best = (dir / "cycle.json").string();
+    std::printf("  seed %llu: %s\n", static_cast<unsigned long long>(firstSeed + r),
+                summary.value("cycle_found", false) ? ("cycle of " + std::to_string(summary.value("cycle_frames", 0)) + " frames at " +
+                                                       std::to_string(summary.value("cycle_found_at_sim_s", 0.0)) + " s simulated").c_str()
+                                                    : "no cycle");
+    searches.push_back(summary);
+  }
+  nlohmann::json out = {{"format", "sparring-gait-job"}, {"version", 1}, {"character", o.character}, {"searches", searches},
+                        {"cycle", best.empty() ? nlohmann::json() : nlohmann::json(best)}};
+  writeFileAtomically((job / "job.json").string(), out.dump(2) + "\n");
+  if (best.empty()) throw JobFinishedError("none of the " + std::to_string(comm.size()) + " searches found a gait cycle (" + (job / "job.json").string() + ")");
+  fs::copy_file(best, job / "cycle.json", fs::copy_options::overwrite_existing);
+  std::printf("gait job: %s is the cycle found first (%.1f s simulated)\n", (job / "cycle.json").c_str(), bestAt);
+}
+
 }  // namespace
 
-void addGaitCommand(CLI::App& app, const std::string& assets) {
+void addGaitCommand(CLI::App& app, const std::string& assets, Communicator& comm) {
   auto* cmd = app.add_subcommand("gait", "FDI-MCTS makes a character walk from nothing; writes gait.csv, cycle.json, summary.json");
   static GaitOptions o;
   cmd->add_option("--character", o.character, "A character with a gait scene (scenes/NAME.json): wolf, orc, mech")->required();
@@ -173,7 +221,10 @@ void addGaitCommand(CLI::App& app, const std::string& assets) {
   cmd->add_flag("--no-actor", o.noActor, "Do not train or use the online actor network");
   cmd->add_flag("--quiet", o.quiet, "No progress lines");
   cmd->add_option("--out", o.out, "Run directory")->required();
-  cmd->callback([&assets, cmd] { run(o, assets, cmd->count("--settle-seconds") > 0); });
+  cmd->callback([&assets, cmd, &comm] {
+    if (comm.size() == 1) return run(o, assets, cmd->count("--settle-seconds") > 0);
+    runJob(o, assets, cmd->count("--settle-seconds") > 0, comm);
+  });
 }
 
 }  // namespace sparring::lab

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "controllers/learning/mpi_job.h"
 #include "controllers/learning/policy_file.h"
 #include "controllers/learning/vector_env.h"
 #include "game/apps/lab_csv.h"
@@ -57,7 +58,7 @@ struct GridRun {
 
 }  // namespace
 
-void addGridCommand(CLI::App& app, const std::string& assets) {
+void addGridCommand(CLI::App& app, const std::string& assets, Communicator& comm) {
   auto* cmd = app.add_subcommand("grid", "Configurations x seeds: normalized scores (1 = best observed per env), as the PPO-CMA paper's figure 3.8");
   static TrainOptions base;
   static std::string envList = "pendulum", algoList = "ppo,ppo-cma-m", out;
@@ -72,7 +73,7 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--seeds", seeds, "Seeds per configuration (1..K)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--jobs", jobs, "Runs in parallel")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--out", out, "Grid directory (finished runs in it are reused)")->required();
-  cmd->callback([&assets] {
+  cmd->callback([&assets, &comm] {
     std::vector<GridParameter> axes;
     for (const auto& v : vary) {
       const auto eq = v.find('=');
@@ -112,12 +113,16 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
         }
       }
     }
-    std::fprintf(stderr, "grid: %zu runs (%d in parallel) into %s\n", runs.size(), jobs, out.c_str());
+    const size_t ranks = comm.size(), rank = comm.rank();
+    if (ranks > 1) std::fprintf(stderr, "grid: rank %zu of %zu: runs %zu, %zu, ... of %zu (%d in parallel) into %s\n", rank, ranks, rank + 1,
+                                rank + ranks + 1, runs.size(), jobs, out.c_str());
+    else std::fprintf(stderr, "grid: %zu runs (%d in parallel) into %s\n", runs.size(), jobs, out.c_str());
     std::atomic<size_t> next{0}, done{0};
     std::mutex printing;
     std::vector<std::string> errors;
     auto worker = [&] {
-      for (size_t k; (k = next++) < runs.size();) {
+      // This rank's runs: every ranks-th one.
+      for (size_t k; (k = rank + ranks * next++) < runs.size();) {
         GridRun& r = runs[k];
         try {
           runTraining(r.options, r.dir.string(), /*resume=*/true, /*progress=*/false, assets);
@@ -127,13 +132,26 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
           errors.push_back(r.dir.string() + ": " + e.what());
         }
         std::lock_guard lock(printing);
-        std::fprintf(stderr, "[%zu/%zu] %s %s seed %llu: score %.1f\n", ++done, runs.size(), r.env.c_str(), r.config.c_str(),
+        std::fprintf(stderr, "[%zu/%zu] %s %s seed %llu: score %.1f\n", ++done, (runs.size() + ranks - 1 - rank) / ranks, r.env.c_str(), r.config.c_str(),
                      static_cast<unsigned long long>(r.options.seed), r.score);
       }
     };
     std::vector<std::thread> pool;
     for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
+    // Every rank's runs are done (and their files written) before rank 0 reads them.
+    double failed = static_cast<double>(errors.size());
+    comm.sum(&failed, 1);
+    for (const auto& e : errors) std::fprintf(stderr, "grid: failed: %s\n", e.c_str());
+    if (!comm.root()) return;  // rank 0 reports the failures with the tables
+    if (ranks > 1)
+      for (auto& r : runs) {
+        try {
+          r.score = runScore(r.dir);
+        } catch (const std::exception&) {
+          r.score = std::nan("");  // a failed run, reported by its rank
+        }
+      }
     // Mean score per (config, env), normalized per env: 1 = best observed, 0 = worst.
     std::map<std::string, std::map<std::string, std::vector<double>>> scores;  // config -> env -> seeds
     std::vector<std::string> envs = splitFields(envList, ','), configs;
@@ -186,8 +204,7 @@ void addGridCommand(CLI::App& app, const std::string& assets) {
     std::ofstream(fs::path(out) / "grid.md") << table.str();
     std::printf("Normalized score (mean raw return over seeds in brackets); 1 = best configuration observed per env:\n%s",
                 table.str().c_str());
-    for (const auto& e : errors) std::fprintf(stderr, "grid: failed: %s\n", e.c_str());
-    if (!errors.empty()) throw std::runtime_error(std::to_string(errors.size()) + " runs failed");
+    if (failed > 0) throw JobFinishedError(std::to_string(int(failed)) + " runs failed");
   });
 }
 

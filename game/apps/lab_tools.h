@@ -4,9 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "controllers/learning/communicator.h"
+
 namespace sparring::lab {
 
-void addGridCommand(CLI::App& app, const std::string& assets);
+// Under an MPI job (comm of K ranks) rank r trains runs r, r + K, ...; rank 0 writes
+// the tables once every rank is done.
+void addGridCommand(CLI::App& app, const std::string& assets, Communicator& comm);
 void addRolloutCommand(CLI::App& app, const std::string& assets);
 void addPlotCommand(CLI::App& app);
 void addLandscapeCommand(CLI::App& app, const std::string& assets);  // lab_landscape.cpp

@@ -161,28 +161,36 @@ void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
   for (const auto& p : trainParameters()) p.addOption(cmd, o);
 }
 
-TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bool resume, bool progress, const std::string& assets) {
+TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bool resume, bool progress, const std::string& assets,
+                         Communicator& comm) {
+  const bool root = comm.root();  // writes the run directory and prints
+  progress = progress && root;
   TrainOptions o = options;
   // The run's files name the reference wherever the run is later resumed or rolled out from.
   if (!o.reference.empty()) o.reference = fs::absolute(o.reference).lexically_normal().string();
   const TrainerConfig config = o.trainerConfig();
   const EnvOptions envOptions = o.envOptions(false);
   makeEnv(o.env, assets, envOptions);  // an unknown env or a bad reference fails here, before anything is written
-  const fs::path root(dir), checkpoint = root / "checkpoint.json", csv = root / "progress.csv";
+  const fs::path runDir(dir), checkpoint = runDir / "checkpoint.json", csv = runDir / "progress.csv";
   if (!resume && fs::exists(checkpoint))
     throw std::runtime_error(dir + " already holds a run (checkpoint.json); use --resume to continue it or another --out");
-  fs::create_directories(root / "snapshots");
-  Trainer trainer(config, [&] { return makeEnv(o.env, assets, envOptions); });
-  if (resume && fs::exists(checkpoint)) {
-    loadCheckpoint(checkpoint.string(), o.env, trainer);
-    if (progress) std::fprintf(stderr, "resuming %s at %ld steps (iteration %ld)\n", dir.c_str(), trainer.steps(), trainer.iteration());
+  Trainer trainer(config, [&] { return makeEnv(o.env, assets, envOptions); }, comm);
+  if (resume) {
+    if (root && fs::exists(checkpoint)) loadCheckpoint(checkpoint.string(), o.env, trainer);
+    trainer.shareFromRoot();
+    if (progress && trainer.iteration() > 0)
+      std::fprintf(stderr, "resuming %s at %ld steps (iteration %ld)\n", dir.c_str(), trainer.steps(), trainer.iteration());
   }
-  writeFileAtomically((root / "config.json").string(), o.toJson().dump(2) + "\n");
-  const bool fresh = !fs::exists(csv) || trainer.iteration() == 0;
-  if (!fresh) keepRowsUpTo(csv, trainer.iteration());
-  std::ofstream log(csv, fresh ? std::ios::trunc : std::ios::app);
-  if (!log) throw std::runtime_error("cannot write " + csv.string());
-  if (fresh) log << kProgressHeader << "\n";
+  std::ofstream log;
+  if (root) {
+    fs::create_directories(runDir / "snapshots");
+    writeFileAtomically((runDir / "config.json").string(), o.toJson().dump(2) + "\n");
+    const bool fresh = !fs::exists(csv) || trainer.iteration() == 0;
+    if (!fresh) keepRowsUpTo(csv, trainer.iteration());
+    log.open(csv, fresh ? std::ios::trunc : std::ios::app);
+    if (!log) throw std::runtime_error("cannot write " + csv.string());
+    if (fresh) log << kProgressHeader << "\n";
+  }
   auto evalEnv = makeEnv(o.env, assets, o.envOptions(true));
   // Without normalization the policy reads raw observations: evaluate and save it so.
   const RunningNormalizer* normalizer = config.normalizeObservations ? &trainer.observationNormalizer() : nullptr;
@@ -196,7 +204,7 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
     const IterationReport r = trainer.iterate();
     wall += r.seconds;
     envWall += r.envSeconds;
-    const bool evaluate = r.iteration % o.evalEvery == 0 || trainer.steps() >= o.steps;
+    const bool evaluate = root && (r.iteration % o.evalEvery == 0 || trainer.steps() >= o.steps);
     if (evaluate) {
       const Evaluation e = evaluateEpisodes(trainer.policy(), normalizer, *evalEnv, o.evalEpisodes, o.seed);
       eval = e.meanReturn, evalPerStep = e.rewardPerStep();
@@ -206,12 +214,12 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
     std::snprintf(line, sizeof line, "%ld,%ld,%d,%.6g,%s,%.6g,%.6g,%.1f,%.3f,%s\n", r.iteration, r.steps, r.episodes, r.meanReturn,
                   evaluate ? std::to_string(eval).c_str() : "", r.policyStd, r.valueLoss, (r.steps - previousSteps) / std::max(1e-9, r.seconds),
                   r.envSeconds / std::max(1e-9, r.seconds), evaluate ? std::to_string(evalPerStep).c_str() : "");
-    log << line << std::flush;
+    if (root) log << line << std::flush;
     if (std::isfinite(r.meanReturn)) returns.push_back(r.meanReturn);
-    if (r.iteration % o.snapshotEvery == 0 || trainer.steps() >= o.steps) {
+    if (root && (r.iteration % o.snapshotEvery == 0 || trainer.steps() >= o.steps)) {
       saveCheckpoint(checkpoint.string(), o.env, trainer);
-      savePolicy((root / "policy.json").string(), o.env, trainer.policy(), normalizer, envOptions);
-      savePolicy((root / "snapshots" / ("policy-" + std::to_string(trainer.steps()) + ".json")).string(), o.env,
+      savePolicy((runDir / "policy.json").string(), o.env, trainer.policy(), normalizer, envOptions);
+      savePolicy((runDir / "snapshots" / ("policy-" + std::to_string(trainer.steps()) + ".json")).string(), o.env,
                  trainer.policy(), normalizer, envOptions);
     }
     // On a terminal the line redraws in place; in a log, a line every 5 s and at the end.
@@ -234,7 +242,7 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
   return s;
 }
 
-void addTrainCommand(CLI::App& app, const std::string& assets) {
+void addTrainCommand(CLI::App& app, const std::string& assets, Communicator& comm) {
   auto* cmd = app.add_subcommand("train", "Train a policy: progress line, CSV learning curve, snapshots, resumable");
   static TrainOptions o;
   static std::string out;
@@ -242,17 +250,20 @@ void addTrainCommand(CLI::App& app, const std::string& assets) {
   addTrainOptions(*cmd, o);
   cmd->add_option("--out", out, "Run directory")->required();
   cmd->add_flag("--resume", resume, "Continue the run in --out from its checkpoint (its config.json gives the settings; --steps may extend it)");
-  cmd->callback([&assets] {
+  cmd->callback([&assets, &comm] {
     TrainOptions run = o;
-    const fs::path config = fs::path(out) / "config.json";
-    if (resume && fs::exists(config)) {
-      const std::string file = config.string();
-      const auto doc = JsonField::parseDocument(JsonField::readFile(file), file);
-      run = TrainOptions::fromJson(doc, file);
+    const std::string file = (fs::path(out) / "config.json").string();
+    std::string config;  // rank 0's, so every rank of a job runs the same settings
+    if (resume && comm.root() && fs::exists(file)) config = JsonField::readFile(file);
+    comm.broadcast(config);
+    if (!config.empty()) {
+      run = TrainOptions::fromJson(JsonField::parseDocument(config, file), file);
       run.steps = std::max(run.steps, o.steps);
     }
-    const TrainSummary s = runTraining(run, out, resume, true, assets);
-    std::printf("%s %s seed %llu: %ld steps, final training return %.1f, deterministic eval %.1f (%.3f per step), %.0f steps/s, "
+    if (comm.size() > 1 && comm.root())
+      std::fprintf(stderr, "train: data-parallel over %d ranks, %d envs each\n", comm.size(), run.trainerConfig().envs / comm.size());
+    const TrainSummary s = runTraining(run, out, resume, true, assets, comm);
+    if (comm.root()) std::printf("%s %s seed %llu: %ld steps, final training return %.1f, deterministic eval %.1f (%.3f per step), %.0f steps/s, "
                 "%.0f %% in env steps\n",
                 run.env.c_str(), run.algo.c_str(), static_cast<unsigned long long>(run.seed), s.steps, s.finalReturn, s.finalEval,
                 s.finalEvalPerStep, s.stepsPerSecond, 100 * s.envFraction);

@@ -1,6 +1,7 @@
 #pragma once
 // `sparring-lab train`: one training run into a directory (config.json, progress.csv,
 // policy.json, snapshots/, checkpoint.json), resumable. Shared with `grid`.
+#include "controllers/learning/communicator.h"
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -55,9 +56,11 @@ struct TrainSummary {
 double meanOfLastFifth(std::vector<double> values);
 
 void addTrainOptions(CLI::App& cmd, TrainOptions& o);
-// Runs (or resumes) into dir. progress: print a progress line per iteration.
-TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets);
+// Runs (or resumes) into dir. progress: print a progress line per iteration. With
+// several ranks (comm) the run is data-parallel and rank 0 alone writes and prints.
+TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets,
+                         Communicator& comm = singleProcess());
 
-void addTrainCommand(CLI::App& app, const std::string& assets);
+void addTrainCommand(CLI::App& app, const std::string& assets, Communicator& comm);
 
 }  // namespace sparring::lab
