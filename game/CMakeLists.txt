@@ -30,7 +30,7 @@ target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann
 sparring_precompile(sparring-bench <nlohmann/json.hpp> <CLI/CLI.hpp>)
 
 add_executable(sparring-lab apps/lab_main.cpp apps/lab_train.cpp apps/lab_tools.cpp apps/lab_plot.cpp apps/lab_csv.cpp apps/lab_gait.cpp apps/lab_landscape.cpp apps/train_parameters.cpp)
-target_link_libraries(sparring-lab PRIVATE sparring_game sparring_controllers sparring_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(sparring-lab PRIVATE sparring_game sparring_mpi sparring_controllers sparring_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-lab <nlohmann/json.hpp> <CLI/CLI.hpp>)
 
 add_executable(sparring-bot apps/bot_main.cpp)
@@ -39,11 +39,33 @@ target_link_libraries(sparring-bot PRIVATE sparring_game CLI11::CLI11)
 add_executable(sparring-server apps/server_main.cpp)
 target_link_libraries(sparring-server PRIVATE sparring_game CLI11::CLI11)
 
-# The client: the only target that links GL, GLFW and Dear ImGui.
+# The drawing (GL 3.3 core): the client's window, and offscreen images for Python's
+# render_mode="rgb_array" where EGL is present (also without the client, for pip install).
+find_path(GLM_INCLUDE_DIR glm/glm.hpp)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb)
+pkg_check_modules(RENDER_LIBS IMPORTED_TARGET glfw3 gl)
+pkg_check_modules(EGL IMPORTED_TARGET egl)
+if(RENDER_LIBS_FOUND AND GLM_INCLUDE_DIR AND STB_INCLUDE_DIR)
+  add_library(sparring_render STATIC client/renderer.cpp client/follow_view.cpp client/stb_image_write.cpp)
+  target_include_directories(sparring_render PUBLIC ${GLM_INCLUDE_DIR} PRIVATE ${STB_INCLUDE_DIR})
+  target_link_libraries(sparring_render PUBLIC sparring_engine PkgConfig::RENDER_LIBS)
+  if(EGL_FOUND)
+    target_sources(sparring_render PRIVATE client/offscreen.cpp)
+    target_link_libraries(sparring_render PUBLIC PkgConfig::EGL)
+    set(SPARRING_OFFSCREEN ON PARENT_SCOPE)
+  else()
+    message(STATUS "sparring: no EGL (apt-get install libegl-dev libegl-mesa0): no offscreen rendering for Python")
+  endif()
+endif()
+
+# The client: the only targets that link GL, GLFW and Dear ImGui (and the Python
+# render module, which draws through the client's renderer).
 option(SPARRING_CLIENT "Build the sparring game client (needs GLFW, Dear ImGui, OpenGL)" ON)
 if(SPARRING_CLIENT)
   pkg_check_modules(CLIENT_LIBS REQUIRED IMPORTED_TARGET imgui glfw3 gl)
-  find_path(GLM_INCLUDE_DIR glm/glm.hpp REQUIRED)
+  if(NOT TARGET sparring_render)
+    message(FATAL_ERROR "the client needs GLM, stb, GLFW and OpenGL (apt-get install libglm-dev libstb-dev libglfw3-dev libgl-dev)")
+  endif()
   # What the client does without a window (sessions, pointer mapping, picking, input
   # scripts): no GL, so the tests link it.
   add_library(sparring_client_core STATIC
@@ -64,10 +86,7 @@ if(SPARRING_CLIENT)
     client/hud.cpp
     client/cycle_viewer.cpp
     client/policy_viewer.cpp
-    client/follow_view.cpp
-    client/renderer.cpp
-    client/stb_image_write.cpp
   )
-  target_link_libraries(sparring PRIVATE sparring_client_core PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(sparring PRIVATE sparring_client_core sparring_render PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
   sparring_precompile(sparring <nlohmann/json.hpp> <CLI/CLI.hpp>)
 endif()

@@ -6,6 +6,22 @@ target_link_libraries(_sparring PRIVATE sparring_controllers)
 # The libraries it links go into a shared object.
 set_target_properties(sparring_engine sparring_controllers PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_target_properties(_sparring PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sparring)
+# Offscreen rendering (render_mode="rgb_array"): a second module, with the client's renderer.
+if(TARGET sparring_render AND SPARRING_OFFSCREEN)
+  pybind11_add_module(_render MODULE src/render_module.cpp)
+  target_link_libraries(_render PRIVATE sparring_render)
+  set_target_properties(sparring_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(_render PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sparring)
+  install(TARGETS _render LIBRARY DESTINATION sparring COMPONENT python)
+else()
+  message(STATUS "sparring: no sparring._render (needs the client and EGL): render_mode is unavailable from Python")
+endif()
+# What pip install builds (pyproject.toml): the modules this machine can build.
+add_custom_target(sparring_python_modules)
+add_dependencies(sparring_python_modules _sparring)
+if(TARGET _render)
+  add_dependencies(sparring_python_modules _render)
+endif()
 add_custom_target(sparring_python_files ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/sparring ${CMAKE_CURRENT_BINARY_DIR}/sparring
   COMMENT "Python package files into ${CMAKE_CURRENT_BINARY_DIR}/sparring")

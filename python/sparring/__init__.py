@@ -48,13 +48,21 @@ class SparringEnv(gymnasium.Env):
     a reset without a seed continues from the last seeded one (the k-th such episode
     gets the lab's ``mix_seed(s, k)``)."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"]}
 
-    def __init__(self, env_name, render_mode=None, assets=None, **options):
-        if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r}: the envs do not render yet (sparring --view plays a policy)")
+    def __init__(self, env_name, render_mode=None, assets=None, render_width=480, render_height=360, **options):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode {render_mode!r}: the envs render 'rgb_array' only "
+                             "(sparring --view policy.json shows a policy in a window)")
         self.env_name = env_name
         self._env = _native.Env(env_name, assets or assets_dir(), dict(options))
+        if render_mode is not None and not self._env.has_world:
+            raise ValueError(f"render_mode {render_mode!r}: env {env_name!r} has no physical world to draw")
+        self.render_mode = render_mode
+        self._render_size = (int(render_width), int(render_height))
+        self._view = None
+        if self._env.step_seconds > 0:
+            self.metadata = dict(self.metadata, render_fps=round(1.0 / self._env.step_seconds))
         self.observation_space = spaces.Box(-np.inf, np.inf, (self._env.observations,), np.float64)
         self.action_space = spaces.Box(self._env.low, self._env.high, dtype=np.float64)
         self.spec_max_steps = self._env.max_steps
@@ -75,6 +83,20 @@ class SparringEnv(gymnasium.Env):
         obs, reward, terminated, truncated = self._env.step(np.asarray(action, dtype=np.float64))
         return obs, reward, terminated, truncated, {}
 
+    def render(self):
+        """With render_mode="rgb_array": the world now, a (height, width, 3) uint8 array
+        drawn offscreen (EGL) from the side-following camera of ``sparring --view``."""
+        if self.render_mode is None:
+            return None
+        if self._view is None:
+            try:
+                from . import _render
+            except ImportError as e:
+                raise RuntimeError("render_mode='rgb_array' needs sparring._render, which is built where EGL is "
+                                   "present (apt-get install libegl-dev libegl-mesa0, then rebuild)") from e
+            self._view = _render.View(*self._render_size)
+        return self._view.render(self._env.world())
+
     def state(self):
         """The physical state, as the named columns of a lab rollout CSV."""
         return dict(zip(self._env.state_names(), self._env.state()))
@@ -89,7 +111,8 @@ class SparringVectorEnv(gymnasium.vector.VectorEnv):
 
     def __init__(self, env_name, num_envs=1, threads=None, assets=None, render_mode=None, **options):
         if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r}: the envs do not render yet")
+            raise ValueError(f"render_mode {render_mode!r}: the vector env does not render; "
+                             "make a single env with render_mode='rgb_array'")
         threads = threads or min(num_envs, os.cpu_count() or 1)
         self.env_name = env_name
         self._envs = _native.BatchEnv(env_name, assets or assets_dir(), dict(options), num_envs, threads)

@@ -125,6 +125,12 @@ class PyEnv {
 
   std::vector<std::string> stateNames() const { return env_->stateNames(); }
   std::vector<double> state() const { return env_->state(); }
+  // The simulated world, for sparring._render (a capsule: the modules share no types).
+  bool hasWorld() const { return env_->world() != nullptr; }
+  py::capsule world() const {
+    if (!env_->world()) throw std::invalid_argument("env '" + spec().name + "' has no physical world to draw");
+    return py::capsule(static_cast<const void*>(env_->world()), "sparring.World");
+  }
 
  private:
   std::unique_ptr<Env> env_;
@@ -271,7 +277,9 @@ PYBIND11_MODULE(_sparring, m) {
       .def("reset", &PyEnv::reset, py::arg("seed") = py::none())
       .def("step", &PyEnv::step, py::arg("action"))
       .def("state_names", &PyEnv::stateNames)
-      .def("state", &PyEnv::state);
+      .def("state", &PyEnv::state)
+      .def_property_readonly("has_world", &PyEnv::hasWorld)
+      .def("world", &PyEnv::world, "The env's world as a capsule for sparring._render (valid while the env lives)");
 
   py::class_<PyBatchEnv>(m, "BatchEnv")
       .def(py::init<const std::string&, const std::string&, const py::dict&, int, int>(), py::arg("name"),

@@ -3,6 +3,7 @@ check_env, a Python rollout equals `sparring-lab rollout` bit for bit, the vecto
 equals single envs, policy files load and act as the lab's, and bad arguments raise
 clear Python exceptions."""
 import csv
+import importlib.util
 import os
 import subprocess
 
@@ -179,3 +180,32 @@ def test_bad_arguments_raise_clear_exceptions(tmp_path):
         vec.step(np.zeros(3))
     with pytest.raises(ValueError, match="policy.json"):
         sparring.load_policy(tmp_path / "policy.json")
+
+
+HAVE_RENDER = importlib.util.find_spec("sparring._render") is not None
+
+
+@pytest.mark.skipif(not HAVE_RENDER, reason="sparring._render was not built (no EGL)")
+@pytest.mark.parametrize("env_id", ["Sparring/Hopper-v0", "Sparring/Humanoid-v0", "Sparring/Imitate-v0"])
+def test_rgb_array_renders_the_world_offscreen(env_id):
+    env = make(env_id, render_mode="rgb_array", render_width=160, render_height=120)
+    check_env(env.unwrapped)  # with its render check
+    env.reset(seed=2)
+    first = env.render()
+    assert first.shape == (120, 160, 3) and first.dtype == np.uint8
+    # The character is drawn over the background: the image is not one colour.
+    assert len(np.unique(first.reshape(-1, 3), axis=0)) > 20
+    for _ in range(15):
+        *_, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            break
+    assert (env.render() != first).any(), "the image did not follow the world"
+    assert env.unwrapped.metadata["render_fps"] > 0
+
+
+def test_render_mode_errors_are_clear():
+    with pytest.raises(ValueError, match="'rgb_array' only"):
+        sparring.SparringEnv("hopper", render_mode="human")
+    with pytest.raises(ValueError, match="'pendulum' has no physical world"):
+        sparring.SparringEnv("pendulum", render_mode="rgb_array")
+    assert sparring.SparringEnv("hopper").render() is None  # no render_mode: nothing drawn
