@@ -7,6 +7,7 @@ add_library(sparring_controllers STATIC
   test_functions.cpp
   target_spline.cpp
   hits.cpp
+  boxer_tasks.cpp
   rollout_pool.cpp
   boxer_settings.cpp
   boxer_controller.cpp
@@ -17,6 +18,7 @@ add_library(sparring_controllers STATIC
   learning/quadratic_env.cpp
   learning/env_registry.cpp
   learning/locomotion_env.cpp
+  learning/boxer_reach_env.cpp
   learning/vector_env.cpp
   learning/gae.cpp
   learning/losses.cpp

@@ -6,6 +6,7 @@
 #include <functional>
 #include <random>
 
+#include "controllers/boxer_tasks.h"
 #include "game/ai_commander.h"
 #include "game/local_match.h"
 #include "game/stats.h"
@@ -101,29 +102,19 @@ void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProces
 }
 
 // A point 0.3-0.55 m from the shoulder, in front, not inside the own body or the opponent.
-static Eigen::Vector3d reachTarget(const CharacterDef& red, int hand, const std::function<double()>& u) {
-  const JointDef& shoulder = red.joints[red.jointIndex(hand == 0 ? "shoulder_l" : "shoulder_r")];
-  for (;;) {
-    Eigen::Vector3d d(u() * 0.8 + 0.2, (u() - 0.5) * 1.4, (u() - 0.5) * 1.4);
-    const Eigen::Vector3d target = shoulder.anchor + (0.3 + 0.25 * u()) * d.normalized();
-    const double side = hand == 0 ? target.y() : -target.y();
-    if (target.x() > 0.2 && target.x() < 0.55 && target.z() > 1.05 && target.z() < 1.8 && side > -0.05) return target;
-  }
-}
-
 ScenarioResult runReach(const ScenarioConfig& c) {
   SoloTrials t(c, "reach");
   const CharacterDef& red = t.match.world().character(0);
   auto u = [&] { return t.uniform(t.rng); };
   for (int trial = 0; trial < c.trials; ++trial) {
     const int hand = trial % 2;
-    const Eigen::Vector3d target = reachTarget(red, hand, u);
+    const Eigen::Vector3d target = drawReachTarget(red, hand, u);
     t.begin();
     t.match.setCommand(0, BoxerCommand::moveHand(hand, target));
     const int effector = red.effectorIndex(hand == 0 ? "hand_l" : "hand_r");
-    for (int tick = 0; tick < 30; ++tick) {
+    for (int tick = 0; tick < kReachTicks; ++tick) {
       t.tick();
-      if ((t.match.world().effectorPosition(0, effector) - target).norm() < 0.05) {
+      if ((t.match.world().effectorPosition(0, effector) - target).norm() < kReachTolerance) {
         t.succeed();
         break;
       }
@@ -344,7 +335,7 @@ class ReachObjective : public Objective {
 LandscapeProblem reachLandscape(const ScenarioConfig& c) {
   SoloTrials t(c, "reach");
   auto u = [&] { return t.uniform(t.rng); };
-  const BoxerCommand command = BoxerCommand::moveHand(0, reachTarget(t.match.world().character(0), 0, u));
+  const BoxerCommand command = BoxerCommand::moveHand(0, drawReachTarget(t.match.world().character(0), 0, u));
   const ControllerSettings s = effective(c);
   const int knotTicks = std::max(1, static_cast<int>(std::lround(s.horizon * s.tickHz / kSplineKnots)));  // as the MPC
   World w(c.scene);

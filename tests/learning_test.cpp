@@ -660,3 +660,57 @@ TEST_CASE("an atomic write killed at any moment leaves the old file or the new o
     CHECK((text == before || text == after));
   }
 }
+
+TEST_CASE("the boxer reach env draws the benchmark's targets and pays the hand's distance", "[learning]") {
+  auto env = makeEnv("boxer-reach", assetDir());
+  const EnvSpec& s = env->spec();
+  REQUIRE(s.maxSteps == 30);
+  CHECK(s.stepSeconds == Approx(1.0 / 30));
+  Eigen::VectorXd obs(s.observations), again(s.observations);
+  const int dofs = s.actions, hand = 2 * dofs, target = hand + 6, to = hand + 9, which = hand + 12;
+  for (uint64_t seed : {4, 7}) {
+    env->reset(seed, obs);
+    // Even seeds reach with the left hand, odd with the right; the target lies in the
+    // benchmark's region in front of the boxer.
+    CHECK(obs[which] == (seed % 2 == 0 ? 1.0 : 0.0));
+    CHECK(obs[which + 1] == (seed % 2 == 1 ? 1.0 : 0.0));
+    CHECK(obs[target] > 0.2);
+    CHECK(obs[target] < 0.55);
+    CHECK(obs[target + 2] > 1.05);
+    CHECK(obs[target + 2] < 1.8);
+    CHECK((obs.segment(target, 3) - obs.segment(hand, 3) - obs.segment(to, 3)).norm() < 1e-12);
+  }
+  // Holding the ready pose: the reward is minus the hand's distance, the episode is cut
+  // after 30 steps, and the same seed gives the same bits.
+  env->reset(4, obs);
+  const Eigen::VectorXd ready = Eigen::VectorXd::Zero(dofs);
+  std::vector<double> rewards;
+  StepResult r;
+  for (int t = 0; t < 30; ++t) {
+    r = env->step(ready, obs);
+    CHECK(r.reward == Approx(-obs.segment(to, 3).norm()));
+    rewards.push_back(r.reward);
+    if (r.done()) break;
+  }
+  CHECK(rewards.size() == 30);
+  CHECK(r.truncated);
+  CHECK_FALSE(r.terminated);
+  env->reset(4, again);
+  for (int t = 0; t < 30; ++t) CHECK(env->step(ready, again).reward == rewards[t]);
+  CHECK(again == obs);
+}
+
+TEST_CASE("a trained boxer reach policy moves the hand closer than holding still", "[learning]") {
+  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+  c.envs = 4;
+  c.iterationSteps = 2048;
+  c.totalSteps = 10240;
+  c.seed = 3;
+  Trainer t(c, [] { return makeEnv("boxer-reach", assetDir()); });
+  auto env = makeEnv("boxer-reach", assetDir());
+  const double before = evaluatePolicy(t.policy(), &t.observationNormalizer(), *env, 10, 9);
+  while (t.steps() < c.totalSteps) t.iterate();
+  const double after = evaluatePolicy(t.policy(), &t.observationNormalizer(), *env, 10, 9);
+  INFO("mean return of 10 episodes: " << before << " before, " << after << " after 10k steps");
+  CHECK(after > before + 1);
+}

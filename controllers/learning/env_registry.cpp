@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "controllers/learning/boxer_reach_env.h"
 #include "controllers/learning/env.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/pendulum_env.h"
@@ -12,7 +13,7 @@
 namespace sparring {
 
 std::vector<std::string> envNames() {
-  return {"pendulum", "quadratic2d", "hopper", "walker2d", "halfcheetah", "humanoid", "imitate"};
+  return {"pendulum", "quadratic2d", "hopper", "walker2d", "halfcheetah", "humanoid", "imitate", "boxer-reach"};
 }
 
 namespace {
@@ -49,6 +50,10 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
   if (options.actions == "torque" && (name == "quadratic2d" || name == "imitate"))
     throw std::invalid_argument("env '" + name + "' has no torque actions (the ODE locomotion envs have)");
   if (name == "quadratic2d") return std::make_unique<QuadraticEnv>();
+  if (name == "boxer-reach") {
+    if (options.actions == "torque") throw std::invalid_argument("env 'boxer-reach' has no torque actions (its actions are target angles)");
+    return std::make_unique<BoxerReachEnv>(assetsDir + "/scenes/ring.json", options.maxSteps);
+  }
   if (name == "imitate") return makeImitationEnv(assetsDir, options);
   // ODE envs: assets/envs/NAME.json.
   const std::string file = assetsDir + "/envs/" + name + ".json";

@@ -80,7 +80,8 @@ std::vector<uint8_t> OffscreenView::render(const World& world) {
   glBindFramebuffer(GL_FRAMEBUFFER, gl_->framebuffer);
   const SceneDef& scene = world.def();
   if (!gl_->renderer || gl_->scene != &scene) {  // the first frame, or another world
-    gl_->renderer = std::make_unique<Renderer>(scene, Renderer::Stage::Ground);
+    // Two characters are the boxing ring's; one walks on open ground (as the viewers draw them).
+    gl_->renderer = std::make_unique<Renderer>(scene, scene.characters.size() == 2 ? Renderer::Stage::Ring : Renderer::Stage::Ground);
     gl_->scene = &scene;
   }
   const WorldState state = world.capture();

@@ -27,7 +27,7 @@ __all__ = ["SparringEnv", "SparringVectorEnv", "Policy", "load_policy", "ENV_IDS
 
 # Gymnasium ids for the lab's env names.
 _IDS = {"pendulum": "Pendulum", "quadratic2d": "Quadratic2d", "hopper": "Hopper", "walker2d": "Walker2d",
-        "halfcheetah": "HalfCheetah", "humanoid": "Humanoid", "imitate": "Imitate"}
+        "halfcheetah": "HalfCheetah", "humanoid": "Humanoid", "imitate": "Imitate", "boxer-reach": "BoxerReach"}
 ENV_IDS = {f"Sparring/{_IDS.get(name, name.capitalize())}-v0": name for name in _native.env_names()}
 
 

@@ -79,7 +79,7 @@ def lab_rollout(tmp_path, env, seed, actions, *extra):
 
 
 @pytest.mark.skipif(not LAB, reason="SPARRING_LAB (the sparring-lab binary) is not set")
-@pytest.mark.parametrize("name", ["hopper", "pendulum", "humanoid"])
+@pytest.mark.parametrize("name", ["hopper", "pendulum", "humanoid", "boxer-reach"])
 def test_a_python_rollout_equals_the_lab_rollout_bit_for_bit(tmp_path, name):
     rng = np.random.default_rng(5)
     env = sparring.SparringEnv(name)
@@ -186,7 +186,8 @@ HAVE_RENDER = importlib.util.find_spec("sparring._render") is not None
 
 
 @pytest.mark.skipif(not HAVE_RENDER, reason="sparring._render was not built (no EGL)")
-@pytest.mark.parametrize("env_id", ["Sparring/Hopper-v0", "Sparring/Humanoid-v0", "Sparring/Imitate-v0"])
+@pytest.mark.parametrize("env_id", ["Sparring/Hopper-v0", "Sparring/Humanoid-v0", "Sparring/Imitate-v0",
+                                    "Sparring/BoxerReach-v0"])
 def test_rgb_array_renders_the_world_offscreen(env_id):
     env = make(env_id, render_mode="rgb_array", render_width=160, render_height=120)
     check_env(env.unwrapped)  # with its render check
