@@ -1,6 +1,7 @@
 add_library(sparring_controllers STATIC
   optimizer.cpp
   cmaes.cpp
+  sep_cmaes.cpp
   lmmaes.cpp
   predictive_sampling.cpp
   minimize.cpp

@@ -8,6 +8,7 @@
 #include "controllers/cmaes.h"
 #include "controllers/lmmaes.h"
 #include "controllers/predictive_sampling.h"
+#include "controllers/sep_cmaes.h"
 
 namespace sparring {
 
@@ -15,7 +16,8 @@ OptimizerKind parseOptimizerKind(const std::string& name) {
   if (name == "cmaes") return OptimizerKind::CmaEs;
   if (name == "lmmaes") return OptimizerKind::LmMaEs;
   if (name == "sampling") return OptimizerKind::Sampling;
-  throw std::invalid_argument("unknown optimizer '" + name + "' (expected cmaes, lmmaes or sampling)");
+  if (name == "sepcmaes") return OptimizerKind::SepCmaEs;
+  throw std::invalid_argument("unknown optimizer '" + name + "' (expected cmaes, sepcmaes, lmmaes or sampling)");
 }
 
 const char* optimizerName(OptimizerKind kind) {
@@ -23,6 +25,7 @@ const char* optimizerName(OptimizerKind kind) {
     case OptimizerKind::CmaEs: return "cmaes";
     case OptimizerKind::LmMaEs: return "lmmaes";
     case OptimizerKind::Sampling: return "sampling";
+    case OptimizerKind::SepCmaEs: return "sepcmaes";
   }
   return "?";
 }
@@ -161,6 +164,7 @@ std::unique_ptr<Optimizer> makeOptimizer(OptimizerKind kind, int dimension, cons
     case OptimizerKind::CmaEs: return std::make_unique<CmaEs>(dimension, options);
     case OptimizerKind::LmMaEs: return std::make_unique<LmMaEs>(dimension, options);
     case OptimizerKind::Sampling: return std::make_unique<PredictiveSampling>(dimension, options);
+    case OptimizerKind::SepCmaEs: return std::make_unique<SepCmaEs>(dimension, options);
   }
   throw std::invalid_argument("unknown optimizer kind");
 }

@@ -1,5 +1,5 @@
 #pragma once
-// One ask/tell interface for every evolution strategy (CMA-ES, LM-MA-ES, predictive
+// One ask/tell interface for every evolution strategy (CMA-ES, sep-CMA-ES, LM-MA-ES, predictive
 // sampling), so callers swap optimizers by configuration. Minimisation.
 //
 // A generation: ask() gives the population (columns; feasible when bounded), the
@@ -17,8 +17,8 @@
 
 namespace sparring {
 
-enum class OptimizerKind { CmaEs, LmMaEs, Sampling };
-OptimizerKind parseOptimizerKind(const std::string& name);  // "cmaes", "lmmaes", "sampling"
+enum class OptimizerKind { CmaEs, LmMaEs, Sampling, SepCmaEs };
+OptimizerKind parseOptimizerKind(const std::string& name);  // "cmaes", "lmmaes", "sampling", "sepcmaes"
 const char* optimizerName(OptimizerKind kind);
 
 enum class StopReason { None, Target, MaxIterations, MaxEvaluations, TolFun, TolX, Condition };

@@ -6,6 +6,7 @@
 
 #include "controllers/cmaes.h"
 #include "controllers/minimize.h"
+#include "controllers/sep_cmaes.h"
 #include "controllers/test_functions.h"
 
 using namespace sparring;
@@ -102,6 +103,51 @@ TEST_CASE("active CMA-ES is at least as fast on the ellipsoid", "[optimizer][cma
   CHECK(active < plain);
 }
 
+// Ros & Hansen (2008): the diagonal's rates are the full ones times (n + 2) / 3; on the
+// separable ellipsoid sep-CMA-ES needs far fewer evaluations than CMA-ES from n ~ 10 on
+// (it learns n variances, not n^2 / 2 covariances), on sphere about as many; on a
+// non-separable problem (Rosenbrock's valley) it is slower than full CMA-ES.
+TEST_CASE("sep-CMA-ES learns separable scalings faster than CMA-ES and correlations slower", "[optimizer][sepcmaes]") {
+  OptimizerOptions o;
+  CmaEs full(20, o);
+  SepCmaEs sep(20, o);
+  CHECK(sep.populationSize() == full.populationSize());
+  CHECK(sep.c1() == Approx(22.0 / 3 * 2 / (21.3 * 21.3 + full.muEff())));
+  auto median = [](TestFunction fn, int n, OptimizerKind kind) {
+    std::vector<long> evals;
+    for (int seed = 1; seed <= 3; ++seed) {
+      const auto r = run(fn, n, seed, kind);
+      INFO(testFunctionName(fn) << " n=" << n << " " << optimizerName(kind) << " seed " << seed << ": f=" << r.bestFitness);
+      CHECK(r.bestFitness < 1e-8);
+      evals.push_back(r.evaluations);
+    }
+    std::sort(evals.begin(), evals.end());
+    return evals[1];
+  };
+  const long sepEllipsoid = median(TestFunction::Ellipsoid, 20, OptimizerKind::SepCmaEs);
+  const long fullEllipsoid = median(TestFunction::Ellipsoid, 20, OptimizerKind::CmaEs);
+  INFO("ellipsoid n=20 median evaluations: sep " << sepEllipsoid << ", full " << fullEllipsoid);
+  CHECK(sepEllipsoid * 3 < fullEllipsoid);
+  const long sepSphere = median(TestFunction::Sphere, 20, OptimizerKind::SepCmaEs);
+  INFO("sphere n=20: sep " << sepSphere);
+  CHECK(sepSphere < 3000);  // CMA-ES's budget above
+  const auto sepRosen = run(TestFunction::Rosenbrock, 10, 1, OptimizerKind::SepCmaEs);
+  const auto fullRosen = run(TestFunction::Rosenbrock, 10, 1, OptimizerKind::CmaEs);
+  INFO("Rosenbrock n=10: sep " << sepRosen.evaluations << " (f " << sepRosen.bestFitness << "), full " << fullRosen.evaluations);
+  CHECK(sepRosen.evaluations > fullRosen.evaluations);
+  // Its covariance is a diagonal that learned the ellipsoid's scaling: variances
+  // falling along the axes as the function's weights rise.
+  SepCmaEs es(10, o);
+  es.reset(Eigen::VectorXd::Ones(10), 0.5);
+  for (int g = 0; g < 300 && !es.stopped(); ++g) {
+    const Eigen::MatrixXd& pop = es.ask();
+    Eigen::VectorXd f(pop.cols());
+    for (int k = 0; k < pop.cols(); ++k) f[k] = evaluate(TestFunction::Ellipsoid, pop.col(k));
+    es.tell(f);
+  }
+  CHECK(es.variances()[0] > 100 * es.variances()[9]);
+}
+
 TEST_CASE("LM-MA-ES converges on sphere and Rosenbrock", "[optimizer][lmmaes]") {
   expectSolvedWithin(TestFunction::Sphere, 48, 7000, 3, OptimizerKind::LmMaEs);
   auto r = run(TestFunction::Rosenbrock, 10, 1, OptimizerKind::LmMaEs);
@@ -115,7 +161,7 @@ TEST_CASE("CMA-ES beats predictive sampling at equal budget", "[optimizer][sampl
 }
 
 TEST_CASE("the same seed gives the same candidates and result, another seed does not", "[optimizer]") {
-  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
+  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::SepCmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
     OptimizerOptions o;
     o.seed = 42;
     auto a = makeOptimizer(kind, 12, o), b = makeOptimizer(kind, 12, o);
@@ -141,7 +187,7 @@ TEST_CASE("the same seed gives the same candidates and result, another seed does
 }
 
 TEST_CASE("an injected optimum is adopted", "[optimizer]") {
-  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
+  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::SepCmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
     OptimizerOptions o;
     auto opt = makeOptimizer(kind, 8, o);
     const Eigen::VectorXd optimum = Eigen::VectorXd::Constant(8, 3.0);  // far outside the sampling cloud
@@ -163,7 +209,7 @@ TEST_CASE("an injected optimum is adopted", "[optimizer]") {
 }
 
 TEST_CASE("bounded runs never return or evaluate infeasible points", "[optimizer]") {
-  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
+  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::SepCmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
     OptimizerOptions o;
     o.lower = Eigen::VectorXd::Constant(6, -0.5);
     o.upper = Eigen::VectorXd::Constant(6, 2.0);
@@ -293,7 +339,7 @@ TEST_CASE("recenter keeps what CMA-ES learned and moves the search", "[optimizer
 }
 
 TEST_CASE("misuse of ask, inject and tell is refused with a clear error", "[optimizer]") {
-  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
+  for (auto kind : {OptimizerKind::CmaEs, OptimizerKind::SepCmaEs, OptimizerKind::LmMaEs, OptimizerKind::Sampling}) {
     INFO(optimizerName(kind));
     auto opt = makeOptimizer(kind, 3, OptimizerOptions{});
     opt->reset(Eigen::VectorXd::Zero(3), 0.5);

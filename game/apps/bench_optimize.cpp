@@ -159,7 +159,7 @@ void addOptimizeCommand(CLI::App& app) {
   cmd->add_option("--dim", o->dim, "Dimension")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--optimizer", o->optimizer, "Optimizer")
       ->capture_default_str()
-      ->check(CLI::IsMember({"cmaes", "lmmaes", "sampling"}));
+      ->check(CLI::IsMember({"cmaes", "sepcmaes", "lmmaes", "sampling"}));
   cmd->add_option("--seed", o->seed, "First seed")->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "Number of seeds (runs)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--target", o->target, "Target fitness")->capture_default_str();
