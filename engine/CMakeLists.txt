@@ -5,6 +5,7 @@ add_library(sparring_engine STATIC
   scene_def.cpp
   ode_runtime.cpp
   joint_angles.cpp
+  pose.cpp
   world.cpp
   world_contacts.cpp
   world_state.cpp
