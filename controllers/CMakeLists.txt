@@ -26,6 +26,7 @@ add_library(sparring_controllers STATIC
   learning/communicator.cpp
   learning/trainer.cpp
   learning/policy_file.cpp
+  llc/exploration.cpp
   locomotion/gait_task.cpp
   locomotion/imitation_env.cpp
   locomotion/gait_actor.cpp

@@ -68,6 +68,9 @@ class World {
   // first kMaxContacts of them. Every contact acts in the simulation; those past the
   // report's capacity are only counted.
   const std::vector<Contact>& contacts() const { return contacts_; }
+  // Whether any bone of character c touches (or penetrates) the ground now: a collision
+  // query that creates no contact and changes nothing (false without a ground).
+  bool touchesGround(int c) const;
   int droppedContacts() const { return droppedContacts_; }  // simulated, not reported, last step
 
   void capture(WorldState& out) const;

@@ -81,4 +81,13 @@ void World::finishContactReport() {
   }
 }
 
+bool World::touchesGround(int c) const {
+  if (!groundGeom_) return false;
+  const RuntimeCharacter& rc = characters_[c];
+  dContactGeom scratch;
+  for (int b = 0; b < rc.boneCount; ++b)
+    if (dCollide(geoms_[rc.firstBody + b], groundGeom_, 1, &scratch, sizeof scratch) > 0) return true;
+  return false;
+}
+
 }  // namespace sparring

@@ -17,6 +17,7 @@ add_executable(sparring-tests
   landscape_test.cpp
   data_parallel_test.cpp
   engine_pose_test.cpp
+  llc_test.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-tests <nlohmann/json.hpp> <catch2/catch.hpp>)

@@ -187,7 +187,30 @@ try:
     assert "quadratic2d" in p.stderr, p.stderr
     p = subprocess.run([lab, "landscape", "--env", "hopper", "--actions", "force", "--out", ls3], capture_output=True, text=True, timeout=60)
     assert p.returncode != 0 and "force" in p.stderr, p.stderr
+    # Exploration for LLCs: contact-based data at the paper's 10 Hz, the naive baseline,
+    # and what it cannot explore, named before any work.
+    data = os.path.join(tmp, "data", "hopper-contact.bin")
+    p = call("explore", "--env", "hopper", "--method", "contact", "--states", "300", "--threads", "2", "--out", data)
+    assert "300 tuples (60 episodes of 5 steps, an action every 12 env steps = 0.096 s)" in p.stdout, p.stdout
+    with open(data, "rb") as f:
+        assert f.readline() == b"sparring-exploration 1\n"
+        header = json.loads(f.readline())
+    assert header["env"] == "hopper" and header["tuples"] == 300 and len(header["observation_names"]) == header["observations"], header
+    assert os.path.getsize(data) > 300 * 8 * (2 * header["observations"] + header["actions"])
+    p = call("explore", "--env", "hopper", "--method", "naive", "--states", "150", "--action-repeat", "4",
+             "--out", os.path.join(tmp, "naive.bin"))
+    assert "2 episodes of 100 steps, an action every 4 env steps = 0.032 s" in p.stdout, p.stdout
+    p = call("explore", "--env", "pendulum", "--states", "10", "--out", os.path.join(tmp, "p.bin"), expect=1)
+    assert "ODE locomotion envs" in p.stderr and not os.path.exists(os.path.join(tmp, "p.bin")), p.stderr
+    p = call("explore", "--env", "hopper", "--method", "lucky", "--out", os.path.join(tmp, "x.bin"), expect=105)
+    # An env option for the LLC's 10 Hz control: 1000 steps of 0.008 s become 83 of 0.096 s.
+    rep = os.path.join(tmp, "repeat")
+    call("train", "--env", "hopper", "--action-repeat", "12", "--steps", "300", "--iteration-steps", "100", "--out", rep)
+    assert json.load(open(os.path.join(rep, "config.json")))["action_repeat"] == 12
+    assert json.load(open(os.path.join(rep, "policy.json")))["env_options"]["action_repeat"] == 12
+    p = call("train", "--env", "pendulum", "--action-repeat", "3", "--steps", "300", "--out", os.path.join(tmp, "pr"), expect=1)
+    assert "action repeat is for the ODE locomotion envs" in p.stderr, p.stderr
     call("--help")
-    print("sparring-lab: train, resume, rollout, plot, gait, imitate, landscape and errors OK")
+    print("sparring-lab: train, resume, rollout, plot, gait, imitate, landscape, explore and errors OK")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)

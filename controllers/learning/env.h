@@ -57,7 +57,15 @@ struct EnvOptions {
   int startFrame = -1;                    // imitate: every episode at this cycle frame (-1: random)
   int maxSteps = 0;                       // the time limit in steps (0: the env's own)
   std::string pushes = "off";             // imitate: random pushes, off, on or FMIN:FMAX:IMIN:IMAX (N, steps)
+  // ODE locomotion envs: each action held for this many of the env's own steps (its
+  // frame_skip physics steps each), the episode's time limit kept in seconds; 0 or 1:
+  // every step. The LLC paper controls at about 10 Hz: exploreActionRepeat().
+  int actionRepeat = 0;
 };
+
+// The LLC paper's control rate for an env stepping every stepSeconds: int(1 / dt / 10)
+// env steps per action, about 10 Hz (12 for our 0.008 s locomotion steps).
+int exploreActionRepeat(double stepSeconds);
 
 // A fresh environment by name; assetsDir holds the characters and scenes. Throws
 // std::invalid_argument (or AssetError naming a file) on an unknown name or bad options.

@@ -38,6 +38,9 @@ std::unique_ptr<Env> makeImitationEnv(const std::string& assetsDir, const EnvOpt
 std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir, const EnvOptions& options) {
   if (options.actions != "target" && options.actions != "torque")
     throw std::invalid_argument("unknown action mode '" + options.actions + "' (known: target, torque)");
+  if (options.actionRepeat < 0) throw std::invalid_argument("action repeat must not be negative");
+  if (options.actionRepeat > 1 && (name == "pendulum" || name == "quadratic2d" || name == "imitate" || name == "boxer-reach"))
+    throw std::invalid_argument("action repeat is for the ODE locomotion envs, not '" + name + "'");
   if (options.pushes != "off" && name != "imitate")
     throw std::invalid_argument("random pushes are for env 'imitate', not '" + name + "'");
   if (name == "pendulum") {
@@ -59,6 +62,10 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
   const std::string file = assetsDir + "/envs/" + name + ".json";
   if (name.find('/') == std::string::npos && std::filesystem::exists(file)) {
     LocomotionSpec spec = loadLocomotionSpec(file);
+    if (options.actionRepeat > 1) {  // the same episode length in seconds
+      spec.maxSteps = std::max(1, spec.maxSteps / options.actionRepeat);
+      spec.frameSkip *= options.actionRepeat;
+    }
     if (options.maxSteps > 0) spec.maxSteps = options.maxSteps;
     spec.torqueActions = options.actions == "torque";
     return std::make_unique<LocomotionEnv>(spec);
@@ -71,5 +78,7 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
                                 "': set it with --assets or SPARRING_ASSETS)");
   throw std::invalid_argument("unknown environment '" + name + "' (known: " + known + ")");
 }
+
+int exploreActionRepeat(double stepSeconds) { return std::max(1, static_cast<int>(1.0 / stepSeconds / 10.0)); }
 
 }  // namespace sparring

@@ -63,6 +63,7 @@ LocomotionEnv::LocomotionEnv(const LocomotionSpec& spec) : loco_(spec) {
   angles_.assign(dofs_, 0.0);
   rates_.assign(dofs_, 0.0);
   rest_ = world_->capture();
+  restPose_ = currentPose(*world_, 0);
   restRotation_ = world_->boneRotation(0, root_);
   spec_.name = spec.name;
   spec_.actions = dofs_;
@@ -157,6 +158,28 @@ StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, 
   r.terminated = !alive && (loco_.minHeight > -1e9 || loco_.maxHeight < 1e9 || loco_.maxPitch < 1e9 || !finite);
   r.truncated = !r.terminated && steps_ >= spec_.maxSteps;
   return r;
+}
+
+void LocomotionEnv::resetToPose(const CharacterPose& pose, Eigen::Ref<Eigen::VectorXd> observation) {
+  world_->restore(rest_);
+  setPose(*world_, 0, pose);
+  for (int d = 0; d < dofs_; ++d) targets_[d] = std::clamp(pose.angles[d], lo_[d], hi_[d]);
+  world_->setTargets(0, targets_);
+  queuedPush_.setZero();
+  steps_ = 0;
+  observe(observation);
+}
+
+std::vector<std::string> LocomotionEnv::observationNames() const {
+  std::vector<std::string> names{"root_z"};
+  if (planar_) names.push_back("root_pitch");
+  else names.insert(names.end(), {"root_qw", "root_qx", "root_qy", "root_qz"});
+  const auto dofs = world_->character(0).dofNames();
+  names.insert(names.end(), dofs.begin(), dofs.end());
+  if (planar_) names.insert(names.end(), {"root_vx", "root_vz", "root_wy"});
+  else names.insert(names.end(), {"root_vx", "root_vy", "root_vz", "root_wx", "root_wy", "root_wz"});
+  for (const auto& d : dofs) names.push_back(d + "_rate");
+  return names;
 }
 
 bool LocomotionEnv::push(const Eigen::Vector3d& force) {

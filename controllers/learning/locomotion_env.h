@@ -22,6 +22,7 @@
 #include <memory>
 
 #include "controllers/learning/env.h"
+#include "engine/pose.h"
 #include "engine/world.h"
 
 namespace sparring {
@@ -50,8 +51,17 @@ class LocomotionEnv : public Env {
   const World* world() const override { return world_.get(); }
   bool push(const Eigen::Vector3d& force) override;  // on the root bone, during the next step's first physics step
 
+  // Exploration (controllers/llc): an episode that starts in the given pose (the
+  // targets at its joint angles) and its observation; the noise-free reset pose; whether
+  // the character touches the ground; the observation's entries by name.
+  void resetToPose(const CharacterPose& pose, Eigen::Ref<Eigen::VectorXd> observation);
+  const CharacterPose& restPose() const { return restPose_; }
+  bool touchesGround() const { return world_->touchesGround(0); }
+  bool planar() const { return planar_; }
+  std::vector<std::string> observationNames() const;
+  void observe(Eigen::Ref<Eigen::VectorXd> o) const;  // the current state's observation
+
  private:
-  void observe(Eigen::Ref<Eigen::VectorXd> o) const;
   double pitch() const;  // planar: signed turn about y; 3D: tilt of the root's up axis
   bool healthy() const;
 
@@ -59,6 +69,7 @@ class LocomotionEnv : public Env {
   EnvSpec spec_;
   std::unique_ptr<World> world_;
   WorldState rest_;
+  CharacterPose restPose_;
   bool planar_ = false;
   int dofs_ = 0, root_ = 0, steps_ = 0;
   std::vector<double> lo_, hi_, ready_, targets_, maxTorque_, torques_;

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   sparring::lab::addPlotCommand(app);
   sparring::lab::addGaitCommand(app, assets, comm);
   sparring::lab::addLandscapeCommand(app, assets);
+  sparring::lab::addExploreCommand(app, assets);
   for (CLI::App* command : app.get_subcommands({}))
     if (command->get_name() != "train" && command->get_name() != "grid" && command->get_name() != "gait")
       command->preparse_callback([&comm, name = command->get_name()](size_t) {

@@ -138,6 +138,7 @@ EnvOptions TrainOptions::envOptions(bool evaluation) const {
   e.termination = termination;
   e.terminationIterations = terminationIterations;
   e.evaluation = evaluation;
+  e.actionRepeat = actionRepeat;
   if (!evaluation) e.pushes = pushes;
   return e;
 }

@@ -159,6 +159,11 @@ std::vector<TrainParameter> declare() {
                  "FMIN:FMAX:IMIN:IMAX (newtons, steps); evaluations are not pushed",
                  pushes, true);
   push.sweepable = true, push.inJsonSinceV1 = false;
+  auto& repeat = d("action-repeat", &TrainOptions::actionRepeat,
+                   "ODE locomotion envs: hold each action for K env steps, the episode as long in seconds (the LLC paper's "
+                   "10 Hz: 12)",
+                   CLI::Range(1, 1000));
+  repeat.sweepable = true, repeat.inJsonSinceV1 = false;
   return t;
 }
 

@@ -210,3 +210,10 @@ def test_render_mode_errors_are_clear():
     with pytest.raises(ValueError, match="'pendulum' has no physical world"):
         sparring.SparringEnv("pendulum", render_mode="rgb_array")
     assert sparring.SparringEnv("hopper").render() is None  # no render_mode: nothing drawn
+
+
+def test_action_repeat_holds_actions_at_the_llc_rate():
+    env = sparring.SparringEnv("walker2d", action_repeat=12)  # the LLC paper's 10 Hz
+    assert abs(env.step_seconds - 0.096) < 1e-12 and env.spec_max_steps == 1000 // 12
+    with pytest.raises(ValueError, match="action repeat is for the ODE locomotion envs"):
+        sparring.SparringEnv("pendulum", action_repeat=2)
