@@ -714,3 +714,43 @@ TEST_CASE("a trained boxer reach policy moves the hand closer than holding still
   INFO("mean return of 10 episodes: " << before << " before, " << after << " after 10k steps");
   CHECK(after > before + 1);
 }
+
+TEST_CASE("the LLC paper's tasks reward tracking a target state with a survival bonus", "[learning][tasks]") {
+  for (const char* name : {"hopper", "humanoid"}) {
+    EnvOptions o;
+    o.actionRepeat = 12;
+    o.task = "walk";
+    auto walk = makeEnv(name, assetDir(), o);
+    o.task = "balance";
+    auto balance = makeEnv(name, assetDir(), o);
+    o.task = "standup";
+    auto standup = makeEnv(name, assetDir(), o);
+    const EnvSpec& s = walk->spec();
+    INFO(name);
+    CHECK(s.stepSeconds == Approx(0.096));
+    CHECK(s.maxSteps == 83);  // 1000 steps of 0.008 s, as 0.096 s steps
+    Eigen::VectorXd obs(s.observations), a = Eigen::VectorXd::Zero(s.actions);
+    // Standing still at rest: balance pays nearly the whole bonus, dt per step; walk
+    // pays less, as the 50-weighted velocity error of 1 m/s costs.
+    walk->reset(1, obs), balance->reset(1, obs);
+    const double walkReward = walk->step(a, obs).reward, balanceReward = balance->step(a, obs).reward;
+    CHECK(balanceReward > 0.95 * s.stepSeconds);
+    CHECK(balanceReward <= s.stepSeconds);
+    CHECK(walkReward < balanceReward);
+    CHECK(walkReward > 0);
+    // Standup starts lying, is never ended early, and pays the negative cost.
+    standup->reset(1, obs);
+    CHECK(obs[0] < walk->state()[2] - 0.3);
+    StepResult r;
+    int steps = 0;
+    do {
+      r = standup->step(a, obs);
+      ++steps;
+      CHECK(r.reward < 0);
+    } while (!r.done());
+    CHECK(steps == 83);
+    CHECK(r.truncated);
+  }
+  CHECK_THROWS_WITH(makeEnv("hopper", assetDir(), EnvOptions{.task = "dance"}), Catch::Contains("walk, run, walkbwd, balance, standup"));
+  CHECK_THROWS_WITH(makeEnv("boxer-reach", assetDir(), EnvOptions{.task = "walk"}), Catch::Contains("has no task 'walk'"));
+}

@@ -48,8 +48,9 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
       throw std::invalid_argument("unknown pendulum task '" + options.task + "' (known: default, thesis)");
     return std::make_unique<PendulumEnv>(options.task == "thesis" ? PendulumEnv::Task::Thesis : PendulumEnv::Task::Gymnasium);
   }
-  if (!options.task.empty() && options.task != "default")
-    throw std::invalid_argument("env '" + name + "' has no task '" + options.task + "' (only pendulum has tasks)");
+  const bool locomotion = name == "hopper" || name == "walker2d" || name == "halfcheetah" || name == "humanoid";
+  if (!options.task.empty() && options.task != "default" && !locomotion)
+    throw std::invalid_argument("env '" + name + "' has no task '" + options.task + "' (pendulum and the ODE locomotion envs have tasks)");
   if (options.actions == "torque" && (name == "quadratic2d" || name == "imitate"))
     throw std::invalid_argument("env '" + name + "' has no torque actions (the ODE locomotion envs have)");
   if (name == "quadratic2d") return std::make_unique<QuadraticEnv>();
@@ -68,6 +69,7 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
     }
     if (options.maxSteps > 0) spec.maxSteps = options.maxSteps;
     spec.torqueActions = options.actions == "torque";
+    spec.task = parseLocomotionTask(options.task);
     return std::make_unique<LocomotionEnv>(spec);
   }
   std::string known;

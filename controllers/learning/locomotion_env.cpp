@@ -1,5 +1,6 @@
 #include "controllers/learning/locomotion_env.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -19,7 +20,7 @@ LocomotionSpec loadLocomotionSpec(const std::string& path) {
   const auto doc = JsonField::parseDocument(JsonField::readFile(path), path);
   JsonField f(doc, path, "");
   f.requireFormat("sparring-env");
-  f.allowOnlyKeys({"format", "version", "name", "description", "scene", "frame_skip", "max_steps", "reward", "healthy", "reset_noise"});
+  f.allowOnlyKeys({"format", "version", "name", "description", "scene", "frame_skip", "max_steps", "reward", "healthy", "reset_noise", "tasks"});
   LocomotionSpec s;
   s.name = f["name"].string();
   s.sceneFile = (std::filesystem::path(path).parent_path() / f["scene"].string()).string();
@@ -42,7 +43,23 @@ LocomotionSpec loadLocomotionSpec(const std::string& path) {
     if (h->has("max_pitch_deg")) s.maxPitch = (*h)["max_pitch_deg"].positiveNumber() * kDeg;
   }
   if (f.has("reset_noise")) s.resetNoise = f["reset_noise"].nonNegativeNumber();
+  if (auto t = f.optional("tasks")) {
+    t->allowOnlyKeys({"bonus_per_observation", "standup_pitch_deg", "standup_lift"});
+    if (t->has("bonus_per_observation")) s.taskBonusPerObservation = (*t)["bonus_per_observation"].positiveNumber();
+    s.standupPitchDeg = t->number("standup_pitch_deg", s.standupPitchDeg);
+    s.standupLift = t->number("standup_lift", s.standupLift);
+  }
   return s;
+}
+
+LocomotionTask parseLocomotionTask(const std::string& name) {
+  if (name.empty() || name == "default") return LocomotionTask::Default;
+  if (name == "walk") return LocomotionTask::Walk;
+  if (name == "run") return LocomotionTask::Run;
+  if (name == "walkbwd") return LocomotionTask::WalkBackward;
+  if (name == "balance") return LocomotionTask::Balance;
+  if (name == "standup") return LocomotionTask::StandUp;
+  throw std::invalid_argument("unknown task '" + name + "' (known: default, walk, run, walkbwd, balance, standup)");
 }
 
 LocomotionEnv::LocomotionEnv(const LocomotionSpec& spec) : loco_(spec) {
@@ -72,6 +89,42 @@ LocomotionEnv::LocomotionEnv(const LocomotionSpec& spec) : loco_(spec) {
   spec_.maxSteps = spec.maxSteps;
   spec_.stepSeconds = spec.frameSkip * world_->timestep();
   spec_.observations = planar_ ? 2 + dofs_ + 3 + dofs_ : 5 + dofs_ + 6 + dofs_;
+  restHeight_ = world_->bonePosition(0, root_).z();
+  if (spec.task != LocomotionTask::Default) {
+    const int n = spec_.observations, vx = (planar_ ? 2 : 5) + dofs_;
+    taskTarget_.resize(n);
+    observe(taskTarget_);
+    taskWeights_ = Eigen::VectorXd::Ones(n);
+    switch (spec.task) {
+      case LocomotionTask::Walk: taskTarget_[vx] = 1, taskWeights_[vx] = 50; break;
+      case LocomotionTask::Run: taskTarget_[vx] = 4, taskWeights_[vx] = 100; break;
+      case LocomotionTask::WalkBackward: taskTarget_[vx] = -1, taskWeights_[vx] = 50; break;
+      case LocomotionTask::StandUp: taskWeights_.head(planar_ ? 2 : 5).setConstant(50); break;
+      default: break;
+    }
+    taskStart_ = restPose_;
+    taskStart_.rootRotation = Eigen::AngleAxisd(spec.standupPitchDeg * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                              restPose_.rootRotation;
+    taskStart_.rootPosition.z() += spec.standupLift;
+    // Our characters' sizes are not MuJoCo's: a start in the ground rises until it is out.
+    for (int k = 0; k < 200; ++k, taskStart_.rootPosition.z() += 0.01) {
+      setPose(*world_, 0, taskStart_);
+      if (!world_->touchesGround(0)) break;
+    }
+    world_->restore(rest_);
+  }
+}
+
+double LocomotionEnv::taskReward(const Eigen::Ref<const Eigen::VectorXd>& o, double control, bool& terminated) const {
+  const double cost = (taskWeights_.array() * (o - taskTarget_).array()).square().sum() / taskWeights_.squaredNorm();
+  const double r = -cost - 0.01 * control / dofs_;
+  if (loco_.task == LocomotionTask::StandUp) {
+    terminated = false;
+    return r;
+  }
+  terminated = world_->bonePosition(0, root_).z() < restHeight_ - 0.2;
+  const double bonus = loco_.taskBonusPerObservation * spec_.observations;
+  return std::max(0.0, (bonus + r) / bonus * spec_.stepSeconds);
 }
 
 double LocomotionEnv::pitch() const {
@@ -120,6 +173,7 @@ void LocomotionEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation
     dBodySetAngularVel(body, w[0] + (planar_ ? 0 : u(rng)), w[1] + u(rng), w[2] + (planar_ ? 0 : u(rng)));
   }
   for (int d = 0; d < dofs_; ++d) targets_[d] = std::clamp(ready_[d] + u(rng), lo_[d], hi_[d]);
+  if (loco_.task == LocomotionTask::StandUp) setPose(*world_, 0, taskStart_);  // lying, then the noise's targets
   world_->setTargets(0, targets_);
   steps_ = 0;
   observe(observation);
@@ -156,6 +210,11 @@ StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, 
     r.reward = 0;
   }
   r.terminated = !alive && (loco_.minHeight > -1e9 || loco_.maxHeight < 1e9 || loco_.maxPitch < 1e9 || !finite);
+  if (loco_.task != LocomotionTask::Default && finite) {
+    bool ended = false;
+    r.reward = taskReward(observation, control, ended);
+    r.terminated = ended;
+  }
   r.truncated = !r.terminated && steps_ >= spec_.maxSteps;
   return r;
 }

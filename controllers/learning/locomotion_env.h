@@ -27,6 +27,17 @@
 
 namespace sparring {
 
+// The LLC paper's tasks (B4 in ../shared/reference/locomotion-and-llc.md), in place of
+// the env's own reward: track a target state, the rest pose's observation with a root
+// x velocity of 1 (walk), 4 (run), -1 (walkbwd) or 0 (balance, no velocity weight), or
+// stand up from lying (standup: root height and rotation weighted 50, no velocity).
+//   cost = sum (w (o - target))^2 / sum w^2,  r = -cost - 0.01 mean(a^2)
+//   reward = max(0, (B + r) / B * dt) with B = bonus_per_observation * observations,
+//   ending when the root is 0.2 m below its rest height; standup: reward r, no end
+//   but the time limit, starting on the ground (the env file's standup pose).
+enum class LocomotionTask { Default, Walk, Run, WalkBackward, Balance, StandUp };
+LocomotionTask parseLocomotionTask(const std::string& name);  // "", default, walk, run, walkbwd, balance, standup
+
 struct LocomotionSpec {
   std::string name, sceneFile;
   int frameSkip = 2;
@@ -36,6 +47,11 @@ struct LocomotionSpec {
   double maxPitch = 1e9;                      // radians
   double resetNoise = 0.005;
   bool torqueActions = false;  // analysis: actions are joint torques (a * max_torque) instead of target angles
+  LocomotionTask task = LocomotionTask::Default;
+  // "tasks" block: B's factor k per observation entry; the standup start, the root
+  // turned about y by this many degrees (2D and 3D alike) and moved up by this much.
+  double taskBonusPerObservation = 5;
+  double standupPitchDeg = -90, standupLift = -0.8;
 };
 
 LocomotionSpec loadLocomotionSpec(const std::string& path);  // throws AssetError
@@ -65,8 +81,13 @@ class LocomotionEnv : public Env {
   double pitch() const;  // planar: signed turn about y; 3D: tilt of the root's up axis
   bool healthy() const;
 
+  double taskReward(const Eigen::Ref<const Eigen::VectorXd>& o, double control, bool& terminated) const;
+
   LocomotionSpec loco_;
   EnvSpec spec_;
+  Eigen::VectorXd taskTarget_, taskWeights_;  // tasks: the target observation and its weights
+  CharacterPose taskStart_;                   // standup: the lying start
+  double restHeight_ = 0;
   std::unique_ptr<World> world_;
   WorldState rest_;
   CharacterPose restPose_;

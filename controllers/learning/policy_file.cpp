@@ -88,6 +88,7 @@ json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNo
   if (!envOptions.character.empty() || !envOptions.reference.empty())
     j["env_options"] = {{"character", envOptions.character}, {"reference", envOptions.reference}};
   if (envOptions.actionRepeat > 1) j["env_options"]["action_repeat"] = envOptions.actionRepeat;
+  if (!envOptions.task.empty()) j["env_options"]["task"] = envOptions.task;
   return j;
 }
 
@@ -104,10 +105,11 @@ PolicyFile readPolicy(const JsonField& f, std::initializer_list<const char*> ext
   PolicyFile out;
   out.env = f["env"].string();
   if (auto e = f.optional("env_options")) {
-    e->allowOnlyKeys({"character", "reference", "action_repeat"});
+    e->allowOnlyKeys({"character", "reference", "action_repeat", "task"});
     if (e->has("character")) out.envOptions.character = (*e)["character"].string();
     if (e->has("reference")) out.envOptions.reference = (*e)["reference"].string();
     if (e->has("action_repeat")) out.envOptions.actionRepeat = (*e)["action_repeat"].integer();
+    if (e->has("task")) out.envOptions.task = (*e)["task"].string();
   }
   const int obs = f["observations"].integer();
   if (obs < 1 || obs > 100000) f["observations"].fail("must be between 1 and 100000");

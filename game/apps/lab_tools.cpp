@@ -215,8 +215,11 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
   static bool stochastic = false;
   static double seconds = 0;
   static int startFrame = -1;
-  static std::string pushes = "off";
+  static std::string pushes = "off", task;
+  static int actionRepeat = 0;
   cmd->add_option("--env", env, "Environment (default: the policy's)");
+  cmd->add_option("--task", task, "The env's task (default: the policy's, else the env's reward): walk, run, walkbwd, balance, standup");
+  cmd->add_option("--action-repeat", actionRepeat, "ODE locomotion envs: env steps per action (default: the policy's)")->check(CLI::Range(1, 1000));
   auto* p = cmd->add_option("--policy", policyFile, "Policy file (sparring-lab train writes DIR/policy.json)");
   auto* a = cmd->add_option("--actions", actionsFile, "CSV of actions, one row per step (a header row is skipped)");
   p->excludes(a);
@@ -244,6 +247,8 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
     options.evaluation = true;
     options.startFrame = startFrame;
     options.pushes = pushes;
+    if (!task.empty()) options.task = task;
+    if (actionRepeat > 0) options.actionRepeat = actionRepeat;
     if (startFrame >= 0 && env != "imitate") throw std::invalid_argument("--start-frame is for env 'imitate', not '" + env + "'");
     if (seconds > 0) {
       const double dt = makeEnv(env, assets, options)->spec().stepSeconds;

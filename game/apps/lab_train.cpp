@@ -139,6 +139,7 @@ EnvOptions TrainOptions::envOptions(bool evaluation) const {
   e.terminationIterations = terminationIterations;
   e.evaluation = evaluation;
   e.actionRepeat = actionRepeat;
+  e.task = task;
   if (!evaluation) e.pushes = pushes;
   return e;
 }

@@ -37,6 +37,7 @@ struct TrainOptions {
   long terminationIterations = 5000;
   std::string pushes = "off";       // imitate: random pushes while training (off, on, FMIN:FMAX:IMIN:IMAX)
   int actionRepeat = 0;             // ODE locomotion envs: env steps per action (0: 1)
+  std::string task;                 // pendulum: thesis; ODE locomotion envs: walk, run, walkbwd, balance, standup
 
   TrainerConfig trainerConfig() const;  // the algorithm's defaults with these overrides
   EnvOptions envOptions(bool evaluation) const;

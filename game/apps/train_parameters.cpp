@@ -164,6 +164,11 @@ std::vector<TrainParameter> declare() {
                    "10 Hz: 12)",
                    CLI::Range(1, 1000));
   repeat.sweepable = true, repeat.inJsonSinceV1 = false;
+  auto& task = d("task", &TrainOptions::task,
+                 "The env's task instead of its reward: pendulum thesis; ODE locomotion envs walk, run, walkbwd, balance, "
+                 "standup (the LLC paper's)",
+                 CLI::Validator());
+  task.sweepable = true, task.inJsonSinceV1 = false;
   return t;
 }
 
