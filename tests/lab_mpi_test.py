@@ -2,7 +2,7 @@
 """sparring-lab as an MPI job (mpirun -np 2 on loopback): data-parallel training equals
 one process with the same envs and seed within a stated tolerance, a killed rank stops
 the job with a clear error and --resume continues from the last checkpoint, grid spreads
-its runs and gait its searches over the ranks, and what cannot run as a job says so.
+its runs, gait its searches and explore its episodes over the ranks, and what cannot run as a job says so.
 Usage: lab_mpi_test.py MPIEXEC SPARRING_LAB"""
 import csv, json, os, shutil, signal, subprocess, sys, tempfile, time
 
@@ -128,7 +128,15 @@ try:
     assert [s["seed"] for s in searches] == [1, 2] and not any(s["cycle_found"] for s in searches), searches
     assert all(os.path.exists(os.path.join(gait, f"seed-{k}", "gait.csv")) for k in (1, 2))
 
-    # 5. What a job cannot do gets a clear error, never a hang.
+    # 5. explore: the ranks share the episodes; rank 0 writes the same bytes one process does.
+    ex1, ex2 = os.path.join(tmp, "one.bin"), os.path.join(tmp, "job.bin")
+    call("explore", "--env", "hopper", "--states", "600", "--out", ex1, mpi=False)
+    p = call("explore", "--env", "hopper", "--states", "600", "--out", ex2)
+    assert "2 ranks share the episodes" in p.stderr and p.stdout.count("600 tuples") == 1, (p.stdout, p.stderr)
+    with open(ex1, "rb") as a, open(ex2, "rb") as b:
+        assert a.read() == b.read(), "the job's exploration differs from one process's"
+
+    # 6. What a job cannot do gets a clear error, never a hang.
     p = call("train", "--env", "pendulum", "--envs", "3", "--steps", "2048", "--out", os.path.join(tmp, "odd"), expect=1)
     assert "--envs 3 cannot be split over 2 ranks" in p.stderr, p.stderr
     p = call("train", "--env", "pendulum", "--algo", "ppo-cma-m", "--envs", "2", "--steps", "2048",

@@ -116,7 +116,7 @@ CharacterPose contactStart(LocomotionEnv& env, const Eigen::VectorXd& jointLow, 
 }
 
 ExplorationData explore(const std::string& envName, const MakeLocomotionEnv& make, const ExplorationOptions& o,
-                        const std::function<void(long, long)>& progress) {
+                        const std::function<void(long, long)>& progress, Communicator& comm) {
   if (o.method != "contact" && o.method != "naive")
     throw std::invalid_argument("unknown exploration method '" + o.method + "' (contact or naive)");
   const bool contact = o.method == "contact";
@@ -139,14 +139,17 @@ ExplorationData explore(const std::string& envName, const MakeLocomotionEnv& mak
   data.jointLow = Eigen::VectorXd::Zero(dofs), data.jointHigh = Eigen::VectorXd::Zero(dofs);
   if (contact) discoverRanges(*first, o.seed, data.jointLow, data.jointHigh);
   const long n = o.tuples, episodes = (n + perEpisode - 1) / perEpisode;
-  data.observations.resize(spec.observations, n);
-  data.next.resize(spec.observations, n);
-  data.actions.resize(spec.actions, n);
-  data.parent.assign(n, -1);
+  // Zeros where another rank's episodes go: the sum over ranks assembles the data.
+  data.observations = Eigen::MatrixXd::Zero(spec.observations, n);
+  data.next = Eigen::MatrixXd::Zero(spec.observations, n);
+  data.actions = Eigen::MatrixXd::Zero(spec.actions, n);
+  data.parent.assign(n, 0);
+  const long ranks = comm.size(), rank = comm.rank();
+  const long mine = (episodes - rank + ranks - 1) / ranks, myTuples = std::min(n, mine * perEpisode);
   std::atomic<long> nextEpisode{0}, done{0};
   auto worker = [&](LocomotionEnv* env) {
     Eigen::VectorXd obs(spec.observations), after(spec.observations);
-    for (long e; (e = nextEpisode++) < episodes;) {
+    for (long e; (e = rank + ranks * nextEpisode++) < episodes;) {
       std::mt19937_64 rng(mixSeed(o.seed, 0xE9, e));
       if (contact) {
         contactStart(*env, data.jointLow, data.jointHigh, rng);
@@ -172,12 +175,20 @@ ExplorationData explore(const std::string& envName, const MakeLocomotionEnv& mak
   std::vector<std::thread> pool;
   for (size_t t = 1; t < envs.size(); ++t) pool.emplace_back(worker, envs[t].get());
   std::thread own(worker, first);
-  while (done < n && progress) {
-    progress(done, n);
+  while (done < myTuples && progress) {
+    progress(done * ranks, n);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
   own.join();
   for (auto& t : pool) t.join();
+  if (ranks > 1) {
+    comm.sum(data.observations.data(), data.observations.size());
+    comm.sum(data.next.data(), data.next.size());
+    comm.sum(data.actions.data(), data.actions.size());
+    std::vector<double> parents(data.parent.begin(), data.parent.end());
+    comm.sum(parents.data(), n);
+    for (long k = 0; k < n; ++k) data.parent[k] = static_cast<int64_t>(parents[k]);
+  }
   if (progress) progress(n, n);
   return data;
 }

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/learning/communicator.h"
 #include "engine/pose.h"
 
 namespace sparring {
@@ -55,9 +56,11 @@ struct ExplorationData {
 // env: makes the env to explore (its options carry the action repeat). progress: called
 // from the calling thread with (tuples done, total) about twice a second. Throws
 // std::invalid_argument for an unknown method or a tuple count below one episode.
+// Over several ranks (an MPI job) rank r runs episodes r, r + K, ... and every rank gets
+// the whole data, the same as one process collects.
 using MakeLocomotionEnv = std::function<std::unique_ptr<LocomotionEnv>()>;
 ExplorationData explore(const std::string& envName, const MakeLocomotionEnv& env, const ExplorationOptions& options,
-                        const std::function<void(long, long)>& progress = {});
+                        const std::function<void(long, long)>& progress = {}, Communicator& comm = singleProcess());
 
 // One contact start (the method above) from the joint ranges: the env is reset into it;
 // its pose is returned.

@@ -13,7 +13,7 @@ namespace sparring::lab {
 
 namespace fs = std::filesystem;
 
-void addExploreCommand(CLI::App& app, const std::string& assets) {
+void addExploreCommand(CLI::App& app, const std::string& assets, Communicator& comm) {
   auto* cmd = app.add_subcommand("explore", "Exploration data for low-level controllers: contact-based (the LLC paper) or naive random-action episodes");
   static std::string env = "walker2d", method = "contact", out;
   static ExplorationOptions o;
@@ -28,7 +28,7 @@ void addExploreCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--action-repeat", actionRepeat, "Env steps per action (default: int(1 / dt / 10), about 10 Hz as the paper)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--out", out, "Output file, e.g. data/walker2d-contact.bin")->required();
-  cmd->callback([&assets] {
+  cmd->callback([&assets, &comm] {
     EnvOptions options;
     const double dt = makeEnv(env, assets, options)->spec().stepSeconds;  // an unknown env fails here, before any work
     options.actionRepeat = actionRepeat > 0 ? actionRepeat : exploreActionRepeat(dt);
@@ -40,21 +40,24 @@ void addExploreCommand(CLI::App& app, const std::string& assets) {
       return std::unique_ptr<LocomotionEnv>(loco);
     };
     make();
-    if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
+    if (comm.root() && !fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
     o.method = method;
     o.actionRepeat = options.actionRepeat;
     const auto start = std::chrono::steady_clock::now();
     auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     const bool tty = isatty(fileno(stderr));
     double lastPrint = -1e9;
+    if (comm.size() > 1 && comm.root()) std::fprintf(stderr, "explore: %d ranks share the episodes\n", comm.size());
     const ExplorationData data = explore(env, make, o, [&](long done, long total) {
       const double t = seconds();
+      if (!comm.root()) return;
       if (done == 0 || (!tty && t - lastPrint < 5 && done < total)) return;
       lastPrint = t;
       const double rate = done / std::max(t, 1e-9);
       std::fprintf(stderr, "%sexplore %s %s: %ld/%ld tuples  %.0f tuples/s  ETA %.0fs%s", tty ? "\r" : "", env.c_str(), method.c_str(), done,
                    total, rate, (total - done) / std::max(rate, 1e-9), tty ? "   " : "\n");
-    });
+    }, comm);
+    if (!comm.root()) return;  // rank 0 writes the job's data
     if (tty) std::fprintf(stderr, "\n");
     saveExploration(data, out);
     const double wall = seconds();

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   }
   sparring::Communicator& comm = job ? job->world() : sparring::singleProcess();
   CLI::App app{"sparring-lab: train and analyse neural policies on Sparring's engine (PPO, PPO-CMA) and find gaits (FDI-MCTS), look at optimization landscapes"};
-  app.footer("Under mpirun -np K: train is data-parallel (PPO; --envs a multiple of K), grid spreads its runs over the ranks, gait runs K searches (seeds seed..seed+K-1); the other commands run as one process.");
+  app.footer("Under mpirun -np K: train is data-parallel (PPO; --envs a multiple of K), grid spreads its runs over the ranks, gait runs K searches (seeds seed..seed+K-1), explore shares its episodes; the other commands run as one process.");
   app.require_subcommand(1);
   static std::string assets = sparring::assetDir();
   app.add_option("--assets", assets, "Assets folder (default: $SPARRING_ASSETS, else the source tree's)")
@@ -31,12 +31,13 @@ int main(int argc, char** argv) {
   sparring::lab::addPlotCommand(app);
   sparring::lab::addGaitCommand(app, assets, comm);
   sparring::lab::addLandscapeCommand(app, assets);
-  sparring::lab::addExploreCommand(app, assets);
+  sparring::lab::addExploreCommand(app, assets, comm);
   for (CLI::App* command : app.get_subcommands({}))
-    if (command->get_name() != "train" && command->get_name() != "grid" && command->get_name() != "gait")
+    if (command->get_name() != "train" && command->get_name() != "grid" && command->get_name() != "gait" &&
+        command->get_name() != "explore")
       command->preparse_callback([&comm, name = command->get_name()](size_t) {
         if (comm.size() > 1)
-          throw std::invalid_argument(name + " runs as one process: start it without mpirun (train, grid and gait can run as an MPI job)");
+          throw std::invalid_argument(name + " runs as one process: start it without mpirun (train, grid, gait and explore can run as an MPI job)");
       });
   bool othersDone = false;
   const int code = sparring::runCommandLine(app, "sparring-lab", [&] {

@@ -14,7 +14,7 @@ void addGridCommand(CLI::App& app, const std::string& assets, Communicator& comm
 void addRolloutCommand(CLI::App& app, const std::string& assets);
 void addPlotCommand(CLI::App& app);
 void addLandscapeCommand(CLI::App& app, const std::string& assets);  // lab_landscape.cpp
-void addExploreCommand(CLI::App& app, const std::string& assets);    // lab_explore.cpp
+void addExploreCommand(CLI::App& app, const std::string& assets, Communicator& comm);  // lab_explore.cpp
 
 // gnuplot, shared by plot and landscape (lab_plot.cpp): a clear error when it is
 // missing, a script run from a temporary file, a quoted name it cannot misread.
