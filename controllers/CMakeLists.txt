@@ -27,6 +27,8 @@ add_library(sparring_controllers STATIC
   learning/trainer.cpp
   learning/policy_file.cpp
   llc/exploration.cpp
+  llc/llc.cpp
+  llc/llc_env.cpp
   locomotion/gait_task.cpp
   locomotion/imitation_env.cpp
   locomotion/gait_actor.cpp

@@ -203,6 +203,35 @@ try:
     p = call("explore", "--env", "pendulum", "--states", "10", "--out", os.path.join(tmp, "p.bin"), expect=1)
     assert "ODE locomotion envs" in p.stderr and not os.path.exists(os.path.join(tmp, "p.bin")), p.stderr
     p = call("explore", "--env", "hopper", "--method", "lucky", "--out", os.path.join(tmp, "x.bin"), expect=105)
+    # An LLC from that data: progress, checkpoint, resume; an env acting through it; and
+    # data of another layout refused before any work.
+    llc = os.path.join(tmp, "llc-h2")
+    p = call("llc", "--data", data, "--horizon", "2", "--steps", "300", "--eval-every", "200", "--eval-pairs", "20",
+             "--hidden", "16", "--out", llc)
+    assert "llc hopper H=2 (contact data): tracking error" in p.stdout, p.stdout
+    prog = rows(os.path.join(llc, "progress.csv"))
+    assert [r["step"] for r in prog] == ["200", "300"] and all(float(r["tracking_error"]) > 0 for r in prog), prog
+    p = call("llc", "--data", data, "--horizon", "2", "--steps", "300", "--out", llc, expect=1)
+    assert "--resume" in p.stderr, p.stderr
+    p = call("llc", "--data", data, "--horizon", "2", "--steps", "500", "--eval-every", "200", "--eval-pairs", "20",
+             "--hidden", "16", "--resume", "--out", llc)
+    assert "resuming" in p.stderr and [r["step"] for r in rows(os.path.join(llc, "progress.csv"))] == ["200", "300", "400", "500"]
+    via = os.path.join(tmp, "via-llc")
+    call("train", "--env", "hopper", "--llc", os.path.join(llc, "llc.json"), "--task", "walk", "--steps", "200",
+         "--iteration-steps", "100", "--out", via)
+    assert json.load(open(os.path.join(via, "policy.json")))["env_options"]["llc"].endswith("llc.json")
+    call("rollout", "--policy", os.path.join(via, "policy.json"), "--out", os.path.join(tmp, "via.csv"))
+    p = call("train", "--env", "walker2d", "--llc", os.path.join(llc, "llc.json"), "--steps", "100", "--out", os.path.join(tmp, "w"), expect=1)
+    assert "is an LLC of 'hopper', not of 'walker2d'" in p.stderr, p.stderr
+    with open(data, "rb") as f:
+        magic, header, body = f.readline(), f.readline(), f.read()
+    foreign = os.path.join(tmp, "foreign.bin")
+    with open(foreign, "wb") as f:
+        f.write(magic + header.replace(b'"root_z"', b'"root_height"') + body)
+    p = call("llc", "--data", foreign, "--out", os.path.join(tmp, "llc-foreign"), expect=2)
+    assert "observation layout" in p.stderr and not os.path.exists(os.path.join(tmp, "llc-foreign")), p.stderr
+    p = call("llc", "--env", "walker2d", "--data", data, "--out", os.path.join(tmp, "llc-w"), expect=1)
+    assert "explores 'hopper', not 'walker2d'" in p.stderr, p.stderr
     # An env option for the LLC's 10 Hz control: 1000 steps of 0.008 s become 83 of 0.096 s.
     rep = os.path.join(tmp, "repeat")
     call("train", "--env", "hopper", "--action-repeat", "12", "--steps", "300", "--iteration-steps", "100", "--out", rep)
@@ -211,6 +240,6 @@ try:
     p = call("train", "--env", "pendulum", "--action-repeat", "3", "--steps", "300", "--out", os.path.join(tmp, "pr"), expect=1)
     assert "action repeat is for the ODE locomotion envs" in p.stderr, p.stderr
     call("--help")
-    print("sparring-lab: train, resume, rollout, plot, gait, imitate, landscape, explore and errors OK")
+    print("sparring-lab: train, resume, rollout, plot, gait, imitate, landscape, explore, llc and errors OK")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)

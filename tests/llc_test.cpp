@@ -104,3 +104,72 @@ TEST_CASE("an exploration file round-trips and bad files are named with their pr
   CHECK_THROWS_WITH(loadExploration(dir.file("v2.bin")), Catch::Contains("this build reads 'sparring-exploration 1'"));
   CHECK_THROWS_AS(loadExploration(dir.file("missing.bin")), AssetError);
 }
+
+#include "controllers/learning/adam.h"
+#include "controllers/llc/llc.h"
+#include "controllers/llc/llc_env.h"
+
+TEST_CASE("pre-training makes an LLC track the data's continuations, and its file round-trips", "[llc]") {
+  ExplorationOptions o;
+  o.tuples = 3000;
+  o.threads = 2;
+  o.actionRepeat = 12;
+  const ExplorationData data = explore("hopper", locomotion("hopper"), o);
+  Llc llc = makeLlc(data, 2, {32, 32}, 1);
+  CHECK(llc.policy.observations() == 3 * 11);
+  CHECK(llcSamples(data, 2).size() == 2400);  // 4 of each 5-step episode's tuples go on a step
+  auto env = locomotion("hopper")();
+  const double before = trackingError(llc, *env, data, 60, 2);
+  LlcPretraining p;
+  p.horizon = 2, p.steps = 1500;
+  Adam adam(llc.policy.meanParameters().size(), AdamOptions{.learningRate = 1e-3});
+  long done = 0;
+  double firstLoss = -1, lastLoss = -1;
+  pretrainLlc(llc, adam, done, data, p, [&](long, double loss) { (firstLoss < 0 ? firstLoss : lastLoss) = loss; });
+  CHECK(done == 1500);
+  CHECK(lastLoss < 0.8 * firstLoss);
+  const double after = trackingError(llc, *env, data, 60, 2), rest = trackingError(llc, *env, data, 60, 2, TrackingPolicy::HoldRest),
+               recorded = trackingError(llc, *env, data, 60, 2, TrackingPolicy::RecordedActions);
+  INFO("tracking error: " << before << " untrained, " << after << " trained, " << rest << " holding the rest pose, " << recorded
+                          << " replaying the data's actions");
+  CHECK(after < 0.6 * before);
+  CHECK(after < 0.5 * rest);
+  CHECK(recorded < after);  // the data's own actions are the floor
+  const test::TempDir dir;
+  saveLlc(llc, dir.file("llc.json"));
+  const Llc back = loadLlc(dir.file("llc.json"));
+  Eigen::VectorXd a(3), b(3);
+  llc.act(data.observations.col(7), continuation(data, 7, 2), a);
+  back.act(data.observations.col(7), continuation(data, 7, 2), b);
+  CHECK(a == b);
+  CHECK(back.horizon == 2);
+  CHECK(back.stateSd == llc.stateSd);
+}
+
+TEST_CASE("an env acting through an LLC takes its H target states and refuses what does not fit", "[llc]") {
+  ExplorationOptions o;
+  o.tuples = 500;
+  o.actionRepeat = 12;
+  const ExplorationData data = explore("hopper", locomotion("hopper"), o);
+  const test::TempDir dir;
+  const std::string file = dir.file("llc.json");
+  saveLlc(makeLlc(data, 3, {16}, 1), file);
+  EnvOptions opts;
+  opts.llc = file;
+  opts.task = "walk";
+  auto env = makeEnv("hopper", assetDir(), opts);
+  CHECK(env->spec().actions == 3 * 11);
+  CHECK(env->spec().stepSeconds == Approx(0.096));  // the LLC's control rate
+  CHECK(env->spec().low.minCoeff() == -1);
+  Eigen::VectorXd obs(env->spec().observations);
+  env->reset(1, obs);
+  const StepResult r = env->step(Eigen::VectorXd::Zero(33), obs);  // the data's mean states as targets
+  CHECK(std::isfinite(r.reward));
+  CHECK(obs.allFinite());
+  CHECK_THROWS_WITH(makeEnv("walker2d", assetDir(), opts), Catch::Contains("is an LLC of 'hopper', not of 'walker2d'"));
+  opts.actionRepeat = 4;
+  CHECK_THROWS_WITH(makeEnv("hopper", assetDir(), opts), Catch::Contains("controls every 12 env steps, not every 4"));
+  opts.actionRepeat = 0;
+  CHECK_THROWS_WITH(makeEnv("pendulum", assetDir(), opts), Catch::Contains("ODE locomotion envs"));
+  CHECK_THROWS_AS(makeLlc(data, 6, {16}, 1), std::invalid_argument);  // 5-step episodes: H is 1..5
+}

@@ -61,6 +61,10 @@ struct EnvOptions {
   // frame_skip physics steps each), the episode's time limit kept in seconds; 0 or 1:
   // every step. The LLC paper controls at about 10 Hz: exploreActionRepeat().
   int actionRepeat = 0;
+  // ODE locomotion envs: act through this LLC file (sparring-lab llc writes DIR/llc.json):
+  // the action becomes its H target states (controllers/llc/llc_env.h); the action
+  // repeat defaults to the LLC's.
+  std::string llc;
 };
 
 // The LLC paper's control rate for an env stepping every stepSeconds: int(1 / dt / 10)

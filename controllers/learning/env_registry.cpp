@@ -4,6 +4,7 @@
 
 #include "controllers/learning/boxer_reach_env.h"
 #include "controllers/learning/env.h"
+#include "controllers/llc/llc_env.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/pendulum_env.h"
 #include "controllers/learning/quadratic_env.h"
@@ -36,6 +37,20 @@ std::unique_ptr<Env> makeImitationEnv(const std::string& assetsDir, const EnvOpt
 }  // namespace
 
 std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir, const EnvOptions& options) {
+  if (!options.llc.empty()) {
+    Llc llc = loadLlc(options.llc);
+    EnvOptions inner = options;
+    inner.llc.clear();
+    if (inner.actionRepeat == 0) inner.actionRepeat = llc.actionRepeat;
+    if (inner.actionRepeat != llc.actionRepeat)
+      throw std::invalid_argument(options.llc + " controls every " + std::to_string(llc.actionRepeat) + " env steps, not every " +
+                                  std::to_string(inner.actionRepeat) + " (--action-repeat)");
+    std::unique_ptr<Env> env = makeEnv(name, assetsDir, inner);
+    auto* loco = dynamic_cast<LocomotionEnv*>(env.get());
+    if (!loco) throw std::invalid_argument("an LLC drives the ODE locomotion envs, not '" + name + "'");
+    env.release();
+    return std::make_unique<LlcEnv>(std::unique_ptr<LocomotionEnv>(loco), std::move(llc), options.llc);
+  }
   if (options.actions != "target" && options.actions != "torque")
     throw std::invalid_argument("unknown action mode '" + options.actions + "' (known: target, torque)");
   if (options.actionRepeat < 0) throw std::invalid_argument("action repeat must not be negative");

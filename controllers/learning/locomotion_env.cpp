@@ -229,6 +229,32 @@ void LocomotionEnv::resetToPose(const CharacterPose& pose, Eigen::Ref<Eigen::Vec
   observe(observation);
 }
 
+CharacterPose LocomotionEnv::poseFromObservation(const Eigen::Ref<const Eigen::VectorXd>& o) const {
+  if (o.size() != spec_.observations) throw std::invalid_argument("an observation of " + std::to_string(spec_.observations) + " entries expected");
+  CharacterPose p = restPose_;
+  int k = 0;
+  p.rootPosition.z() = o[k++];
+  if (planar_) {
+    p.rootRotation = Eigen::AngleAxisd(o[k++], Eigen::Vector3d::UnitY()).toRotationMatrix() * restRotation_;
+  } else {
+    const Eigen::Quaterniond q(o[k], o[k + 1], o[k + 2], o[k + 3]);
+    k += 4;
+    p.rootRotation = q.normalized().toRotationMatrix() * restRotation_;
+  }
+  for (int d = 0; d < dofs_; ++d) p.angles[d] = o[k++];
+  if (planar_) {
+    p.rootVelocity = Eigen::Vector3d(o[k], 0, o[k + 1]);
+    p.rootAngularVelocity = Eigen::Vector3d(0, o[k + 2], 0);
+    k += 3;
+  } else {
+    p.rootVelocity = o.segment<3>(k);
+    p.rootAngularVelocity = o.segment<3>(k + 3);
+    k += 6;
+  }
+  for (int d = 0; d < dofs_; ++d) p.rates[d] = o[k++];
+  return p;
+}
+
 std::vector<std::string> LocomotionEnv::observationNames() const {
   std::vector<std::string> names{"root_z"};
   if (planar_) names.push_back("root_pitch");

@@ -71,6 +71,9 @@ class LocomotionEnv : public Env {
   // targets at its joint angles) and its observation; the noise-free reset pose; whether
   // the character touches the ground; the observation's entries by name.
   void resetToPose(const CharacterPose& pose, Eigen::Ref<Eigen::VectorXd> observation);
+  // The state an observation describes (the root over the rest pose's x, y; velocities
+  // past the observation's +-10 clip are lost): LLC training restarts from data.
+  CharacterPose poseFromObservation(const Eigen::Ref<const Eigen::VectorXd>& observation) const;
   const CharacterPose& restPose() const { return restPose_; }
   bool touchesGround() const { return world_->touchesGround(0); }
   bool planar() const { return planar_; }

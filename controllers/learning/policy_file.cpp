@@ -1,4 +1,5 @@
 #include "controllers/learning/policy_file.h"
+#include "controllers/learning/policy_json.h"
 
 #include <filesystem>
 #include <fstream>
@@ -89,6 +90,7 @@ json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNo
     j["env_options"] = {{"character", envOptions.character}, {"reference", envOptions.reference}};
   if (envOptions.actionRepeat > 1) j["env_options"]["action_repeat"] = envOptions.actionRepeat;
   if (!envOptions.task.empty()) j["env_options"]["task"] = envOptions.task;
+  if (!envOptions.llc.empty()) j["env_options"]["llc"] = envOptions.llc;
   return j;
 }
 
@@ -105,11 +107,12 @@ PolicyFile readPolicy(const JsonField& f, std::initializer_list<const char*> ext
   PolicyFile out;
   out.env = f["env"].string();
   if (auto e = f.optional("env_options")) {
-    e->allowOnlyKeys({"character", "reference", "action_repeat", "task"});
+    e->allowOnlyKeys({"character", "reference", "action_repeat", "task", "llc"});
     if (e->has("character")) out.envOptions.character = (*e)["character"].string();
     if (e->has("reference")) out.envOptions.reference = (*e)["reference"].string();
     if (e->has("action_repeat")) out.envOptions.actionRepeat = (*e)["action_repeat"].integer();
     if (e->has("task")) out.envOptions.task = (*e)["task"].string();
+    if (e->has("llc")) out.envOptions.llc = (*e)["llc"].string();
   }
   const int obs = f["observations"].integer();
   if (obs < 1 || obs > 100000) f["observations"].fail("must be between 1 and 100000");
@@ -166,6 +169,16 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
 void savePolicy(const std::string& path, const std::string& env, const GaussianPolicy& policy,
                 const RunningNormalizer* normalizer, const EnvOptions& envOptions) {
   writeFileAtomically(path, policyJson(env, policy, normalizer, envOptions).dump() + "\n");
+}
+
+nlohmann::json policyToJson(const std::string& env, const GaussianPolicy& policy, const RunningNormalizer* normalizer,
+                            const EnvOptions& envOptions) {
+  return policyJson(env, policy, normalizer, envOptions);
+}
+
+PolicyFile policyFromJson(const JsonField& f) {
+  f.requireFormat("sparring-policy");
+  return readPolicy(f, {});
 }
 
 PolicyFile loadPolicy(const std::string& path) {

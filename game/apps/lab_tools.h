@@ -15,6 +15,7 @@ void addRolloutCommand(CLI::App& app, const std::string& assets);
 void addPlotCommand(CLI::App& app);
 void addLandscapeCommand(CLI::App& app, const std::string& assets);  // lab_landscape.cpp
 void addExploreCommand(CLI::App& app, const std::string& assets, Communicator& comm);  // lab_explore.cpp
+void addLlcCommand(CLI::App& app, const std::string& assets);                          // lab_llc.cpp
 
 // gnuplot, shared by plot and landscape (lab_plot.cpp): a clear error when it is
 // missing, a script run from a temporary file, a quoted name it cannot misread.

@@ -140,6 +140,7 @@ EnvOptions TrainOptions::envOptions(bool evaluation) const {
   e.evaluation = evaluation;
   e.actionRepeat = actionRepeat;
   e.task = task;
+  e.llc = llc;
   if (!evaluation) e.pushes = pushes;
   return e;
 }
@@ -170,6 +171,7 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
   TrainOptions o = options;
   // The run's files name the reference wherever the run is later resumed or rolled out from.
   if (!o.reference.empty()) o.reference = fs::absolute(o.reference).lexically_normal().string();
+  if (!o.llc.empty()) o.llc = fs::absolute(o.llc).lexically_normal().string();
   const TrainerConfig config = o.trainerConfig();
   const EnvOptions envOptions = o.envOptions(false);
   makeEnv(o.env, assets, envOptions);  // an unknown env or a bad reference fails here, before anything is written

@@ -38,6 +38,7 @@ struct TrainOptions {
   std::string pushes = "off";       // imitate: random pushes while training (off, on, FMIN:FMAX:IMIN:IMAX)
   int actionRepeat = 0;             // ODE locomotion envs: env steps per action (0: 1)
   std::string task;                 // pendulum: thesis; ODE locomotion envs: walk, run, walkbwd, balance, standup
+  std::string llc;                  // ODE locomotion envs: act through this LLC file (targets as actions)
 
   TrainerConfig trainerConfig() const;  // the algorithm's defaults with these overrides
   EnvOptions envOptions(bool evaluation) const;

@@ -169,6 +169,11 @@ std::vector<TrainParameter> declare() {
                  "standup (the LLC paper's)",
                  CLI::Validator());
   task.sweepable = true, task.inJsonSinceV1 = false;
+  auto& llc = d("llc", &TrainOptions::llc,
+                "ODE locomotion envs: act through this LLC (sparring-lab llc writes DIR/llc.json): actions become its H "
+                "target states; the action repeat is the LLC's",
+                CLI::Validator());
+  llc.sweepable = true, llc.inJsonSinceV1 = false;
   return t;
 }
 

@@ -59,10 +59,11 @@ EnvOptions optionsFrom(const py::dict& d) {
     else if (key == "max_steps") o.maxSteps = option<int>(key, v, "int");
     else if (key == "pushes") o.pushes = option<std::string>(key, v, "str");
     else if (key == "action_repeat") o.actionRepeat = option<int>(key, v, "int");
+    else if (key == "llc") o.llc = option<std::string>(key, v, "str");
     else
       throw std::invalid_argument("unknown env option '" + key +
                                   "' (known: task, actions, character, reference, termination, termination_iterations, "
-                                  "evaluation, start_frame, max_steps, pushes, action_repeat)");
+                                  "evaluation, start_frame, max_steps, pushes, action_repeat, llc)");
   }
   if (o.maxSteps < 0) throw std::invalid_argument("max_steps must not be negative");
   return o;

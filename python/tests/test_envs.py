@@ -217,3 +217,16 @@ def test_action_repeat_holds_actions_at_the_llc_rate():
     assert abs(env.step_seconds - 0.096) < 1e-12 and env.spec_max_steps == 1000 // 12
     with pytest.raises(ValueError, match="action repeat is for the ODE locomotion envs"):
         sparring.SparringEnv("pendulum", action_repeat=2)
+
+
+@pytest.mark.skipif(not LAB, reason="SPARRING_LAB (the sparring-lab binary) is not set")
+def test_an_llc_wrapped_env_takes_target_states_as_actions(tmp_path):
+    data, run = tmp_path / "hopper.bin", tmp_path / "llc"
+    subprocess.run([LAB, "explore", "--env", "hopper", "--states", "500", "--out", str(data)], check=True, capture_output=True)
+    subprocess.run([LAB, "llc", "--data", str(data), "--horizon", "2", "--steps", "50", "--eval-every", "50", "--eval-pairs", "5",
+                    "--out", str(run)], check=True, capture_output=True)
+    env = gymnasium.make("Sparring/Hopper-v0", llc=str(run / "llc.json"), task="walk")
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.action_space.shape == (2 * 11,) and env.unwrapped.step_seconds == pytest.approx(0.096)
+    with pytest.raises(ValueError, match="is an LLC of 'hopper', not of 'walker2d'"):
+        sparring.SparringEnv("walker2d", llc=str(run / "llc.json"))
