@@ -232,6 +232,17 @@ try:
     assert "observation layout" in p.stderr and not os.path.exists(os.path.join(tmp, "llc-foreign")), p.stderr
     p = call("llc", "--env", "walker2d", "--data", data, "--out", os.path.join(tmp, "llc-w"), expect=1)
     assert "explores 'hopper', not 'walker2d'" in p.stderr, p.stderr
+    # High-level control: offline sep-CMA-ES on raw actions and through the LLC.
+    for extra, name in (([], "raw"), (["--llc", os.path.join(llc, "llc.json")], "llc")):
+        hlc = os.path.join(tmp, "hlc-" + name)
+        p = call("hlc", "--method", "cmaes", "--env", "hopper", "--task", "walk", *extra, "--iterations", "3",
+                 "--population", "6", "--seconds", "1", "--out", hlc)
+        result = json.load(open(os.path.join(hlc, "result.json")))
+        assert result["format"] == "sparring-hlc-result" and f"return {result['return']:.4f}" in p.stdout, (result, p.stdout)
+        assert len(result["trajectory"]) == result["episode_steps"] <= result["steps"] == 10, result
+        assert len(rows(os.path.join(hlc, "progress.csv"))) == 3
+    p = call("hlc", "--env", "pendulum", "--iterations", "1", "--out", os.path.join(tmp, "hlc-p"), expect=1)
+    assert "ODE locomotion envs" in p.stderr, p.stderr
     # An env option for the LLC's 10 Hz control: 1000 steps of 0.008 s become 83 of 0.096 s.
     rep = os.path.join(tmp, "repeat")
     call("train", "--env", "hopper", "--action-repeat", "12", "--steps", "300", "--iteration-steps", "100", "--out", rep)
@@ -240,6 +251,6 @@ try:
     p = call("train", "--env", "pendulum", "--action-repeat", "3", "--steps", "300", "--out", os.path.join(tmp, "pr"), expect=1)
     assert "action repeat is for the ODE locomotion envs" in p.stderr, p.stderr
     call("--help")
-    print("sparring-lab: train, resume, rollout, plot, gait, imitate, landscape, explore, llc and errors OK")
+    print("sparring-lab: train, resume, rollout, plot, gait, imitate, landscape, explore, llc, hlc and errors OK")
 finally:
     shutil.rmtree(tmp, ignore_errors=True)

@@ -173,3 +173,32 @@ TEST_CASE("an env acting through an LLC takes its H target states and refuses wh
   CHECK_THROWS_WITH(makeEnv("pendulum", assetDir(), opts), Catch::Contains("ODE locomotion envs"));
   CHECK_THROWS_AS(makeLlc(data, 6, {16}, 1), std::invalid_argument);  // 5-step episodes: H is 1..5
 }
+
+#include "controllers/llc/trajectory_optimization.h"
+
+TEST_CASE("offline trajectory optimization improves a task's return, the same at 1 and 2 threads", "[llc][hlc]") {
+  // Step t's targets through an LLC of horizon 3: x[t], x[t+1], x[t+2], the last repeated.
+  Eigen::VectorXd x(4 * 2);
+  x << 0, 1, 10, 11, 20, 21, 30, 31;
+  CHECK(stepAction(x, 1, 4, 0, 2) == Eigen::Vector2d(10, 11));
+  Eigen::VectorXd w(6);
+  w << 20, 21, 30, 31, 30, 31;
+  CHECK(stepAction(x, 2, 4, 3, 2) == w);
+  auto make = [] {
+    EnvOptions o;
+    o.task = "walk";
+    o.actionRepeat = 12;
+    return makeEnv("hopper", assetDir(), o);
+  };
+  TrajectoryOptimization o;
+  o.steps = 15, o.population = 8, o.iterations = 12, o.seed = 2;
+  const TrajectoryResult one = optimizeTrajectory(make, 0, 0, o);
+  o.threads = 2;
+  const TrajectoryResult two = optimizeTrajectory(make, 0, 0, o);
+  CHECK(one.bestReturn == two.bestReturn);
+  CHECK(one.bestPerIteration == two.bestPerIteration);
+  CHECK(one.bestPerIteration.back() > one.meanPerIteration.front());
+  CHECK(one.bestReturn == one.bestPerIteration.back());  // the replayed best is the best seen
+  CHECK(static_cast<int>(one.actions.size()) == one.episodeSteps);
+  CHECK(one.evaluations == 8 * 12);
+}

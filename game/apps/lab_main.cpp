@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   sparring::lab::addLandscapeCommand(app, assets);
   sparring::lab::addExploreCommand(app, assets, comm);
   sparring::lab::addLlcCommand(app, assets);
+  sparring::lab::addHlcCommand(app, assets);
   for (CLI::App* command : app.get_subcommands({}))
     if (command->get_name() != "train" && command->get_name() != "grid" && command->get_name() != "gait" &&
         command->get_name() != "explore")

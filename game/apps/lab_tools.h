@@ -16,6 +16,7 @@ void addPlotCommand(CLI::App& app);
 void addLandscapeCommand(CLI::App& app, const std::string& assets);  // lab_landscape.cpp
 void addExploreCommand(CLI::App& app, const std::string& assets, Communicator& comm);  // lab_explore.cpp
 void addLlcCommand(CLI::App& app, const std::string& assets);                          // lab_llc.cpp
+void addHlcCommand(CLI::App& app, const std::string& assets);                          // lab_hlc.cpp
 
 // gnuplot, shared by plot and landscape (lab_plot.cpp): a clear error when it is
 // missing, a script run from a temporary file, a quoted name it cannot misread.
