@@ -7,6 +7,7 @@
 #include "controllers/boxer_tasks.h"
 #include "engine/asset_error.h"
 #include "engine/scene_def.h"
+#include "controllers/learning/target_actions.h"
 
 namespace sparring {
 
@@ -60,9 +61,9 @@ void BoxerReachEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation
 StepResult BoxerReachEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
   double control = 0;
   for (int d = 0; d < dofs_; ++d) {
-    const double a = std::isfinite(action[d]) ? std::clamp(action[d], -1.0, 1.0) : 0.0;
+    const double a = unitAction(action[d]);
     control += a * a;
-    targets_[d] = ready_[d] + a * (a >= 0 ? hi_[d] - ready_[d] : ready_[d] - lo_[d]);
+    targets_[d] = targetAngle(a, ready_[d], lo_[d], hi_[d]);
   }
   world_->setTargets(0, targets_);
   for (int s = 0; s < stepsPerTick_; ++s) world_->step();

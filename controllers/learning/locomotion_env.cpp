@@ -8,6 +8,7 @@
 
 #include "engine/json_fields.h"
 #include "engine/scene_def.h"
+#include "controllers/learning/target_actions.h"
 
 namespace sparring {
 
@@ -182,9 +183,9 @@ void LocomotionEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation
 StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
   double control = 0;
   for (int d = 0; d < dofs_; ++d) {
-    const double a = std::isfinite(action[d]) ? std::clamp(action[d], -1.0, 1.0) : 0.0;
+    const double a = unitAction(action[d]);
     control += a * a;
-    targets_[d] = ready_[d] + a * (a >= 0 ? hi_[d] - ready_[d] : ready_[d] - lo_[d]);
+    targets_[d] = targetAngle(a, ready_[d], lo_[d], hi_[d]);
     torques_[d] = a * maxTorque_[d];
   }
   if (loco_.torqueActions)
