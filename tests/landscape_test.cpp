@@ -134,8 +134,8 @@ TEST_CASE("the thesis pendulum cost is angle squared plus torque squared before 
   CHECK(env->step(action, obs).reward == Approx(-(angle * angle + 1.5 * 1.5)));
   o.task = "swing";
   CHECK_THROWS_WITH(makeEnv("pendulum", assetDir(), o), Catch::Contains("known: default, thesis"));
-  o.task = "thesis";
-  CHECK_THROWS_WITH(makeEnv("hopper", assetDir(), o), Catch::Contains("no task"));
+  o.task = "thesis";  // pendulum's alone: the locomotion envs' tasks are the LLC paper's
+  CHECK_THROWS_WITH(makeEnv("hopper", assetDir(), o), Catch::Contains("unknown task 'thesis' (known: default, walk, run"));
 }
 
 TEST_CASE("pendulum trajectory optimization gets less separable and worse conditioned with the horizon", "[landscape]") {
