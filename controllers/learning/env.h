@@ -68,7 +68,8 @@ struct EnvOptions {
 };
 
 // The LLC paper's control rate for an env stepping every stepSeconds: int(1 / dt / 10)
-// env steps per action, about 10 Hz (12 for our 0.008 s locomotion steps).
+// env steps per action, about 10 Hz (12 for our 0.008 s locomotion steps); 1 for an env
+// without physical time.
 int exploreActionRepeat(double stepSeconds);
 
 // A fresh environment by name; assetsDir holds the characters and scenes. Throws

@@ -96,6 +96,9 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
   throw std::invalid_argument("unknown environment '" + name + "' (known: " + known + ")");
 }
 
-int exploreActionRepeat(double stepSeconds) { return std::max(1, static_cast<int>(1.0 / stepSeconds / 10.0)); }
+int exploreActionRepeat(double stepSeconds) {
+  if (!(stepSeconds > 0)) return 1;  // an env without physical time: every step
+  return std::clamp(static_cast<int>(std::min(1.0 / stepSeconds / 10.0, 1e6)), 1, 1000000);
+}
 
 }  // namespace sparring
