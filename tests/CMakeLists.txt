@@ -57,11 +57,11 @@ if(SPARRING_CLIENT)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_host_xvfb_test.py
                    $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bot> ${CMAKE_CURRENT_SOURCE_DIR}/data/net_punch.script)
   set_tests_properties(client_hosts_a_match_a_bot_joins PROPERTIES TIMEOUT 900)
-  add_test(NAME client_views_a_gait_cycle_and_a_policy
+  add_test(NAME client_views_a_gait_cycle_a_policy_and_an_hlc_result
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_view_xvfb_test.py
                    $<TARGET_FILE:sparring> ${CMAKE_CURRENT_SOURCE_DIR}/data/mech-cycle.json
                    $<TARGET_FILE:sparring-lab>)
-  set_tests_properties(client_views_a_gait_cycle_and_a_policy PROPERTIES TIMEOUT 600)
+  set_tests_properties(client_views_a_gait_cycle_a_policy_and_an_hlc_result PROPERTIES TIMEOUT 600)
 endif()
 
 # The packet decoder's fuzz target: only in a clang build with -DSPARRING_FUZZ=ON.

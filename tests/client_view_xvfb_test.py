@@ -3,7 +3,8 @@
 draws the creature on the ground (the screenshot is not blank), --strip writes six
 snapshots side by side, and a broken or
 foreign file is refused with exit code 2 and a message naming it. With the lab binary,
-`sparring --view policy.json` plays a (briefly) trained imitation policy the same way.
+`sparring --view policy.json` plays a (briefly) trained imitation policy the same way,
+and `sparring --view result.json` replays a (tiny) `sparring-lab hlc` episode.
 Usage: client_view_xvfb_test.py SPARRING_BINARY CYCLE_JSON [SPARRING_LAB_BINARY]"""
 import json
 import os
@@ -22,7 +23,7 @@ def run(binary, tmp, *args):
     return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
 
 
-def check_creature_drawn(shot):
+def check_creature_drawn(shot, min_share=0.01):
     width, height, rows = decode_png_rgb(shot)
     assert (width, height) == (960, 540), (width, height)
     counts = {}
@@ -33,7 +34,7 @@ def check_creature_drawn(shot):
     total = sum(counts.values())
     print(f"{os.path.basename(shot)}: {len(counts)} colours, {reddish / total:.1%} of it the creature")
     assert len(counts) >= 30, "the screenshot is nearly uniform: nothing was drawn"
-    assert reddish / total > 0.01, "no creature in the picture"
+    assert reddish / total > min_share, "no creature in the picture"
 
 
 def check_policy_view(binary, lab, cycle, tmp):
@@ -51,6 +52,27 @@ def check_policy_view(binary, lab, cycle, tmp):
     r = run(binary, tmp, "--view", policy, "--strip", os.path.join(tmp, "no.png"))
     assert r.returncode == 2 and "policy file" in r.stderr, (r.returncode, r.stderr)
     print("policy --strip:", r.stderr.strip())
+
+
+def check_hlc_view(binary, lab, tmp):
+    out = os.path.join(tmp, "hlc")
+    r = subprocess.run([lab, "hlc", "--method", "shooting", "--env", "hopper", "--task", "walk", "--rollouts", "8",
+                        "--horizon-seconds", "0.3", "--seconds", "1", "--out", out], capture_output=True, text=True,
+                       timeout=300, env=dict(os.environ, ASAN_OPTIONS="detect_leaks=0"))
+    assert r.returncode == 0, f"hlc failed: {r.stderr}"
+    result = os.path.join(out, "result.json")
+    shot = os.path.join(tmp, "hlc.png")
+    r = run(binary, tmp, "--view", result, "--frames", "45", "--frame-time", "0.0333", "--screenshot", shot)
+    assert r.returncode == 0, f"the result viewer exited with {r.returncode}: {r.stderr}"
+    check_creature_drawn(shot, min_share=0.003)  # the hopper is thinner than the mech
+    doc = json.load(open(result))
+    doc["trajectory"][2] = doc["trajectory"][2][:-1]
+    broken = os.path.join(tmp, "broken-result.json")
+    with open(broken, "w") as f:
+        json.dump(doc, f)
+    r = run(binary, tmp, "--view", broken, "--frames", "2")
+    assert r.returncode == 2 and "broken-result.json" in r.stderr and "takes 3" in r.stderr, (r.returncode, r.stderr)
+    print("broken result:", r.stderr.strip())
 
 
 def main():
@@ -90,6 +112,7 @@ def main():
         print("foreign file:", r.stderr.strip())
         if lab:
             check_policy_view(binary, lab, cycle, tmp)
+            check_hlc_view(binary, lab, tmp)
     print("PASS")
     return 0
 

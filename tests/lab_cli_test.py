@@ -241,6 +241,15 @@ try:
         assert result["format"] == "sparring-hlc-result" and f"return {result['return']:.4f}" in p.stdout, (result, p.stdout)
         assert len(result["trajectory"]) == result["episode_steps"] <= result["steps"] == 10, result
         assert len(rows(os.path.join(hlc, "progress.csv"))) == 3
+        # Online random shooting: one progress row per executed step, the same result file.
+        shoot = os.path.join(tmp, "shoot-" + name)
+        p = call("hlc", "--method", "shooting", "--env", "hopper", "--task", "walk", *extra, "--rollouts", "6",
+                 "--horizon-seconds", "0.3", "--seconds", "0.5", "--out", shoot)
+        result = json.load(open(os.path.join(shoot, "result.json")))
+        assert result["method"] == "shooting" and f"return {result['return']:.4f}" in p.stdout, (result, p.stdout)
+        progress = rows(os.path.join(shoot, "progress.csv"))
+        assert len(progress) == len(result["trajectory"]) == result["episode_steps"] <= 5, (progress, result)
+        assert abs(float(progress[-1]["return"]) - result["return"]) < 1e-4, (progress[-1], result["return"])
     p = call("hlc", "--env", "pendulum", "--iterations", "1", "--out", os.path.join(tmp, "hlc-p"), expect=1)
     assert "ODE locomotion envs" in p.stderr, p.stderr
     # An env option for the LLC's 10 Hz control: 1000 steps of 0.008 s become 83 of 0.096 s.

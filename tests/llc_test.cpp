@@ -202,3 +202,71 @@ TEST_CASE("offline trajectory optimization improves a task's return, the same at
   CHECK(static_cast<int>(one.actions.size()) == one.episodeSteps);
   CHECK(one.evaluations == 8 * 12);
 }
+
+#include "controllers/llc/random_shooting.h"
+
+TEST_CASE("a locomotion env continues bit-identically from a snapshot, directly and through an LLC", "[llc][hlc]") {
+  ExplorationOptions eo;
+  eo.tuples = 300;
+  eo.actionRepeat = 12;
+  const test::TempDir dir;
+  const std::string llcFile = dir.file("llc.json");
+  saveLlc(makeLlc(explore("walker2d", locomotion("walker2d"), eo), 2, {16}, 1), llcFile);
+  for (const bool throughLlc : {false, true}) {
+    EnvOptions o;
+    o.task = "walk";
+    if (throughLlc) o.llc = llcFile;
+    else o.actionRepeat = 12;
+    auto env = makeEnv("walker2d", assetDir(), o);
+    const int n = env->spec().actions;
+    Eigen::VectorXd obs(env->spec().observations), first(obs.size()), again(obs.size());
+    env->reset(4, obs);
+    for (int t = 0; t < 3; ++t) env->step(Eigen::VectorXd::Constant(n, 0.3 * (t - 1)), obs);
+    EnvSnapshot s;
+    REQUIRE(env->snapshot(s));
+    CHECK(s.steps == 3);
+    std::vector<double> rewards;
+    for (int t = 0; t < 4; ++t) rewards.push_back(env->step(Eigen::VectorXd::LinSpaced(n, -0.5, 0.8), first).reward);
+    env->reset(9, obs);  // somewhere else entirely
+    env->restore(s);
+    for (int t = 0; t < 4; ++t) CHECK(env->step(Eigen::VectorXd::LinSpaced(n, -0.5, 0.8), again).reward == rewards[t]);
+    CHECK(again == first);
+  }
+  auto pendulum = makeEnv("pendulum", assetDir());
+  EnvSnapshot s;
+  CHECK_FALSE(pendulum->snapshot(s));
+  CHECK_THROWS_WITH(pendulum->restore(s), Catch::Contains("cannot continue from a snapshot"));
+  CHECK_THROWS_WITH(runRandomShooting([] { return makeEnv("pendulum", assetDir()); }, RandomShooting{}), Catch::Contains("cannot branch rollouts"));
+}
+
+TEST_CASE("random shooting beats holding still on walk, the same at 1 and 2 threads, and its actions replay its return", "[llc][hlc]") {
+  auto make = [] {
+    EnvOptions o;
+    o.task = "walk";
+    o.actionRepeat = 12;
+    return makeEnv("walker2d", assetDir(), o);
+  };
+  RandomShooting o;
+  o.rollouts = 16, o.horizon = 6, o.steps = 12, o.seed = 5;
+  const ShootingResult one = runRandomShooting(make, o);
+  o.threads = 2;
+  const ShootingResult two = runRandomShooting(make, o);
+  CHECK(one.totalReturn == two.totalReturn);
+  CHECK(one.rewards == two.rewards);
+  REQUIRE(static_cast<int>(one.actions.size()) == one.episodeSteps);
+  CHECK(one.simulatedSteps == 16L * 6 * one.episodeSteps);
+  // The executed episode is the env's own: reset with the start seed, the actions give the rewards.
+  auto env = make();
+  Eigen::VectorXd obs(env->spec().observations);
+  env->reset(o.startSeed, obs);
+  double replayed = 0, still = 0;
+  for (const auto& a : one.actions) replayed += env->step(a, obs).reward;
+  CHECK(replayed == one.totalReturn);
+  env->reset(o.startSeed, obs);
+  for (int t = 0; t < o.steps; ++t) {
+    const StepResult r = env->step(Eigen::VectorXd::Zero(env->spec().actions), obs);
+    still += r.reward;
+    if (r.terminated) break;
+  }
+  CHECK(one.totalReturn > still);
+}

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/world_state.h"
+
 namespace sparring {
 
 class World;
@@ -18,6 +20,14 @@ struct EnvSpec {
   Eigen::VectorXd low, high;  // action bounds
   int maxSteps = 1000;        // the time limit: truncated after this many steps
   double stepSeconds = 0;     // simulated seconds per step (0: the env has no physical time)
+};
+
+// An episode's whole state at one moment, for planners that branch rollouts from it
+// (the online HLC): restoring it continues bit-identically. A push queued by a viewer
+// is not part of it.
+struct EnvSnapshot {
+  WorldState world;
+  long steps = 0;  // into the episode (the time limit counts on from here)
 };
 
 struct StepResult {
@@ -43,6 +53,10 @@ class Env {
   // false where the env cannot be pushed.
   virtual const World* world() const { return nullptr; }
   virtual bool push(const Eigen::Vector3d& /*force*/) { return false; }
+  // Planners: capture the episode's state (false where the env cannot), and continue
+  // from a snapshot of an env built the same way (throws std::invalid_argument otherwise).
+  virtual bool snapshot(EnvSnapshot& /*out*/) const { return false; }
+  virtual void restore(const EnvSnapshot& /*snapshot*/);
 };
 
 // What an env needs beyond its name.

@@ -220,6 +220,18 @@ StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, 
   return r;
 }
 
+bool LocomotionEnv::snapshot(EnvSnapshot& out) const {
+  world_->capture(out.world);
+  out.steps = steps_;
+  return true;
+}
+
+void LocomotionEnv::restore(const EnvSnapshot& snapshot) {
+  world_->restore(snapshot.world);  // throws on another scene's state
+  steps_ = static_cast<int>(snapshot.steps);
+  queuedPush_.setZero();
+}
+
 void LocomotionEnv::resetToPose(const CharacterPose& pose, Eigen::Ref<Eigen::VectorXd> observation) {
   world_->restore(rest_);
   setPose(*world_, 0, pose);

@@ -66,6 +66,8 @@ class LocomotionEnv : public Env {
   std::vector<double> state() const override;
   const World* world() const override { return world_.get(); }
   bool push(const Eigen::Vector3d& force) override;  // on the root bone, during the next step's first physics step
+  bool snapshot(EnvSnapshot& out) const override;
+  void restore(const EnvSnapshot& snapshot) override;
 
   // Exploration (controllers/llc): an episode that starts in the given pose (the
   // targets at its joint angles) and its observation; the noise-free reset pose; whether

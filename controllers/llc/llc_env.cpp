@@ -28,6 +28,11 @@ void LlcEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
   observation = obs_;
 }
 
+void LlcEnv::restore(const EnvSnapshot& snapshot) {
+  inner_->restore(snapshot);
+  inner_->observe(obs_);  // the LLC acts on the restored state's observation
+}
+
 StepResult LlcEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
   const int n = llc_.observations();
   for (int h = 0; h < llc_.horizon; ++h)

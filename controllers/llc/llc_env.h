@@ -25,6 +25,8 @@ class LlcEnv : public Env {
   void setTrainingIteration(long iteration) override { inner_->setTrainingIteration(iteration); }
   const World* world() const override { return inner_->world(); }
   bool push(const Eigen::Vector3d& force) override { return inner_->push(force); }
+  bool snapshot(EnvSnapshot& out) const override { return inner_->snapshot(out); }
+  void restore(const EnvSnapshot& snapshot) override;
   const Llc& llc() const { return llc_; }
 
  private:

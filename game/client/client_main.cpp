@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "Rollout threads per controller")->check(CLI::Range(1, 64));
   app.add_option("--width", o.width, "Window width")->check(CLI::Range(320, 7680));
   app.add_option("--height", o.height, "Window height")->check(CLI::Range(240, 4320));
-  app.add_option("--view", o.view, "Show a gait cycle (a cycle.json of sparring-lab gait) or play a trained policy (a policy.json of sparring-lab train) in 3D instead of playing");
+  app.add_option("--view", o.view, "Show a gait cycle (a cycle.json of sparring-lab gait), play a trained policy (a policy.json of sparring-lab train) or replay a high-level controller's episode (a result.json of sparring-lab hlc) in 3D instead of playing");
   app.add_option("--strip", o.strip, "With --view: write 6 snapshots across the cycle to this PNG and quit");
   app.add_flag("--practice", o.practice, "Skip the start menu and start a practice match");
   app.add_option("--input-script", o.script, "Play scripted input (see game/client/input_script.h)");

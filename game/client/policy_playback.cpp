@@ -20,21 +20,67 @@ bool isPolicyFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) return false;
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return j.is_object() && j.contains("format") && j["format"] == "sparring-policy";
+  return j.is_object() && j.contains("format") && (j["format"] == "sparring-policy" || j["format"] == "sparring-hlc-result");
 }
 
-PolicyPlayback::PolicyPlayback(const std::string& policyPath, const std::string& assets, uint64_t seed)
-    : policy_(loadPolicy(policyPath)), seed_(seed) {
-  envName_ = policy_.env;
-  EnvOptions options = policy_.envOptions;
-  options.evaluation = true;  // no curriculum, no early end on a low reward
+namespace {
+bool isResultFile(const std::string& path) {
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() && j.contains("format") && j["format"] == "sparring-hlc-result";
+}
+}  // namespace
+
+void PolicyPlayback::loadResult(const std::string& path, EnvOptions& options) {
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  auto field = [&](const char* name) -> const nlohmann::json& {
+    if (!j.contains(name)) throw std::invalid_argument(path + ": field '" + std::string(name) + "' is missing");
+    return j[name];
+  };
+  try {
+    if (field("version").get<int>() != 1) throw std::invalid_argument(path + ": version " + field("version").dump() + " (this build reads 1)");
+    envName_ = field("env").get<std::string>();
+    const std::string task = field("task").get<std::string>();
+    options.task = task == "default" ? "" : task;
+    options.llc = field("llc").get<std::string>();
+    options.actionRepeat = field("action_repeat").get<int>();
+    startSeed_ = field("start_seed").get<uint64_t>();
+    recordedReturn_ = field("return").get<double>();
+    for (const auto& a : field("trajectory")) {
+      const auto values = a.get<std::vector<double>>();
+      recorded_.emplace_back(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size())));
+    }
+    label_ = field("method").get<std::string>() + " " + task + (options.llc.empty() ? ", raw actions" : ", via LLC");
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(path + ": not a readable hlc result (" + e.what() + ")");
+  }
+  if (recorded_.empty()) throw std::invalid_argument(path + ": the result's trajectory is empty");
+}
+
+PolicyPlayback::PolicyPlayback(const std::string& path, const std::string& assets, uint64_t seed) : seed_(seed) {
+  EnvOptions options;
+  if (isResultFile(path)) {
+    loadResult(path, options);
+  } else {
+    policy_ = loadPolicy(path);
+    envName_ = policy_.env;
+    options = policy_.envOptions;
+    options.evaluation = true;  // no curriculum, no early end on a low reward
+  }
   options.maxSteps = kEndlessSteps;
   env_ = makeEnv(envName_, assets, options);
   const EnvSpec& spec = env_->spec();
   if (!env_->world())
-    throw std::invalid_argument(policyPath + ": env '" + envName_ + "' has no physical world to show");
-  if (policy_.policy.observations() != spec.observations || policy_.policy.actions() != spec.actions)
-    throw std::invalid_argument(policyPath + " does not fit env '" + envName_ + "' (observation or action size)");
+    throw std::invalid_argument(path + ": env '" + envName_ + "' has no physical world to show");
+  if (replay()) {
+    for (const auto& a : recorded_)
+      if (a.size() != spec.actions)
+        throw std::invalid_argument(path + ": a recorded action has " + std::to_string(a.size()) + " entries; env '" + spec.name + "' takes " +
+                                    std::to_string(spec.actions));
+  } else if (policy_.policy.observations() != spec.observations || policy_.policy.actions() != spec.actions) {
+    throw std::invalid_argument(path + " does not fit env '" + envName_ + "' (observation or action size)");
+  }
   stepSeconds_ = spec.stepSeconds;
   const World& w = *env_->world();
   for (int b = 0; b < static_cast<int>(w.character(0).bones.size()); ++b) {
@@ -45,14 +91,15 @@ PolicyPlayback::PolicyPlayback(const std::string& policyPath, const std::string&
   traceLength_ = static_cast<size_t>(std::lround(kTraceSeconds / stepSeconds_));
   obs_.resize(spec.observations), x_.resize(spec.observations);
   mean_.resize(spec.actions), logStd_.resize(spec.actions);
-  env_->reset(mixSeed(seed_, 0), obs_);
+  env_->reset(replay() ? startSeed_ : mixSeed(seed_, 0), obs_);
   current_ = previous_ = w.capture();
 }
 
 void PolicyPlayback::restart() {
   ++episode_;
-  env_->reset(mixSeed(seed_, static_cast<uint64_t>(episode_)), obs_);
-  steps_ = 0, distance_ = 0, speed_mps_ = 0, fallenFor_ = -1;
+  env_->reset(replay() ? startSeed_ : mixSeed(seed_, static_cast<uint64_t>(episode_)), obs_);  // a replay: its own start again
+  steps_ = 0, distance_ = 0, speed_mps_ = 0, fallenFor_ = -1, return_ = 0;
+  ended_ = false;
   trace_.clear();
   current_ = previous_ = env_->world()->capture();
 }
@@ -71,14 +118,19 @@ void PolicyPlayback::step() {
     if (fallenFor_ >= kLieSeconds) restart();
     return;
   }
-  if (policy_.normalized)
-    policy_.normalizer.normalize(obs_, x_);
-  else
-    x_ = obs_;
-  policy_.policy.infer(x_, mean_, logStd_);
+  if (replay()) {
+    mean_ = recorded_[static_cast<size_t>(steps_)];
+  } else {
+    if (policy_.normalized)
+      policy_.normalizer.normalize(obs_, x_);
+    else
+      x_ = obs_;
+    policy_.policy.infer(x_, mean_, logStd_);
+  }
   const double before = comX();
   const StepResult r = env_->step(mean_, obs_);
   ++steps_;
+  return_ += r.reward;
   const double dx = comX() - before;
   distance_ += dx;
   speed_mps_ = dx / stepSeconds_;
@@ -88,6 +140,8 @@ void PolicyPlayback::step() {
   if (r.terminated) {
     ++falls_;
     fallenFor_ = 0;
+  } else if (replay() && steps_ == static_cast<long>(recorded_.size())) {
+    fallenFor_ = 0, ended_ = true;  // the recorded episode is over: hold its last pose for a moment, then start over
   } else if (r.truncated) {
     restart();
   }

@@ -1,7 +1,10 @@
 #pragma once
 // Plays a trained policy (a policy.json of sparring-lab train) back for the viewer,
 // without GL: the env it was trained on, rebuilt from the file as rollouts rebuild it,
-// in an evaluation episode without a time limit, acting with the policy's mean.
+// in an evaluation episode without a time limit, acting with the policy's mean. Or
+// replays a high-level controller's episode (a result.json of sparring-lab hlc): the
+// env and task it was solved in, from its start, with its recorded actions (raw or
+// the LLC's targets), bit-identical to the run; at its end it starts over.
 // Display time x speed advances the env by whole steps; paused, time stands still.
 // A push shoves the character's root during the next step; after a fall the character
 // lies for a second, then a new episode starts. The speed trace keeps the last ten
@@ -17,7 +20,8 @@
 
 namespace sparring::client {
 
-// Whether the file is a policy file (its "format"), so `--view` knows what to play.
+// Whether the file is a policy file or an hlc result (its "format"), so `--view` knows
+// what to play.
 bool isPolicyFile(const std::string& path);
 
 class PolicyPlayback {
@@ -43,10 +47,15 @@ class PolicyPlayback {
   Eigen::Vector3d rootPosition() const;  // interpolated, for the follow camera
 
   const std::string& envName() const { return envName_; }
+  const std::string& label() const { return label_; }  // "policy", or the result's method, task and action space
+  double episodeReturn() const { return return_; }
+  bool replay() const { return !recorded_.empty(); }
+  double recordedReturn() const { return recordedReturn_; }  // what the result file says its episode returned
   double episodeSeconds() const { return steps_ * stepSeconds_; }
   double forwardSpeed() const { return speed_mps_; }  // m/s over the last step
   double meanSpeed() const { return steps_ ? distance_ / episodeSeconds() : 0; }
-  bool fallen() const { return fallenFor_ >= 0; }
+  bool fallen() const { return fallenFor_ >= 0; }  // lying (or, replaying, at the recorded episode's end)
+  bool ended() const { return ended_; }            // a replay at the recorded episode's end
   int falls() const { return falls_; }
   int pushes() const { return pushes_; }
   long episode() const { return episode_; }
@@ -55,9 +64,14 @@ class PolicyPlayback {
  private:
   void step();
   double comX() const;
+  void loadResult(const std::string& path, EnvOptions& options);
 
-  std::string envName_;
+  std::string envName_, label_ = "policy";
   PolicyFile policy_;
+  std::vector<Eigen::VectorXd> recorded_;  // a result's actions (empty: the policy acts)
+  uint64_t startSeed_ = 1;
+  double return_ = 0, recordedReturn_ = 0;
+  bool ended_ = false;
   std::unique_ptr<Env> env_;
   Eigen::VectorXd obs_, x_, mean_, logStd_;
   uint64_t seed_;

@@ -61,8 +61,9 @@ int runPolicyViewer(GLFWwindow* window, const ViewerOptions& o) {
     ImGui::NewFrame();
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_Always);
     ImGui::Begin("policy", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoTitleBar);
-    ImGui::Text("%s policy: episode %ld, %.1f s, %s", p.envName().c_str(), p.episode() + 1, p.episodeSeconds(),
-                p.fallen() ? "FALLEN" : "up");
+    ImGui::Text("%s %s: episode %ld, %.1f s, %s", p.envName().c_str(), p.label().c_str(), p.episode() + 1, p.episodeSeconds(),
+                p.ended() ? "ENDED" : p.fallen() ? "FALLEN" : "up");
+    if (p.replay()) ImGui::Text("return %.3f of the run's %.3f", p.episodeReturn(), p.recordedReturn());
     ImGui::Text("speed %.2f m/s, mean %.2f m/s   falls %d  pushes %d   %.2fx%s", p.forwardSpeed(), p.meanSpeed(),
                 p.falls(), p.pushes(), p.speed(), p.paused() ? "  PAUSED" : "");
     const auto& trace = p.speedTrace();
