@@ -29,6 +29,7 @@ add_library(sparring_controllers STATIC
   llc/exploration.cpp
   llc/llc.cpp
   llc/llc_env.cpp
+  llc/llc_reinforcement.cpp
   llc/random_shooting.cpp
   llc/trajectory_optimization.cpp
   locomotion/gait_task.cpp

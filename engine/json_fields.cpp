@@ -53,10 +53,11 @@ void JsonField::allowOnlyKeys(std::initializer_list<const char*> keys) const {
   }
 }
 
-void JsonField::requireFormat(const char* format) const {
+void JsonField::requireFormat(const char* format, int version) const {
   requireObject();
   if ((*this)["format"].string() != format) (*this)["format"].fail(std::string("expected \"") + format + "\"");
-  if ((*this)["version"].integer() != 1) (*this)["version"].fail("unsupported version (this build reads version 1)");
+  if ((*this)["version"].integer() != version)
+    (*this)["version"].fail("unsupported version (this build reads version " + std::to_string(version) + ")");
 }
 
 bool JsonField::has(const char* key) const { return node_->is_object() && node_->contains(key); }

@@ -30,7 +30,7 @@ class JsonField {
   [[noreturn]] void fail(const std::string& problem) const;
 
   // A document's "format" tag and "version" (this build reads version 1).
-  void requireFormat(const char* format) const;
+  void requireFormat(const char* format, int version = 1) const;  // "format" and "version" match
 
   // Object access.
   void requireObject() const;

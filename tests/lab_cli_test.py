@@ -207,15 +207,30 @@ try:
     # data of another layout refused before any work.
     llc = os.path.join(tmp, "llc-h2")
     p = call("llc", "--data", data, "--horizon", "2", "--steps", "300", "--eval-every", "200", "--eval-pairs", "20",
-             "--hidden", "16", "--out", llc)
+             "--hidden", "16", "--rl-iterations", "0", "--out", llc)
     assert "llc hopper H=2 (contact data): tracking error" in p.stdout, p.stdout
     prog = rows(os.path.join(llc, "progress.csv"))
     assert [r["step"] for r in prog] == ["200", "300"] and all(float(r["tracking_error"]) > 0 for r in prog), prog
     p = call("llc", "--data", data, "--horizon", "2", "--steps", "300", "--out", llc, expect=1)
     assert "--resume" in p.stderr, p.stderr
     p = call("llc", "--data", data, "--horizon", "2", "--steps", "500", "--eval-every", "200", "--eval-pairs", "20",
-             "--hidden", "16", "--resume", "--out", llc)
+             "--hidden", "16", "--rl-iterations", "0", "--resume", "--out", llc)
     assert "resuming" in p.stderr and [r["step"] for r in rows(os.path.join(llc, "progress.csv"))] == ["200", "300", "400", "500"]
+    # With the RL stage: horizons 1 and 2 in turn, each pre-trained then reinforced, and a
+    # resume that adds an iteration to the last horizon.
+    rl = os.path.join(tmp, "llc-rl")
+    small = ["--data", data, "--horizon", "2", "--steps", "100", "--eval-every", "100", "--eval-pairs", "10", "--hidden", "16",
+             "--rl-samples", "64", "--rl-updates", "4", "--batch", "32", "--out", rl]
+    p = call("llc", *small, "--rl-iterations", "2")
+    assert os.path.exists(os.path.join(rl, "llc-h1.json")) and "H=2 (contact data)" in p.stdout, p.stdout
+    assert json.load(open(os.path.join(rl, "llc-h1.json")))["horizon"] == 1
+    prog = [(r["horizon"], r["phase"], r["step"]) for r in rows(os.path.join(rl, "progress.csv"))]
+    assert prog == [("1", "pretrain", "100"), ("1", "rl", "1"), ("1", "rl", "2"), ("2", "pretrain", "100"), ("2", "rl", "1"), ("2", "rl", "2")], prog
+    p = call("llc", *small, "--rl-iterations", "3", "--resume")
+    prog = [(r["horizon"], r["phase"], r["step"]) for r in rows(os.path.join(rl, "progress.csv"))]
+    assert "resuming" in p.stderr and prog[6:] == [("2", "rl", "3")], (p.stderr, prog)
+    p = call("llc", *small, "--rl-iterations", "0", "--resume", expect=1)
+    assert "same --horizon and --rl-iterations" in p.stderr, p.stderr
     via = os.path.join(tmp, "via-llc")
     call("train", "--env", "hopper", "--llc", os.path.join(llc, "llc.json"), "--task", "walk", "--steps", "200",
          "--iteration-steps", "100", "--out", via)

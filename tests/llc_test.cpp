@@ -270,3 +270,55 @@ TEST_CASE("random shooting beats holding still on walk, the same at 1 and 2 thre
   }
   CHECK(one.totalReturn > still);
 }
+
+#include "controllers/llc/llc_reinforcement.h"
+
+namespace {
+
+// The LLC's deterministic Q (mean actions) over fixed continuation pairs of the data.
+double meanActionQ(const Llc& llc, const std::vector<const Llc*>& children, const ExplorationData& data, LocomotionEnv& env) {
+  const std::vector<long> pairs = llcSamples(data, llc.horizon);
+  const Eigen::VectorXd w = trackingWeights(llc.observationNames);
+  Eigen::VectorXd a(llc.policy.actions());
+  double total = 0;
+  int count = 0;
+  for (size_t i = 0; i < pairs.size(); i += 7, ++count) {
+    const Eigen::MatrixXd g = continuation(data, pairs[i], llc.horizon);
+    llc.act(data.observations.col(pairs[i]), g, a);
+    total += LlcReinforcer::attempt(env, llc, children, data.observations.col(pairs[i]), g, a, w);
+  }
+  return total / count;
+}
+
+}  // namespace
+
+TEST_CASE("the LLC's RL stage raises its Q toward the data's continuations, the same at 1 and 2 threads", "[llc]") {
+  ExplorationOptions eo;
+  eo.tuples = 600;
+  eo.actionRepeat = 12;
+  eo.seed = 8;
+  const ExplorationData data = explore("hopper", locomotion("hopper"), eo);
+  auto env = locomotion("hopper")();
+  Llc child = makeLlc(data, 1, {16}, 3);
+  LlcReinforcement o;
+  o.samples = 400, o.updates = 60, o.batch = 64, o.seed = 4;
+  std::vector<Eigen::VectorXd> parameters;
+  for (const int threads : {1, 2}) {
+    Llc llc = makeLlc(data, 2, {16}, 5);
+    o.threads = threads;
+    LlcReinforcer r(llc, {&child}, data, locomotion("hopper"), o);
+    const double before = meanActionQ(llc, {&child}, data, *env);
+    for (long it = 0; it < 6; ++it) CHECK(r.iterate(it).simulatedSteps == 400 * 2);
+    const double after = meanActionQ(llc, {&child}, data, *env);
+    INFO("mean-action Q " << before << " -> " << after);
+    CHECK(after > before);
+    parameters.push_back(llc.policy.meanParameters());
+  }
+  CHECK(parameters[0] == parameters[1]);
+  Llc three = makeLlc(data, 3, {16}, 5);
+  CHECK_THROWS_WITH(LlcReinforcer(three, {&child}, data, locomotion("hopper"), o), Catch::Contains("needs its 2 children"));
+  CHECK_THROWS_WITH(LlcReinforcer(three, {&child, &child}, data, locomotion("hopper"), o), Catch::Contains("child 1 is not an LLC of horizon 2"));
+  o.samples = 401;
+  Llc one = makeLlc(data, 1, {16}, 5);
+  CHECK_THROWS_WITH(LlcReinforcer(one, {}, data, locomotion("hopper"), o), Catch::Contains("multiple of the repeats"));
+}

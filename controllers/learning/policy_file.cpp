@@ -9,7 +9,6 @@
 
 namespace sparring {
 
-namespace {
 using nlohmann::json;
 
 json vectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
@@ -20,6 +19,20 @@ Eigen::VectorXd readVector(const JsonField& f, long size) {
     f.fail("expected " + std::to_string(size) + " numbers, found " + std::to_string(v.size()));
   return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
 }
+
+json adamJson(Adam& a) {
+  return {{"steps", a.steps()}, {"m", vectorJson(a.firstMoment())}, {"v", vectorJson(a.secondMoment())}};
+}
+
+void readAdam(const JsonField& f, Adam& a) {
+  f.allowOnlyKeys({"steps", "m", "v"});
+  const long n = a.firstMoment().size();
+  a.steps() = f["steps"].integer();
+  a.firstMoment() = readVector(f["m"], n);
+  a.secondMoment() = readVector(f["v"], n);
+}
+
+namespace {
 
 json mlpJson(const Mlp& m) {
   return {{"widths", m.widths()},
@@ -55,18 +68,6 @@ void readNormalizer(const JsonField& f, RunningNormalizer& n, int size) {
   n.variance() = readVector(f["variance"], size);
   if ((n.variance().array() < 0).any()) f["variance"].fail("variances must not be negative");
   n.count() = f["count"].positiveNumber();
-}
-
-json adamJson(Adam& a) {
-  return {{"steps", a.steps()}, {"m", vectorJson(a.firstMoment())}, {"v", vectorJson(a.secondMoment())}};
-}
-
-void readAdam(const JsonField& f, Adam& a) {
-  f.allowOnlyKeys({"steps", "m", "v"});
-  const long n = a.firstMoment().size();
-  a.steps() = f["steps"].integer();
-  a.firstMoment() = readVector(f["m"], n);
-  a.secondMoment() = readVector(f["v"], n);
 }
 
 json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNormalizer* norm, const EnvOptions& envOptions = {}) {

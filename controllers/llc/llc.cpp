@@ -11,15 +11,6 @@
 
 namespace sparring {
 
-namespace {
-nlohmann::json vectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-Eigen::VectorXd readVector(const JsonField& f, long size) {
-  const std::vector<double> v = f.numbers();
-  if (static_cast<long>(v.size()) != size) f.fail("expected " + std::to_string(size) + " numbers, found " + std::to_string(v.size()));
-  return Eigen::Map<const Eigen::VectorXd>(v.data(), size);
-}
-}  // namespace
-
 void Llc::input(const Eigen::Ref<const Eigen::VectorXd>& s, const Eigen::Ref<const Eigen::MatrixXd>& targets,
                 Eigen::Ref<Eigen::VectorXd> x) const {
   const int n = observations();

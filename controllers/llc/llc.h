@@ -8,7 +8,7 @@
 // Built here: supervised pre-training on the exploration data (each tuple's action from
 // its state and the H states its episode went on to, an L1 loss on the mean action,
 // Adam 1e-3, batches of 256, the paper's 20k steps by default) and the target-tracking
-// error that measures an LLC. Not built yet: the paper's RL stage after it.
+// error that measures an LLC. The RL stage after it: controllers/llc/llc_reinforcement.h.
 #include <Eigen/Core>
 #include <functional>
 #include <random>

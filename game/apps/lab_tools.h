@@ -3,6 +3,7 @@
 // (lab_landscape.cpp).
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "controllers/learning/communicator.h"
 
@@ -17,6 +18,9 @@ void addLandscapeCommand(CLI::App& app, const std::string& assets);  // lab_land
 void addExploreCommand(CLI::App& app, const std::string& assets, Communicator& comm);  // lab_explore.cpp
 void addLlcCommand(CLI::App& app, const std::string& assets);                          // lab_llc.cpp
 void addHlcCommand(CLI::App& app, const std::string& assets);                          // lab_hlc.cpp
+
+// "64,64": hidden layer widths (--hidden of train and llc); std::invalid_argument otherwise.
+std::vector<int> parseWidths(const std::string& text);  // lab_train.cpp
 
 // gnuplot, shared by plot and landscape (lab_plot.cpp): a clear error when it is
 // missing, a script run from a temporary file, a quoted name it cannot misread.

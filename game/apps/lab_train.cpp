@@ -16,8 +16,6 @@ namespace sparring::lab {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 std::vector<int> parseWidths(const std::string& text) {
   std::vector<int> out;
   std::stringstream in(text);
@@ -35,6 +33,8 @@ std::vector<int> parseWidths(const std::string& text) {
   if (out.empty()) throw std::invalid_argument("--hidden: expected layer widths such as 64,64");
   return out;
 }
+
+namespace {
 
 std::string formatDuration(double s) {
   char buf[32];
