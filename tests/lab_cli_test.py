@@ -265,6 +265,16 @@ try:
         progress = rows(os.path.join(shoot, "progress.csv"))
         assert len(progress) == len(result["trajectory"]) == result["episode_steps"] <= 5, (progress, result)
         assert abs(float(progress[-1]["return"]) - result["return"]) < 1e-4, (progress[-1], result["return"])
+    # The results table script: it runs what is missing and prints the table.
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts", "llc_table.py")
+    table = subprocess.run([sys.executable, script, "--lab", lab, "--runs", os.path.join(tmp, "table"), "--envs", "hopper",
+                            "--tasks", "walk", "--seeds", "1,2", "--llc", "h2=" + os.path.join(llc, "llc.json"),
+                            "--iterations", "2", "--population", "4", "--rollouts", "4", "--horizon-seconds", "0.2",
+                            "--seconds", "0.3", "--threads", "1"], capture_output=True, text=True, timeout=600)
+    assert table.returncode == 0, table.stderr
+    lines = [line for line in table.stdout.splitlines() if line.startswith("| hopper | walk |")]
+    assert len(lines) == 2 and all(line.count("(") == 2 for line in lines), table.stdout
+    assert len(os.listdir(os.path.join(tmp, "table"))) == 8, os.listdir(os.path.join(tmp, "table"))
     p = call("hlc", "--env", "pendulum", "--iterations", "1", "--out", os.path.join(tmp, "hlc-p"), expect=1)
     assert "ODE locomotion envs" in p.stderr, p.stderr
     # An env option for the LLC's 10 Hz control: 1000 steps of 0.008 s become 83 of 0.096 s.

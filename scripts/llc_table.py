@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""The LLC paper's results table, measured with sparring-lab: rows env x task, columns
+raw actions and each given LLC, for each high-level controller (offline sep-CMA-ES,
+online random shooting). Runs what is missing (a run is DIR/HLC-ENV-TASK-ACTIONS-SEED,
+skipped when its result.json exists, so an interrupted table continues), then prints
+a markdown table of the seeds' returns and their median, and the falls.
+
+  scripts/llc_table.py --lab build/game/sparring-lab --runs runs/table \\
+      --envs hopper,walker2d --tasks walk,run,balance,standup --seeds 1,2,3 \\
+      --llc naive=runs/llc-{env}-naive/llc.json --llc contact=runs/llc-{env}-contact/llc.json
+
+--collect-only prints the table from the runs there without running anything."""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+
+
+def run_name(hlc, env, task, actions, seed):
+    return f"{hlc}-{env}-{task}-{actions}-{seed}"
+
+
+def hlc_command(args, hlc, env, task, llc, seed, out):
+    cmd = [args.lab, "hlc", "--method", hlc, "--env", env, "--task", task, "--seed", str(seed),
+           "--threads", str(args.threads), "--out", out]
+    if llc:
+        cmd += ["--llc", llc]
+    if args.seconds:
+        cmd += ["--seconds", str(args.seconds)]
+    if hlc == "cmaes":
+        cmd += ["--population", str(args.population), "--iterations", str(args.iterations)]
+    else:
+        cmd += ["--rollouts", str(args.rollouts), "--horizon-seconds", str(args.horizon_seconds)]
+    return cmd
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--lab", default="build/game/sparring-lab", help="the sparring-lab binary")
+    p.add_argument("--runs", required=True, help="directory of the runs")
+    p.add_argument("--envs", default="hopper,walker2d")
+    p.add_argument("--tasks", default="walk,run,balance,standup")
+    p.add_argument("--hlcs", default="cmaes,shooting")
+    p.add_argument("--seeds", default="1,2,3")
+    p.add_argument("--llc", action="append", default=[], metavar="NAME=TEMPLATE",
+                   help="a column acting through an LLC file; {env} in the path is replaced by the env")
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--population", type=int, default=32, help="cmaes population (the paper's 32)")
+    p.add_argument("--iterations", type=int, default=200, help="cmaes iterations (the paper's 200)")
+    p.add_argument("--rollouts", type=int, default=250, help="shooting rollouts (the paper's 250)")
+    p.add_argument("--horizon-seconds", type=float, default=5, help="shooting horizon (the paper's 5 s)")
+    p.add_argument("--seconds", type=float, default=0, help="episode length (default: the paper's 4 s, standup 5 s)")
+    p.add_argument("--collect-only", action="store_true", help="print the table of the runs there; run nothing")
+    args = p.parse_args()
+    columns = [("raw", None)]
+    for spec in args.llc:
+        name, sep, template = spec.partition("=")
+        if not sep or not name or not template or name == "raw" or "-" in name:
+            p.error(f"--llc {spec!r}: expected NAME=PATH with {{env}} in the path (NAME without '-', not 'raw')")
+        columns.append((name, template))
+    envs, tasks, hlcs = args.envs.split(","), args.tasks.split(","), args.hlcs.split(",")
+    seeds = [int(s) for s in args.seeds.split(",")]
+    for hlc in hlcs:
+        if hlc not in ("cmaes", "shooting"):
+            p.error(f"--hlcs: unknown high-level controller {hlc!r} (cmaes, shooting)")
+    os.makedirs(args.runs, exist_ok=True)
+
+    results = {}
+    total = len(hlcs) * len(envs) * len(tasks) * len(columns) * len(seeds)
+    done = 0
+    for hlc in hlcs:
+        for env in envs:
+            for task in tasks:
+                for name, template in columns:
+                    llc = template.replace("{env}", env) if template else None
+                    for seed in seeds:
+                        done += 1
+                        out = os.path.join(args.runs, run_name(hlc, env, task, name, seed))
+                        result = os.path.join(out, "result.json")
+                        if not os.path.exists(result) and not args.collect_only:
+                            if llc and not os.path.exists(llc):
+                                sys.exit(f"llc_table: {llc} (column {name}, env {env}) does not exist")
+                            print(f"[{done}/{total}] {os.path.basename(out)}", file=sys.stderr, flush=True)
+                            r = subprocess.run(hlc_command(args, hlc, env, task, llc, seed, out), capture_output=True, text=True)
+                            if r.returncode != 0:
+                                sys.exit(f"llc_table: {os.path.basename(out)} failed ({r.returncode}): {r.stderr.strip()[-500:]}")
+                        if os.path.exists(result):
+                            with open(result) as f:
+                                results[(hlc, env, task, name, seed)] = json.load(f)
+
+    for hlc in hlcs:
+        print(f"\n**{hlc}** (returns of seeds {args.seeds}, median in brackets; * a fall ended the episode)\n")
+        print("| env | task | " + " | ".join(name for name, _ in columns) + " | best |")
+        print("| --- | --- | " + " | ".join("---" for _ in columns) + " | --- |")
+        for env in envs:
+            for task in tasks:
+                cells, medians = [], {}
+                for name, _ in columns:
+                    rs = [results.get((hlc, env, task, name, s)) for s in seeds]
+                    got = [r for r in rs if r]
+                    if not got:
+                        cells.append("-")
+                        continue
+                    text = " ".join(f"{r['return']:.3f}" + ("*" if r["episode_steps"] < r["steps"] else "") for r in got)
+                    medians[name] = statistics.median(r["return"] for r in got)
+                    cells.append(f"{text} ({medians[name]:.3f})")
+                best = max(medians, key=medians.get) if medians else "-"
+                print(f"| {env} | {task} | " + " | ".join(cells) + f" | {best} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
