@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The LLC paper's results table, measured with sparring-lab: rows env x task, columns
-raw actions and each given LLC, for each high-level controller (offline sep-CMA-ES,
+raw actions (the env's target angles; --torque adds joint torques) and each given LLC, for each high-level controller (offline sep-CMA-ES,
 online random shooting). Runs what is missing (a run is DIR/HLC-ENV-TASK-ACTIONS-SEED,
 skipped when its result.json exists, so an interrupted table continues), then prints
 a markdown table of the seeds' returns and their median, and the falls.
@@ -22,11 +22,13 @@ def run_name(hlc, env, task, actions, seed):
     return f"{hlc}-{env}-{task}-{actions}-{seed}"
 
 
-def hlc_command(args, hlc, env, task, llc, seed, out):
+def hlc_command(args, hlc, env, task, llc, seed, out, torque=False):
     cmd = [args.lab, "hlc", "--method", hlc, "--env", env, "--task", task, "--seed", str(seed),
            "--threads", str(args.threads), "--out", out]
     if llc:
         cmd += ["--llc", llc]
+    if torque:
+        cmd += ["--actions", "torque"]
     if args.seconds:
         cmd += ["--seconds", str(args.seconds)]
     if hlc == "cmaes":
@@ -52,12 +54,14 @@ def main():
     p.add_argument("--rollouts", type=int, default=250, help="shooting rollouts (the paper's 250)")
     p.add_argument("--horizon-seconds", type=float, default=5, help="shooting horizon (the paper's 5 s)")
     p.add_argument("--seconds", type=float, default=0, help="episode length (default: the paper's 4 s, standup 5 s)")
+    p.add_argument("--torque", action="store_true",
+                   help="add a column of raw joint torques (the paper's raw actions; raw is the env's target angles)")
     p.add_argument("--collect-only", action="store_true", help="print the table of the runs there; run nothing")
     args = p.parse_args()
-    columns = [("raw", None)]
+    columns = [("raw", None)] + ([("torque", None)] if args.torque else [])
     for spec in args.llc:
         name, sep, template = spec.partition("=")
-        if not sep or not name or not template or name == "raw" or "-" in name:
+        if not sep or not name or not template or name in ("raw", "torque") or "-" in name:
             p.error(f"--llc {spec!r}: expected NAME=PATH with {{env}} in the path (NAME without '-', not 'raw')")
         columns.append((name, template))
     envs, tasks, hlcs = args.envs.split(","), args.tasks.split(","), args.hlcs.split(",")
@@ -83,7 +87,7 @@ def main():
                             if llc and not os.path.exists(llc):
                                 sys.exit(f"llc_table: {llc} (column {name}, env {env}) does not exist")
                             print(f"[{done}/{total}] {os.path.basename(out)}", file=sys.stderr, flush=True)
-                            r = subprocess.run(hlc_command(args, hlc, env, task, llc, seed, out), capture_output=True, text=True)
+                            r = subprocess.run(hlc_command(args, hlc, env, task, llc, seed, out, name == "torque"), capture_output=True, text=True)
                             if r.returncode != 0:
                                 sys.exit(f"llc_table: {os.path.basename(out)} failed ({r.returncode}): {r.stderr.strip()[-500:]}")
                         if os.path.exists(result):

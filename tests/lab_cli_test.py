@@ -275,6 +275,11 @@ try:
     lines = [line for line in table.stdout.splitlines() if line.startswith("| hopper | walk |")]
     assert len(lines) == 2 and all(line.count("(") == 2 for line in lines), table.stdout
     assert len(os.listdir(os.path.join(tmp, "table"))) == 8, os.listdir(os.path.join(tmp, "table"))
+    p = call("hlc", "--method", "shooting", "--env", "hopper", "--actions", "torque", "--rollouts", "4",
+             "--horizon-seconds", "0.2", "--seconds", "0.3", "--out", os.path.join(tmp, "torque"))
+    assert "raw torques" in p.stdout and json.load(open(os.path.join(tmp, "torque", "result.json")))["actions"] == "torque"
+    p = call("hlc", "--env", "hopper", "--actions", "torque", "--llc", os.path.join(llc, "llc.json"), "--out", os.path.join(tmp, "t2"), expect=1)
+    assert "an LLC's actions are its own" in p.stderr, p.stderr
     p = call("hlc", "--env", "pendulum", "--iterations", "1", "--out", os.path.join(tmp, "hlc-p"), expect=1)
     assert "ODE locomotion envs" in p.stderr, p.stderr
     # An env option for the LLC's 10 Hz control: 1000 steps of 0.008 s become 83 of 0.096 s.

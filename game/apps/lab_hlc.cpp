@@ -26,6 +26,7 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
   static RandomShooting shooting;
   static double seconds = 0, horizonSeconds = 5;
   static int actionRepeat = 0;
+  static std::string actionSpace = "target";
   cmd->add_option("--method", method,
                   "cmaes: offline sep-CMA-ES over the episode's actions or targets; shooting: online random shooting, "
                   "replanning every step (B3 of the paper)")
@@ -35,6 +36,10 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--task", task, "walk, run, walkbwd, balance, standup (default: the env's reward)");
   cmd->add_option("--llc", llcFile, "Act through this LLC (sparring-lab llc writes DIR/llc.json)");
   cmd->add_option("--seconds", seconds, "Episode length (default: 4 s, standup 5 s, as the paper)")->check(CLI::Range(0.1, 1000.0));
+  cmd->add_option("--actions", actionSpace,
+                  "Raw actions: target angles for the P-controller (the env's) or joint torques (the paper's MuJoCo actions)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"target", "torque"}));
   cmd->add_option("--action-repeat", actionRepeat, "Raw actions: env steps per action (default: the LLCs' 10 Hz, 12)")->check(CLI::Range(1, 1000));
   cmd->add_option("--rollouts", shooting.rollouts, "shooting: rollouts per executed step (N)")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--horizon-seconds", horizonSeconds, "shooting: each rollout's length")->capture_default_str()->check(CLI::Range(0.01, 1000.0));
@@ -47,6 +52,8 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
   cmd->callback([&assets] {
     EnvOptions options;
     options.task = task;
+    options.actions = actionSpace;
+    if (actionSpace == "torque" && !llcFile.empty()) throw std::invalid_argument("--actions torque is for raw actions; an LLC's actions are its own");
     options.llc = llcFile.empty() ? "" : fs::absolute(llcFile).lexically_normal().string();
     int horizon = 0, targetSize = 0;
     if (!llcFile.empty()) {
@@ -66,7 +73,7 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
     o.steps = std::max(1, static_cast<int>(length / spec.stepSeconds + 1e-9));
     fs::create_directories(out);
     std::ofstream csv(fs::path(out) / "progress.csv");
-    const std::string what = env + (task.empty() ? "" : " " + task) + (llcFile.empty() ? " (raw actions)" : " via " + llcFile);
+    const std::string what = env + (task.empty() ? "" : " " + task) + (llcFile.empty() ? " (raw " + actionSpace + " actions)" : " via " + llcFile);
     double bestReturn = 0, wall = 0;
     int episodeSteps = 0;
     long evaluations = 0;
@@ -100,13 +107,13 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
     nlohmann::json trajectory = nlohmann::json::array();
     for (const auto& a : actions) trajectory.push_back(std::vector<double>(a.data(), a.data() + a.size()));
     const nlohmann::json result = {{"format", "sparring-hlc-result"}, {"version", 1}, {"method", method}, {"env", env},
-                                   {"task", task.empty() ? "default" : task}, {"llc", options.llc}, {"action_repeat", options.actionRepeat},
+                                   {"task", task.empty() ? "default" : task}, {"llc", options.llc}, {"actions", actionSpace}, {"action_repeat", options.actionRepeat},
                                    {"seed", o.seed}, {"start_seed", o.startSeed}, {"steps", o.steps}, {"episode_steps", episodeSteps},
                                    {"return", bestReturn}, {"evaluations", evaluations}, {"wall_seconds", wall},
                                    {"trajectory", trajectory}};
     writeFileAtomically((fs::path(out) / "result.json").string(), result.dump() + "\n");
     std::printf("hlc %s %s %s%s: return %.4f (%d of %d steps) after %ld %s, %.0f s -> %s\n", method.c_str(), env.c_str(),
-                task.empty() ? "default" : task.c_str(), llcFile.empty() ? " raw" : " via LLC", bestReturn, episodeSteps, o.steps,
+                task.empty() ? "default" : task.c_str(), llcFile.empty() ? (actionSpace == "torque" ? " raw torques" : " raw") : " via LLC", bestReturn, episodeSteps, o.steps,
                 evaluations, method == "cmaes" ? "evaluations" : "simulated steps", wall, (fs::path(out) / "result.json").c_str());
   });
 }

@@ -45,13 +45,14 @@ void PolicyPlayback::loadResult(const std::string& path, EnvOptions& options) {
     options.task = task == "default" ? "" : task;
     options.llc = field("llc").get<std::string>();
     options.actionRepeat = field("action_repeat").get<int>();
+    if (j.contains("actions")) options.actions = j["actions"].get<std::string>();
     startSeed_ = field("start_seed").get<uint64_t>();
     recordedReturn_ = field("return").get<double>();
     for (const auto& a : field("trajectory")) {
       const auto values = a.get<std::vector<double>>();
       recorded_.emplace_back(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<long>(values.size())));
     }
-    label_ = field("method").get<std::string>() + " " + task + (options.llc.empty() ? ", raw actions" : ", via LLC");
+    label_ = field("method").get<std::string>() + " " + task + (options.llc.empty() ? (options.actions == "torque" ? ", raw torques" : ", raw actions") : ", via LLC");
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(path + ": not a readable hlc result (" + e.what() + ")");
   }
