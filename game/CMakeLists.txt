@@ -6,6 +6,7 @@ add_library(sparring_game STATIC
   scenarios.cpp
   match_rules.cpp
   match_core.cpp
+  replay.cpp
   content.cpp
   net/net_common.cpp
   net/match_server.cpp

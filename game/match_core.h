@@ -43,6 +43,7 @@ class MatchCore {
   void restore(const WorldState& state, uint32_t tick);
 
   uint32_t tickCount() const { return ticks_; }
+  bool quantized() const { return quantization_ == Quantization::On; }
   int tickHz() const { return rules_.tickHz; }
   double tickSeconds() const { return 1.0 / rules_.tickHz; }
   int stepsPerTick() const { return stepsPerTick_; }

@@ -99,6 +99,17 @@ bool serializeFloat(Stream& s, double& v) {
   return true;
 }
 
+// A double with every bit (files that must reproduce a simulation); reading refuses
+// NaN and infinities.
+template <class Stream>
+bool serializeExact(Stream& s, double& v) {
+  uint64_t u;
+  std::memcpy(&u, &v, 8);
+  if (!serializeUint(s, u)) return false;
+  std::memcpy(&v, &u, 8);
+  return std::isfinite(v);
+}
+
 // A double quantized to int16 steps of `step`, saturating at the int16 range when written.
 template <class Stream>
 bool serializeFixed16(Stream& s, double& v, double step) {

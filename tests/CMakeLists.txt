@@ -18,6 +18,7 @@ add_executable(sparring-tests
   data_parallel_test.cpp
   engine_pose_test.cpp
   llc_test.cpp
+  replay_test.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-tests <nlohmann/json.hpp> <catch2/catch.hpp>)
@@ -40,6 +41,11 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lab_trains_resumes_rolls_out_and_plots
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lab_cli_test.py $<TARGET_FILE:sparring-lab>)
 set_tests_properties(lab_trains_resumes_rolls_out_and_plots PROPERTIES TIMEOUT 600)
+# A hosted match over real UDP in wall time: alone, as the [udp] tests.
+add_test(NAME server_writes_replays_that_verify
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/server_replay_test.py
+                 $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot> $<TARGET_FILE:sparring-bench>)
+set_tests_properties(server_writes_replays_that_verify PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 if(SPARRING_MPI)
   # Two ranks on two cores: alone, so that the ranks are not starved by other tests.
   add_test(NAME lab_mpi_job_trains_as_one_process

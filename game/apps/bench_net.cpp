@@ -1,5 +1,8 @@
 #include "game/apps/bench_net.h"
 
+#include "game/apps/content_options.h"
+#include "game/replay.h"
+
 #include <cstdio>
 #include <memory>
 #include <thread>
@@ -132,6 +135,21 @@ void runSnapshotFigures(const SnapshotOptions& o) {
 }  // namespace
 
 void addNetCommands(CLI::App& app) {
+  auto ro = std::make_shared<std::pair<std::string, ContentOptions>>();
+  auto* rep = app.add_subcommand("replay", "Check a replay file: re-simulate every tick and compare every checksum and keyframe");
+  rep->add_option("--verify", ro->first, "The replay (sparring-server --replays DIR writes them)")->required();
+  addContentOptions(*rep, ro->second);
+  rep->callback([ro] {
+    const Replay r = loadReplay(ro->first);
+    const Content content = ro->second.load();
+    std::printf("%s: Sparring %s, %zu ticks (%.1f s), %zu keyframes, %s; final health %.1f : %.1f%s\n", ro->first.c_str(),
+                r.gameVersion.c_str(), r.ticks.size(), r.ticks.size() / static_cast<double>(content.rules.tickHz), r.keyframes.size(),
+                r.quantized ? "quantized (a server's)" : "exact", r.final.health[0], r.final.health[1], r.forfeit ? " (forfeit)" : "");
+    const ReplayVerification v = verifyReplay(r, content);
+    if (!v.ok()) throw ReplayError(ro->first + ": " + v.problem);
+    std::printf("verified: all %u ticks and %d keyframes re-simulate bit for bit\n", v.ticksChecked, v.keyframesChecked);
+  });
+
   auto so = std::make_shared<SnapshotOptions>();
   auto* snap = app.add_subcommand("snapshot", "Snapshot size, codec cost and quantization (resync) error on a real match");
   snap->add_option("--ticks", so->ticks, "Ticks of AI-vs-AI play to sample")->capture_default_str()->check(CLI::Range(30, 100000));

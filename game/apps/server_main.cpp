@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--input-delay", o.inputDelayTicks, "Ticks clients keep their inputs ahead by")->capture_default_str()->check(CLI::Range(1, 30));
   app.add_option("--handshake-timeout", o.handshakeTimeout, "Seconds a new connection has to say hello")->capture_default_str()->check(CLI::Range(0.2, 60.0));
   app.add_option("--reconnect-grace", o.reconnectGrace, "Seconds a dropped player may take the slot back")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+  app.add_option("--replays", o.replayDir, "Write each match's replay into this folder (check one with sparring-bench replay --verify FILE)");
   app.add_flag("--quiet", quiet, "Log only results and problems");
   return runCommandLine(app, "sparring-server", [&] {
     app.parse(argc, argv);
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
     LogSink log = stderrLog("sparring-server");
     LogSink filtered = quiet ? LogSink([log](const std::string& l) {
       if (l.find(" over after ") != std::string::npos || l.find("refused") != std::string::npos ||
-          l.find("dropping") != std::string::npos || l.find("listening") != std::string::npos)
+          l.find("dropping") != std::string::npos || l.find("replay") != std::string::npos || l.find("listening") != std::string::npos)
         log(l);
     })
                              : log;

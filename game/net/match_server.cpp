@@ -1,5 +1,8 @@
 #include "game/net/match_server.h"
 
+#include <ctime>
+#include <filesystem>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -360,6 +363,7 @@ void MatchServer::startMatch(double now) {
     slots_[c].newestInput = 0;
     slots_[c].held = readyTargets(core_.world(), c);
   }
+  if (!options_.replayDir.empty()) replay_.begin(core_, contentHash_);
   phase_ = net::Phase::Running;
   startAt_ = now + options_.countdown;
   nextTickAt_ = now;
@@ -407,6 +411,7 @@ void MatchServer::simulateTick() {
     if (options_.recordTicks) record.targets[c] = s.held;
   }
   core_.tick(slots_[0].held, slots_[1].held);
+  replay_.add(core_, slots_[0].held, slots_[1].held);
   record.checksum = core_.checksum();
   ++stats_.ticks;
   if (options_.recordTicks) applied_.push_back(std::move(record));
@@ -435,6 +440,7 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   text << (forfeit ? " by forfeit" : std::string(" by ") + outcomeName(r.outcome)) << "; health " << r.health[0]
        << " : " << r.health[1] << ", punches " << r.landed[0] << " : " << r.landed[1];
   log_(text.str());
+  if (replay_.recording()) writeReplay(forfeit);
   net::MatchOver over;
   over.status = core_.status();
   if (forfeit) {
@@ -451,6 +457,23 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   endedAt_ = now;
   overUntil_ = now + options_.overDuration;
   broadcastLobby();
+}
+
+void MatchServer::writeReplay(bool forfeit) {
+  replay_.finish(core_, forfeit);
+  // Named by the wall clock, which only names files: matches of earlier runs stay.
+  const std::time_t t = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&t));
+  const std::string path = (std::filesystem::path(options_.replayDir) / ("match-" + std::string(stamp) + "-" + std::to_string(results_.size()) + ".replay")).string();
+  try {
+    std::filesystem::create_directories(options_.replayDir);
+    saveReplay(replay_.replay(), path);
+    replaysWritten_.push_back(path);
+    log_("replay of match " + std::to_string(results_.size()) + ": " + path);
+  } catch (const std::exception& e) {  // a full disk must not stop the server
+    log_(std::string("cannot write the replay: ") + e.what());
+  }
 }
 
 void MatchServer::broadcastLobby() {

@@ -25,6 +25,7 @@
 
 #include "game/content.h"
 #include "game/match_core.h"
+#include "game/replay.h"
 #include "game/net/net_common.h"
 #include "net/transport.h"
 
@@ -43,7 +44,8 @@ struct ServerOptions {
   double overDuration = 2.0;           // s between the end of a match and the lobby
   double countdown = 1.0;              // s between the start and the first tick: clients fill their input queues
   int matches = 0;                     // stop after this many matches (0: serve forever)
-  bool recordTicks = false;            // keep every applied action (tests, replays)
+  bool recordTicks = false;            // keep every applied action (tests)
+  std::string replayDir;               // write each match's replay here (game/replay.h); empty: none
 };
 
 struct ServerStats {
@@ -97,10 +99,12 @@ class MatchServer {
   const MatchCore& core() const { return core_; }
   const std::vector<MatchResult>& results() const { return results_; }
   const std::vector<AppliedTick>& applied() const { return applied_; }
+  const std::vector<std::string>& replaysWritten() const { return replaysWritten_; }
   int playersConnected() const;
   int spectators() const;
 
  private:
+  void writeReplay(bool forfeit);
   struct Peer {
     enum class State { Handshake, Player, Spectator } state = State::Handshake;
     double connectedAt = 0;
@@ -154,6 +158,8 @@ class MatchServer {
   std::optional<net::MatchOver> lastOver_;  // for a player who reconnects just after the end
   uint64_t lastMatchTokens_[2] = {0, 0};
   std::vector<AppliedTick> applied_;
+  ReplayRecorder replay_;
+  std::vector<std::string> replaysWritten_;
   ServerStats stats_;
   uint64_t tokenSeed_;
 };

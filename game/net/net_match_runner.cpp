@@ -37,6 +37,7 @@ struct Rig {
     so.gameSpeed = setup.speed;
     so.matches = 1;
     so.recordTicks = true;
+    so.replayDir = setup.replayDir;
     so.overDuration = 0.5;
     LogSink serverLog = [this](const std::string& line) { log("server: " + line); };
     if (simulated()) {
@@ -203,6 +204,7 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
   if (!server.results().empty()) report.result = server.results().back();
   report.server = server.stats();
   report.applied = server.applied();
+  report.replays = server.replaysWritten();
   if (rig.proxy) report.link = rig.proxy->stats();
   if (rig.network) report.link = rig.network->stats();
   for (int b = 0; b < 2; ++b) {

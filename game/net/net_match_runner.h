@@ -30,6 +30,7 @@ struct NetMatchSetup {
   double roundSeconds = 5;
   double difficulty = 0.8;
   double timeoutSeconds = 120;      // of the match's clock (wall or virtual)
+  std::string replayDir;            // the server writes the match's replay here (empty: none)
   std::function<void(double now)> everyLoop;  // extra work per loop (e.g. a flood; UDP only)
 };
 
@@ -40,6 +41,7 @@ struct NetMatchReport {
   ServerStats server;
   NetPlayerStats players[2];
   std::vector<AppliedTick> applied;
+  std::vector<std::string> replays;  // files the server wrote
   std::map<uint32_t, std::vector<double>> sent[2];  // the match's actions, as each bot sent them
   uint32_t lastSnapshotTick[2] = {0, 0};
   uint64_t lastSnapshotChecksum[2] = {0, 0};

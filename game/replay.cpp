@@ -1,0 +1,243 @@
+#include "game/replay.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "game/match_core.h"
+#include "game/net/net_common.h"
+#include "net/stream.h"
+
+namespace sparring {
+
+namespace {
+
+constexpr char kMagic[] = "SPARRING-REPLAY";  // 15 bytes, no terminator in the file
+constexpr uint16_t kVersion = 1;
+constexpr uint32_t kMaxTicks = 30u * 60 * 60 * 4;  // four hours at 30 Hz: more is not a match
+constexpr int kMaxBodies = 256, kMaxDofs = 256;
+
+uint64_t fnv1a(const uint8_t* p, size_t n) {
+  uint64_t h = 14695981039346656037ull;
+  for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+// Each serialize works for both directions (net/stream.h); false: short or out of range.
+template <class S>
+bool serialize(S& s, WorldState& w, const net::Shape& shape) {
+  if (!net::serializeUint(s, w.stepCount) || !net::serializeUint(s, w.solverSeed)) return false;
+  if constexpr (S::kReading) {
+    w.bodies.assign(static_cast<size_t>(shape.bodies), BodyState{});
+    w.targets.assign(static_cast<size_t>(shape.totalDofs()), 0.0);
+  }
+  if (static_cast<int>(w.bodies.size()) != shape.bodies || static_cast<int>(w.targets.size()) != shape.totalDofs()) return false;
+  for (BodyState& b : w.bodies) {
+    for (double& v : b.position) if (!net::serializeExact(s, v)) return false;
+    for (double& v : b.quaternion) if (!net::serializeExact(s, v)) return false;
+    for (double& v : b.rotation) if (!net::serializeExact(s, v)) return false;
+    for (double& v : b.linearVelocity) if (!net::serializeExact(s, v)) return false;
+    for (double& v : b.angularVelocity) if (!net::serializeExact(s, v)) return false;
+  }
+  for (double& v : w.targets) if (!net::serializeExact(s, v)) return false;
+  return true;
+}
+
+template <class S>
+bool serialize(S& s, net::MatchStatus& m) {
+  for (int i = 0; i < 2; ++i)
+    if (!net::serializeExact(s, m.health[i]) || !net::serializeUint(s, m.landed[i])) return false;
+  return net::serializeUint(s, m.round) && net::serializeExact(s, m.roundTimeLeft) && net::serializeUint(s, m.outcome, 3) &&
+         net::serializeInt32(s, m.winner, -1, 1);
+}
+
+// A side's targets for one tick: a flag (set or held), then the values if set.
+template <class S>
+bool serializeTargets(S& s, std::vector<double>& v, int count) {
+  bool set = !v.empty();
+  if (!net::serializeBool(s, set)) return false;
+  if (!set) {
+    v.clear();
+    return true;
+  }
+  if constexpr (S::kReading) v.assign(static_cast<size_t>(count), 0.0);
+  if (static_cast<int>(v.size()) != count) return false;
+  for (double& x : v)
+    if (!net::serializeExact(s, x)) return false;
+  return true;
+}
+
+[[noreturn]] void fail(const std::string& name, const std::string& what) { throw ReplayError(name + ": " + what); }
+
+}  // namespace
+
+void ReplayRecorder::begin(const MatchCore& core, uint64_t contentHash, uint32_t keyframeEvery) {
+  replay_ = Replay{};
+  replay_.gameVersion = gameVersion();
+  replay_.contentHash = contentHash;
+  replay_.quantized = core.quantized();
+  replay_.keyframeEvery = std::max<uint32_t>(1, keyframeEvery);
+  replay_.shape = core.shape();
+  replay_.opening = core.state();
+  recording_ = true;
+}
+
+void ReplayRecorder::add(const MatchCore& core, std::span<const double> red, std::span<const double> blue) {
+  if (!recording_) return;
+  ReplayTick t;
+  t.targets[0].assign(red.begin(), red.end());
+  t.targets[1].assign(blue.begin(), blue.end());
+  // An empty side held its targets. That stays a hold: setting the held values again
+  // would clamp a restored target that quantization put a hair past its limit.
+  t.checksum = core.checksum();
+  replay_.ticks.push_back(std::move(t));
+  if (core.tickCount() % replay_.keyframeEvery == 0) replay_.keyframes.push_back({core.tickCount(), core.state(), core.status()});
+}
+
+void ReplayRecorder::finish(const MatchCore& core, bool forfeit) {
+  replay_.final = core.status();
+  replay_.forfeit = forfeit;
+  recording_ = false;
+}
+
+std::vector<uint8_t> encodeReplay(const Replay& replayIn) {
+  Replay r = replayIn;  // serialize takes references
+  net::WriteStream s;
+  s.bytes(reinterpret_cast<uint8_t*>(const_cast<char*>(kMagic)), sizeof kMagic - 1);
+  uint16_t version = kVersion;
+  net::serializeUint(s, version);
+  net::serializeString(s, r.gameVersion, net::kMaxTextLength);
+  net::serializeUint(s, r.protocol);
+  net::serializeUint(s, r.contentHash);
+  net::serializeBool(s, r.quantized);
+  net::serializeUint(s, r.keyframeEvery);
+  uint16_t bodies = static_cast<uint16_t>(r.shape.bodies), dofs[2] = {static_cast<uint16_t>(r.shape.dofs[0]), static_cast<uint16_t>(r.shape.dofs[1])};
+  net::serializeUint(s, bodies), net::serializeUint(s, dofs[0]), net::serializeUint(s, dofs[1]);
+  serialize(s, r.opening, r.shape);
+  uint32_t ticks = static_cast<uint32_t>(r.ticks.size());
+  net::serializeUint(s, ticks);
+  for (ReplayTick& t : r.ticks) {
+    for (int c = 0; c < 2; ++c) serializeTargets(s, t.targets[c], r.shape.dofs[c]);
+    net::serializeUint(s, t.checksum);
+  }
+  uint32_t keyframes = static_cast<uint32_t>(r.keyframes.size());
+  net::serializeUint(s, keyframes);
+  for (ReplayKeyframe& k : r.keyframes) {
+    net::serializeUint(s, k.tick);
+    serialize(s, k.state, r.shape);
+    serialize(s, k.status);
+  }
+  serialize(s, r.final);
+  net::serializeBool(s, r.forfeit);
+  uint64_t hash = fnv1a(s.data().data(), s.size());
+  net::serializeUint(s, hash);
+  return s.data();
+}
+
+void saveReplay(const Replay& replay, const std::string& path) {
+  const std::vector<uint8_t> bytes = encodeReplay(replay);
+  const std::string temporary = path + ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw ReplayError(path + ": cannot write the replay");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) throw ReplayError(path + ": cannot write the replay (" + ec.message() + ")");
+}
+
+Replay loadReplay(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ReplayError(path + ": cannot open the file");
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return decodeReplay(bytes, path);
+}
+
+Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) {
+  const size_t magic = sizeof kMagic - 1;
+  if (bytes.size() < magic || std::memcmp(bytes.data(), kMagic, magic) != 0) fail(name, "not a Sparring replay");
+  net::ReadStream s(std::span<const uint8_t>(bytes).subspan(magic));
+  Replay r;
+  uint16_t version = 0;
+  if (!net::serializeUint(s, version)) fail(name, "truncated in the header");
+  if (version != kVersion) fail(name, "replay format version " + std::to_string(version) + " (this build reads " + std::to_string(kVersion) + ")");
+  uint16_t bodies = 0, dofs[2] = {0, 0};
+  if (!net::serializeString(s, r.gameVersion, net::kMaxTextLength) || !net::serializeUint(s, r.protocol) ||
+      !net::serializeUint(s, r.contentHash) || !net::serializeBool(s, r.quantized) || !net::serializeUint(s, r.keyframeEvery) ||
+      !net::serializeUint(s, bodies, kMaxBodies) || !net::serializeUint(s, dofs[0], kMaxDofs) || !net::serializeUint(s, dofs[1], kMaxDofs))
+    fail(name, "truncated or malformed header");
+  r.shape.bodies = bodies, r.shape.dofs[0] = dofs[0], r.shape.dofs[1] = dofs[1];
+  // The trailing hash first: a corrupted byte anywhere is named as corruption, not as a
+  // strange value that happens to be in range.
+  const bool hashed = bytes.size() >= magic + 8 &&
+                      fnv1a(bytes.data(), bytes.size() - 8) == [&] {
+                        uint64_t h = 0;
+                        for (int i = 0; i < 8; ++i) h |= static_cast<uint64_t>(bytes[bytes.size() - 8 + i]) << (8 * i);
+                        return h;
+                      }();
+  if (!serialize(s, r.opening, r.shape)) fail(name, "truncated in the opening state");
+  uint32_t ticks = 0;
+  if (!net::serializeUint(s, ticks, kMaxTicks)) fail(name, "truncated or malformed tick count");
+  r.ticks.resize(ticks);
+  for (uint32_t t = 0; t < ticks; ++t) {
+    ReplayTick& k = r.ticks[t];
+    if (!serializeTargets(s, k.targets[0], r.shape.dofs[0]) || !serializeTargets(s, k.targets[1], r.shape.dofs[1]) ||
+        !net::serializeUint(s, k.checksum))
+      fail(name, (hashed ? "malformed" : "truncated or corrupted") + std::string(" at tick ") + std::to_string(t) + " of " + std::to_string(ticks));
+  }
+  uint32_t keyframes = 0;
+  if (!net::serializeUint(s, keyframes, ticks + 1)) fail(name, "truncated after the last tick");
+  r.keyframes.resize(keyframes);
+  for (uint32_t i = 0; i < keyframes; ++i) {
+    ReplayKeyframe& k = r.keyframes[i];
+    if (!net::serializeUint(s, k.tick, ticks) || !serialize(s, k.state, r.shape) || !serialize(s, k.status))
+      fail(name, "truncated or corrupted in keyframe " + std::to_string(i) + " of " + std::to_string(keyframes));
+  }
+  uint64_t hash = 0;
+  if (!serialize(s, r.final) || !net::serializeBool(s, r.forfeit) || !net::serializeUint(s, hash)) fail(name, "truncated at the end");
+  if (!s.atEnd()) fail(name, std::to_string(s.remaining()) + " bytes after the end of the replay");
+  if (!hashed) fail(name, "corrupted (the file's own checksum does not match)");
+  return r;
+}
+
+ReplayVerification verifyReplay(const Replay& r, const Content& content) {
+  ReplayVerification v;
+  if (r.contentHash != content.hash) {
+    char text[160];
+    std::snprintf(text, sizeof text, "recorded with other content (hash %016llx; these assets are %016llx)",
+                  static_cast<unsigned long long>(r.contentHash), static_cast<unsigned long long>(content.hash));
+    v.problem = text;
+    return v;
+  }
+  if (r.gameVersion != gameVersion()) {
+    v.problem = "recorded by Sparring " + r.gameVersion + "; this is " + gameVersion() + " (physics may differ between builds)";
+    return v;
+  }
+  MatchCore core(content.scene, content.rules, r.quantized ? Quantization::On : Quantization::Off);
+  if (core.shape().bodies != r.shape.bodies || core.shape().dofs[0] != r.shape.dofs[0] || core.shape().dofs[1] != r.shape.dofs[1]) {
+    v.problem = "its bodies and DOFs are not this scene's";
+    return v;
+  }
+  core.restart(r.opening);
+  size_t nextKeyframe = 0;
+  for (uint32_t t = 0; t < r.ticks.size(); ++t) {
+    core.tick(r.ticks[t].targets[0], r.ticks[t].targets[1]);
+    if (core.checksum() != r.ticks[t].checksum) {
+      v.problem = "the state after tick " + std::to_string(t) + " differs from the recorded one (checksum)";
+      return v;
+    }
+    ++v.ticksChecked;
+    while (nextKeyframe < r.keyframes.size() && r.keyframes[nextKeyframe].tick == core.tickCount()) {
+      if (hashState(r.keyframes[nextKeyframe].state) != core.checksum()) {
+        v.problem = "keyframe " + std::to_string(nextKeyframe) + " (tick " + std::to_string(core.tickCount()) + ") is not the simulated state";
+        return v;
+      }
+      ++v.keyframesChecked, ++nextKeyframe;
+    }
+  }
+  return v;
+}
+
+}  // namespace sparring

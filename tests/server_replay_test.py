@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""A hosted match's replay, as a server operator uses it: `sparring-server --replays DIR`
+with two `sparring-bot`s on loopback writes one replay per match, `sparring-bench replay
+--verify FILE` re-simulates it bit for bit, and a truncated, corrupted or foreign file
+is refused with exit code 1 and a message naming the problem.
+Usage: server_replay_test.py SERVER BOT BENCH"""
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+
+
+def free_udp_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def main():
+    server, bot, bench = sys.argv[1:4]
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=0")
+    with tempfile.TemporaryDirectory() as tmp:
+        replays = os.path.join(tmp, "replays")
+        port = free_udp_port()
+        srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "5",
+                                "--rounds", "1", "--replays", replays, "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
+        bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
+                                  "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                for i in range(2)]
+        try:
+            _, log = srv.communicate(timeout=300)
+        finally:
+            for b in bots:
+                b.wait(timeout=60)
+        assert srv.returncode == 0, f"server exited with {srv.returncode}: {log}"
+        files = sorted(os.listdir(replays))
+        assert len(files) == 1 and files[0].endswith(".replay"), files
+        assert "replay of match 1" in log, log
+        replay = os.path.join(replays, files[0])
+        r = subprocess.run([bench, "replay", "--verify", replay], capture_output=True, text=True, env=env, timeout=300)
+        assert r.returncode == 0 and "verified: all" in r.stdout and "quantized" in r.stdout, (r.returncode, r.stdout, r.stderr)
+        print(r.stdout.strip())
+        data = open(replay, "rb").read()
+        cases = [("truncated", data[: len(data) // 2], "truncated or corrupted at tick"),
+                 ("flipped", data[:-40] + bytes([data[-40] ^ 1]) + data[-39:], "corrupted"),
+                 ("foreign", b"not a replay at all", "not a Sparring replay")]
+        for name, content, expected in cases:
+            path = os.path.join(tmp, name + ".replay")
+            open(path, "wb").write(content)
+            r = subprocess.run([bench, "replay", "--verify", path], capture_output=True, text=True, env=env, timeout=60)
+            assert r.returncode == 1 and expected in r.stderr and path in r.stderr, (name, r.returncode, r.stderr)
+            print(f"{name}: {r.stderr.strip()}")
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
