@@ -78,6 +78,7 @@ if(SPARRING_CLIENT)
     client/input_script.cpp
     client/cycle_playback.cpp
     client/policy_playback.cpp
+    client/replay_playback.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
   target_link_libraries(sparring_client_core PUBLIC sparring_game)
@@ -87,6 +88,7 @@ if(SPARRING_CLIENT)
     client/hud.cpp
     client/cycle_viewer.cpp
     client/policy_viewer.cpp
+    client/replay_viewer.cpp
   )
   target_link_libraries(sparring PRIVATE sparring_client_core sparring_render PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
   sparring_precompile(sparring <nlohmann/json.hpp> <CLI/CLI.hpp>)

@@ -27,7 +27,8 @@ void LocalMatch::restart(const WorldState& opening) {
 
 const std::vector<Hit>& LocalMatch::tick() {
   const WorldState now = core_.world().capture();
-  std::vector<double> actions[2];
+  std::vector<double>* actions = actions_;
+  actions[0].clear(), actions[1].clear();
   // Both plans of the previous tick, one tick old by now, taken before either boxer
   // plans: otherwise blue saw the plan red had just made and won 9 of 10 AI matches.
   const TargetPlan previous[2] = {controllers_[0]->plan(), controllers_[1]->plan()};

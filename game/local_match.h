@@ -31,9 +31,14 @@ class LocalMatch {
   void restore(const WorldState& state);
   // A fresh match from this state (also the opening of later rematches).
   void restart(const WorldState& opening);
+  // Set the score and clock (a practice match re-entered from a replay goes on from them).
+  void setScore(const net::MatchStatus& score) { core_.restore(core_.state(), core_.tickCount(), score); }
 
   // One control tick; returns the punches that landed during it.
   const std::vector<Hit>& tick();
+  // The targets the last tick applied per boxer (empty: a passive boxer held its own),
+  // what a replay records.
+  const std::vector<double>& lastActions(int c) const { return actions_[c]; }
   const HitTracker& hits() const { return core_.hits(); }
   long ticks() const { return core_.tickCount(); }
   double tickSeconds() const { return core_.tickSeconds(); }
@@ -42,6 +47,7 @@ class LocalMatch {
   MatchCore core_;
   std::unique_ptr<BoxerController> controllers_[2];
   bool passive_[2] = {false, false};
+  std::vector<double> actions_[2];
 };
 
 // Settings planned with under these rules: their tick rate and damage rule.

@@ -77,6 +77,13 @@ void MatchCore::restore(const WorldState& state, uint32_t tick) {
   settle();
 }
 
+void MatchCore::restore(const WorldState& state, uint32_t tick, const net::MatchStatus& s) {
+  restore(state, tick);
+  const double health[2] = {s.health[0], s.health[1]};
+  const int landed[2] = {s.landed[0], s.landed[1]};
+  match_.restore(health, landed, s.round, s.roundTimeLeft, static_cast<MatchOutcome>(s.outcome), s.winner);
+}
+
 net::MatchStatus MatchCore::status() const {
   net::MatchStatus s;
   for (int i = 0; i < 2; ++i) {

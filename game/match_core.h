@@ -41,6 +41,7 @@ class MatchCore {
   // Continue from a state of this scene at the given tick (a client's resync, a replay
   // keyframe): punches in flight are forgotten, the match score stays.
   void restore(const WorldState& state, uint32_t tick);
+  void restore(const WorldState& state, uint32_t tick, const net::MatchStatus& score);  // and the score and clock
 
   uint32_t tickCount() const { return ticks_; }
   bool quantized() const { return quantization_ == Quantization::On; }

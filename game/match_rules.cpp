@@ -50,6 +50,11 @@ void Match::rematch() {
   winner_ = -1;
 }
 
+void Match::restore(const double health[2], const int landed[2], int round, double roundTimeLeft, MatchOutcome outcome, int winner) {
+  for (int i = 0; i < 2; ++i) health_[i] = health[i], landed_[i] = landed[i];
+  round_ = round, roundLeft_ = roundTimeLeft, outcome_ = outcome, winner_ = winner;
+}
+
 double Match::onHit(const Hit& hit) {
   if (over() || hit.attacker < 0 || hit.attacker > 1 || hit.defender != 1 - hit.attacker) return 0;
   if (hit.momentum < rules_.damage.minMomentum) return 0;

@@ -34,6 +34,8 @@ class Match {
   // Advance the round clock by dt seconds of simulated time.
   void advance(double dt);
   void rematch();
+  // Continue a match from its score and clock (a replay's keyframe).
+  void restore(const double health[2], const int landed[2], int round, double roundTimeLeft, MatchOutcome outcome, int winner);
 
   const MatchRules& rules() const { return rules_; }
   double health(int boxer) const { return health_[boxer]; }

@@ -79,7 +79,11 @@ void ReplayRecorder::begin(const MatchCore& core, uint64_t contentHash, uint32_t
   replay_.quantized = core.quantized();
   replay_.keyframeEvery = std::max<uint32_t>(1, keyframeEvery);
   replay_.shape = core.shape();
+  replay_.rounds = core.rules().rounds;
+  replay_.roundSeconds = core.rules().roundSeconds;
   replay_.opening = core.state();
+  replay_.openingScore = core.status();
+  replay_.final = replay_.openingScore;
   recording_ = true;
 }
 
@@ -92,6 +96,7 @@ void ReplayRecorder::add(const MatchCore& core, std::span<const double> red, std
   // would clamp a restored target that quantization put a hair past its limit.
   t.checksum = core.checksum();
   replay_.ticks.push_back(std::move(t));
+  replay_.final = core.status();  // the score so far: a replay saved mid-match ends here
   if (core.tickCount() % replay_.keyframeEvery == 0) replay_.keyframes.push_back({core.tickCount(), core.state(), core.status()});
 }
 
@@ -114,7 +119,10 @@ std::vector<uint8_t> encodeReplay(const Replay& replayIn) {
   net::serializeUint(s, r.keyframeEvery);
   uint16_t bodies = static_cast<uint16_t>(r.shape.bodies), dofs[2] = {static_cast<uint16_t>(r.shape.dofs[0]), static_cast<uint16_t>(r.shape.dofs[1])};
   net::serializeUint(s, bodies), net::serializeUint(s, dofs[0]), net::serializeUint(s, dofs[1]);
+  net::serializeInt32(s, r.rounds, 0, 99);
+  net::serializeExact(s, r.roundSeconds);
   serialize(s, r.opening, r.shape);
+  serialize(s, r.openingScore);
   uint32_t ticks = static_cast<uint32_t>(r.ticks.size());
   net::serializeUint(s, ticks);
   for (ReplayTick& t : r.ticks) {
@@ -169,6 +177,10 @@ Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) 
       !net::serializeUint(s, bodies, kMaxBodies) || !net::serializeUint(s, dofs[0], kMaxDofs) || !net::serializeUint(s, dofs[1], kMaxDofs))
     fail(name, "truncated or malformed header");
   r.shape.bodies = bodies, r.shape.dofs[0] = dofs[0], r.shape.dofs[1] = dofs[1];
+  int32_t rounds = 0;
+  if (!net::serializeInt32(s, rounds, 1, 99) || !net::serializeExact(s, r.roundSeconds) || r.roundSeconds <= 0)
+    fail(name, "truncated or malformed header (rules)");
+  r.rounds = rounds;
   // The trailing hash first: a corrupted byte anywhere is named as corruption, not as a
   // strange value that happens to be in range.
   const bool hashed = bytes.size() >= magic + 8 &&
@@ -177,7 +189,7 @@ Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) 
                         for (int i = 0; i < 8; ++i) h |= static_cast<uint64_t>(bytes[bytes.size() - 8 + i]) << (8 * i);
                         return h;
                       }();
-  if (!serialize(s, r.opening, r.shape)) fail(name, "truncated in the opening state");
+  if (!serialize(s, r.opening, r.shape) || !serialize(s, r.openingScore)) fail(name, "truncated in the opening state");
   uint32_t ticks = 0;
   if (!net::serializeUint(s, ticks, kMaxTicks)) fail(name, "truncated or malformed tick count");
   r.ticks.resize(ticks);
@@ -202,25 +214,39 @@ Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) 
   return r;
 }
 
-ReplayVerification verifyReplay(const Replay& r, const Content& content) {
-  ReplayVerification v;
+void startReplay(MatchCore& core, const Replay& r) {
+  core.restart(r.opening);
+  core.restore(r.opening, 0, r.openingScore);
+}
+
+MatchRules replayRules(const Replay& r, const MatchRules& contentRules) {
+  MatchRules rules = contentRules;
+  if (r.rounds > 0) rules.rounds = r.rounds;
+  if (r.roundSeconds > 0) rules.roundSeconds = r.roundSeconds;
+  return rules;
+}
+
+std::string replayIncompatibility(const Replay& r, const Content& content) {
   if (r.contentHash != content.hash) {
     char text[160];
     std::snprintf(text, sizeof text, "recorded with other content (hash %016llx; these assets are %016llx)",
                   static_cast<unsigned long long>(r.contentHash), static_cast<unsigned long long>(content.hash));
-    v.problem = text;
-    return v;
+    return text;
   }
-  if (r.gameVersion != gameVersion()) {
-    v.problem = "recorded by Sparring " + r.gameVersion + "; this is " + gameVersion() + " (physics may differ between builds)";
-    return v;
-  }
-  MatchCore core(content.scene, content.rules, r.quantized ? Quantization::On : Quantization::Off);
-  if (core.shape().bodies != r.shape.bodies || core.shape().dofs[0] != r.shape.dofs[0] || core.shape().dofs[1] != r.shape.dofs[1]) {
-    v.problem = "its bodies and DOFs are not this scene's";
-    return v;
-  }
-  core.restart(r.opening);
+  if (r.gameVersion != gameVersion())
+    return "recorded by Sparring " + r.gameVersion + "; this is " + gameVersion() + " (physics may differ between builds)";
+  const net::Shape shape = MatchCore::shapeOf(World(content.scene));
+  if (shape.bodies != r.shape.bodies || shape.dofs[0] != r.shape.dofs[0] || shape.dofs[1] != r.shape.dofs[1])
+    return "its bodies and DOFs are not this scene's";
+  return "";
+}
+
+ReplayVerification verifyReplay(const Replay& r, const Content& content) {
+  ReplayVerification v;
+  v.problem = replayIncompatibility(r, content);
+  if (!v.ok()) return v;
+  MatchCore core(content.scene, replayRules(r, content.rules), r.quantized ? Quantization::On : Quantization::Off);
+  startReplay(core, r);
   size_t nextKeyframe = 0;
   for (uint32_t t = 0; t < r.ticks.size(); ++t) {
     core.tick(r.ticks[t].targets[0], r.ticks[t].targets[1]);
@@ -237,6 +263,10 @@ ReplayVerification verifyReplay(const Replay& r, const Content& content) {
       ++v.keyframesChecked, ++nextKeyframe;
     }
   }
+  const net::MatchStatus end = core.status();
+  if (end.health[0] != r.final.health[0] || end.health[1] != r.final.health[1] || end.landed[0] != r.final.landed[0] ||
+      end.landed[1] != r.final.landed[1])
+    v.problem = "the states match but the final score differs (other match rules?)";
   return v;
 }
 

@@ -41,15 +41,21 @@ struct Replay {
   bool quantized = false;
   uint32_t keyframeEvery = 150;
   net::Shape shape;
+  int rounds = 0;            // the rules the match was played under (a server may override the content's)
+  double roundSeconds = 0;
   WorldState opening;
+  net::MatchStatus openingScore;  // a re-entered replay's practice match starts mid-match
   std::vector<ReplayTick> ticks;
   std::vector<ReplayKeyframe> keyframes;
   net::MatchStatus final;
   bool forfeit = false;
 };
 
+// A MatchCore at a replay's opening: its state, score and clock.
+void startReplay(MatchCore& core, const Replay& replay);
+
 // Builds a replay while a match runs: begin at its opening, add every tick after
-// MatchCore::tick, finish with the match's end.
+// MatchCore::tick, finish with the match's end (the replay is whole after every add).
 class ReplayRecorder {
  public:
   void begin(const MatchCore& core, uint64_t contentHash, uint32_t keyframeEvery = 150);
@@ -84,5 +90,10 @@ struct ReplayVerification {
   bool ok() const { return problem.empty(); }
 };
 ReplayVerification verifyReplay(const Replay& replay, const Content& content);
+// Why this content cannot play the replay (other content, another build, another
+// scene's shape); empty when it can.
+std::string replayIncompatibility(const Replay& replay, const Content& content);
+// The content's rules with the replay's rounds and round length.
+MatchRules replayRules(const Replay& replay, const MatchRules& contentRules);
 
 }  // namespace sparring

@@ -68,6 +68,10 @@ if(SPARRING_CLIENT)
                    $<TARGET_FILE:sparring> ${CMAKE_CURRENT_SOURCE_DIR}/data/mech-cycle.json
                    $<TARGET_FILE:sparring-lab>)
   set_tests_properties(client_views_a_gait_cycle_a_policy_and_an_hlc_result PROPERTIES TIMEOUT 600)
+  add_test(NAME client_saves_plays_and_reenters_a_replay
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_replay_xvfb_test.py
+                   $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bench>)
+  set_tests_properties(client_saves_plays_and_reenters_a_replay PROPERTIES TIMEOUT 600)
 endif()
 
 # The packet decoder's fuzz target: only in a clang build with -DSPARRING_FUZZ=ON.

@@ -10,7 +10,9 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -19,6 +21,7 @@
 #include "engine/asset_error.h"
 #include "game/apps/content_options.h"
 #include "game/client/cycle_viewer.h"
+#include "game/replay.h"
 #include "game/client/policy_playback.h"
 #include "game/client/game_session.h"
 #include "game/client/hud.h"
@@ -39,7 +42,8 @@ struct Options {
   double speed = 0.5, difficulty = 0.5, frameTime = 0;
   int width = 1280, height = 720, threads = 2;
   long frames = 0;
-  std::string script, screenshot, report, view, strip;
+  std::string script, screenshot, report, view, strip, replay;
+  long reenterAt = -1;
   bool practice = false, noSave = false;
   // Networked play.
   bool host = false, ready = false;
@@ -47,6 +51,14 @@ struct Options {
   std::string join, name = "player";
   ContentOptions content;
 };
+
+// Practice replays: $XDG_DATA_HOME/sparring/replays (else ~/.local/share/...).
+std::filesystem::path replayFolder() {
+  const char* xdg = std::getenv("XDG_DATA_HOME");
+  const char* home = std::getenv("HOME");
+  std::filesystem::path dir = xdg && *xdg ? xdg : (home ? std::filesystem::path(home) / ".local" / "share" : ".");
+  return dir / "sparring" / "replays";
+}
 
 std::filesystem::path configFile() {
   const char* xdg = std::getenv("XDG_CONFIG_HOME");
@@ -83,13 +95,16 @@ int main(int argc, char** argv) {
   Options o;
   loadConfig(o);
   CLI::App app{"sparring: physics boxing against the AI. Left mouse drags the left hand, right mouse the right "
-               "hand; drag onto the opponent to punch there. G guard, P pause, R rematch, 1-5 speed, F1 debug."};
+               "hand; drag onto the opponent to punch there. G guard, P pause, R rematch, 1-5 speed, F1 debug, F5 save a replay."};
   app.add_option("--speed", o.speed, "Game speed (0.12, 0.16, 0.2, 0.5, 1.0)")->check(CLI::Range(0.05, 2.0));
   app.add_option("--difficulty", o.difficulty, "AI difficulty, 0 to 1")->check(CLI::Range(0.0, 1.0));
   app.add_option("--threads", o.threads, "Rollout threads per controller")->check(CLI::Range(1, 64));
   app.add_option("--width", o.width, "Window width")->check(CLI::Range(320, 7680));
   app.add_option("--height", o.height, "Window height")->check(CLI::Range(240, 4320));
   app.add_option("--view", o.view, "Show a gait cycle (a cycle.json of sparring-lab gait), play a trained policy (a policy.json of sparring-lab train) or replay a high-level controller's episode (a result.json of sparring-lab hlc) in 3D instead of playing");
+  app.add_option("--replay", o.replay, "Play a recorded match (sparring-server --replays, or a practice match: F5 saves one, the last 5 are kept in " +
+                                          replayFolder().string() + "); E re-enters it as a practice match");
+  app.add_option("--reenter-at", o.reenterAt, "With --replay: seek to this tick and re-enter at once (scripts)")->check(CLI::Range(0L, 100000000L));
   app.add_option("--strip", o.strip, "With --view: write 6 snapshots across the cycle to this PNG and quit");
   app.add_flag("--practice", o.practice, "Skip the start menu and start a practice match");
   app.add_option("--input-script", o.script, "Play scripted input (see game/client/input_script.h)");
@@ -97,7 +112,7 @@ int main(int argc, char** argv) {
   app.add_option("--frame-time", o.frameTime, "Advance the game by this many seconds per frame (default: the clock)");
   app.add_option("--screenshot", o.screenshot, "Write the last frame to this PNG file");
   app.add_option("--report", o.report, "Write the match state at exit to this JSON file");
-  app.add_flag("--no-save", o.noSave, "Do not write settings to the user's config directory");
+  app.add_flag("--no-save", o.noSave, "Do not write settings to the user's config directory, nor keep practice replays");
   app.add_flag("--host", o.host, "Host a networked match (a listen server) and play in it");
   app.add_option("--port", o.port, "UDP port to host on")->capture_default_str();
   app.add_option("--join", o.join, "Join a networked match at host[:port]");
@@ -154,7 +169,18 @@ int main(int argc, char** argv) {
   ImGui_ImplOpenGL3_Init("#version 330");
 
   int exitCode = 0;
-  if (!o.view.empty()) {
+  std::optional<ReplayReentry> reenter;
+  bool replayOnly = false;
+  if (!o.replay.empty()) {
+    ViewerOptions view{o.replay, o.content.assets, o.screenshot, "", o.frames, o.frameTime};
+    view.reenterAt = o.reenterAt;
+    exitCode = runReplayViewer(window, view, content, &reenter);
+    replayOnly = !reenter;
+    if (reenter) o.practice = true;
+  }
+  if (replayOnly) {
+    // the viewer was all
+  } else if (!o.view.empty()) {
     const ViewerOptions view{o.view, o.content.assets, o.screenshot, o.strip, o.frames, o.frameTime};
     exitCode = isPolicyFile(o.view) ? runPolicyViewer(window, view) : runCycleViewer(window, view);
   } else try {
@@ -163,6 +189,10 @@ int main(int argc, char** argv) {
     Renderer renderer(scene);
     GameSession session(content, o.difficulty, o.threads);
     session.setSpeed(o.speed);
+    if (!o.noSave) session.setAutosave(replayFolder().string(), 5);
+    if (reenter) session.restartFrom(reenter->state, reenter->score);
+    std::string toast;
+    double toastUntil = 0;
     const bool lockstep = o.frameTime > 0;  // scripted runs: the game advances with the frames
     if (!lockstep) session.start();
     bool inMenu = !o.practice, showDebug = false, guardKey = false;
@@ -242,6 +272,7 @@ int main(int argc, char** argv) {
         if (pressed(GLFW_KEY_P)) keys.push_back("p");
         if (pressed(GLFW_KEY_R)) keys.push_back("r");
         if (pressed(GLFW_KEY_F1)) keys.push_back("f1");
+        if (pressed(GLFW_KEY_F5)) keys.push_back("f5");
         if (pressed(GLFW_KEY_ESCAPE)) keys.push_back("esc");
         for (int i = 0; i < 5; ++i)
           if (pressed(GLFW_KEY_1 + i)) keys.push_back(std::to_string(i + 1));
@@ -258,6 +289,21 @@ int main(int argc, char** argv) {
         if (net) continue;  // the server owns pause, rematch and speed
         if (k == "p") session.setPaused(!session.paused());
         if (k == "r") session.restart();
+        if (k == "f5") {  // save the practice match so far
+          const auto t = std::time(nullptr);
+          char stamp[32];
+          std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&t));
+          const std::filesystem::path file = replayFolder() / ("saved-" + std::string(stamp) + ".replay");
+          try {
+            std::filesystem::create_directories(file.parent_path());
+            saveReplay(session.replay(), file.string());
+            toast = "replay saved: " + file.string();
+          } catch (const std::exception& e) {
+            toast = std::string("cannot save the replay: ") + e.what();
+          }
+          std::fprintf(stderr, "sparring: %s\n", toast.c_str());
+          toastUntil = glfwGetTime() + 4;
+        }
         if (k.size() == 1 && k[0] >= '1' && k[0] <= '5') session.setSpeed(kSpeeds[k[0] - '1']);
       }
       depth = std::clamp(depth + 0.02 * wheel, 0.2, 0.8);
@@ -332,6 +378,12 @@ int main(int argc, char** argv) {
         drawPracticeHud(session, difficulty, cmd);
         if (!tutorial.done() && !tutorial.dismissed) drawTutorial(tutorial, fbw);
         if (showDebug) drawControllerPanel(session);
+      }
+      if (!toast.empty() && glfwGetTime() < toastUntil) {
+        ImGui::SetNextWindowPos(ImVec2(fbw * 0.5f, fbh - 40.0f), ImGuiCond_Always, ImVec2(0.5f, 1.0f));
+        ImGui::Begin("toast", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoInputs);
+        ImGui::TextUnformatted(toast.c_str());
+        ImGui::End();
       }
       if (!presentFrame(window, o.screenshot, o.frames, frame, fbw, fbh)) exitCode = 1;
     }

@@ -8,6 +8,7 @@
 
 #include "game/client/cycle_playback.h"
 #include "game/client/policy_playback.h"
+#include "game/client/replay_playback.h"
 
 namespace sparring::client {
 
@@ -50,5 +51,6 @@ void handlePlaybackKeys(GLFWwindow* window, KeyEdges& keys, Playback& playback) 
 }
 template void handlePlaybackKeys<CyclePlayback>(GLFWwindow*, KeyEdges&, CyclePlayback&);
 template void handlePlaybackKeys<PolicyPlayback>(GLFWwindow*, KeyEdges&, PolicyPlayback&);
+template void handlePlaybackKeys<ReplayPlayback>(GLFWwindow*, KeyEdges&, ReplayPlayback&);
 
 }  // namespace sparring::client

@@ -1,6 +1,8 @@
 #include "game/client/game_session.h"
 
 #include <algorithm>
+#include <ctime>
+#include <filesystem>
 
 namespace sparring::client {
 
@@ -10,7 +12,8 @@ GameSession::GameSession(const Content& content, double difficulty, int threads)
       ai_(kAi, content.controller.seed + 17, difficulty),
       settings_(underRules(content.controller, content.rules)),
       pendingSettings_(settings_),
-      published_(content.rules) {
+      published_(content.rules),
+      contentHash_(content.hash) {
   // Open with both guards up: half a second in the ready stance.
   local_.setPassive(0, true);
   local_.setPassive(1, true);
@@ -27,9 +30,45 @@ GameSession::GameSession(const Content& content, double difficulty, int threads)
 GameSession::~GameSession() {
   quit_ = true;
   if (thread_.joinable()) thread_.join();
+  std::lock_guard lock(replayMutex_);
+  autosave();  // the match in progress
 }
 
 void GameSession::restart() { restartPending_ = true; }
+
+void GameSession::restartFrom(const WorldState& state, const net::MatchStatus& score) {
+  {
+    std::lock_guard lock(mutex_);
+    restartFrom_ = state;
+    restartScore_ = score;
+  }
+  restartPending_ = true;
+}
+
+Replay GameSession::replay() const {
+  std::lock_guard lock(replayMutex_);
+  return recorder_.replay();
+}
+
+void GameSession::autosave() {
+  namespace fs = std::filesystem;
+  const Replay& r = recorder_.replay();
+  if (autosaveDir_.empty() || r.ticks.size() < 30) return;  // under a second: nothing worth keeping
+  try {
+    fs::create_directories(autosaveDir_);
+    const std::time_t t = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&t));
+    saveReplay(r, (fs::path(autosaveDir_) / ("practice-" + std::string(stamp) + ".replay")).string());
+    std::vector<fs::path> kept;
+    for (const auto& e : fs::directory_iterator(autosaveDir_))
+      if (e.path().filename().string().rfind("practice-", 0) == 0 && e.path().extension() == ".replay") kept.push_back(e.path());
+    std::sort(kept.begin(), kept.end());  // the stamp sorts by time
+    for (size_t i = 0; i + static_cast<size_t>(std::max(1, autosaveKeep_)) < kept.size(); ++i) fs::remove(kept[i]);
+  } catch (const std::exception&) {
+    // Keeping old practice matches is a convenience: a full disk must not stop the game.
+  }
+}
 
 std::deque<GameSession::TickRecord> GameSession::history() const {
   std::lock_guard lock(mutex_);
@@ -78,9 +117,22 @@ SessionView GameSession::sessionView() const {
 // Simulation side: take what the render side asked for since the last tick.
 void GameSession::applyPending() {
   if (restartPending_.exchange(false)) {
-    local_.restart(opening_);
+    WorldState from = opening_;
+    std::optional<net::MatchStatus> score;
+    {
+      std::lock_guard lock(mutex_);
+      if (restartFrom_) from = *restartFrom_, score = restartScore_;
+      restartFrom_.reset();
+    }
+    local_.restart(from);
+    if (score) local_.setScore(*score);
+    {
+      std::lock_guard lock(replayMutex_);
+      autosave();  // the match that just ended
+      recorder_.begin(local_.core(), contentHash_);
+    }
     std::lock_guard lock(mutex_);
-    previous_ = current_ = opening_;
+    previous_ = current_ = from;
     published_ = local_.match();
     accumulator_ = 0;
     alpha_ = 1;
@@ -130,6 +182,10 @@ void GameSession::tick() {
   for (int c = 0; c < 2; ++c) local_.controller(c).setBudget(0, std::clamp(0.4 * tickWall, 0.002, 0.25));
   local_.setCommand(kAi, local_.match().over() ? BoxerCommand::ready() : ai_.decide(local_.world(), local_.tickSeconds()));
   local_.tick();
+  {
+    std::lock_guard lock(replayMutex_);
+    recorder_.add(local_.core(), local_.lastActions(0), local_.lastActions(1));
+  }
   WorldState state = local_.world().capture();
   BoxerController& human = local_.controller(kHuman);
   const TickStats& st = human.stats();

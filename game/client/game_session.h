@@ -12,6 +12,8 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "game/content.h"
 #include "game/local_match.h"
 #include "game/match_rules.h"
+#include "game/replay.h"
 
 namespace sparring::client {
 
@@ -39,6 +42,15 @@ class GameSession : public MatchSession {
   void setPaused(bool p) { paused_ = p; }
   bool paused() const { return paused_; }
   void restart();  // rematch from the opening state (applied before the next tick)
+  // A practice match from this state instead (re-entering a replay), applied before the next tick.
+  void restartFrom(const WorldState& state, const net::MatchStatus& score);
+  // The match so far as a replay (recorded since the last restart).
+  Replay replay() const;
+  // Where finished practice matches go (the newest kept; empty: nowhere).
+  void setAutosave(const std::string& folder, int keep) {
+    std::lock_guard lock(replayMutex_);
+    autosaveDir_ = folder, autosaveKeep_ = keep;
+  }
 
   // Published for rendering: the last two tick states and how far between them.
   struct View {
@@ -72,6 +84,7 @@ class GameSession : public MatchSession {
   void tick();
   void applyPending();
   void loop();
+  void autosave();  // replayMutex_ held
 
   SceneDef scene_;
   LocalMatch local_;
@@ -93,6 +106,14 @@ class GameSession : public MatchSession {
   std::vector<Eigen::Vector3d> path_;
   std::deque<TickRecord> history_;
   Match published_{MatchRules{}};
+  std::optional<WorldState> restartFrom_;  // a re-entered replay's state and score, taken by the next restart
+  net::MatchStatus restartScore_;
+
+  mutable std::mutex replayMutex_;  // guards the recorder and the autosave settings
+  uint64_t contentHash_ = 0;
+  ReplayRecorder recorder_;
+  std::string autosaveDir_;
+  int autosaveKeep_ = 5;
 };
 
 }  // namespace sparring::client

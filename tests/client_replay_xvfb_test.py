@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Replays as a player uses them, under Xvfb: F5 in a practice match saves a replay,
+which `sparring-bench replay --verify` re-simulates bit for bit; `sparring --replay FILE`
+draws it (both boxers in the picture); re-entering at a tick continues it as a practice
+match from that frame and score, and that match's own replay verifies too; a broken
+replay is refused with exit code 2 and a message naming the file.
+Usage: client_replay_xvfb_test.py SPARRING BENCH"""
+import glob
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from client_xvfb_test import decode_png_rgb  # noqa: E402
+
+
+def run(binary, tmp, *args):
+    env = dict(os.environ, XDG_CONFIG_HOME=os.path.join(tmp, "config"), XDG_DATA_HOME=os.path.join(tmp, "data"),
+               ASAN_OPTIONS="detect_leaks=0")
+    cmd = ["xvfb-run", "-a", "-s", "-screen 0 960x540x24", binary, "--width", "960", "--height", "540", *args]
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+
+
+def boxers_drawn(shot):
+    width, height, rows = decode_png_rgb(shot)
+    red = blue = total = 0
+    for row in rows[::4]:
+        for x in range(0, len(row), 12):
+            r, g, b = row[x:x + 3]
+            red += r > g + 60 and r > b + 60
+            blue += b > r + 60 and b > g + 30
+            total += 1
+    print(f"{os.path.basename(shot)}: red {red / total:.1%}, blue {blue / total:.1%}")
+    assert red / total > 0.005 and blue / total > 0.005, "both boxers should be in the picture"
+
+
+def verify(bench, path):
+    r = subprocess.run([bench, "replay", "--verify", path], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and "verified: all" in r.stdout, (r.returncode, r.stdout, r.stderr)
+    return r.stdout
+
+
+def main():
+    binary, bench = sys.argv[1], sys.argv[2]
+    if not shutil.which("xvfb-run"):
+        print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
+        return 1
+    with tempfile.TemporaryDirectory() as tmp:
+        script = os.path.join(tmp, "save.script")
+        with open(script, "w") as f:
+            f.write("90 key f5\n")
+        r = run(binary, tmp, "--practice", "--input-script", script, "--frames", "100", "--frame-time", "0.0333", "--no-save")
+        assert r.returncode == 0 and "replay saved" in r.stderr, (r.returncode, r.stderr)
+        saved = glob.glob(os.path.join(tmp, "data", "sparring", "replays", "saved-*.replay"))
+        assert len(saved) == 1, saved
+        print(verify(bench, saved[0]).strip())
+
+        shot = os.path.join(tmp, "replay.png")
+        r = run(binary, tmp, "--replay", saved[0], "--frames", "30", "--frame-time", "0.0333", "--screenshot", shot, "--no-save")
+        assert r.returncode == 0, (r.returncode, r.stderr)
+        boxers_drawn(shot)
+
+        # Re-enter at tick 20 and save again: the new replay opens at that frame.
+        os.rename(saved[0], os.path.join(tmp, "first.replay"))
+        shot = os.path.join(tmp, "reentered.png")
+        r = run(binary, tmp, "--replay", os.path.join(tmp, "first.replay"), "--reenter-at", "20", "--input-script", script,
+                "--frames", "100", "--frame-time", "0.0333", "--screenshot", shot, "--no-save")
+        assert r.returncode == 0 and "re-entering the replay at tick 20" in r.stderr and "replay saved" in r.stderr, r.stderr
+        boxers_drawn(shot)
+        again = glob.glob(os.path.join(tmp, "data", "sparring", "replays", "saved-*.replay"))
+        assert len(again) == 1, again
+        print(verify(bench, again[0]).strip())
+
+        broken = os.path.join(tmp, "broken.replay")
+        with open(os.path.join(tmp, "first.replay"), "rb") as f:
+            data = f.read()
+        with open(broken, "wb") as f:
+            f.write(data[: len(data) - 100])
+        r = run(binary, tmp, "--replay", broken, "--frames", "2", "--no-save")
+        assert r.returncode == 2 and "broken.replay" in r.stderr and "truncated" in r.stderr, (r.returncode, r.stderr)
+        print("broken:", r.stderr.strip())
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
