@@ -72,6 +72,11 @@ if(SPARRING_CLIENT)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_replay_xvfb_test.py
                    $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bench>)
   set_tests_properties(client_saves_plays_and_reenters_a_replay PROPERTIES TIMEOUT 600)
+  # Over real UDP in wall time: alone, as the [udp] tests.
+  add_test(NAME client_spectates_a_hosted_match
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_spectate_xvfb_test.py
+                   $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot>)
+  set_tests_properties(client_spectates_a_hosted_match PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
 # The packet decoder's fuzz target: only in a clang build with -DSPARRING_FUZZ=ON.

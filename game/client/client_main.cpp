@@ -46,7 +46,7 @@ struct Options {
   long reenterAt = -1;
   bool practice = false, noSave = false;
   // Networked play.
-  bool host = false, ready = false;
+  bool host = false, ready = false, spectate = false;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
   ContentOptions content;
@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
   app.add_flag("--host", o.host, "Host a networked match (a listen server) and play in it");
   app.add_option("--port", o.port, "UDP port to host on")->capture_default_str();
   app.add_option("--join", o.join, "Join a networked match at host[:port]");
+  app.add_flag("--spectate", o.spectate, "With --join: watch the match from a spectator seat");
   app.add_option("--name", o.name, "Your name in networked matches")->capture_default_str();
   app.add_flag("--ready", o.ready, "Networked: be ready as soon as you are in the lobby");
   addContentOptions(app, o.content);
@@ -131,6 +132,10 @@ int main(int argc, char** argv) {
   if (!script.empty() && !o.host && o.join.empty()) o.practice = true;
   if (o.host && !o.join.empty()) {
     std::fprintf(stderr, "sparring: --host and --join exclude each other\n");
+    return 2;
+  }
+  if (o.spectate && o.join.empty()) {
+    std::fprintf(stderr, "sparring: --spectate watches a match you --join HOST[:PORT]\n");
     return 2;
   }
 
@@ -208,7 +213,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<NetSession> net;
     std::string netError;
     static char address[64] = "127.0.0.1:27960";
-    auto startNet = [&](bool host, const std::string& where) {
+    auto startNet = [&](bool host, const std::string& where, bool spectate = false) {
       NetParams p;
       p.host = host;
       p.port = o.port;
@@ -217,6 +222,7 @@ int main(int argc, char** argv) {
       p.speed = session.speed();
       p.threads = o.threads;
       p.autoReady = o.ready;
+      p.spectate = spectate;
       try {
         net.reset();
         session.setPaused(true);  // the practice match waits (and leaves the CPU to the planner)
@@ -228,7 +234,7 @@ int main(int argc, char** argv) {
         inMenu = true;
       }
     };
-    if (o.host || !o.join.empty()) startNet(o.host, o.join);
+    if (o.host || !o.join.empty()) startNet(o.host, o.join, o.spectate);
 
     while (!glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames)) {
       glfwPollEvents();
@@ -370,6 +376,8 @@ int main(int argc, char** argv) {
         ImGui::TextDisabled("UDP port %u, speed %.2fx", unsigned(o.port), session.speed());
         ImGui::InputText("address:port", address, sizeof address);
         if (ImGui::Button("Join", ImVec2(240, 0))) startNet(false, address);
+        ImGui::SameLine();
+        if (ImGui::Button("Watch", ImVec2(120, 0))) startNet(false, address, true);
         if (!netError.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", netError.c_str());
         ImGui::End();
       } else if (net) {

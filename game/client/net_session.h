@@ -26,6 +26,7 @@ struct NetParams {
   double speed = 0.5;             // Host: the game speed
   int threads = 2;                // rollout threads
   bool autoReady = false;
+  bool spectate = false;          // Join: watch the match from a spectator seat
   double connectSeconds = 10;     // Join: keep trying to reach the server this long
 };
 

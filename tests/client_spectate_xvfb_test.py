@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""Spectating as a person would: a dedicated server plays two AI bots, and the client
+joins with --spectate (the menu's Watch button) under Xvfb. Asserts from the client's
+report that it sat as a spectator and followed the match's ticks, and from the
+screenshot that both boxers are drawn by the same renderer.
+Usage: client_spectate_xvfb_test.py SPARRING SERVER BOT"""
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from client_replay_xvfb_test import boxers_drawn  # noqa: E402
+
+
+def free_udp_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def main():
+    client, server, bot = sys.argv[1:4]
+    if not shutil.which("xvfb-run"):
+        print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
+        return 1
+    port = free_udp_port()
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, XDG_CONFIG_HOME=tmp, ASAN_OPTIONS="detect_leaks=0")
+        srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "20",
+                                "--rounds", "1", "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
+        bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
+                                  "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                for i in range(2)]
+        shot, report = os.path.join(tmp, "watch.png"), os.path.join(tmp, "report.json")
+        try:
+            r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 960x540x24", client, "--width", "960", "--height", "540",
+                                "--join", f"127.0.0.1:{port}", "--spectate", "--frames", "400", "--screenshot", shot,
+                                "--report", report, "--no-save"], env=env, capture_output=True, text=True, timeout=300)
+        finally:
+            for b in bots:
+                b.kill()
+            srv.kill()
+            srv.communicate()
+        assert r.returncode == 0, (r.returncode, r.stderr)
+        state = json.load(open(report))
+        print("report:", {k: v for k, v in state.items() if k.startswith("net_")})
+        assert state["net_slot"] == -1, "the client should sit as a spectator"
+        assert state["net_tick"] >= 30, "the watched match did not advance"
+        boxers_drawn(shot)
+        r = subprocess.run([client, "--spectate", "--no-save"], capture_output=True, text=True, env=env, timeout=60)
+        assert r.returncode == 2 and "--join" in r.stderr, (r.returncode, r.stderr)
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
