@@ -137,6 +137,7 @@ TEST_CASE("over the simulated network a match equals its local replay and is the
   setup.speed = 1;
   const NetMatchReport a = runNetMatch(setup, kQuiet), b = runNetMatch(setup, kQuiet);
   checkMatch(setup, a);
+  CHECK(a.players[0].snapshotsMissed == 0);  // a perfect link loses no snapshot
   CHECK(a.server.missingInputs[0] == 0);
   CHECK(a.server.missingInputs[1] == 0);
   // Virtual time: the same setup gives the same match, bit for bit.
@@ -153,6 +154,7 @@ TEST_CASE("matches complete and converge over impaired simulated links", "[netsi
     const NetMatchReport r = runNetMatch(setup, kQuiet);
     checkMatch(setup, r);
     CHECK(r.link.dropped > 0);
+    for (int c = 0; c < 2; ++c) CHECK(r.players[c].snapshotsMissed > 0);  // what the HUD shows as loss
     if (std::string(link) != "wan") CHECK(r.link.duplicated > 0);
   }
 }

@@ -42,9 +42,14 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
         if (v.lobby.phase != net::Phase::Lobby || v.over)
           ImGui::ProgressBar(float(v.match.health[c] / rules.health), ImVec2(260, 0));
       }
-      if (v.lobby.phase == net::Phase::Running)
+      if (v.lobby.phase == net::Phase::Running) {
         ImGui::Text("Round %d/%d  %.0f s   RTT %.0f ms, input lead %d ticks", v.match.round, rules.rounds,
                     v.match.roundTimeLeft, v.roundTripMs, v.lead);
+        if (v.correctionMm >= 0)
+          ImGui::Text("snapshots lost %.1f%%, corrections %.0f mm (median, last second)", 100 * v.snapshotLoss, v.correctionMm);
+        else
+          ImGui::Text("snapshots lost %.1f%%", 100 * v.snapshotLoss);
+      }
       if (v.over) ImGui::Text("%s", v.overText.c_str());
       if (v.slot >= 0 && v.lobby.phase == net::Phase::Lobby) {
         bool ready = v.lobby.ready[v.slot];

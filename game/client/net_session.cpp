@@ -110,6 +110,13 @@ void NetSession::loop() {
       v.roundTripMs = player_->roundTripMs();
       v.tick = snap ? snap->tick : 0;
       v.lead = player_->lead();
+      const NetPlayerStats& st = player_->stats();
+      v.snapshotLoss = st.snapshots + st.snapshotsMissed > 0 ? double(st.snapshotsMissed) / double(st.snapshots + st.snapshotsMissed) : 0;
+      if (!st.predictionError.empty()) {
+        std::vector<double> recent(st.predictionError.end() - std::min<long>(30, static_cast<long>(st.predictionError.size())), st.predictionError.end());
+        std::nth_element(recent.begin(), recent.begin() + static_cast<long>(recent.size() / 2), recent.end());
+        v.correctionMm = 1000 * recent[recent.size() / 2];
+      }
       if (server_ && v.slot >= 0) v.missedBySelf = server_->stats().missingInputs[v.slot];
     }
     std::this_thread::sleep_for(std::chrono::microseconds(500));

@@ -49,6 +49,8 @@ class NetSession : public MatchSession {
     std::string failure;        // why the connection ended (e.g. no server answers at ...)
     double roundTripMs = 0;
     int lead = 0;
+    double snapshotLoss = 0;    // share of the server's ticks whose snapshot never arrived
+    double correctionMm = -1;   // median over the last 30 planned ticks: prediction vs the server (-1: none yet)
     uint32_t tick = 0;          // of the newest snapshot
     long missedBySelf = 0;      // Host only: ticks the server held our action
     std::deque<std::string> log;

@@ -312,6 +312,8 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
     }
   }
   ++stats_.snapshots;
+  // The server sends one snapshot per tick: a gap in the ticks is snapshots the link lost.
+  if (snapshot_ && s.match == snapshot_->match && s.tick > snapshot_->tick + 1) stats_.snapshotsMissed += s.tick - snapshot_->tick - 1;
   if (snapshot_ && s.match != snapshot_->match) clockValid_ = false;
   // The server's clock: the least delayed snapshot tells it best; drift slowly toward
   // later ones so a server that slipped is followed. Countdown snapshots (tick 0) do not tick.

@@ -49,6 +49,7 @@ using CommandSource = std::function<BoxerCommand(const World& predicted, int sel
 
 struct NetPlayerStats {
   long snapshots = 0, stale = 0, malformed = 0, divergences = 0, skippedTicks = 0, inputsSent = 0, reconnects = 0;
+  long snapshotsMissed = 0;             // ticks whose snapshot never arrived (gaps in the received ticks)
   std::vector<double> inputLatency;     // s: sending tick T's action -> the first snapshot past T
   std::vector<double> predictionError;  // m: predicted vs authoritative body positions at the planned tick
   std::vector<double> planSeconds;      // wall time of each controller tick
