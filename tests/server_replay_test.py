@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""A hosted match's replay, as a server operator uses it: `sparring-server --replays DIR`
+"""A hosted match's replay, as a server operator uses it: `sparring-server --config` with
+the repository's sample config (deploy/sparring-server.conf, its replay folder moved)
 with two `sparring-bot`s on loopback writes one replay per match, `sparring-bench replay
 --verify FILE` re-simulates it bit for bit, and a truncated, corrupted or foreign file
 is refused with exit code 1 and a message naming the problem.
@@ -23,8 +24,19 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         replays = os.path.join(tmp, "replays")
         port = free_udp_port()
-        srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "5",
-                                "--rounds", "1", "--replays", replays, "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
+        sample = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy", "sparring-server.conf")
+        config = os.path.join(tmp, "server.conf")
+        with open(sample) as f, open(config, "w") as out:
+            text = f.read()
+            assert "/var/lib/sparring/replays" in text
+            out.write(text.replace("/var/lib/sparring/replays", replays))
+        bad = os.path.join(tmp, "bad.conf")
+        with open(bad, "w") as f:
+            f.write("prot = 1234\n")
+        r = subprocess.run([server, "--config", bad], capture_output=True, text=True, env=env, timeout=30)
+        assert r.returncode != 0 and "prot" in r.stdout + r.stderr, (r.returncode, r.stdout, r.stderr)
+        srv = subprocess.Popen([server, "--config", config, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1",
+                                "--round-seconds", "5", "--rounds", "1"], stderr=subprocess.PIPE, text=True, env=env)
         bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
                                   "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
                 for i in range(2)]

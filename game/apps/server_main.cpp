@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--handshake-timeout", o.handshakeTimeout, "Seconds a new connection has to say hello")->capture_default_str()->check(CLI::Range(0.2, 60.0));
   app.add_option("--reconnect-grace", o.reconnectGrace, "Seconds a dropped player may take the slot back")->capture_default_str()->check(CLI::Range(0.0, 600.0));
   app.add_option("--replays", o.replayDir, "Write each match's replay into this folder (check one with sparring-bench replay --verify FILE)");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
+  app.set_config("--config", "", "Read options from this file (KEY = VALUE lines, as deploy/sparring-server.conf); flags override it");
   app.add_flag("--quiet", quiet, "Log only results and problems");
   return runCommandLine(app, "sparring-server", [&] {
     app.parse(argc, argv);
