@@ -1,6 +1,7 @@
 #include "game/replay.h"
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -109,7 +110,9 @@ void ReplayRecorder::finish(const MatchCore& core, bool forfeit) {
 std::vector<uint8_t> encodeReplay(const Replay& replayIn) {
   Replay r = replayIn;  // serialize takes references
   net::WriteStream s;
-  s.bytes(reinterpret_cast<uint8_t*>(const_cast<char*>(kMagic)), sizeof kMagic - 1);
+  uint8_t magic[sizeof kMagic - 1];
+  std::memcpy(magic, kMagic, sizeof magic);
+  s.bytes(magic, sizeof magic);
   uint16_t version = kVersion;
   net::serializeUint(s, version);
   net::serializeString(s, r.gameVersion, net::kMaxTextLength);
