@@ -61,9 +61,11 @@ class MpiWorld final : public Communicator {
 };
 
 int jobRank = 0, jobSize = 1;
+volatile std::sig_atomic_t jobDone = 0;  // every rank reached the end: a SIGTERM now is only mpirun's cleanup
 
 // mpirun ends the other ranks with SIGTERM when one dies: say so, in one line each.
 extern "C" void onTerminate(int) {
+  if (jobDone) _exit(0);  // a rank that reported a failure after the last collective exited first: nothing was lost
   char line[200];
   const int n = std::snprintf(line, sizeof line,
                               "sparring-lab: rank %d of %d: stopped: the MPI job is ending (a rank failed or mpirun was "
@@ -88,7 +90,13 @@ std::unique_ptr<MpiJob> MpiJob::joinIfLaunched(int& argc, char**& argv) {
   return job;
 }
 
-MpiJob::~MpiJob() { MPI_Finalize(); }
+MpiJob::~MpiJob() {
+  // The ranks leave together: one that exits with a failure code (JobFinishedError) must
+  // not make mpirun end another that is still on its way out.
+  MPI_Barrier(MPI_COMM_WORLD);
+  jobDone = 1;
+  MPI_Finalize();
+}
 
 void MpiJob::abort(int code) {
   std::fflush(nullptr);
