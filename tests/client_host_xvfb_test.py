@@ -6,31 +6,20 @@ reached the controller, and from the screenshot that the scene is drawn.
 Usage: client_host_xvfb_test.py SPARRING SPARRING_BOT INPUT_SCRIPT"""
 import json
 import os
-import shutil
-import socket
 import subprocess
 import sys
 import tempfile
 
-from client_xvfb_test import decode_png_rgb
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from screen_tools import VirtualDisplay, colour_counts, decode_png_rgb, free_udp_port
 
 
 def main():
     client, bot_binary, script = sys.argv[1], sys.argv[2], sys.argv[3]
-    if not shutil.which("xvfb-run"):
-        print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
-        return 1
     port = free_udp_port()
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as display:
         shot, report = os.path.join(tmp, "shot.png"), os.path.join(tmp, "report.json")
-        env = dict(os.environ, XDG_CONFIG_HOME=tmp, ASAN_OPTIONS="detect_leaks=0")
-        host = subprocess.Popen(["xvfb-run", "-a", "-s", "-screen 0 1280x720x24", client, "--host", "--port", str(port),
+        env = display.env(XDG_CONFIG_HOME=tmp)
+        host = subprocess.Popen([client, "--host", "--port", str(port),
                                  "--ready", "--name", "human", "--speed", "1.0", "--input-script", script,
                                  "--frames", "500", "--screenshot", shot, "--report", report, "--no-save"],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -56,10 +45,7 @@ def main():
         assert "punch" in state["commands_received"], "the drag onto the opponent did not reach the controller"
         assert any("joined" in line and "as blue" in line for line in bot_err.splitlines()), "the bot did not join as blue"
         width, height, rows = decode_png_rgb(shot)
-        counts = {}
-        for row in rows[::4]:
-            for x in range(0, len(row), 12):
-                counts[row[x:x + 3]] = counts.get(row[x:x + 3], 0) + 1
+        counts = colour_counts(rows)
         assert len(counts) >= 50 and max(counts.values()) / sum(counts.values()) < 0.8, "the scene was not drawn"
     print("PASS")
     return 0

@@ -7,31 +7,28 @@ replay is refused with exit code 2 and a message naming the file.
 Usage: client_replay_xvfb_test.py SPARRING BENCH"""
 import glob
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from client_xvfb_test import decode_png_rgb  # noqa: E402
+from screen_tools import VirtualDisplay, colour_counts, decode_png_rgb  # noqa: E402
+
+DISPLAY = None  # the script's one VirtualDisplay, set in main()
 
 
 def run(binary, tmp, *args):
-    env = dict(os.environ, XDG_CONFIG_HOME=os.path.join(tmp, "config"), XDG_DATA_HOME=os.path.join(tmp, "data"),
-               ASAN_OPTIONS="detect_leaks=0")
-    cmd = ["xvfb-run", "-a", "-s", "-screen 0 960x540x24", binary, "--width", "960", "--height", "540", *args]
+    env = DISPLAY.env(XDG_CONFIG_HOME=os.path.join(tmp, "config"), XDG_DATA_HOME=os.path.join(tmp, "data"))
+    cmd = [binary, "--width", "960", "--height", "540", *args]
     return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
 
 
 def boxers_drawn(shot):
-    width, height, rows = decode_png_rgb(shot)
-    red = blue = total = 0
-    for row in rows[::4]:
-        for x in range(0, len(row), 12):
-            r, g, b = row[x:x + 3]
-            red += r > g + 60 and r > b + 60
-            blue += b > r + 60 and b > g + 30
-            total += 1
+    """Asserts that the red and the blue boxer both show in the screenshot."""
+    counts = colour_counts(decode_png_rgb(shot)[2])
+    total = sum(counts.values())
+    red = sum(n for (r, g, b), n in counts.items() if r > g + 60 and r > b + 60)
+    blue = sum(n for (r, g, b), n in counts.items() if b > r + 60 and b > g + 30)
     print(f"{os.path.basename(shot)}: red {red / total:.1%}, blue {blue / total:.1%}")
     assert red / total > 0.005 and blue / total > 0.005, "both boxers should be in the picture"
 
@@ -44,10 +41,8 @@ def verify(bench, path):
 
 def main():
     binary, bench = sys.argv[1], sys.argv[2]
-    if not shutil.which("xvfb-run"):
-        print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
-        return 1
-    with tempfile.TemporaryDirectory() as tmp:
+    global DISPLAY
+    with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as DISPLAY:
         script = os.path.join(tmp, "save.script")
         with open(script, "w") as f:
             f.write("90 key f5\n")

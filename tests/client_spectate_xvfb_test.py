@@ -6,30 +6,20 @@ screenshot that both boxers are drawn by the same renderer.
 Usage: client_spectate_xvfb_test.py SPARRING SERVER BOT"""
 import json
 import os
-import shutil
-import socket
 import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from client_replay_xvfb_test import boxers_drawn  # noqa: E402
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from screen_tools import VirtualDisplay, free_udp_port  # noqa: E402
 
 
 def main():
     client, server, bot = sys.argv[1:4]
-    if not shutil.which("xvfb-run"):
-        print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
-        return 1
     port = free_udp_port()
-    with tempfile.TemporaryDirectory() as tmp:
-        env = dict(os.environ, XDG_CONFIG_HOME=tmp, ASAN_OPTIONS="detect_leaks=0")
+    with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as display:
+        env = display.env(XDG_CONFIG_HOME=tmp)
         srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "20",
                                 "--rounds", "1", "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
         bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
@@ -37,7 +27,7 @@ def main():
                 for i in range(2)]
         shot, report = os.path.join(tmp, "watch.png"), os.path.join(tmp, "report.json")
         try:
-            r = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 960x540x24", client, "--width", "960", "--height", "540",
+            r = subprocess.run([client, "--width", "960", "--height", "540",
                                 "--join", f"127.0.0.1:{port}", "--spectate", "--frames", "400", "--screenshot", shot,
                                 "--report", report, "--no-save"], env=env, capture_output=True, text=True, timeout=300)
         finally:

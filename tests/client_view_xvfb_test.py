@@ -8,28 +8,25 @@ and `sparring --view result.json` replays a (tiny) `sparring-lab hlc` episode.
 Usage: client_view_xvfb_test.py SPARRING_BINARY CYCLE_JSON [SPARRING_LAB_BINARY]"""
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from client_xvfb_test import decode_png_rgb  # noqa: E402
+from screen_tools import VirtualDisplay, colour_counts, decode_png_rgb  # noqa: E402
+
+DISPLAY = None  # the script's one VirtualDisplay, set in main()
 
 
 def run(binary, tmp, *args):
-    env = dict(os.environ, XDG_CONFIG_HOME=tmp, ASAN_OPTIONS="detect_leaks=0")
-    cmd = ["xvfb-run", "-a", "-s", "-screen 0 960x540x24", binary, "--width", "960", "--height", "540", "--no-save", *args]
-    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    cmd = [binary, "--width", "960", "--height", "540", "--no-save", *args]
+    return subprocess.run(cmd, env=DISPLAY.env(XDG_CONFIG_HOME=tmp), capture_output=True, text=True, timeout=300)
 
 
 def check_creature_drawn(shot, min_share=0.01):
     width, height, rows = decode_png_rgb(shot)
     assert (width, height) == (960, 540), (width, height)
-    counts = {}
-    for row in rows[::4]:
-        for x in range(0, len(row), 12):
-            counts[row[x:x + 3]] = counts.get(row[x:x + 3], 0) + 1
+    counts = colour_counts(rows)
     reddish = sum(n for c, n in counts.items() if c[0] > c[1] + 40 and c[0] > c[2] + 40)
     total = sum(counts.values())
     print(f"{os.path.basename(shot)}: {len(counts)} colours, {reddish / total:.1%} of it the creature")
@@ -78,10 +75,8 @@ def check_hlc_view(binary, lab, tmp):
 def main():
     binary, cycle = sys.argv[1], sys.argv[2]
     lab = sys.argv[3] if len(sys.argv) > 3 else None
-    if not shutil.which("xvfb-run"):
-        print("FAIL: xvfb-run is not installed (apt-get install xvfb xauth)")
-        return 1
-    with tempfile.TemporaryDirectory() as tmp:
+    global DISPLAY
+    with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as DISPLAY:
         shot = os.path.join(tmp, "view.png")
         r = run(binary, tmp, "--view", cycle, "--frames", "30", "--frame-time", "0.0333", "--screenshot", shot)
         assert r.returncode == 0, f"the viewer exited with {r.returncode}: {r.stderr}"

@@ -6,16 +6,12 @@ with two `sparring-bot`s on loopback writes one replay per match, `sparring-benc
 is refused with exit code 1 and a message naming the problem.
 Usage: server_replay_test.py SERVER BOT BENCH"""
 import os
-import socket
 import subprocess
 import sys
 import tempfile
 
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from screen_tools import free_udp_port  # noqa: E402
 
 
 def main():
