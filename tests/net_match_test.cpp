@@ -8,6 +8,7 @@
 
 #include "controllers/boxer_settings.h"
 #include "game/net/net_match_runner.h"
+#include "game/stats.h"
 #include "net/enet_host.h"
 #include "net_test_support.h"
 
@@ -408,4 +409,29 @@ TEST_CASE("the lead adapts to what the server sees, even when the round-trip est
   CHECK(blue->lead() >= 5);
   CHECK(s.server->stats().missingInputs[0] < 20);  // of 150 ticks: late only while it learned
   CHECK(s.server->stats().missingInputs[1] < 20);
+}
+
+TEST_CASE("the opponent models differ where they should and plans predicts a perfect link exactly", "[netsim][opponent]") {
+  // The state a player predicts for its planned tick differs from the server's only by
+  // the opponent's targets in between. On a perfect link every one of those ticks has
+  // a received plan whose first action the opponent sent, so `plans` is exact (up to the
+  // wire's quantization), `plan` holds in the gap before the newest plan, and `hold`
+  // ignores the plans altogether.
+  auto predictionError = [](OpponentPrediction model) {
+    NetMatchSetup setup = shortMatch("perfect");
+    setup.transport = NetMatchSetup::Transport::Simulated;
+    setup.speed = 1;
+    setup.opponentPrediction = model;
+    const NetMatchReport r = runNetMatch(setup, kQuiet);
+    INFO(opponentPredictionName(model) << ": " << r.failure);
+    REQUIRE(r.completed);
+    REQUIRE(r.players[0].predictionError.size() > 100);
+    return std::max(median(r.players[0].predictionError), median(r.players[1].predictionError));
+  };
+  const double hold = predictionError(OpponentPrediction::Hold), plan = predictionError(OpponentPrediction::Plan),
+               plans = predictionError(OpponentPrediction::Plans);
+  INFO("median prediction error (m): hold " << hold << ", plan " << plan << ", plans " << plans);
+  CHECK(plans < 1e-3);
+  CHECK(plan > 10 * plans);
+  CHECK(hold > plan);
 }

@@ -24,6 +24,7 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
   po.threads = params.threads;
   po.connectSeconds = params.connectSeconds;
   po.autoReady = params.autoReady;
+  po.opponentPrediction = params.opponentPrediction;
   if (params.spectate && !params.host) po.role = net::Role::Spectator;
   po.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing
   player_ = std::make_unique<NetPlayer>(content, po, [this](const std::string& l) { addLog(l); });

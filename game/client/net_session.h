@@ -28,6 +28,7 @@ struct NetParams {
   bool autoReady = false;
   bool spectate = false;          // Join: watch the match from a spectator seat
   double connectSeconds = 10;     // Join: keep trying to reach the server this long
+  OpponentPrediction opponentPrediction = NetPlayerOptions{}.opponentPrediction;
 };
 
 class NetSession : public MatchSession {

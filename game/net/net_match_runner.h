@@ -29,6 +29,9 @@ struct NetMatchSetup {
   int rounds = 1;
   double roundSeconds = 5;
   double difficulty = 0.8;
+  OpponentPrediction opponentPrediction = NetPlayerOptions{}.opponentPrediction;
+  int opponentPlanTicks = NetPlayerOptions{}.opponentPlanTicks;
+  double opponentPlanSeconds = -1;  // how long the bots' rollouts follow the opponent's plan (< 0: the settings')
   double timeoutSeconds = 120;      // of the match's clock (wall or virtual)
   std::string replayDir;            // the server writes the match's replay here (empty: none)
   std::function<void(double now)> everyLoop;  // extra work per loop (e.g. a flood; UDP only)

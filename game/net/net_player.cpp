@@ -35,6 +35,24 @@ TargetPlan planFromWire(const net::PlanWire& w) {
   return p;
 }
 
+const char* opponentPredictionName(OpponentPrediction p) {
+  switch (p) {
+    case OpponentPrediction::Hold: return "hold";
+    case OpponentPrediction::Plan: return "plan";
+    case OpponentPrediction::Plans: return "plans";
+  }
+  return "?";
+}
+
+const std::map<std::string, OpponentPrediction>& opponentPredictionsByName() {
+  static const std::map<std::string, OpponentPrediction> byName = [] {
+    std::map<std::string, OpponentPrediction> m;
+    for (auto p : {OpponentPrediction::Hold, OpponentPrediction::Plan, OpponentPrediction::Plans}) m[opponentPredictionName(p)] = p;
+    return m;
+  }();
+  return byName;
+}
+
 const char* statusName(NetPlayer::Status s) {
   switch (s) {
     case NetPlayer::Status::Idle: return "idle";
@@ -296,6 +314,7 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
       snapshot_->inputSlack[0] = s.inputSlack[0], snapshot_->inputSlack[1] = s.inputSlack[1];
       snapshot_->newestInput[0] = s.newestInput[0], snapshot_->newestInput[1] = s.newestInput[1];
       snapshot_->plans[0] = s.plans[0], snapshot_->plans[1] = s.plans[1];
+      rememberOpponentPlan(s);
       return;
     }
     const bool older = s.match == snapshot_->match && s.tick <= snapshot_->tick;
@@ -309,6 +328,7 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
       sent_.clear();
       sentAt_.clear();
       predictedAt_.clear();
+      opponentPlans_.clear();
     }
   }
   ++stats_.snapshots;
@@ -331,6 +351,7 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
   if (auto it = predictedAt_.find(s.tick); it != predictedAt_.end())
     stats_.predictionError.push_back(net::stateError(it->second, s.state).position);
   predictedAt_.erase(predictedAt_.begin(), predictedAt_.upper_bound(s.tick));
+  rememberOpponentPlan(s);
   for (auto it = sentAt_.begin(); it != sentAt_.end() && it->first < s.tick;) {
     stats_.inputLatency.push_back(now - it->second);
     it = sentAt_.erase(it);
@@ -366,18 +387,40 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
   }
 }
 
+void NetPlayer::rememberOpponentPlan(const net::Snapshot& s) {
+  if (slot() < 0) return;
+  const net::PlanWire& wire = s.plans[1 - slot()];
+  if (wire.present) opponentPlans_[wire.tick] = planFromWire(wire);
+  // Only the plan in force at the snapshot's tick and later ones can still apply.
+  auto inForce = opponentPlans_.upper_bound(s.tick);
+  if (inForce != opponentPlans_.begin()) opponentPlans_.erase(opponentPlans_.begin(), std::prev(inForce));
+  while (opponentPlans_.size() > 64) opponentPlans_.erase(opponentPlans_.begin());  // a hostile server's stream of future plans
+}
+
+const std::pair<const uint32_t, TargetPlan>* NetPlayer::opponentPlanAt(uint32_t tick) const {
+  if (options_.opponentPrediction == OpponentPrediction::Hold || opponentPlans_.empty()) return nullptr;
+  if (options_.opponentPrediction == OpponentPrediction::Plan) {
+    const auto& newest = *opponentPlans_.rbegin();
+    return newest.first <= tick ? &newest : nullptr;
+  }
+  auto it = opponentPlans_.upper_bound(tick);
+  return it == opponentPlans_.begin() ? nullptr : &*std::prev(it);
+}
+
 void NetPlayer::predictTo(uint32_t tick) {
   const net::Snapshot& s = *snapshot_;
   predictor_.restore(s.state, s.tick);
   const int self = slot(), opp = 1 - self;
-  const TargetPlan oppPlan = planFromWire(s.plans[opp]);
   std::vector<double> oppTargets(oppLo_.size());
   for (uint32_t t = s.tick; t < tick; ++t) {
     std::span<const double> targets[2];  // empty: that boxer holds its targets
     if (auto it = sent_.find(t); it != sent_.end()) targets[self] = it->second;
-    if (!oppPlan.empty() && s.plans[opp].tick <= t) {
-      const double ahead = std::min<double>(t - s.plans[opp].tick + 1, oppPlan.horizonTicks());
-      evaluatePlan(oppPlan, ahead, oppLo_, oppHi_, oppTargets);
+    if (const auto* plan = opponentPlanAt(t)) {
+      // The plan made for tick P gives the targets of tick P + k at k + 1 (as the boxer executes it).
+      const int reach = options_.opponentPlanTicks > 0 ? std::min(options_.opponentPlanTicks, plan->second.horizonTicks())
+                                                       : plan->second.horizonTicks();
+      const double ahead = std::min<double>(t - plan->first + 1, reach);
+      evaluatePlan(plan->second, ahead, oppLo_, oppHi_, oppTargets);
       targets[opp] = oppTargets;
     }
     predictor_.tick(targets[0], targets[1]);
@@ -431,9 +474,9 @@ void NetPlayer::planNextTick(double now) {
   const int self = slot(), opp = 1 - self;
   if (source_) controller_->setCommand(source_(predictor_.world(), self, controller_->tickSeconds()));
   OpponentModel model;
-  if (snapshot_->plans[opp].present && snapshot_->plans[opp].tick <= t) {
-    model.plan = planFromWire(snapshot_->plans[opp]);
-    model.ageTicks = static_cast<int>(t - snapshot_->plans[opp].tick);
+  if (const auto* plan = opponentPlanAt(t)) {
+    model.plan = plan->second;
+    model.ageTicks = static_cast<int>(t - plan->first);
   }
   auto action = controller_->tick(predicted, model);
   // What the server will apply: the action as the wire carries it.

@@ -27,6 +27,19 @@ namespace sparring {
 net::PlanWire planToWire(const TargetPlan& plan, uint32_t tick);
 TargetPlan planFromWire(const net::PlanWire& wire);
 
+// How the player predicts the opponent's targets between the newest snapshot and the
+// tick it plans for (the state itself is the server's, so these targets are the whole
+// prediction error). The opponent's newest plan starts at the tick that plan was made
+// for, usually a few ticks past the snapshot: that gap is where the models differ.
+enum class OpponentPrediction {
+  Hold,   // the opponent keeps the snapshot's targets
+  Plan,   // it keeps them until its newest plan starts, then follows that plan
+  Plans,  // each tick follows the newest plan made at or before it: earlier snapshots' plans fill the gap
+};
+const char* opponentPredictionName(OpponentPrediction p);
+// Every model by its name (hold, plan, plans): what command lines accept.
+const std::map<std::string, OpponentPrediction>& opponentPredictionsByName();
+
 struct NetPlayerOptions {
   std::string name = "player";
   net::Role role = net::Role::Player;
@@ -42,6 +55,8 @@ struct NetPlayerOptions {
   double deadlineFraction = 0;
   double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
   double connectSeconds = 20;          // keep trying to get in this long, then give up (status Disconnected, failure())
+  OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
+  int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
 };
 
 // Decides the boxer's command for the tick being planned, from the predicted world.
@@ -101,6 +116,9 @@ class NetPlayer {
   void onSnapshot(const net::Snapshot& s, double now);
   void planNextTick(double now);
   void predictTo(uint32_t tick);
+  // The opponent's plan that applies at `tick` under the chosen model (nullptr: hold).
+  const std::pair<const uint32_t, TargetPlan>* opponentPlanAt(uint32_t tick) const;
+  void rememberOpponentPlan(const net::Snapshot& s);
   void send(net::Channel ch, const net::Message& m);
   void openConnection();
   void closeLink();
@@ -151,6 +169,7 @@ class NetPlayer {
   std::map<uint32_t, std::vector<double>> sent_;   // recent actions, for prediction and redundancy
   std::map<uint32_t, double> sentAt_;
   std::map<uint32_t, WorldState> predictedAt_;    // the state predicted for a planned tick
+  std::map<uint32_t, TargetPlan> opponentPlans_;  // received opponent plans by the tick each was made for
   std::vector<std::map<uint32_t, std::vector<double>>> sentLog_;
   NetPlayerStats stats_;
 };
