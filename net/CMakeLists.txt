@@ -8,6 +8,7 @@ add_library(sparring_net STATIC
   link_proxy.cpp
   enet_transport.cpp
   sim_transport.cpp
+  status_query.cpp
 )
 target_include_directories(sparring_net PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_net PUBLIC sparring_engine PkgConfig::ENET)

@@ -36,9 +36,34 @@ ENetPeer* EnetServerTransport::find(PeerId id) const {
   return it == peers_.end() ? nullptr : it->second;
 }
 
+// The transport whose host is being serviced on this thread: ENet's intercept hook has no user pointer.
+thread_local EnetServerTransport* servicing = nullptr;
+
+int ENET_CALLBACK EnetServerTransport::intercept(ENetHost*, ENetEvent*) {
+  return servicing ? servicing->interceptDatagram() : 0;
+}
+
+int EnetServerTransport::interceptDatagram() {
+  const std::span<const uint8_t> datagram(host_->receivedData, host_->receivedDataLength);
+  if (!looksLikeStatusDatagram(datagram)) return 0;
+  const auto nonce = decodeStatusQuery(datagram);
+  if (nonce && status_ && statusLimiter_.allow(host_->receivedAddress.host, now_)) {
+    std::vector<uint8_t> answer = encodeStatus(status_(), *nonce);
+    ENetBuffer buffer{answer.data(), answer.size()};
+    enet_socket_send(host_->socket, &host_->receivedAddress, &buffer, 1);
+  }
+  return 1;  // ours, answered or not: never ENet's
+}
+
 bool EnetServerTransport::poll(double now, TransportEvent& event) {
   if (!host_) return false;
   dropHalfOpen(now);
+  now_ = now;
+  host_->intercept = &EnetServerTransport::intercept;
+  struct Servicing {
+    explicit Servicing(EnetServerTransport* t) { servicing = t; }
+    ~Servicing() { servicing = nullptr; }
+  } scope(this);
   ENetEvent e;
   // Events of peers we already let go are swallowed, so ids are never reused.
   while (enet_host_service(host_.get(), &e, 0) > 0) {

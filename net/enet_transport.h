@@ -27,10 +27,15 @@ class EnetServerTransport : public ServerTransport {
   uint16_t port() const override;
   long halfOpenDropped() const override { return halfOpenDropped_; }
   void shutdown(uint32_t reason) override;
+  void answerStatusQueries(std::function<ServerStatus()> status) override { status_ = std::move(status); }
+  long statusQueriesRefused() const override { return statusLimiter_.refused(); }
 
  private:
   ENetPeer* find(PeerId id) const;
   void dropHalfOpen(double now);
+  // ENet's intercept hook: our status datagrams are answered (or dropped) here, the rest go to ENet.
+  static int ENET_CALLBACK intercept(ENetHost* host, ENetEvent* event);
+  int interceptDatagram();
 
   HostPtr host_;
   double halfOpenSeconds_;
@@ -38,6 +43,9 @@ class EnetServerTransport : public ServerTransport {
   std::unordered_map<PeerId, ENetPeer*> peers_;
   std::unordered_map<ENetPeer*, double> halfOpen_;  // ENet-level connects in progress, first seen
   long halfOpenDropped_ = 0;
+  std::function<ServerStatus()> status_;
+  StatusLimiter statusLimiter_;
+  double now_ = 0;
 };
 
 class EnetClientTransport : public ClientTransport {

@@ -6,11 +6,13 @@
 // (enet_transport.h) and over an in-process simulated link in virtual time
 // (sim_transport.h), where a whole match is fast and deterministic. Time is passed in.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "net/messages.h"
+#include "net/status_query.h"
 
 namespace sparring::net {
 
@@ -58,6 +60,11 @@ class ServerTransport : public Transport {
   virtual long halfOpenDropped() const { return 0; }
   // Tell every peer the reason, give the goodbyes a moment to go out, close.
   virtual void shutdown(uint32_t reason) = 0;
+  // Answer status queries (status_query.h) with what `status` returns; transports
+  // without unconnected datagrams (the simulated one) ignore it.
+  virtual void answerStatusQueries(std::function<ServerStatus()> status) { (void)status; }
+  // Status queries left unanswered by the rate limit so far.
+  virtual long statusQueriesRefused() const { return 0; }
 };
 
 // A client's end: one connection attempt at a time to one server.

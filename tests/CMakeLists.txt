@@ -11,6 +11,7 @@ add_executable(sparring-tests
   net_protocol_test.cpp
   net_match_test.cpp
   net_hostile_test.cpp
+  net_status_test.cpp
   learning_test.cpp
   locomotion_test.cpp
   imitation_test.cpp

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Spectating as a person would: a dedicated server plays two AI bots, and the client
-joins with --spectate (the menu's Watch button) under Xvfb. Asserts from the client's
+"""Spectating as a person would: a dedicated server plays two AI bots, the client's
+start menu lists it among the servers on the network, and the client joins with
+--spectate (the menu's Watch button) under Xvfb. Asserts from the client's
 report that it sat as a spectator and followed the match's ticks, and from the
 screenshot that both boxers are drawn by the same renderer.
 Usage: client_spectate_xvfb_test.py SPARRING SERVER BOT"""
@@ -21,12 +22,20 @@ def main():
     with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as display:
         env = display.env(XDG_CONFIG_HOME=tmp)
         srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "20",
-                                "--rounds", "1", "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
+                                "--rounds", "1", "--quiet", "--name", "spectate ring"], stderr=subprocess.PIPE, text=True, env=env)
         bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
                                   "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
                 for i in range(2)]
         shot, report = os.path.join(tmp, "watch.png"), os.path.join(tmp, "report.json")
         try:
+            # The start menu lists the server (a status query on the port) with Join and Watch.
+            menu = os.path.join(tmp, "menu.json")
+            r = subprocess.run([client, "--width", "960", "--height", "540", "--port", str(port), "--frames", "120",
+                                "--report", menu, "--no-save"], env=env, capture_output=True, text=True, timeout=300)
+            assert r.returncode == 0, (r.returncode, r.stderr)
+            listed = json.load(open(menu))["lan_servers"]
+            print("menu lists:", listed)
+            assert any(s["name"] == "spectate ring" and s["address"].endswith(f":{port}") for s in listed), listed
             r = subprocess.run([client, "--width", "960", "--height", "540",
                                 "--join", f"127.0.0.1:{port}", "--spectate", "--frames", "400", "--screenshot", shot,
                                 "--report", report, "--no-save"], env=env, capture_output=True, text=True, timeout=300)

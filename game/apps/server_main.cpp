@@ -10,6 +10,8 @@
 #include "game/apps/cli_main.h"
 #include "game/apps/content_options.h"
 #include "game/net/match_server.h"
+#include "net/enet_host.h"
+#include "net/status_query.h"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -24,6 +26,8 @@ int main(int argc, char** argv) {
   int rounds = 0;
   double roundSeconds = 0;
   bool quiet = false;
+  std::string statusOf;
+  double statusSeconds = 2;
   app.add_option("--port", o.port, "UDP port")->capture_default_str();
   app.add_option("--bind", o.bindAddress, "Local address to listen on (default: all)");
   app.add_option("--name", o.name, "Server name shown to players")->capture_default_str();
@@ -40,8 +44,23 @@ int main(int argc, char** argv) {
   app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
   app.set_config("--config", "", "Read options from this file (KEY = VALUE lines, as deploy/sparring-server.conf); flags override it");
   app.add_flag("--quiet", quiet, "Log only results and problems");
+  app.add_option("--status", statusOf,
+                 "Do not serve: ask the server at HOST[:PORT] for its status (name, version, players, spectators, match "
+                 "state), or every server on the local network with 'lan' (on --port); exit 1 if none answers");
+  app.add_option("--status-timeout", statusSeconds, "With --status: seconds to wait for answers")->capture_default_str()->check(CLI::Range(0.1, 30.0));
   return runCommandLine(app, "sparring-server", [&] {
     app.parse(argc, argv);
+    if (!statusOf.empty()) {
+      const bool lan = statusOf == "lan";
+      ENetAddress to = lan ? ENetAddress{ENET_HOST_BROADCAST, o.port} : net::parseAddress(statusOf, o.port);
+      const auto found = net::queryServers(to, statusSeconds);
+      for (const auto& f : found) std::printf("%s  %s  (%.0f ms)\n", f.address.c_str(), net::statusSummary(f.status).c_str(), f.pingMs);
+      char within[32];
+      std::snprintf(within, sizeof within, " within %g s", statusSeconds);
+      if (found.empty())
+        throw std::runtime_error("no server answered at " + (lan ? "port " + std::to_string(o.port) + " of the local network" : statusOf) + within);
+      return;
+    }
     Content c = content.load();
     if (rounds) c.rules.rounds = rounds;
     if (roundSeconds > 0) c.rules.roundSeconds = roundSeconds;

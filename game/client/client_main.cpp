@@ -47,6 +47,7 @@ struct Options {
   bool practice = false, noSave = false;
   // Networked play.
   bool host = false, ready = false, spectate = false;
+  OpponentPrediction opponentModel = NetPlayerOptions{}.opponentPrediction;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
   ContentOptions content;
@@ -119,6 +120,11 @@ int main(int argc, char** argv) {
   app.add_flag("--spectate", o.spectate, "With --join: watch the match from a spectator seat");
   app.add_option("--name", o.name, "Your name in networked matches")->capture_default_str();
   app.add_flag("--ready", o.ready, "Networked: be ready as soon as you are in the lobby");
+  app.add_option("--opponent-model", o.opponentModel,
+                 "Networked: how the opponent is predicted between the server's state and now (hold, plan, plans; "
+                 "sparring-bench netmatch --opponent-model measures them)")
+      ->transform(CLI::CheckedTransformer(opponentPredictionsByName()))
+      ->default_str(opponentPredictionName(o.opponentModel));
   addContentOptions(app, o.content);
   CLI11_PARSE(app, argc, argv);
 
@@ -213,6 +219,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<NetSession> net;
     std::string netError;
     static char address[64] = "127.0.0.1:27960";
+    LanBrowser lan;
     auto startNet = [&](bool host, const std::string& where, bool spectate = false) {
       NetParams p;
       p.host = host;
@@ -223,6 +230,7 @@ int main(int argc, char** argv) {
       p.threads = o.threads;
       p.autoReady = o.ready;
       p.spectate = spectate;
+      p.opponentPrediction = o.opponentModel;
       try {
         net.reset();
         session.setPaused(true);  // the practice match waits (and leaves the CPU to the planner)
@@ -360,7 +368,9 @@ int main(int argc, char** argv) {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
+      lan.poll();
       if (inMenu) {
+        if (!lan.searched() && !lan.searching()) lan.refresh(o.port);
         ImGui::SetNextWindowPos(ImVec2(fbw * 0.5f, fbh * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
         ImGui::Begin("Sparring", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
         ImGui::TextUnformatted("Physics boxing: your boxer is steered by an optimizer, not animations.");
@@ -378,6 +388,7 @@ int main(int argc, char** argv) {
         if (ImGui::Button("Join", ImVec2(240, 0))) startNet(false, address);
         ImGui::SameLine();
         if (ImGui::Button("Watch", ImVec2(120, 0))) startNet(false, address, true);
+        drawLanList(lan, o.port, [&](const std::string& where, bool spectate) { startNet(false, where, spectate); });
         if (!netError.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", netError.c_str());
         ImGui::End();
       } else if (net) {
@@ -406,6 +417,8 @@ int main(int argc, char** argv) {
                                {"blue_punches_landed", session.view().match.punchesLanded(1)},
                                {"median_frame_ms", medianFrame * 1e3},
                                {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
+      report["lan_servers"] = nlohmann::json::array();
+      for (const auto& f : lan.servers()) report["lan_servers"].push_back({{"address", f.address}, {"name", f.status.name}});
       report["red_health"] = session.view().match.health(0);
       report["blue_health"] = session.view().match.health(1);
       if (net) {

@@ -158,4 +158,24 @@ bool presentFrame(GLFWwindow* window, const std::string& screenshot, long frames
   return written;
 }
 
+void drawLanList(LanBrowser& lan, uint16_t port, const std::function<void(const std::string& address, bool spectate)>& join) {
+  ImGui::Separator();
+  ImGui::TextUnformatted("Servers on this network");
+  ImGui::SameLine();
+  if (lan.searching()) ImGui::TextDisabled("searching...");
+  else if (ImGui::SmallButton("Refresh")) lan.refresh(port);
+  if (!lan.error().empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", lan.error().c_str());
+  else if (lan.searched() && lan.servers().empty()) ImGui::TextDisabled("none answered on UDP port %u", unsigned(port));
+  for (size_t i = 0; i < lan.servers().size(); ++i) {
+    const net::FoundServer& f = lan.servers()[i];
+    ImGui::PushID(static_cast<int>(i));
+    if (ImGui::SmallButton("Join")) join(f.address, false);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Watch")) join(f.address, true);
+    ImGui::SameLine();
+    ImGui::Text("%s  %s  %.0f ms", f.address.c_str(), net::statusSummary(f.status).c_str(), f.pingMs);
+    ImGui::PopID();
+  }
+}
+
 }  // namespace sparring::client

@@ -2,9 +2,11 @@
 // The client's Dear ImGui overlays: the networked match's status and lobby, the
 // practice match's health bars, the first-minute hints and the controller's debug
 // panel (F1). Called between ImGui::NewFrame() and ImGui::Render().
+#include <functional>
 #include <string>
 
 #include "game/client/game_session.h"
+#include "game/client/lan_browser.h"
 #include "game/client/net_session.h"
 
 struct GLFWwindow;
@@ -19,6 +21,9 @@ struct Tutorial {
 void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw);
 void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd);
 void drawTutorial(Tutorial& tutorial, int fbw);
+// The start menu's list of servers on the local network (port `port`), a Join and a
+// Watch button per server, and Refresh.
+void drawLanList(LanBrowser& lan, uint16_t port, const std::function<void(const std::string& address, bool spectate)>& join);
 // Plots of the human's controller and sliders that tune it live.
 void drawControllerPanel(GameSession& session);
 

@@ -43,6 +43,7 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
   if (!transport_)
     transport_ = std::make_unique<net::EnetServerTransport>(options_.bindAddress, options_.port, peers,
                                                             options_.handshakeTimeout);
+  transport_->answerStatusQueries([this] { return status(); });
   std::random_device rd;
   tokenSeed_ = (static_cast<uint64_t>(rd()) << 32) ^ rd();
   for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(core_.world(), c);
@@ -474,6 +475,20 @@ void MatchServer::writeReplay(bool forfeit) {
   } catch (const std::exception& e) {  // a full disk must not stop the server
     log_(std::string("cannot write the replay: ") + e.what());
   }
+}
+
+net::ServerStatus MatchServer::status() const {
+  net::ServerStatus st;
+  st.name = options_.name;
+  st.gameVersion = gameVersion();
+  st.phase = phase_;
+  for (int c = 0; c < 2; ++c)
+    if (slots_[c].occupied) st.players[c] = slots_[c].name.empty() ? "?" : slots_[c].name;
+  st.spectators = static_cast<uint16_t>(spectators());
+  st.maxSpectators = static_cast<uint16_t>(options_.maxSpectators);
+  st.matchesPlayed = static_cast<uint16_t>(std::min<size_t>(results_.size(), 65535));
+  st.round = phase_ == net::Phase::Running ? static_cast<uint8_t>(core_.status().round) : 0;
+  return st;
 }
 
 void MatchServer::broadcastLobby() {

@@ -95,6 +95,9 @@ class MatchServer {
   bool finished() const;
   static constexpr double kResultDeliverySeconds = 5;
   net::Phase phase() const { return phase_; }
+  // What a status query is answered with (net/status_query.h).
+  net::ServerStatus status() const;
+  long statusQueriesRefused() const { return transport_ ? transport_->statusQueriesRefused() : 0; }
   const ServerStats& stats() const { return stats_; }
   const MatchCore& core() const { return core_; }
   const std::vector<MatchResult>& results() const { return results_; }
