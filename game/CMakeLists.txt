@@ -80,6 +80,7 @@ if(SPARRING_CLIENT)
     client/policy_playback.cpp
     client/replay_playback.cpp
     client/lan_browser.cpp
+    client/correction_smoother.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
   target_link_libraries(sparring_client_core PUBLIC sparring_game)

@@ -7,7 +7,9 @@
 #include <random>
 
 #include "controllers/learning/policy_file.h"
+#include "game/client/correction_smoother.h"
 #include "game/client/cycle_playback.h"
+#include "game/client/lan_browser.h"
 #include "game/client/policy_playback.h"
 #include "game/client/game_session.h"
 #include "game/client/input_script.h"
@@ -250,4 +252,52 @@ TEST_CASE("the policy viewer refuses a policy without a world or of an unreadabl
   missing.reference = dir.file("gone.json");
   savePolicy(dir.file("imitate.json"), "imitate", p, nullptr, missing);
   CHECK_THROWS_WITH(PolicyPlayback(dir.file("imitate.json"), assetDir()), Catch::Contains("gone.json"));
+}
+
+namespace {
+WorldState movingBody(double x, double vx) {
+  WorldState s;
+  BodyState b{};
+  b.position[0] = x;
+  b.linearVelocity[0] = vx;
+  b.quaternion[0] = 1;
+  s.bodies.push_back(b);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("corrections fade in on screen while motion that was predicted passes through", "[client][smoothing]") {
+  const double dt = 1.0 / 30;
+  CorrectionSmoother smoother(0.1, 0.5);
+  // Steady motion the previous frame predicted: drawn exactly where predicted.
+  for (int k = 0; k < 10; ++k) {
+    const WorldState shown = smoother.smooth(movingBody(k * dt * 2.0, 2.0), dt);
+    CHECK(shown.bodies[0].position[0] == Approx(k * dt * 2.0).margin(1e-12));
+  }
+  CHECK(smoother.offsetMeters() < 1e-12);
+  // A 20 cm correction: the first drawn frame keeps most of the old path, then it fades out.
+  const double x = 10 * dt * 2.0;
+  WorldState shown = smoother.smooth(movingBody(x + 0.2, 2.0), dt);
+  CHECK(shown.bodies[0].position[0] < x + 0.2 - 0.1);
+  CHECK(smoother.offsetMeters() > 0.1);
+  for (int k = 1; k <= 15; ++k) shown = smoother.smooth(movingBody(x + 0.2 + k * dt * 2.0, 2.0), dt);
+  CHECK(shown.bodies[0].position[0] == Approx(x + 0.2 + 15 * dt * 2.0).margin(2e-3));  // half a second later: 1 % of it left
+  // A jump beyond the snap distance (a reset) is drawn at once.
+  shown = smoother.smooth(movingBody(-5, 0), dt);
+  CHECK(shown.bodies[0].position[0] == -5);
+}
+
+TEST_CASE("the LAN list shows a server answering on loopback and the network once", "[client][lan]") {
+  auto found = [](const std::string& address, const std::string& name) {
+    net::FoundServer f;
+    f.address = address;
+    f.status.name = name;
+    return f;
+  };
+  const auto kept = withoutDuplicates({found("192.168.1.5:27960", "ring"), found("127.0.0.1:27960", "ring"),
+                                       found("192.168.1.9:27960", "other ring"), found("192.168.1.5:27961", "ring")});
+  REQUIRE(kept.size() == 3);
+  CHECK(kept[0].address == "127.0.0.1:27960");
+  CHECK(kept[1].address == "192.168.1.9:27960");
+  CHECK(kept[2].address == "192.168.1.5:27961");
 }

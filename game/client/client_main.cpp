@@ -48,6 +48,7 @@ struct Options {
   // Networked play.
   bool host = false, ready = false, spectate = false;
   OpponentPrediction opponentModel = NetPlayerOptions{}.opponentPrediction;
+  double smoothing = NetParams{}.smoothingSeconds;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
   ContentOptions content;
@@ -125,6 +126,9 @@ int main(int argc, char** argv) {
                  "sparring-bench netmatch --opponent-model measures them)")
       ->transform(CLI::CheckedTransformer(opponentPredictionsByName()))
       ->default_str(opponentPredictionName(o.opponentModel));
+  app.add_option("--smoothing", o.smoothing,
+                 "Networked: seconds over which a correction of the predicted boxers fades in on screen (0: show each jump)")
+      ->capture_default_str()->check(CLI::Range(0.0, 2.0));
   addContentOptions(app, o.content);
   CLI11_PARSE(app, argc, argv);
 
@@ -231,6 +235,7 @@ int main(int argc, char** argv) {
       p.autoReady = o.ready;
       p.spectate = spectate;
       p.opponentPrediction = o.opponentModel;
+      p.smoothingSeconds = o.smoothing;
       try {
         net.reset();
         session.setPaused(true);  // the practice match waits (and leaves the CPU to the planner)
@@ -430,6 +435,8 @@ int main(int argc, char** argv) {
         report["net_match_over"] = v.over;
         report["net_round_time_left"] = v.match.roundTimeLeft;
         report["net_tick"] = v.tick;
+        report["net_correction_mm"] = v.correctionMm;
+        report["net_smoothing_mm"] = v.smoothingMm;
         report["net_lead"] = v.lead;
       }
       std::ofstream(o.report) << report.dump(2) << "\n";

@@ -46,7 +46,8 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
         ImGui::Text("Round %d/%d  %.0f s   RTT %.0f ms, input lead %d ticks", v.match.round, rules.rounds,
                     v.match.roundTimeLeft, v.roundTripMs, v.lead);
         if (v.correctionMm >= 0)
-          ImGui::Text("snapshots lost %.1f%%, corrections %.0f mm (median, last second)", 100 * v.snapshotLoss, v.correctionMm);
+          ImGui::Text("snapshots lost %.1f%%, corrections %.0f mm (median, last second), smoothed %.0f mm now", 100 * v.snapshotLoss,
+                      v.correctionMm, v.smoothingMm);
         else
           ImGui::Text("snapshots lost %.1f%%", 100 * v.snapshotLoss);
       }

@@ -25,6 +25,7 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
   po.connectSeconds = params.connectSeconds;
   po.autoReady = params.autoReady;
   po.opponentPrediction = params.opponentPrediction;
+  if (params.smoothingSeconds > 0) smoother_.emplace(params.smoothingSeconds);
   if (params.spectate && !params.host) po.role = net::Role::Spectator;
   po.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing
   player_ = std::make_unique<NetPlayer>(content, po, [this](const std::string& l) { addLog(l); });
@@ -91,8 +92,13 @@ void NetSession::loop() {
       std::lock_guard lock(mutex_);
       View& v = published_;
       if (planned || (freshSnapshot && player_->status() != NetPlayer::Status::Playing)) {
-        v.previous = v.haveState ? v.current : (planned ? player_->predicted().capture() : snap->state);
-        v.current = planned ? player_->predicted().capture() : snap->state;
+        WorldState next = planned ? player_->predicted().capture() : snap->state;
+        if (smoother_) {
+          next = smoother_->smooth(next, tickSeconds_);
+          v.smoothingMm = 1000 * smoother_->offsetMeters();
+        }
+        v.previous = v.haveState ? v.current : next;
+        v.current = std::move(next);
         v.haveState = true;
         lastPublish_ = std::chrono::steady_clock::now();
       }

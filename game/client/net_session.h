@@ -9,9 +9,11 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
+#include "game/client/correction_smoother.h"
 #include "game/client/match_session.h"
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
@@ -29,6 +31,7 @@ struct NetParams {
   bool spectate = false;          // Join: watch the match from a spectator seat
   double connectSeconds = 10;     // Join: keep trying to reach the server this long
   OpponentPrediction opponentPrediction = NetPlayerOptions{}.opponentPrediction;
+  double smoothingSeconds = 0.1;  // time constant of the drawn corrections' fade (0: draw the prediction as is)
 };
 
 class NetSession : public MatchSession {
@@ -52,6 +55,7 @@ class NetSession : public MatchSession {
     int lead = 0;
     double snapshotLoss = 0;    // share of the server's ticks whose snapshot never arrived
     double correctionMm = -1;   // median over the last 30 planned ticks: prediction vs the server (-1: none yet)
+    double smoothingMm = 0;     // largest offset the drawing adds to hide corrections, this tick
     uint32_t tick = 0;          // of the newest snapshot
     long missedBySelf = 0;      // Host only: ticks the server held our action
     std::deque<std::string> log;
@@ -70,6 +74,7 @@ class NetSession : public MatchSession {
   std::unique_ptr<NetPlayer> player_;
   uint16_t port_ = 0;
   double tickSeconds_ = 1.0 / 30, speed_ = 1;
+  std::optional<CorrectionSmoother> smoother_;  // the loop thread's; none: smoothing off
   std::atomic<bool> quit_{false};
   std::atomic<int> readyRequest_{-1};
   std::thread thread_;
