@@ -8,7 +8,7 @@
 namespace sparring::net {
 namespace {
 
-enum class Type : uint8_t { Hello = 1, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver };
+enum class Type : uint8_t { Hello = 1, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver, Challenge, Answer };
 
 template <class S, class E>
 bool serializeEnum(S& s, E& e, uint8_t count) {
@@ -49,6 +49,12 @@ bool serialize(S& s, LobbyStatus& m, const Shape&) {
 
 template <class S>
 bool serialize(S& s, Ready& m, const Shape&) { return serializeBool(s, m.ready); }
+
+template <class S>
+bool serialize(S& s, Challenge& m, const Shape&) { return serializeUint(s, m.nonce); }
+
+template <class S>
+bool serialize(S& s, Answer& m, const Shape&) { return s.bytes(m.proof.data(), m.proof.size()); }
 
 template <class S>
 bool serializePlan(S& s, PlanWire& p, int dofs) {
@@ -103,6 +109,8 @@ template <> constexpr Type typeOf<Ready>() { return Type::Ready; }
 template <> constexpr Type typeOf<Input>() { return Type::Input; }
 template <> constexpr Type typeOf<Snapshot>() { return Type::Snapshot; }
 template <> constexpr Type typeOf<MatchOver>() { return Type::MatchOver; }
+template <> constexpr Type typeOf<Challenge>() { return Type::Challenge; }
+template <> constexpr Type typeOf<Answer>() { return Type::Answer; }
 
 template <class T>
 std::optional<Message> read(ReadStream& r, const Shape& shape, std::string* error) {
@@ -132,6 +140,8 @@ const char* reasonText(Reason r) {
     case Reason::Flooding: return "too many packets";
     case Reason::ServerShutdown: return "the server is shutting down";
     case Reason::ClientQuit: return "the client quit";
+    case Reason::WrongPassword: return "wrong password";
+    case Reason::Banned: return "this address is banned";
     case Reason::Count: break;
   }
   return "unknown reason";
@@ -172,6 +182,8 @@ std::optional<Message> decode(std::span<const uint8_t> bytes, const Shape& shape
     case Type::Input: return read<Input>(r, shape, error);
     case Type::Snapshot: return read<Snapshot>(r, shape, error);
     case Type::MatchOver: return read<MatchOver>(r, shape, error);
+    case Type::Challenge: return read<Challenge>(r, shape, error);
+    case Type::Answer: return read<Answer>(r, shape, error);
   }
   if (error) *error = "unknown message type " + std::to_string(type);
   return std::nullopt;

@@ -7,6 +7,7 @@
 // Channels: control messages (handshake, lobby, match over) are reliable on channel 0;
 // inputs are unreliable on channel 1 (each carries the last few ticks, so a loss costs
 // nothing); snapshots are unreliable on channel 2, under the MTU.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -19,7 +20,7 @@
 namespace sparring::net {
 
 constexpr uint32_t kProtocolMagic = 0x47525053;  // "SPRG"
-constexpr uint16_t kProtocolVersion = 1;
+constexpr uint16_t kProtocolVersion = 2;  // 2: Challenge and Answer (private matches)
 constexpr int kMaxInputsPerPacket = 8;
 constexpr size_t kMaxNameLength = 32;
 constexpr size_t kMaxTextLength = 160;
@@ -41,7 +42,7 @@ enum class Phase : uint8_t { Lobby = 0, Running = 1, Over = 2 };
 // Why a peer was refused or disconnected; also ENet's disconnect data.
 enum class Reason : uint8_t {
   None = 0, ProtocolMismatch, GameMismatch, ContentMismatch, MatchFull, BadHandshake,
-  HandshakeTimeout, Flooding, ServerShutdown, ClientQuit, Count
+  HandshakeTimeout, Flooding, ServerShutdown, ClientQuit, WrongPassword, Banned, Count
 };
 const char* reasonText(Reason r);
 
@@ -67,6 +68,15 @@ struct Welcome {
 struct Refuse {
   Reason reason = Reason::None;
   std::string text;
+};
+
+// A private server's answer to a Hello: prove the password over this nonce (join_password.h).
+struct Challenge {
+  uint64_t nonce = 0;
+};
+
+struct Answer {
+  std::array<uint8_t, 32> proof{};
 };
 
 struct LobbyStatus {
@@ -129,7 +139,7 @@ struct MatchOver {
   std::string text;
 };
 
-using Message = std::variant<Hello, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver>;
+using Message = std::variant<Hello, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver, Challenge, Answer>;
 
 std::vector<uint8_t> encode(const Message& m, const Shape& shape);
 // The message if `bytes` are exactly one valid message; else nullopt and why.

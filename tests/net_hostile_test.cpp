@@ -3,6 +3,9 @@
 // serving, and let a real player in.
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <random>
 #include <thread>
 
@@ -219,4 +222,39 @@ TEST_CASE("a peer that floods is rate limited and then dropped", "[net][udp][hos
   REQUIRE(pump(*s.server, {&evil}, {}, 5, [&] { return s.server->stats().kicked > 0; }));
   CHECK(s.server->stats().rateLimited > 500);
   CHECK(s.server->spectators() == 0);
+}
+
+TEST_CASE("a banned address is refused at connect and a reloaded list takes effect", "[net][udp][ban]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("sparring-ban-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string bans = (dir / "bans.txt").string();
+  std::ofstream(bans) << "# troublemakers\n192.0.2.7\n127.0.0.1  # this machine, for the test\n";
+  ServerOptions o;
+  o.banFile = bans;
+  Setup s(o);
+  auto banned = s.player();
+  banned->connect(s.address(), now());
+  REQUIRE(pump(*s.server, {}, {banned.get()}, 3.0, [&] { return banned->status() == NetPlayer::Status::Refused; }));
+  CHECK(banned->refusal() == net::Reason::Banned);
+  CHECK(s.server->stats().banned == 1);
+
+  std::ofstream(bans) << "192.0.2.7\n";  // 127.0.0.1 forgiven
+  CHECK(s.server->reloadBans());
+  auto forgiven = s.player();
+  forgiven->connect(s.address(), now());
+  REQUIRE(pump(*s.server, {}, {forgiven.get()}, 3.0, [&] { return forgiven->status() == NetPlayer::Status::Lobby; }));
+
+  std::ofstream(bans) << "127.0.0.1\nnot-an-address\n";  // a broken edit keeps the old list
+  CHECK_FALSE(s.server->reloadBans());
+  pump(*s.server, {}, {forgiven.get()}, 0.3, [] { return false; });
+  CHECK(forgiven->status() == NetPlayer::Status::Lobby);
+  std::ofstream(bans) << "127.0.0.1\n";  // banning a connected player drops it
+  CHECK(s.server->reloadBans());
+  REQUIRE(pump(*s.server, {}, {forgiven.get()}, 3.0, [&] { return forgiven->status() != NetPlayer::Status::Lobby; }));
+
+  std::ofstream(bans) << "10.0.0.1\n10.0.0.300\n";
+  ServerOptions bad;
+  bad.banFile = bans;
+  CHECK_THROWS_WITH(Setup(bad), Catch::Contains("bans.txt:2") && Catch::Contains("not an IPv4 address"));
+  std::filesystem::remove_all(dir);
 }

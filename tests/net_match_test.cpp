@@ -435,3 +435,36 @@ TEST_CASE("the opponent models differ where they should and plans predicts a per
   CHECK(plan > 10 * plans);
   CHECK(hold > plan);
 }
+
+TEST_CASE("a private server admits only players who prove its password and slows down guessing", "[netsim][password]") {
+  ServerOptions o;
+  o.password = "correct horse";
+  Ring s(o);
+  auto attempt = [&](const std::string& password) {
+    NetPlayerOptions po;
+    po.autoReady = false;
+    po.password = password;
+    auto p = makePlayer(po);
+    s.join(*p);
+    s.runUntil({p.get()}, 5, [&] { return p->welcome().has_value() || p->status() == NetPlayer::Status::Refused; });
+    return p;
+  };
+  auto right = attempt("correct horse");
+  CHECK(right->status() == NetPlayer::Status::Lobby);
+  auto none = attempt("");
+  CHECK(none->status() == NetPlayer::Status::Refused);
+  CHECK(none->refusal() == net::Reason::WrongPassword);
+  CHECK_THAT(none->refusalText(), Catch::Contains("needs a password"));
+  auto wrong = attempt("correct hose");
+  CHECK(wrong->status() == NetPlayer::Status::Refused);
+  CHECK(wrong->refusalText() == "wrong password");
+  CHECK(s.server->stats().wrongPasswords == 1);
+  // From the same address right after a wrong guess, even the right one waits.
+  auto hasty = attempt("correct horse");
+  CHECK(hasty->status() == NetPlayer::Status::Refused);
+  CHECK_THAT(hasty->refusalText(), Catch::Contains("too many wrong passwords"));
+  s.runUntil({right.get()}, 1.1, [] { return false; });
+  auto patient = attempt("correct horse");
+  CHECK(patient->status() == NetPlayer::Status::Lobby);
+  CHECK(patient->slot() == 1);
+}

@@ -10,6 +10,7 @@
 #include "controllers/boxer_settings.h"
 #include "game/ai_commander.h"
 #include "game/match_core.h"
+#include "net/join_password.h"
 #include "net/messages.h"
 #include "net/state_codec.h"
 #include "net_samples.h"
@@ -408,4 +409,22 @@ TEST_CASE("a client that restores a snapshot hashes to the server's checksum at 
     for (int k = 0; k < 4; ++k) client.step();
   }
   CHECK(mismatches == 0);
+}
+
+TEST_CASE("a password proof holds only for its nonce, name and password", "[protocol][password]") {
+  const net::PasswordKey key = net::passwordKey("correct horse battery staple");
+  const net::PasswordProof proof = net::passwordProof(key, 41, "ann");
+  CHECK(net::proofMatches(key, 41, "ann", proof));
+  CHECK_FALSE(net::proofMatches(key, 42, "ann", proof));  // replayed on a new connection: a new nonce
+  CHECK_FALSE(net::proofMatches(key, 41, "bob", proof));
+  CHECK_FALSE(net::proofMatches(net::passwordKey("correct horse battery stapler"), 41, "ann", proof));
+  CHECK(net::randomNonce() != net::randomNonce());
+  const auto dir = std::filesystem::temp_directory_path() / "sparring-password-test";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "good") << "s3cret  \n second line is ignored\n";
+  std::ofstream(dir / "empty") << "\n";
+  CHECK(net::readPasswordFile((dir / "good").string()) == "s3cret");
+  CHECK_THROWS_WITH(net::readPasswordFile((dir / "empty").string()), Catch::Contains("empty") || Catch::Contains("no password"));
+  CHECK_THROWS_WITH(net::readPasswordFile((dir / "missing").string()), Catch::Contains("cannot read"));
+  std::filesystem::remove_all(dir);
 }

@@ -66,6 +66,10 @@ inline std::vector<net::Message> sampleMessages(const MatchCore& sim) {
   o.forfeit = true;
   o.text = "blue wins by forfeit";
   m.push_back(o);
+  m.push_back(net::Challenge{0x0123456789abcdefull});
+  net::Answer a;
+  for (size_t i = 0; i < a.proof.size(); ++i) a.proof[i] = static_cast<uint8_t>(7 * i + 1);
+  m.push_back(a);
   return m;
 }
 

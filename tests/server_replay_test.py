@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A hosted match's replay, as a server operator uses it: `sparring-server --config` with
-the repository's sample config (deploy/sparring-server.conf, its replay folder moved)
-with two `sparring-bot`s on loopback writes one replay per match, `sparring-bench replay
+the repository's sample config (deploy/sparring-server.conf, its replay folder moved,
+its password file set) refuses a bot without the password, answers `--status`, and
+with two `sparring-bot`s that know the password on loopback writes one replay per match, `sparring-bench replay
 --verify FILE` re-simulates it bit for bit, and a truncated, corrupted or foreign file
 is refused with exit code 1 and a message naming the problem.
 Usage: server_replay_test.py SERVER BOT BENCH"""
@@ -22,10 +23,14 @@ def main():
         port = free_udp_port()
         sample = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy", "sparring-server.conf")
         config = os.path.join(tmp, "server.conf")
+        password = os.path.join(tmp, "password")
+        with open(password, "w") as f:
+            f.write("a long random string\n")
         with open(sample) as f, open(config, "w") as out:
             text = f.read()
-            assert "/var/lib/sparring/replays" in text
-            out.write(text.replace("/var/lib/sparring/replays", replays))
+            assert "/var/lib/sparring/replays" in text and '# password-file = "/etc/sparring/password"' in text
+            text = text.replace("/var/lib/sparring/replays", replays)
+            out.write(text.replace('# password-file = "/etc/sparring/password"', f'password-file = "{password}"'))
         bad = os.path.join(tmp, "bad.conf")
         with open(bad, "w") as f:
             f.write("prot = 1234\n")
@@ -33,10 +38,20 @@ def main():
         assert r.returncode != 0 and "prot" in r.stdout + r.stderr, (r.returncode, r.stdout, r.stderr)
         srv = subprocess.Popen([server, "--config", config, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1",
                                 "--round-seconds", "5", "--rounds", "1"], stderr=subprocess.PIPE, text=True, env=env)
+        # Without the password a bot is refused, saying why.
+        r = subprocess.run([bot, "--connect", f"127.0.0.1:{port}", "--name", "intruder", "--connect-timeout", "10"],
+                           capture_output=True, text=True, env=env, timeout=60)
+        assert r.returncode != 0 and "needs a password" in r.stdout + r.stderr, (r.returncode, r.stdout, r.stderr)
+        print("no password:", (r.stdout + r.stderr).strip().splitlines()[-1])
         bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
-                                  "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                                  "--seed", str(i + 1), "--password-file", password],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
                 for i in range(2)]
         try:
+            # What scripts and the LAN list see: the server's status, without joining.
+            r = subprocess.run([server, "--status", f"127.0.0.1:{port}"], capture_output=True, text=True, env=env, timeout=30)
+            assert r.returncode == 0 and "A public Sparring ring" in r.stdout, (r.returncode, r.stdout, r.stderr)
+            print("status:", r.stdout.strip())
             _, log = srv.communicate(timeout=300)
         finally:
             for b in bots:

@@ -13,6 +13,7 @@
 #include "game/apps/content_options.h"
 #include "game/local_match.h"
 #include "game/net/net_player.h"
+#include "net/join_password.h"
 #include "game/stats.h"
 
 namespace sparring {
@@ -20,7 +21,7 @@ namespace {
 
 struct BotOptions {
   ContentOptions content;
-  std::string server, name = "bot";
+  std::string server, name = "bot", passwordFile;
   bool local = false, spectate = false;
   int evaluations = 30, matches = 1, threads = 1, rounds = 0;
   double difficulty = 0.8, connectSeconds = 10, roundSeconds = 0;
@@ -39,6 +40,7 @@ void playOnServer(const BotOptions& o) {
   po.role = o.spectate ? net::Role::Spectator : net::Role::Player;
   po.threads = o.threads;
   po.connectSeconds = o.connectSeconds;
+  if (!o.passwordFile.empty()) po.password = net::readPasswordFile(o.passwordFile);
   NetPlayer player(content, po, stderrLog(o.name));
   std::unique_ptr<AiCommander> ai;
   const auto start = std::chrono::steady_clock::now();
@@ -112,6 +114,8 @@ int main(int argc, char** argv) {
   auto* local = app.add_flag("--local", o.local, "AI vs AI in this process under the match rules, with live stats");
   connect->excludes(local);
   app.add_option("--name", o.name, "Player name")->capture_default_str();
+  app.add_option("--password-file", o.passwordFile, "With --connect: a private server's password (this file's first line)")
+      ->check(CLI::ExistingFile);
   app.add_flag("--spectate", o.spectate, "With --connect: join as a spectator");
   app.add_option("--matches", o.matches, "With --connect: matches to play before leaving")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--connect-timeout", o.connectSeconds, "With --connect: seconds to keep trying to reach the server")

@@ -14,8 +14,9 @@
 #include "net/status_query.h"
 
 namespace {
-volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_stop = 0, g_reload = 0;
 void onSignal(int) { g_stop = 1; }
+void onHangUp(int) { g_reload = 1; }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,6 +41,14 @@ int main(int argc, char** argv) {
   app.add_option("--input-delay", o.inputDelayTicks, "Ticks clients keep their inputs ahead by")->capture_default_str()->check(CLI::Range(1, 30));
   app.add_option("--handshake-timeout", o.handshakeTimeout, "Seconds a new connection has to say hello")->capture_default_str()->check(CLI::Range(0.2, 60.0));
   app.add_option("--reconnect-grace", o.reconnectGrace, "Seconds a dropped player may take the slot back")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+  std::string passwordFile;
+  app.add_option("--password-file", passwordFile,
+                 "Private match: joining needs the password on this file's first line (proven by challenge-response; "
+                 "it never crosses the wire)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--ban-file", o.banFile, "Refuse connections from the IPv4 addresses in this file (one per line, # comments); "
+                                          "re-read on SIGHUP")
+      ->check(CLI::ExistingFile);
   app.add_option("--replays", o.replayDir, "Write each match's replay into this folder (check one with sparring-bench replay --verify FILE)");
   app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
   app.set_config("--config", "", "Read options from this file (KEY = VALUE lines, as deploy/sparring-server.conf); flags override it");
@@ -61,28 +70,36 @@ int main(int argc, char** argv) {
         throw std::runtime_error("no server answered at " + (lan ? "port " + std::to_string(o.port) + " of the local network" : statusOf) + within);
       return;
     }
+    if (!passwordFile.empty()) o.password = net::readPasswordFile(passwordFile);
     Content c = content.load();
     if (rounds) c.rules.rounds = rounds;
     if (roundSeconds > 0) c.rules.roundSeconds = roundSeconds;
     LogSink log = stderrLog("sparring-server");
     LogSink filtered = quiet ? LogSink([log](const std::string& l) {
       if (l.find(" over after ") != std::string::npos || l.find("refused") != std::string::npos ||
-          l.find("dropping") != std::string::npos || l.find("replay") != std::string::npos || l.find("listening") != std::string::npos)
+          l.find("dropping") != std::string::npos || l.find("replay") != std::string::npos || l.find("listening") != std::string::npos ||
+          l.find("ban list") != std::string::npos)
         log(l);
     })
                              : log;
     MatchServer server(c, o, filtered);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
+    std::signal(SIGHUP, onHangUp);
     const auto start = std::chrono::steady_clock::now();
     while (!g_stop && !server.finished()) {
+      if (g_reload) {
+        g_reload = 0;
+        server.reloadBans();
+      }
       server.update(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     const ServerStats& s = server.stats();
     log("shutting down after " + std::to_string(server.results().size()) + " match(es); dropped packets: " +
         std::to_string(s.malformed) + " malformed, " + std::to_string(s.unexpected) + " unexpected, " +
-        std::to_string(s.rateLimited) + " over the rate limit; " + std::to_string(s.refused) + " refused, " +
+        std::to_string(s.rateLimited) + " over the rate limit; " + std::to_string(s.refused) + " refused (" +
+        std::to_string(s.wrongPasswords) + " wrong passwords, " + std::to_string(s.banned) + " banned), " +
         std::to_string(s.handshakeTimeouts + s.halfOpenDropped) + " timed out in the handshake");
     server.shutdown();
   });

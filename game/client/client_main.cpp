@@ -31,6 +31,7 @@
 #include "game/client/picking.h"
 #include "game/client/pointer_commands.h"
 #include "game/client/renderer.h"
+#include "net/join_password.h"
 #include "game/stats.h"
 
 using namespace sparring;
@@ -49,6 +50,7 @@ struct Options {
   bool host = false, ready = false, spectate = false;
   OpponentPrediction opponentModel = NetPlayerOptions{}.opponentPrediction;
   double smoothing = NetParams{}.smoothingSeconds;
+  std::string passwordFile;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
   ContentOptions content;
@@ -126,6 +128,9 @@ int main(int argc, char** argv) {
                  "sparring-bench netmatch --opponent-model measures them)")
       ->transform(CLI::CheckedTransformer(opponentPredictionsByName()))
       ->default_str(opponentPredictionName(o.opponentModel));
+  app.add_option("--password-file", o.passwordFile,
+                 "Networked: the password (this file's first line) a private server asks for, or that your hosted match asks for")
+      ->check(CLI::ExistingFile);
   app.add_option("--smoothing", o.smoothing,
                  "Networked: seconds over which a correction of the predicted boxers fades in on screen (0: show each jump)")
       ->capture_default_str()->check(CLI::Range(0.0, 2.0));
@@ -223,6 +228,15 @@ int main(int argc, char** argv) {
     std::unique_ptr<NetSession> net;
     std::string netError;
     static char address[64] = "127.0.0.1:27960";
+    static char password[64] = "";
+    if (!o.passwordFile.empty()) {
+      try {
+        std::snprintf(password, sizeof password, "%s", net::readPasswordFile(o.passwordFile).c_str());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "sparring: %s\n", e.what());
+        return 2;
+      }
+    }
     LanBrowser lan;
     auto startNet = [&](bool host, const std::string& where, bool spectate = false) {
       NetParams p;
@@ -236,6 +250,7 @@ int main(int argc, char** argv) {
       p.spectate = spectate;
       p.opponentPrediction = o.opponentModel;
       p.smoothingSeconds = o.smoothing;
+      p.password = password;
       try {
         net.reset();
         session.setPaused(true);  // the practice match waits (and leaves the CPU to the planner)
@@ -390,6 +405,7 @@ int main(int argc, char** argv) {
         ImGui::SameLine();
         ImGui::TextDisabled("UDP port %u, speed %.2fx", unsigned(o.port), session.speed());
         ImGui::InputText("address:port", address, sizeof address);
+        ImGui::InputText("password (private matches)", password, sizeof password, ImGuiInputTextFlags_Password);
         if (ImGui::Button("Join", ImVec2(240, 0))) startNet(false, address);
         ImGui::SameLine();
         if (ImGui::Button("Watch", ImVec2(120, 0))) startNet(false, address, true);

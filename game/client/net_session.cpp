@@ -12,6 +12,7 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
     o.port = params.port;
     o.name = params.name + "'s ring";
     o.gameSpeed = params.speed;
+    o.password = params.password;
     server_ = std::make_unique<MatchServer>(content, o, [this](const std::string& l) { addLog("server: " + l); });
     port_ = server_->port();
     address = net::parseAddress("127.0.0.1", port_);
@@ -25,6 +26,7 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
   po.connectSeconds = params.connectSeconds;
   po.autoReady = params.autoReady;
   po.opponentPrediction = params.opponentPrediction;
+  po.password = params.password;
   if (params.smoothingSeconds > 0) smoother_.emplace(params.smoothingSeconds);
   if (params.spectate && !params.host) po.role = net::Role::Spectator;
   po.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing

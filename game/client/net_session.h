@@ -31,6 +31,7 @@ struct NetParams {
   bool spectate = false;          // Join: watch the match from a spectator seat
   double connectSeconds = 10;     // Join: keep trying to reach the server this long
   OpponentPrediction opponentPrediction = NetPlayerOptions{}.opponentPrediction;
+  std::string password;           // Host: the match is private with it; Join: the answer to a private server's challenge
   double smoothingSeconds = 0.1;  // time constant of the drawn corrections' fade (0: draw the prediction as is)
 };
 

@@ -44,6 +44,8 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
     transport_ = std::make_unique<net::EnetServerTransport>(options_.bindAddress, options_.port, peers,
                                                             options_.handshakeTimeout);
   transport_->answerStatusQueries([this] { return status(); });
+  if (!options_.password.empty()) passwordKey_ = net::passwordKey(options_.password);
+  if (!options_.banFile.empty()) bans_ = BanList::load(options_.banFile);
   std::random_device rd;
   tokenSeed_ = (static_cast<uint64_t>(rd()) << 32) ^ rd();
   for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(core_.world(), c);
@@ -142,6 +144,29 @@ void MatchServer::onConnect(net::PeerId p, double now) {
   peer.tokens = options_.packetsPerSecond;
   peer.lastRefill = now;
   peers_[p] = peer;
+  if (bans_.contains(peer.address)) {
+    ++stats_.banned;
+    refuse(p, net::Reason::Banned, "this address is banned from the server");
+  }
+}
+
+bool MatchServer::reloadBans() {
+  if (options_.banFile.empty()) return true;
+  try {
+    bans_ = BanList::load(options_.banFile);
+  } catch (const std::exception& e) {
+    log_(std::string("keeping the old ban list: ") + e.what());
+    return false;
+  }
+  log_("ban list reloaded: " + std::to_string(bans_.size()) + " address(es)");
+  std::vector<net::PeerId> now;
+  for (const auto& [p, peer] : peers_)
+    if (bans_.contains(peer.address)) now.push_back(p);
+  for (net::PeerId p : now) {
+    ++stats_.banned;
+    kick(p, net::Reason::Banned, "banned");
+  }
+  return true;
 }
 
 void MatchServer::onDisconnect(net::PeerId p, double now) {
@@ -193,11 +218,13 @@ void MatchServer::onPacket(net::PeerId p, std::span<const uint8_t> bytes, double
     return;
   }
   if (peer.state == Peer::State::Handshake) {
-    if (auto* hello = std::get_if<net::Hello>(&*message)) {
-      onHello(p, peer, *hello);
+    if (auto* hello = std::get_if<net::Hello>(&*message); hello && !peer.challenged) {
+      onHello(p, peer, *hello, now);
+    } else if (auto* answer = std::get_if<net::Answer>(&*message); answer && peer.challenged) {
+      onAnswer(p, peer, *answer, now);
     } else {
       ++stats_.unexpected;
-      refuse(p, net::Reason::BadHandshake, "the first message must be a Hello");
+      refuse(p, net::Reason::BadHandshake, peer.challenged ? "expected the answer to the password challenge" : "the first message must be a Hello");
     }
     return;
   }
@@ -219,7 +246,23 @@ void MatchServer::onPacket(net::PeerId p, std::span<const uint8_t> bytes, double
   }
 }
 
-void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello) {
+void MatchServer::onAnswer(net::PeerId p, Peer& peer, const net::Answer& answer, double now) {
+  const net::Hello hello = *peer.challenged;
+  const std::string host = peer.address.substr(0, peer.address.rfind(':'));
+  if (!net::proofMatches(*passwordKey_, peer.nonce, hello.name, answer.proof)) {
+    ++stats_.wrongPasswords;
+    WrongTries& w = wrongTries_[host];
+    w.until = now + std::min(30.0, std::ldexp(1.0, w.count++));
+    if (wrongTries_.size() > 4096) std::erase_if(wrongTries_, [&](const auto& kv) { return kv.second.until < now; });
+    return refuse(p, net::Reason::WrongPassword, "wrong password");
+  }
+  wrongTries_.erase(host);
+  peer.provedPassword = true;
+  peer.challenged.reset();
+  onHello(p, peer, hello, now);
+}
+
+void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello, double now) {
   if (hello.magic != net::kProtocolMagic || hello.protocol != net::kProtocolVersion) {
     return refuse(p, net::Reason::ProtocolMismatch,
                   "this server speaks protocol " + std::to_string(net::kProtocolVersion) + ", the client " +
@@ -230,6 +273,16 @@ void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello) {
                   "this server runs Sparring " + std::string(gameVersion()) + ", the client " + hello.gameVersion);
   if (hello.contentHash != contentHash_)
     return refuse(p, net::Reason::ContentMismatch, "the scene or rules files differ from the server's");
+  if (passwordKey_ && !peer.provedPassword) {
+    const std::string host = peer.address.substr(0, peer.address.rfind(':'));
+    if (auto w = wrongTries_.find(host); w != wrongTries_.end() && now < w->second.until)
+      return refuse(p, net::Reason::WrongPassword,
+                    "too many wrong passwords from this address: try again in " + std::to_string(static_cast<int>(std::ceil(w->second.until - now))) + " s");
+    peer.challenged = hello;
+    peer.nonce = net::randomNonce();
+    send(p, net::kControlChannel, net::Challenge{peer.nonce});
+    return;
+  }
   peer.name = hello.name.empty() ? "player" : hello.name;
 
   int slot = -1;

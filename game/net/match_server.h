@@ -26,7 +26,9 @@
 #include "game/content.h"
 #include "game/match_core.h"
 #include "game/replay.h"
+#include "game/net/ban_list.h"
 #include "game/net/net_common.h"
+#include "net/join_password.h"
 #include "net/transport.h"
 
 namespace sparring {
@@ -46,12 +48,15 @@ struct ServerOptions {
   int matches = 0;                     // stop after this many matches (0: serve forever)
   bool recordTicks = false;            // keep every applied action (tests)
   std::string replayDir;               // write each match's replay here (game/replay.h); empty: none
+  std::string password;                // joining needs it (net/join_password.h); empty: an open server
+  std::string banFile;                 // addresses refused at connect (ban_list.h); empty: none
 };
 
 struct ServerStats {
   long packets = 0, malformed = 0, unexpected = 0, rateLimited = 0;
   long inputsStale = 0, inputsFuture = 0, inputsDuplicate = 0, inputsConflicting = 0;
   long handshakeTimeouts = 0, halfOpenDropped = 0, refused = 0, kicked = 0;
+  long wrongPasswords = 0, banned = 0;
   long ticks = 0, snapshotsSent = 0, snapshotBytes = 0;
   long missingInputs[2] = {0, 0};      // ticks a player's action was replaced
   std::vector<double> tickCpuSeconds;  // per simulated tick (simulation + snapshot encoding)
@@ -105,6 +110,9 @@ class MatchServer {
   const std::vector<std::string>& replaysWritten() const { return replaysWritten_; }
   int playersConnected() const;
   int spectators() const;
+  // Re-reads options.banFile (on SIGHUP) and drops connected peers it now bans. A bad
+  // file is logged and the old list kept; false then.
+  bool reloadBans();
 
  private:
   void writeReplay(bool forfeit);
@@ -115,6 +123,9 @@ class MatchServer {
     std::string address, name;
     double tokens = 0, lastRefill = 0;  // rate limit bucket
     long dropped = 0, malformed = 0;
+    std::optional<net::Hello> challenged;  // a private server's Hello waiting for its Answer
+    uint64_t nonce = 0;                    // of that challenge
+    bool provedPassword = false;
   };
   struct Slot {
     bool occupied = false;
@@ -134,7 +145,8 @@ class MatchServer {
   void onConnect(net::PeerId p, double now);
   void onDisconnect(net::PeerId p, double now);
   void onPacket(net::PeerId p, std::span<const uint8_t> bytes, double now);
-  void onHello(net::PeerId p, Peer& peer, const net::Hello& hello);
+  void onHello(net::PeerId p, Peer& peer, const net::Hello& hello, double now);
+  void onAnswer(net::PeerId p, Peer& peer, const net::Answer& answer, double now);
   void onInput(Slot& slot, const net::Input& input);
   void refuse(net::PeerId p, net::Reason reason, const std::string& text);
   void kick(net::PeerId p, net::Reason reason, const std::string& why);
@@ -165,6 +177,11 @@ class MatchServer {
   std::vector<std::string> replaysWritten_;
   ServerStats stats_;
   uint64_t tokenSeed_;
+  std::optional<net::PasswordKey> passwordKey_;
+  BanList bans_;
+  // Wrong passwords per address: after each, the address waits twice as long (to 30 s).
+  struct WrongTries { int count = 0; double until = 0; };
+  std::map<std::string, WrongTries> wrongTries_;
 };
 
 }  // namespace sparring

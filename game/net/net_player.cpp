@@ -1,5 +1,7 @@
 #include "game/net/net_player.h"
 
+#include "net/join_password.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -277,6 +279,17 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
       for (const auto& j : content_.scene.characters[opp].def.joints)
         for (const auto& d : j.dofs) oppLo_.push_back(d.lo), oppHi_.push_back(d.hi);
     }
+  } else if (auto* c = std::get_if<net::Challenge>(&m)) {
+    if (status_ != Status::Handshake && status_ != Status::Reconnecting) return;
+    if (options_.password.empty()) {
+      status_ = Status::Refused;
+      refusal_ = net::Reason::WrongPassword;
+      refusalText_ = "the server is private: it needs a password";
+      log_("refused: " + refusalText_);
+      disconnect();
+      return;
+    }
+    send(net::kControlChannel, net::Answer{net::passwordProof(net::passwordKey(options_.password), c->nonce, options_.name)});
   } else if (auto* r = std::get_if<net::Refuse>(&m)) {
     status_ = Status::Refused;
     refusal_ = r->reason;

@@ -56,6 +56,7 @@ struct NetPlayerOptions {
   double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
   double connectSeconds = 20;          // keep trying to get in this long, then give up (status Disconnected, failure())
   OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
+  std::string password;                // for a private server's challenge (empty: none to give)
   int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
 };
 
