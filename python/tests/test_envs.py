@@ -223,7 +223,7 @@ def test_action_repeat_holds_actions_at_the_llc_rate():
 def test_an_llc_wrapped_env_takes_target_states_as_actions(tmp_path):
     data, run = tmp_path / "hopper.bin", tmp_path / "llc"
     subprocess.run([LAB, "explore", "--env", "hopper", "--states", "500", "--out", str(data)], check=True, capture_output=True)
-    subprocess.run([LAB, "llc", "--data", str(data), "--horizon", "2", "--steps", "50", "--eval-every", "50", "--eval-pairs", "5",
+    subprocess.run([LAB, "llc", "--data", str(data), "--horizon", "2", "--steps", "50", "--eval-every", "50", "--eval-pairs", "5", "--rl-iterations", "0",
                     "--out", str(run)], check=True, capture_output=True)
     env = gymnasium.make("Sparring/Hopper-v0", llc=str(run / "llc.json"), task="walk")
     check_env(env.unwrapped, skip_render_check=True)
