@@ -82,6 +82,7 @@ if(SPARRING_CLIENT)
     client/replay_playback.cpp
     client/lan_browser.cpp
     client/correction_smoother.cpp
+    client/hit_feedback.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
   target_link_libraries(sparring_client_core PUBLIC sparring_game)

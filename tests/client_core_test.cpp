@@ -301,3 +301,32 @@ TEST_CASE("the LAN list shows a server answering on loopback and the network onc
   CHECK(kept[1].address == "192.168.1.9:27960");
   CHECK(kept[2].address == "192.168.1.5:27961");
 }
+
+TEST_CASE("a landed punch flashes at the contact, shakes the camera and leaves a draining damage trail", "[client][hits]") {
+  HitFeedback fx(100, 7);
+  const double full[2] = {100, 100}, hurt[2] = {100, 80};
+  fx.update({}, full, 0.0);
+  CHECK(fx.spots(0.0).empty());
+  CHECK(fx.shake(0.0).norm() == 0);
+  const HitMark punch{1, Eigen::Vector3d(0.5, 0.1, 1.5), 1, 20};
+  fx.update({punch}, hurt, 1.0);
+  const auto spots = fx.spots(1.0);
+  REQUIRE(spots.size() == 9);  // the flash and its sparks
+  CHECK((spots[0].position - punch.position).norm() < 1e-12);
+  CHECK(spots[0].heat == Approx(1));
+  double shook = 0;
+  for (double t = 1.0; t < 1.2; t += 0.005) shook = std::max(shook, fx.shake(t).norm());
+  CHECK(shook > 0.01);
+  CHECK(fx.shake(1.4).norm() == 0);
+  CHECK(fx.spots(1.5).empty());
+  // The trail shows the 20 points just lost for half a second, then drains to the health left.
+  fx.update({punch}, hurt, 1.3);  // the same punch again: no new effect
+  CHECK(fx.spots(1.3).size() == 8);  // no new flash: only the first one's sparks, still flying
+  CHECK(fx.trail(1) == 100);
+  CHECK(fx.trail(0) == 100);
+  for (double t = 1.5; t < 3.0; t += 0.05) fx.update({punch}, hurt, t);
+  CHECK(fx.trail(1) == 80);
+  // A rematch heals: the trail follows at once.
+  fx.update({punch}, full, 3.1);
+  CHECK(fx.trail(1) == 100);
+}

@@ -30,6 +30,11 @@ def main():
         assert "move" in state["commands_received"], "the drag in front of the boxer did not move the hand"
         assert "guard" in state["commands_received"], "the G key did not guard"
         assert state["ticks"] >= 100, "the match did not advance"
+        # Every landed punch starts its flash, sparks and shake (several in one frame start once).
+        landed = state["red_punches_landed"] + state["blue_punches_landed"]
+        hits = state["hit_frames"]
+        print(f"punches landed {landed}, hit effects started at frames {hits}")
+        assert (landed == 0) == (len(hits) == 0) and len(hits) <= landed, (landed, hits)
         width, height, rows = decode_png_rgb(shot)
         assert (width, height) == (1280, 720), (width, height)
         counts = colour_counts(rows)

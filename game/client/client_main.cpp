@@ -238,6 +238,8 @@ int main(int argc, char** argv) {
       }
     }
     LanBrowser lan;
+    HitFeedback hitFeedback(content.rules.health);
+    std::vector<long> hitFrames;  // frames where a landed punch's effects began (the report's hit_frames)
     auto startNet = [&](bool host, const std::string& where, bool spectate = false) {
       NetParams p;
       p.host = host;
@@ -355,6 +357,9 @@ int main(int argc, char** argv) {
       const glm::vec3 eye = focus + glm::vec3(-std::cos(yaw) * cameraDistance, -std::sin(yaw) * cameraDistance,
                                               0.35f * cameraDistance);
       const glm::mat4 view = glm::lookAt(eye, focus, glm::vec3(0, 0, 1));
+      // Hit effects run on the frame clock (fixed steps under --frame-time, so screenshots repeat).
+      const double effectsNow = o.frameTime > 0 ? frame * o.frameTime
+                                                : std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       const glm::mat4 proj = glm::perspective(glm::radians(50.0f), float(fbw) / std::max(1, fbh), 0.05f, 50.0f);
 
       if (!inMenu) {
@@ -373,8 +378,18 @@ int main(int argc, char** argv) {
 
       // Practice draws the practice match even from the menu; a networked view waits for its first state.
       const SessionView& drawn = net && !shown.haveState ? session.sessionView() : shown;
-      renderer.beginFrame(fbw, fbh, view, proj);
+      const long hitsBefore = hitFeedback.lastSerial();
+      hitFeedback.update(drawn.hits, drawn.health, effectsNow);
+      if (hitFeedback.lastSerial() > hitsBefore) hitFrames.push_back(frame);
+      const Eigen::Vector3d shake = hitFeedback.shake(effectsNow);
+      const glm::mat4 shakenView = glm::translate(view, glm::vec3(float(shake.x()), float(shake.y()), float(shake.z())));
+      renderer.beginFrame(fbw, fbh, shakenView, proj);
       renderer.drawScene(drawn.previous, drawn.current, drawn.alpha);
+      for (const HitFeedback::Spot& spot : hitFeedback.spots(effectsNow)) {
+        const float h = spot.heat;
+        renderer.drawMarker(glm::vec3(spot.position.x(), spot.position.y(), spot.position.z()), spot.radius,
+                            {1.0f, 0.45f + 0.5f * h, 0.1f + 0.7f * h * h});
+      }
       const BoxerCommand cmd = active.humanCommand();
       if (!inMenu && cmd.type != CommandType::Ready) {
         const auto& path = drawn.path;
@@ -413,9 +428,9 @@ int main(int argc, char** argv) {
         if (!netError.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", netError.c_str());
         ImGui::End();
       } else if (net) {
-        drawNetHud(netView, *net, rules, fbw);
+        drawNetHud(netView, *net, rules, fbw, hitFeedback);
       } else {
-        drawPracticeHud(session, difficulty, cmd);
+        drawPracticeHud(session, difficulty, cmd, hitFeedback);
         if (!tutorial.done() && !tutorial.dismissed) drawTutorial(tutorial, fbw);
         if (showDebug) drawControllerPanel(session);
       }
@@ -438,6 +453,7 @@ int main(int argc, char** argv) {
                                {"blue_punches_landed", session.view().match.punchesLanded(1)},
                                {"median_frame_ms", medianFrame * 1e3},
                                {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
+      report["hit_frames"] = hitFrames;
       report["lan_servers"] = nlohmann::json::array();
       for (const auto& f : lan.servers()) report["lan_servers"].push_back({{"address", f.address}, {"name", f.status.name}});
       report["red_health"] = session.view().match.health(0);

@@ -88,7 +88,7 @@ void GameSession::setHumanSettings(const ControllerSettings& s) {
 
 GameSession::View GameSession::view() const {
   std::lock_guard lock(mutex_);
-  View v{previous_, current_, alpha_, published_, path_, !history_.empty() && history_.back().starved};
+  View v{previous_, current_, alpha_, published_, path_, !history_.empty() && history_.back().starved, hits_};
   if (thread_.joinable()) {
     // Threaded: how far the next tick is, from the wall clock.
     const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastTick_).count();
@@ -111,6 +111,7 @@ SessionView GameSession::sessionView() const {
   s.over = v.match.over();
   s.winner = v.match.winner();
   s.path = v.path;
+  s.hits = v.hits;
   return s;
 }
 
@@ -181,7 +182,8 @@ void GameSession::tick() {
   const double tickWall = local_.tickSeconds() / speed_;
   for (int c = 0; c < 2; ++c) local_.controller(c).setBudget(0, std::clamp(0.4 * tickWall, 0.002, 0.25));
   local_.setCommand(kAi, local_.match().over() ? BoxerCommand::ready() : ai_.decide(local_.world(), local_.tickSeconds()));
-  local_.tick();
+  const double before[2] = {local_.match().health(0), local_.match().health(1)};
+  const std::vector<Hit> landed = local_.tick();
   {
     std::lock_guard lock(replayMutex_);
     recorder_.add(local_.core(), local_.lastActions(0), local_.lastActions(1));
@@ -198,6 +200,11 @@ void GameSession::tick() {
   previous_ = std::move(current_);
   current_ = std::move(state);
   published_ = local_.match();
+  for (const Hit& h : landed) {
+    const int d = std::clamp(h.defender, 0, 1);
+    hits_.push_back({++hitSerial_, h.position, d, std::max(0.0, before[d] - published_.health(d))});
+  }
+  if (hits_.size() > 8) hits_.erase(hits_.begin(), hits_.end() - 8);
   path_ = std::move(path);
   history_.push_back({st.evaluations, st.bestCost, st.wallSeconds * 1e3, st.bestTerms,
                       st.deadlineReached && st.generations <= 1});

@@ -59,6 +59,7 @@ class GameSession : public MatchSession {
     Match match{MatchRules{}};
     std::vector<Eigen::Vector3d> path;
     bool starved = false;
+    std::vector<HitMark> hits;
   };
   View view() const;
   SessionView sessionView() const override;
@@ -105,6 +106,8 @@ class GameSession : public MatchSession {
   ControllerSettings pendingSettings_;
   std::vector<Eigen::Vector3d> path_;
   std::deque<TickRecord> history_;
+  std::vector<HitMark> hits_;  // the last few landed punches
+  long hitSerial_ = 0;
   Match published_{MatchRules{}};
   std::optional<WorldState> restartFrom_;  // a re-entered replay's state and score, taken by the next restart
   net::MatchStatus restartScore_;

@@ -3,6 +3,7 @@
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cstdio>
 #include <cmath>
@@ -14,7 +15,26 @@
 namespace sparring::client {
 
 // The networked match's overlay: connection state, lobby, health and result.
-void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw) {
+namespace {
+
+// A health bar: the health left in the boxer's colour over the damage just taken in pale gold.
+void healthBar(double health, double trail, double full, ImU32 colour) {
+  const ImVec2 size(260, 14);
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  auto upTo = [&](double share) { return ImVec2(p.x + size.x * float(std::clamp(share, 0.0, 1.0)), p.y + size.y); };
+  draw->AddRectFilled(p, ImVec2(p.x + size.x, p.y + size.y), IM_COL32(30, 30, 34, 220));
+  draw->AddRectFilled(p, upTo(trail / full), IM_COL32(255, 214, 120, 255));
+  draw->AddRectFilled(p, upTo(health / full), colour);
+  draw->AddRect(p, ImVec2(p.x + size.x, p.y + size.y), IM_COL32(200, 200, 200, 160));
+  ImGui::Dummy(size);
+}
+
+const ImU32 kRedBar = IM_COL32(220, 60, 60, 255), kBlueBar = IM_COL32(70, 110, 230, 255);
+
+}  // namespace
+
+void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw, const HitFeedback& hits) {
   const char* colour[2] = {"RED", "BLUE"};
   ImGui::SetNextWindowPos(ImVec2(10, 10));
   ImGui::Begin("Network", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
@@ -40,7 +60,7 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
                            v.lobby.occupied[c] && !v.lobby.connected[c] ? "  (reconnecting)" : "",
                            v.lobby.phase == net::Phase::Lobby && v.lobby.ready[c] ? "  ready" : "");
         if (v.lobby.phase != net::Phase::Lobby || v.over)
-          ImGui::ProgressBar(float(v.match.health[c] / rules.health), ImVec2(260, 0));
+          healthBar(v.match.health[c], hits.trail(c), rules.health, c == 0 ? kRedBar : kBlueBar);
       }
       if (v.lobby.phase == net::Phase::Running) {
         ImGui::Text("Round %d/%d  %.0f s   RTT %.0f ms, input lead %d ticks", v.match.round, rules.rounds,
@@ -69,16 +89,16 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
   }
 }
 
-void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd) {
+void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd, const HitFeedback& hits) {
   const GameSession::View view = session.view();
   const Match& match = view.match;
   const MatchRules& rules = match.rules();
   ImGui::SetNextWindowPos(ImVec2(10, 10));
   ImGui::Begin("HUD", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
   ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "RED (you)");
-  ImGui::ProgressBar(float(match.health(0) / rules.health), ImVec2(260, 0));
+  healthBar(match.health(0), hits.trail(0), rules.health, kRedBar);
   ImGui::TextColored(ImVec4(0.5f, 0.6f, 1, 1), "BLUE (AI %.1f)", difficulty);
-  ImGui::ProgressBar(float(match.health(1) / rules.health), ImVec2(260, 0));
+  healthBar(match.health(1), hits.trail(1), rules.health, kBlueBar);
   ImGui::Text("Round %d/%d  %.0f s   speed %.2fx%s%s", match.round(), rules.rounds, match.roundTimeLeft(),
               session.speed(), session.paused() ? "  PAUSED" : "",
               view.starved ? "  controller starved" : "");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "game/client/game_session.h"
+#include "game/client/hit_feedback.h"
 #include "game/client/lan_browser.h"
 #include "game/client/net_session.h"
 
@@ -18,8 +19,9 @@ struct Tutorial {
   bool done() const { return moved && guarded && punched; }
 };
 
-void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw);
-void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd);
+// Health bars show, behind the health left, the damage just taken (HitFeedback's trail).
+void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw, const HitFeedback& hits);
+void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd, const HitFeedback& hits);
 void drawTutorial(Tutorial& tutorial, int fbw);
 // The start menu's list of servers on the local network (port `port`), a Join and a
 // Watch button per server, and Refresh.

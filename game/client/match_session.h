@@ -8,6 +8,7 @@
 
 #include "controllers/boxer_command.h"
 #include "engine/world_state.h"
+#include "game/client/hit_feedback.h"
 
 namespace sparring::client {
 
@@ -37,6 +38,7 @@ struct SessionView {
   bool over = false;
   int winner = -1;                 // -1: none (running or draw)
   std::vector<Eigen::Vector3d> path;  // the commanded hand's predicted path, where known
+  std::vector<HitMark> hits;       // the last few punches that landed (HitFeedback takes the new ones)
 };
 
 class MatchSession {

@@ -28,6 +28,7 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
   po.opponentPrediction = params.opponentPrediction;
   po.password = params.password;
   if (params.smoothingSeconds > 0) smoother_.emplace(params.smoothingSeconds);
+  hitWorld_ = std::make_unique<World>(content.scene);
   if (params.spectate && !params.host) po.role = net::Role::Spectator;
   po.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing
   player_ = std::make_unique<NetPlayer>(content, po, [this](const std::string& l) { addLog(l); });
@@ -72,7 +73,37 @@ SessionView NetSession::sessionView() const {
   s.roundTimeLeft = v.match.roundTimeLeft;
   s.over = v.over;
   s.winner = v.match.winner;
+  s.hits = v.hits;
   return s;
+}
+
+// The server sends scores, not contacts: a punch that landed is drawn at the
+// attacker's glove nearest the defender in the snapshot that counted it.
+void NetSession::noticeHits(const net::Snapshot& s, View& v) {
+  for (int a = 0; a < 2; ++a) {
+    const int d = 1 - a;
+    const int landed = s.status.landed[a];
+    if (landed > lastLanded_[a] && landed - lastLanded_[a] < 10) {
+      try {
+        hitWorld_->restore(s.state);
+      } catch (const std::exception&) {
+        break;  // not this scene's state: nothing to draw
+      }
+      Eigen::Vector3d best = Eigen::Vector3d::Zero();
+      double nearest = INFINITY;
+      for (size_t e = 0; e < hitWorld_->character(a).effectors.size(); ++e) {
+        const Eigen::Vector3d glove = hitWorld_->effectorPosition(a, static_cast<int>(e));
+        for (size_t b = 0; b < hitWorld_->character(d).bones.size(); ++b) {
+          const double dist = (hitWorld_->bonePosition(d, static_cast<int>(b)) - glove).norm();
+          if (dist < nearest) nearest = dist, best = glove;
+        }
+      }
+      v.hits.push_back({++hitSerial_, best, d, std::max(0.0, lastHealth_[d] - s.status.health[d])});
+      if (v.hits.size() > 8) v.hits.erase(v.hits.begin());
+    }
+    lastLanded_[a] = landed;
+  }
+  for (int c = 0; c < 2; ++c) lastHealth_[c] = s.status.health[c];
 }
 
 void NetSession::loop() {
@@ -108,6 +139,7 @@ void NetSession::loop() {
       v.slot = player_->slot();
       v.lobby = player_->lobby();
       if (snap) v.match = snap->status;
+      if (snap && freshSnapshot) noticeHits(*snap, v);
       v.over = player_->matchOver().has_value();
       if (v.over) v.match = player_->matchOver()->status, v.overText = player_->matchOver()->text;
       if (player_->welcome()) {

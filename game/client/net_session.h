@@ -57,6 +57,7 @@ class NetSession : public MatchSession {
     double snapshotLoss = 0;    // share of the server's ticks whose snapshot never arrived
     double correctionMm = -1;   // median over the last 30 planned ticks: prediction vs the server (-1: none yet)
     double smoothingMm = 0;     // largest offset the drawing adds to hide corrections, this tick
+    std::vector<HitMark> hits;  // the last few punches that landed
     uint32_t tick = 0;          // of the newest snapshot
     long missedBySelf = 0;      // Host only: ticks the server held our action
     std::deque<std::string> log;
@@ -76,6 +77,11 @@ class NetSession : public MatchSession {
   uint16_t port_ = 0;
   double tickSeconds_ = 1.0 / 30, speed_ = 1;
   std::optional<CorrectionSmoother> smoother_;  // the loop thread's; none: smoothing off
+  std::unique_ptr<World> hitWorld_;              // the loop thread's: where a landed punch's glove was
+  int lastLanded_[2] = {0, 0};
+  double lastHealth_[2] = {0, 0};
+  long hitSerial_ = 0;
+  void noticeHits(const net::Snapshot& s, View& v);
   std::atomic<bool> quit_{false};
   std::atomic<int> readyRequest_{-1};
   std::thread thread_;
