@@ -51,6 +51,7 @@ struct Options {
   OpponentPrediction opponentModel = NetPlayerOptions{}.opponentPrediction;
   double smoothing = NetParams{}.smoothingSeconds;
   std::string passwordFile;
+  bool noShadows = false;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
   ContentOptions content;
@@ -116,6 +117,7 @@ int main(int argc, char** argv) {
   app.add_option("--frame-time", o.frameTime, "Advance the game by this many seconds per frame (default: the clock)");
   app.add_option("--screenshot", o.screenshot, "Write the last frame to this PNG file");
   app.add_option("--report", o.report, "Write the match state at exit to this JSON file");
+  app.add_flag("--no-shadows", o.noShadows, "Draw without the shadow map (faster on software OpenGL)");
   app.add_flag("--no-save", o.noSave, "Do not write settings to the user's config directory, nor keep practice replays");
   app.add_flag("--host", o.host, "Host a networked match (a listen server) and play in it");
   app.add_option("--port", o.port, "UDP port to host on")->capture_default_str();
@@ -206,7 +208,7 @@ int main(int argc, char** argv) {
   } else try {
     const SceneDef& scene = content.scene;
     const MatchRules& rules = content.rules;
-    Renderer renderer(scene);
+    Renderer renderer(scene, Renderer::Stage::Ring, !o.noShadows);
     GameSession session(content, o.difficulty, o.threads);
     session.setSpeed(o.speed);
     if (!o.noSave) session.setAutosave(replayFolder().string(), 5);
