@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build g++ pkg-config python3 libode-dev libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libboost-dev libenet-dev libsodium-dev gnuplot-nox
-          libglfw3-dev libimgui-dev libstb-dev libglm-dev libgl-dev libgl1-mesa-dri xvfb xauth
+          libglfw3-dev libopenal-dev libimgui-dev libstb-dev libglm-dev libgl-dev libgl1-mesa-dri xvfb xauth
           pybind11-dev python3-dev python3-venv libopenmpi-dev openmpi-bin libegl-dev libegl-mesa0)
 # The Python tests' interpreter: a virtual environment of Debian's Python with the
 # packages of python/requirements-test.txt (reinstalled when that file changes).

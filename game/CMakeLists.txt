@@ -62,9 +62,10 @@ endif()
 
 # The client: the only targets that link GL, GLFW and Dear ImGui (and the Python
 # render module, which draws through the client's renderer).
-option(SPARRING_CLIENT "Build the sparring game client (needs GLFW, Dear ImGui, OpenGL)" ON)
+option(SPARRING_CLIENT "Build the sparring game client (needs GLFW, Dear ImGui, OpenGL, OpenAL)" ON)
 if(SPARRING_CLIENT)
   pkg_check_modules(CLIENT_LIBS REQUIRED IMPORTED_TARGET imgui glfw3 gl)
+  pkg_check_modules(OPENAL REQUIRED IMPORTED_TARGET openal)
   if(NOT TARGET sparring_render)
     message(FATAL_ERROR "the client needs GLM, stb, GLFW and OpenGL (apt-get install libglm-dev libstb-dev libglfw3-dev libgl-dev)")
   endif()
@@ -83,6 +84,7 @@ if(SPARRING_CLIENT)
     client/lan_browser.cpp
     client/correction_smoother.cpp
     client/hit_feedback.cpp
+    client/sound_synth.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
   target_link_libraries(sparring_client_core PUBLIC sparring_game)
@@ -93,7 +95,8 @@ if(SPARRING_CLIENT)
     client/cycle_viewer.cpp
     client/policy_viewer.cpp
     client/replay_viewer.cpp
+    client/sound.cpp
   )
-  target_link_libraries(sparring PRIVATE sparring_client_core sparring_render PkgConfig::CLIENT_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(sparring PRIVATE sparring_client_core sparring_render PkgConfig::CLIENT_LIBS PkgConfig::OPENAL CLI11::CLI11 nlohmann_json::nlohmann_json)
   sparring_precompile(sparring <nlohmann/json.hpp> <CLI/CLI.hpp>)
 endif()

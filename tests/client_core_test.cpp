@@ -10,6 +10,7 @@
 #include "game/client/correction_smoother.h"
 #include "game/client/cycle_playback.h"
 #include "game/client/lan_browser.h"
+#include "game/client/sound_synth.h"
 #include "game/client/policy_playback.h"
 #include "game/client/game_session.h"
 #include "game/client/input_script.h"
@@ -329,4 +330,27 @@ TEST_CASE("a landed punch flashes at the contact, shakes the camera and leaves a
   // A rematch heals: the trail follows at once.
   fx.update({punch}, full, 3.1);
   CHECK(fx.trail(1) == 100);
+}
+
+TEST_CASE("the synthesized thumps grow with the punch and the bell rings twice", "[client][sound]") {
+  auto peak = [](const std::vector<int16_t>& s) {
+    int p = 0;
+    for (int16_t v : s) p = std::max(p, std::abs(int(v)));
+    return p;
+  };
+  const auto soft = punchThump(0.1, 44100), hard = punchThump(1.0, 44100);
+  CHECK(hard.size() > soft.size());
+  CHECK(peak(hard) > peak(soft));
+  CHECK(peak(hard) <= 32767);
+  CHECK(punchThump(0.5, 44100, 3) == punchThump(0.5, 44100, 3));
+  CHECK(std::abs(int(soft.back())) < peak(soft) / 20);  // it dies away, no click at the end
+  const auto bell = roundBell(44100);
+  CHECK(bell.size() == size_t(1.6 * 44100));
+  auto energy = [&](double from, double to) {
+    double e = 0;
+    for (size_t i = size_t(from * 44100); i < size_t(to * 44100); ++i) e += double(bell[i]) * bell[i];
+    return e;
+  };
+  CHECK(energy(0.22, 0.27) > energy(0.16, 0.21));  // the second strike
+  CHECK(energy(1.5, 1.6) < energy(0.0, 0.1) / 10);  // then it rings out
 }

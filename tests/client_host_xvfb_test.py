@@ -20,7 +20,7 @@ def main():
         shot, report = os.path.join(tmp, "shot.png"), os.path.join(tmp, "report.json")
         env = display.env(XDG_CONFIG_HOME=tmp)
         host = subprocess.Popen([client, "--host", "--port", str(port),
-                                 "--ready", "--name", "human", "--speed", "1.0", "--input-script", script,
+                                 "--ready", "--mute", "--name", "human", "--speed", "1.0", "--input-script", script,
                                  "--frames", "500", "--screenshot", shot, "--report", report, "--no-save"],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         # The bot retries its connect until the host listens (ENet resends the CONNECT).

@@ -46,7 +46,7 @@ def main():
         script = os.path.join(tmp, "save.script")
         with open(script, "w") as f:
             f.write("90 key f5\n")
-        r = run(binary, tmp, "--practice", "--input-script", script, "--frames", "100", "--frame-time", "0.0333", "--no-save")
+        r = run(binary, tmp, "--practice", "--mute", "--input-script", script, "--frames", "100", "--frame-time", "0.0333", "--no-save")
         assert r.returncode == 0 and "replay saved" in r.stderr, (r.returncode, r.stderr)
         saved = glob.glob(os.path.join(tmp, "data", "sparring", "replays", "saved-*.replay"))
         assert len(saved) == 1, saved

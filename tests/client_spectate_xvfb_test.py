@@ -31,13 +31,13 @@ def main():
             # The start menu lists the server (a status query on the port) with Join and Watch.
             menu = os.path.join(tmp, "menu.json")
             r = subprocess.run([client, "--width", "960", "--height", "540", "--port", str(port), "--frames", "120",
-                                "--report", menu, "--no-save"], env=env, capture_output=True, text=True, timeout=300)
+                                "--report", menu, "--no-save", "--mute"], env=env, capture_output=True, text=True, timeout=300)
             assert r.returncode == 0, (r.returncode, r.stderr)
             listed = json.load(open(menu))["lan_servers"]
             print("menu lists:", listed)
             assert any(s["name"] == "spectate ring" and s["address"].endswith(f":{port}") for s in listed), listed
             r = subprocess.run([client, "--width", "960", "--height", "540",
-                                "--join", f"127.0.0.1:{port}", "--spectate", "--frames", "400", "--screenshot", shot,
+                                "--join", f"127.0.0.1:{port}", "--spectate", "--mute", "--frames", "400", "--screenshot", shot,
                                 "--report", report, "--no-save"], env=env, capture_output=True, text=True, timeout=300)
         finally:
             for b in bots:

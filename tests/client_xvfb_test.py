@@ -3,8 +3,10 @@
 Asserts from the match report that the punch command reached the controller, and
 from the screenshot that the scene is drawn (not a blank or single-colour image).
 Usage: client_xvfb_test.py SPARRING_BINARY INPUT_SCRIPT"""
+import array
 import json
 import os
+import struct
 import subprocess
 import sys
 import tempfile
@@ -12,11 +14,30 @@ import tempfile
 from screen_tools import VirtualDisplay, colour_counts, decode_png_rgb
 
 
+def wav_peak(path):
+    """The loudest sample of a WAV file of 16-bit or float samples, as a share of full scale."""
+    data, pos, bits, pcm = open(path, "rb").read(), 12, 0, b""
+    while pos + 8 <= len(data):
+        kind, size = struct.unpack("<4sI", data[pos:pos + 8])
+        if kind == b"fmt ":
+            bits = struct.unpack("<H", data[pos + 22:pos + 24])[0]
+        elif kind == b"data":
+            pcm = data[pos + 8:pos + 8 + size]
+        pos += 8 + size + (size & 1)
+    if bits == 16:
+        return max((abs(v) for v in array.array("h", pcm[:len(pcm) // 2 * 2])), default=0) / 32768
+    return max((abs(v) for v in array.array("f", pcm[:len(pcm) // 4 * 4])), default=0.0)
+
+
 def main():
     binary, script = sys.argv[1], sys.argv[2]
     with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as display:
         shot, report = os.path.join(tmp, "shot.png"), os.path.join(tmp, "report.json")
-        env = display.env(XDG_CONFIG_HOME=tmp)
+        # OpenAL Soft's wave backend writes what the game plays to a file: the sound is checked too.
+        wav = os.path.join(tmp, "sound.wav")
+        with open(os.path.join(tmp, "alsoft.conf"), "w") as f:
+            f.write(f"[general]\ndrivers = wave\n[wave]\nfile = {wav}\n")
+        env = display.env(XDG_CONFIG_HOME=tmp, ALSOFT_CONF=os.path.join(tmp, "alsoft.conf"))
         cmd = [binary, "--input-script", script, "--frames", "140",
                "--frame-time", "0.0333333", "--speed", "1.0", "--width", "1280", "--height", "720",
                "--screenshot", shot, "--report", report, "--no-save"]
@@ -35,6 +56,10 @@ def main():
         hits = state["hit_frames"]
         print(f"punches landed {landed}, hit effects started at frames {hits}")
         assert (landed == 0) == (len(hits) == 0) and len(hits) <= landed, (landed, hits)
+        assert state["sound"] == "on", state["sound"]
+        peak = wav_peak(wav)
+        print(f"sound: peak {peak:.2f} of full scale (the round bell, and a thump per punch)")
+        assert peak > 0.05, "the game played no sound"
         width, height, rows = decode_png_rgb(shot)
         assert (width, height) == (1280, 720), (width, height)
         counts = colour_counts(rows)

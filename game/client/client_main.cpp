@@ -31,6 +31,7 @@
 #include "game/client/picking.h"
 #include "game/client/pointer_commands.h"
 #include "game/client/renderer.h"
+#include "game/client/sound.h"
 #include "net/join_password.h"
 #include "game/stats.h"
 
@@ -51,7 +52,7 @@ struct Options {
   OpponentPrediction opponentModel = NetPlayerOptions{}.opponentPrediction;
   double smoothing = NetParams{}.smoothingSeconds;
   std::string passwordFile;
-  bool noShadows = false;
+  bool noShadows = false, mute = false;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
   ContentOptions content;
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
   Options o;
   loadConfig(o);
   CLI::App app{"sparring: physics boxing against the AI. Left mouse drags the left hand, right mouse the right "
-               "hand; drag onto the opponent to punch there. G guard, P pause, R rematch, 1-5 speed, F1 debug, F5 save a replay."};
+               "hand; drag onto the opponent to punch there. G guard, P pause, R rematch, 1-5 speed, F1 debug, F5 save a replay, M sound."};
   app.add_option("--speed", o.speed, "Game speed (0.12, 0.16, 0.2, 0.5, 1.0)")->check(CLI::Range(0.05, 2.0));
   app.add_option("--difficulty", o.difficulty, "AI difficulty, 0 to 1")->check(CLI::Range(0.0, 1.0));
   app.add_option("--threads", o.threads, "Rollout threads per controller")->check(CLI::Range(1, 64));
@@ -117,6 +118,7 @@ int main(int argc, char** argv) {
   app.add_option("--frame-time", o.frameTime, "Advance the game by this many seconds per frame (default: the clock)");
   app.add_option("--screenshot", o.screenshot, "Write the last frame to this PNG file");
   app.add_option("--report", o.report, "Write the match state at exit to this JSON file");
+  app.add_flag("--mute", o.mute, "No sound (M toggles it in the game)");
   app.add_flag("--no-shadows", o.noShadows, "Draw without the shadow map (faster on software OpenGL)");
   app.add_flag("--no-save", o.noSave, "Do not write settings to the user's config directory, nor keep practice replays");
   app.add_flag("--host", o.host, "Host a networked match (a listen server) and play in it");
@@ -242,6 +244,10 @@ int main(int argc, char** argv) {
     LanBrowser lan;
     HitFeedback hitFeedback(content.rules.health);
     std::vector<long> hitFrames;  // frames where a landed punch's effects began (the report's hit_frames)
+    Sound sound(o.mute);
+    if (!sound.problem().empty()) std::fprintf(stderr, "sparring: %s\n", sound.problem().c_str());
+    int bellRound = 0;
+    bool bellOver = false;
     auto startNet = [&](bool host, const std::string& where, bool spectate = false) {
       NetParams p;
       p.host = host;
@@ -311,6 +317,7 @@ int main(int argc, char** argv) {
         if (pressed(GLFW_KEY_R)) keys.push_back("r");
         if (pressed(GLFW_KEY_F1)) keys.push_back("f1");
         if (pressed(GLFW_KEY_F5)) keys.push_back("f5");
+        if (pressed(GLFW_KEY_M)) keys.push_back("m");
         if (pressed(GLFW_KEY_ESCAPE)) keys.push_back("esc");
         for (int i = 0; i < 5; ++i)
           if (pressed(GLFW_KEY_1 + i)) keys.push_back(std::to_string(i + 1));
@@ -323,6 +330,11 @@ int main(int argc, char** argv) {
       for (const std::string& k : keys) {
         if (k == "g") guardKey = !guardKey;  // scripts toggle the guard
         if (k == "f1") showDebug = !showDebug;
+        if (k == "m") {
+          sound.setMuted(!sound.muted());
+          toast = sound.muted() ? "sound off (M)" : "sound on (M)";
+          toastUntil = glfwGetTime() + 2;
+        }
         if (k == "esc") inMenu = true, net.reset();
         if (net) continue;  // the server owns pause, rematch and speed
         if (k == "p") session.setPaused(!session.paused());
@@ -382,7 +394,14 @@ int main(int argc, char** argv) {
       const SessionView& drawn = net && !shown.haveState ? session.sessionView() : shown;
       const long hitsBefore = hitFeedback.lastSerial();
       hitFeedback.update(drawn.hits, drawn.health, effectsNow);
-      if (hitFeedback.lastSerial() > hitsBefore) hitFrames.push_back(frame);
+      if (hitFeedback.lastSerial() > hitsBefore) {
+        hitFrames.push_back(frame);
+        for (const HitMark& h : drawn.hits)
+          if (h.serial > hitsBefore) sound.punch(std::clamp(4 * h.damage / content.rules.health, 0.0, 1.0));
+      }
+      // The bell at each round's start and at the end of the match.
+      if (drawn.haveState && ((drawn.round != bellRound && drawn.round > 0 && !drawn.over) || (drawn.over && !bellOver))) sound.bell();
+      bellRound = drawn.round, bellOver = drawn.over;
       const Eigen::Vector3d shake = hitFeedback.shake(effectsNow);
       const glm::mat4 shakenView = glm::translate(view, glm::vec3(float(shake.x()), float(shake.y()), float(shake.z())));
       renderer.beginFrame(fbw, fbh, shakenView, proj);
@@ -456,6 +475,7 @@ int main(int argc, char** argv) {
                                {"median_frame_ms", medianFrame * 1e3},
                                {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
       report["hit_frames"] = hitFrames;
+      report["sound"] = sound.available() ? (sound.muted() ? "muted" : "on") : "none";
       report["lan_servers"] = nlohmann::json::array();
       for (const auto& f : lan.servers()) report["lan_servers"].push_back({{"address", f.address}, {"name", f.status.name}});
       report["red_health"] = session.view().match.health(0);
