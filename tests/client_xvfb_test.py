@@ -40,7 +40,7 @@ def main():
         env = display.env(XDG_CONFIG_HOME=tmp, ALSOFT_CONF=os.path.join(tmp, "alsoft.conf"))
         cmd = [binary, "--input-script", script, "--frames", "140",
                "--frame-time", "0.0333333", "--speed", "1.0", "--width", "1280", "--height", "720",
-               "--screenshot", shot, "--report", report, "--no-save"]
+               "--screenshot", shot, "--report", report, "--no-save", "--hit-screenshot", os.path.join(tmp, "hit.png")]
         run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
         if run.returncode != 0:
             print("FAIL: the client exited with", run.returncode, run.stderr)
@@ -56,6 +56,12 @@ def main():
         hits = state["hit_frames"]
         print(f"punches landed {landed}, hit effects started at frames {hits}")
         assert (landed == 0) == (len(hits) == 0) and len(hits) <= landed, (landed, hits)
+        if hits and hits[0] + 3 <= 140:  # 3 frames into the first: its flash glows orange-gold
+            _, _, hit_rows = decode_png_rgb(os.path.join(tmp, "hit.png"))
+            hot = sum(1 for row in hit_rows for x in range(0, len(row), 3)
+                      if row[x] > 235 and row[x + 1] > 150 and row[x + 2] < 0.6 * row[x])
+            print(f"hit.png: {hot} pixels of the flash")
+            assert hot > 20, "the first landed punch's flash is not in the picture"
         assert state["sound"] == "on", state["sound"]
         peak = wav_peak(wav)
         print(f"sound: peak {peak:.2f} of full scale (the round bell, and a thump per punch)")

@@ -53,6 +53,7 @@ struct Options {
   double smoothing = NetParams{}.smoothingSeconds;
   std::string passwordFile;
   bool noShadows = false, mute = false;
+  std::string hitScreenshot;
   uint16_t port = net::kDefaultPort;
   std::string join, name = "player";
   ContentOptions content;
@@ -117,6 +118,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "Quit after this many frames")->check(CLI::Range(1L, 100000000L));
   app.add_option("--frame-time", o.frameTime, "Advance the game by this many seconds per frame (default: the clock)");
   app.add_option("--screenshot", o.screenshot, "Write the last frame to this PNG file");
+  app.add_option("--hit-screenshot", o.hitScreenshot, "Write the scene 3 frames into the first landed punch's flash to this PNG file (tests)");
   app.add_option("--report", o.report, "Write the match state at exit to this JSON file");
   app.add_flag("--mute", o.mute, "No sound (M toggles it in the game)");
   app.add_flag("--no-shadows", o.noShadows, "Draw without the shadow map (faster on software OpenGL)");
@@ -411,6 +413,9 @@ int main(int argc, char** argv) {
         renderer.drawMarker(glm::vec3(spot.position.x(), spot.position.y(), spot.position.z()), spot.radius,
                             {1.0f, 0.45f + 0.5f * h, 0.1f + 0.7f * h * h});
       }
+      // A tenth of a second into the first landed punch's flash.
+      if (!o.hitScreenshot.empty() && !hitFrames.empty() && hitFrames.front() + 3 == frame && !writeScreenshot(o.hitScreenshot, fbw, fbh))
+        std::fprintf(stderr, "sparring: cannot write %s\n", o.hitScreenshot.c_str());
       const BoxerCommand cmd = active.humanCommand();
       if (!inMenu && cmd.type != CommandType::Ready) {
         const auto& path = drawn.path;
