@@ -177,6 +177,8 @@ void addNetCommands(CLI::App& app) {
   cmd->add_option("--opponent-plan-ticks", o->setup.opponentPlanTicks,
                   "With plan or plans: follow a plan this many ticks past its start, then hold (0: its whole horizon)")
       ->capture_default_str()->check(CLI::Range(0, 1000));
+  cmd->add_option("--input-delay", o->setup.inputDelayTicks, "The server's input delay (ticks clients keep their inputs ahead by)")
+      ->capture_default_str()->check(CLI::Range(1, 30));
   cmd->add_option("--opponent-plan-seconds", o->setup.opponentPlanSeconds,
                   "How long the bots' rollouts follow the opponent's plan before it holds its pose (default: the settings' opponent_plan_s)")
       ->check(CLI::Range(0.0, 10.0));

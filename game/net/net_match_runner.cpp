@@ -38,6 +38,7 @@ struct Rig {
     so.matches = 1;
     so.recordTicks = true;
     so.replayDir = setup.replayDir;
+    so.inputDelayTicks = setup.inputDelayTicks;
     so.overDuration = 0.5;
     LogSink serverLog = [this](const std::string& line) { log("server: " + line); };
     if (simulated()) {

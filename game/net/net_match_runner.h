@@ -31,6 +31,7 @@ struct NetMatchSetup {
   double difficulty = 0.8;
   OpponentPrediction opponentPrediction = NetPlayerOptions{}.opponentPrediction;
   int opponentPlanTicks = NetPlayerOptions{}.opponentPlanTicks;
+  int inputDelayTicks = ServerOptions{}.inputDelayTicks;  // the server's margin for inputs
   double opponentPlanSeconds = -1;  // how long the bots' rollouts follow the opponent's plan (< 0: the settings')
   double timeoutSeconds = 120;      // of the match's clock (wall or virtual)
   std::string replayDir;            // the server writes the match's replay here (empty: none)
