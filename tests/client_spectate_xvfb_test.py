@@ -23,12 +23,11 @@ def main():
         env = display.env(XDG_CONFIG_HOME=tmp)
         srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "20",
                                 "--rounds", "1", "--quiet", "--name", "spectate ring"], stderr=subprocess.PIPE, text=True, env=env)
-        bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
-                                  "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-                for i in range(2)]
         shot, report = os.path.join(tmp, "watch.png"), os.path.join(tmp, "report.json")
+        bots = []
         try:
             # The start menu lists the server (a status query on the port) with Join and Watch.
+            # Before the bots join: a match that ended (a knock-out) would stop the server.
             menu = os.path.join(tmp, "menu.json")
             r = subprocess.run([client, "--width", "960", "--height", "540", "--port", str(port), "--frames", "120",
                                 "--report", menu, "--no-save", "--mute"], env=env, capture_output=True, text=True, timeout=300)
@@ -36,6 +35,9 @@ def main():
             listed = json.load(open(menu))["lan_servers"]
             print("menu lists:", listed)
             assert any(s["name"] == "spectate ring" and s["address"].endswith(f":{port}") for s in listed), listed
+            bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
+                                      "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                    for i in range(2)]
             r = subprocess.run([client, "--width", "960", "--height", "540",
                                 "--join", f"127.0.0.1:{port}", "--spectate", "--mute", "--frames", "400", "--screenshot", shot,
                                 "--report", report, "--no-save"], env=env, capture_output=True, text=True, timeout=300)
