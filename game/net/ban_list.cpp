@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "net/enet_host.h"
+
 namespace sparring {
 
 BanList BanList::load(const std::string& path) {
@@ -28,7 +30,7 @@ BanList BanList::load(const std::string& path) {
 }
 
 bool BanList::contains(const std::string& address) const {
-  return hosts_.count(address.substr(0, address.rfind(':') == std::string::npos ? address.size() : address.rfind(':'))) > 0;
+  return hosts_.count(net::addressHost(address)) > 0;
 }
 
 }  // namespace sparring

@@ -248,7 +248,7 @@ void MatchServer::onPacket(net::PeerId p, std::span<const uint8_t> bytes, double
 
 void MatchServer::onAnswer(net::PeerId p, Peer& peer, const net::Answer& answer, double now) {
   const net::Hello hello = *peer.challenged;
-  const std::string host = peer.address.substr(0, peer.address.rfind(':'));
+  const std::string host = net::addressHost(peer.address);
   if (!net::proofMatches(*passwordKey_, peer.nonce, hello.name, answer.proof)) {
     ++stats_.wrongPasswords;
     WrongTries& w = wrongTries_[host];
@@ -274,7 +274,7 @@ void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello, do
   if (hello.contentHash != contentHash_)
     return refuse(p, net::Reason::ContentMismatch, "the scene or rules files differ from the server's");
   if (passwordKey_ && !peer.provedPassword) {
-    const std::string host = peer.address.substr(0, peer.address.rfind(':'));
+    const std::string host = net::addressHost(peer.address);
     if (auto w = wrongTries_.find(host); w != wrongTries_.end() && now < w->second.until)
       return refuse(p, net::Reason::WrongPassword,
                     "too many wrong passwords from this address: try again in " + std::to_string(static_cast<int>(std::ceil(w->second.until - now))) + " s");
