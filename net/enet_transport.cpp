@@ -25,7 +25,9 @@ void takePacket(ENetEvent& e, TransportEvent& event) {
 
 EnetServerTransport::EnetServerTransport(const std::string& bindAddress, uint16_t port, size_t peers,
                                          double halfOpenSeconds)
-    : host_(createServerHost(bindAddress, port, peers)), halfOpenSeconds_(halfOpenSeconds) {}
+    : host_(createServerHost(bindAddress, port, peers)), halfOpenSeconds_(halfOpenSeconds) {
+  host_->intercept = &EnetServerTransport::intercept;
+}
 
 EnetServerTransport::~EnetServerTransport() = default;
 
@@ -59,7 +61,6 @@ bool EnetServerTransport::poll(double now, TransportEvent& event) {
   if (!host_) return false;
   dropHalfOpen(now);
   now_ = now;
-  host_->intercept = &EnetServerTransport::intercept;
   struct Servicing {
     explicit Servicing(EnetServerTransport* t) { servicing = t; }
     ~Servicing() { servicing = nullptr; }
