@@ -56,7 +56,7 @@ def main():
         hits = state["hit_frames"]
         print(f"punches landed {landed}, hit effects started at frames {hits}")
         assert (landed == 0) == (len(hits) == 0) and len(hits) <= landed, (landed, hits)
-        if hits and hits[0] + 3 <= 140:  # 3 frames into the first: its flash glows orange-gold
+        if hits and hits[0] + 3 < 140:  # frames 0..139; 3 frames into the first hit its flash glows orange-gold, drawn over bodies
             _, _, hit_rows = decode_png_rgb(os.path.join(tmp, "hit.png"))
             hot = sum(1 for row in hit_rows for x in range(0, len(row), 3)
                       if row[x] > 235 and row[x + 1] > 150 and row[x + 2] < 0.6 * row[x])

@@ -411,7 +411,7 @@ int main(int argc, char** argv) {
       for (const HitFeedback::Spot& spot : hitFeedback.spots(effectsNow)) {
         const float h = spot.heat;
         renderer.drawMarker(glm::vec3(spot.position.x(), spot.position.y(), spot.position.z()), spot.radius,
-                            {1.0f, 0.45f + 0.5f * h, 0.1f + 0.7f * h * h});
+                            {1.0f, 0.45f + 0.5f * h, 0.1f + 0.7f * h * h}, /*onTop=*/true);
       }
       // A tenth of a second into the first landed punch's flash.
       if (!o.hitScreenshot.empty() && !hitFrames.empty() && hitFrames.front() + 3 == frame && !writeScreenshot(o.hitScreenshot, fbw, fbh))

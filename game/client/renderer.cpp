@@ -368,8 +368,10 @@ void Renderer::drawBodies(const WorldState& previous, const WorldState& current,
   }
 }
 
-void Renderer::drawMarker(const glm::vec3& position, float radius, const glm::vec3& color) {
+void Renderer::drawMarker(const glm::vec3& position, float radius, const glm::vec3& color, bool onTop) {
+  if (onTop) glDisable(GL_DEPTH_TEST);
   drawMesh(sphere_, glm::scale(glm::translate(glm::mat4(1), position), glm::vec3(radius)), color, false);
+  if (onTop) glEnable(GL_DEPTH_TEST);
 }
 
 void Renderer::drawPath(const std::vector<glm::vec3>& points, const glm::vec3& color) {

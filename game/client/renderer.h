@@ -36,7 +36,9 @@ class Renderer {
   void drawScene(const WorldState& previous, const WorldState& current, double alpha);
   // Ground stage: the tiles are laid around this point (follow the camera's focus).
   void setGroundCentre(double x, double y) { groundX_ = x, groundY_ = y; }
-  void drawMarker(const glm::vec3& position, float radius, const glm::vec3& color);
+  // An unlit sphere. onTop draws it through whatever is in front (a hit flash behind a
+  // body must still show: it is how a player sees a punch land on his own boxer).
+  void drawMarker(const glm::vec3& position, float radius, const glm::vec3& color, bool onTop = false);
   void drawPath(const std::vector<glm::vec3>& points, const glm::vec3& color);
 
   // Body world transform of the interpolated state (for picking).
