@@ -2,6 +2,7 @@ add_library(sparring_controllers STATIC
   optimizer.cpp
   cmaes.cpp
   sep_cmaes.cpp
+  step_size_path.cpp
   lmmaes.cpp
   predictive_sampling.cpp
   minimize.cpp

@@ -13,13 +13,11 @@ CmaEs::CmaEs(int n, const OptimizerOptions& options) : Optimizer(n, options), ei
   const double sumPos = raw.head(mu_).sum();
   muEff_ = sumPos * sumPos / raw.head(mu_).squaredNorm();
 
-  cSigma_ = (muEff_ + 2) / (n + muEff_ + 5);
-  dSigma_ = 1 + 2 * std::max(0.0, std::sqrt((muEff_ - 1) / (n + 1)) - 1) + cSigma_;
+  stepSize_ = StepSizePath(n, muEff_);
   cc_ = (4 + muEff_ / n) / (n + 4 + 2 * muEff_ / n);
   const double alphaCov = 2;
   c1_ = alphaCov / ((n + 1.3) * (n + 1.3) + muEff_);
   cmu_ = std::min(1 - c1_, alphaCov * (muEff_ - 2 + 1 / muEff_) / ((n + 2) * (n + 2) + alphaCov * muEff_ / 2));
-  chiN_ = std::sqrt(n) * (1 - 1.0 / (4 * n) + 1.0 / (21.0 * n * n));
 
   weights_ = Eigen::VectorXd::Zero(lambda);
   weights_.head(mu_) = raw.head(mu_) / sumPos;
@@ -50,7 +48,7 @@ void CmaEs::doReset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas) 
   sigma_ = std::exp(sigmas.array().log().mean());
   mean_ = mean;
   oldMean_ = mean;
-  ps_ = Eigen::VectorXd::Zero(n_);
+  stepSize_.reset();
   pc_ = Eigen::VectorXd::Zero(n_);
   D_ = sigmas / sigma_;
   C_ = D_.array().square().matrix().asDiagonal();
@@ -83,10 +81,7 @@ void CmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi& ra
   mean_ += sigma_ * yw_;
 
   whiten(yw_, tmp_);
-  ps_ = (1 - cSigma_) * ps_ + std::sqrt(cSigma_ * (2 - cSigma_) * muEff_) * tmp_;
-  const double psNorm = ps_.norm();
-  const double g = static_cast<double>(generation() + 1);
-  const bool hSigma = psNorm / std::sqrt(1 - std::pow(1 - cSigma_, 2 * g)) < (1.4 + 2.0 / (n_ + 1)) * chiN_;
+  const bool hSigma = stepSize_.update(tmp_, generation());
   pc_ = (1 - cc_) * pc_;
   if (hSigma) pc_ += std::sqrt(cc_ * (2 - cc_) * muEff_) * yw_;
 
@@ -108,7 +103,7 @@ void CmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi& ra
   if (lambda_ > mu_ && weights_[lambda_ - 1] < 0)
     C_.selfadjointView<Eigen::Lower>().rankUpdate(scaled_.rightCols(lambda_ - mu_), -cmu_);
 
-  sigma_ *= std::exp(std::min(1.0, (cSigma_ / dSigma_) * (psNorm / chiN_ - 1)));
+  sigma_ *= stepSize_.sigmaFactor();
 
   evaluationsSeen_ += lambda_;
   if (evaluationsSeen_ - evaluationsAtDecomposition_ >= decompositionGap_) decompose();

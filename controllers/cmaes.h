@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "controllers/optimizer.h"
+#include "controllers/step_size_path.h"
 
 namespace sparring {
 
@@ -35,9 +36,10 @@ class CmaEs final : public Optimizer {
 
   int mu_;
   Eigen::VectorXd weights_;  // lambda entries: mu positive, the rest negative (active) or zero
-  double muEff_, cSigma_, dSigma_, cc_, c1_, cmu_, chiN_, sumWeights_;
+  double muEff_, cc_, c1_, cmu_, sumWeights_;
+  StepSizePath stepSize_;
   double sigma_ = 1;
-  Eigen::VectorXd mean_, ps_, pc_, D_;
+  Eigen::VectorXd mean_, pc_, D_;
   Eigen::MatrixXd C_, B_, BD_;
   Eigen::MatrixXd Z_, Y_, Yw_, scaled_;  // scratch: normals, steps, ranked steps, sqrt(w) * ranked steps
   Eigen::VectorXd yw_, tmp_, oldMean_, rotated_;

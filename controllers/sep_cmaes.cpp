@@ -12,14 +12,12 @@ SepCmaEs::SepCmaEs(int n, const OptimizerOptions& options) : Optimizer(n, option
   for (int i = 0; i < mu_; ++i) weights_[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);
   weights_ /= weights_.sum();
   muEff_ = 1 / weights_.squaredNorm();
-  cSigma_ = (muEff_ + 2) / (n + muEff_ + 5);
-  dSigma_ = 1 + 2 * std::max(0.0, std::sqrt((muEff_ - 1) / (n + 1)) - 1) + cSigma_;
+  stepSize_ = StepSizePath(n, muEff_);
   cc_ = (4 + muEff_ / n) / (n + 4 + 2 * muEff_ / n);
   // The full CMA-ES rates, raised by (n + 2) / 3 for the n parameters of a diagonal.
   const double alphaCov = 2, raise = (n + 2) / 3.0;
   c1_ = std::min(1.0, raise * alphaCov / ((n + 1.3) * (n + 1.3) + muEff_));
   cmu_ = std::min(1 - c1_, raise * alphaCov * (muEff_ - 2 + 1 / muEff_) / ((n + 2) * (n + 2) + alphaCov * muEff_ / 2));
-  chiN_ = std::sqrt(n) * (1 - 1.0 / (4 * n) + 1.0 / (21.0 * n * n));
   Y_.resize(n, lambda);
   doReset(Eigen::VectorXd::Zero(n), Eigen::VectorXd::Ones(n));
 }
@@ -27,7 +25,7 @@ SepCmaEs::SepCmaEs(int n, const OptimizerOptions& options) : Optimizer(n, option
 void SepCmaEs::doReset(const Eigen::VectorXd& mean, const Eigen::VectorXd& sigmas) {
   sigma_ = std::exp(sigmas.array().log().mean());
   mean_ = mean;
-  ps_ = Eigen::VectorXd::Zero(n_);
+  stepSize_.reset();
   pc_ = Eigen::VectorXd::Zero(n_);
   D_ = sigmas / sigma_;
   C_ = D_.array().square();
@@ -51,10 +49,8 @@ void SepCmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi&
   }
   yw_.noalias() = Y_.leftCols(mu_) * weights_;
   mean_ += sigma_ * yw_;
-  ps_ = (1 - cSigma_) * ps_ + std::sqrt(cSigma_ * (2 - cSigma_) * muEff_) * (yw_.array() / D_.array()).matrix();
-  const double psNorm = ps_.norm();
-  const double g = static_cast<double>(generation() + 1);
-  const bool hSigma = psNorm / std::sqrt(1 - std::pow(1 - cSigma_, 2 * g)) < (1.4 + 2.0 / (n_ + 1)) * chiN_;
+  whitened_ = (yw_.array() / D_.array()).matrix();
+  const bool hSigma = stepSize_.update(whitened_, generation());
   pc_ = (1 - cc_) * pc_;
   if (hSigma) pc_ += std::sqrt(cc_ * (2 - cc_) * muEff_) * yw_;
   const double deltaH = hSigma ? 0 : cc_ * (2 - cc_);
@@ -62,7 +58,7 @@ void SepCmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi&
   for (int r = 0; r < mu_; ++r) rankMu += weights_[r] * Y_.col(r).array().square();
   C_ = ((1 + c1_ * deltaH - c1_ - cmu_) * C_.array() + c1_ * pc_.array().square() + cmu_ * rankMu).matrix();
   D_ = C_.cwiseMax(1e-300).cwiseSqrt();
-  sigma_ *= std::exp(std::min(1.0, (cSigma_ / dSigma_) * (psNorm / chiN_ - 1)));
+  sigma_ *= stepSize_.sigmaFactor();
 }
 
 StopReason SepCmaEs::checkStop() const {

@@ -7,6 +7,7 @@
 // separable problems it learns the scaling faster than full CMA-ES; on rotated ones it
 // cannot learn the correlations.
 #include "controllers/optimizer.h"
+#include "controllers/step_size_path.h"
 
 namespace sparring {
 
@@ -30,11 +31,12 @@ class SepCmaEs final : public Optimizer {
  private:
   int mu_;
   Eigen::VectorXd weights_;  // mu positive weights summing to 1
-  double muEff_, cSigma_, dSigma_, cc_, c1_, cmu_, chiN_;
+  double muEff_, cc_, c1_, cmu_;
+  StepSizePath stepSize_;
   double sigma_ = 1;
-  Eigen::VectorXd mean_, ps_, pc_, C_, D_;  // C_: variances, D_ = sqrt(C_)
+  Eigen::VectorXd mean_, pc_, C_, D_;  // C_: variances, D_ = sqrt(C_)
   Eigen::MatrixXd Y_;                       // scratch: ranked steps
-  Eigen::VectorXd yw_;
+  Eigen::VectorXd yw_, whitened_;
 };
 
 }  // namespace sparring
