@@ -22,6 +22,16 @@ MakeLocomotionEnv locomotion(const std::string& name, int repeat = 12) {
   };
 }
 
+// A factory of env `name` with `task` at the LLCs' 10 Hz, as the high-level controllers take it.
+std::function<std::unique_ptr<Env>()> taskEnv(const std::string& name, const std::string& task) {
+  return [name, task] {
+    EnvOptions o;
+    o.task = task;
+    o.actionRepeat = 12;
+    return makeEnv(name, assetDir(), o);
+  };
+}
+
 ExplorationData small(const std::string& method, int threads, uint64_t seed = 3, const std::string& env = "hopper") {
   ExplorationOptions o;
   o.method = method;
@@ -184,12 +194,7 @@ TEST_CASE("offline trajectory optimization improves a task's return, the same at
   Eigen::VectorXd w(6);
   w << 20, 21, 30, 31, 30, 31;
   CHECK(stepAction(x, 2, 4, 3, 2) == w);
-  auto make = [] {
-    EnvOptions o;
-    o.task = "walk";
-    o.actionRepeat = 12;
-    return makeEnv("hopper", assetDir(), o);
-  };
+  const auto make = taskEnv("hopper", "walk");
   TrajectoryOptimization o;
   o.steps = 15, o.population = 8, o.iterations = 12, o.seed = 2;
   const TrajectoryResult one = optimizeTrajectory(make, 0, 0, o);
@@ -240,12 +245,7 @@ TEST_CASE("a locomotion env continues bit-identically from a snapshot, directly 
 }
 
 TEST_CASE("random shooting beats holding still on walk, the same at 1 and 2 threads, and its actions replay its return", "[llc][hlc]") {
-  auto make = [] {
-    EnvOptions o;
-    o.task = "walk";
-    o.actionRepeat = 12;
-    return makeEnv("walker2d", assetDir(), o);
-  };
+  const auto make = taskEnv("walker2d", "walk");
   RandomShooting o;
   o.rollouts = 16, o.horizon = 6, o.steps = 12, o.seed = 5;
   const ShootingResult one = runRandomShooting(make, o);
