@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The LLC paper's results table, measured with sparring-lab: rows env x task, columns
 raw actions (the env's target angles; --torque adds joint torques) and each given LLC, for each high-level controller (offline sep-CMA-ES,
-online random shooting). Runs what is missing (a run is DIR/HLC-ENV-TASK-ACTIONS-SEED,
+online random shooting, PPO). PPO trains with the paper's settings (n_steps 500, lr 1e-4, 20 minibatches, 25 epochs,
+clip 0.2; no entropy bonus here) for --ppo-steps, then its policy's mean action runs the same episode as the
+other controllers (rollout from the env's reset(1), 4 s, standup 5 s), whose return fills the cell. Runs what is missing (a run is DIR/HLC-ENV-TASK-ACTIONS-SEED,
 skipped when its result.json exists, so an interrupted table continues), then prints
 a markdown table of the seeds' returns and their median, and the falls.
 
@@ -11,6 +13,7 @@ a markdown table of the seeds' returns and their median, and the falls.
 
 --collect-only prints the table from the runs there without running anything."""
 import argparse
+import csv
 import json
 import os
 import statistics
@@ -20,6 +23,34 @@ import sys
 
 def run_name(hlc, env, task, actions, seed):
     return f"{hlc}-{env}-{task}-{actions}-{seed}"
+
+
+def episode_seconds(args, task):
+    return args.seconds if args.seconds else 5.0 if task == "standup" else 4.0
+
+
+def run_ppo(args, env, task, llc, seed, out):
+    """Trains PPO in the column's action space, rolls its policy out over the table's episode, and
+    writes out/result.json as the other controllers do (with "fell" from the episode's end)."""
+    train = [args.lab, "train", "--env", env, "--task", task, "--seed", str(seed), "--steps", str(args.ppo_steps),
+             "--iteration-steps", "500", "--lr", "1e-4", "--minibatch", "25", "--epochs", "25", "--clip", "0.2",
+             "--eval-every", "100000", "--snapshot-every", "100000", "--out", out]
+    train += ["--llc", llc] if llc else ["--action-repeat", "12"]
+    for cmd in (train, [args.lab, "rollout", "--policy", os.path.join(out, "policy.json"), "--seed", "1",
+                        "--seconds", str(episode_seconds(args, task)), "--out", os.path.join(out, "rollout.csv")]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            return r
+    with open(os.path.join(out, "rollout.csv")) as f:
+        rows = list(csv.DictReader(f))
+    fell = bool(rows) and rows[-1]["terminated"] == "1"
+    result = {"format": "sparring-llc-table-ppo", "method": "ppo", "env": env, "task": task, "llc": llc or "",
+              "seed": seed, "ppo_steps": args.ppo_steps, "return": sum(float(row["reward"]) for row in rows),
+              "episode_steps": len(rows), "steps": len(rows) + (1 if fell else 0), "fell": fell}
+    with open(os.path.join(out, "result.json.tmp"), "w") as f:
+        json.dump(result, f)
+    os.replace(os.path.join(out, "result.json.tmp"), os.path.join(out, "result.json"))
+    return r
 
 
 def hlc_command(args, hlc, env, task, llc, seed, out, torque=False):
@@ -53,6 +84,7 @@ def main():
     p.add_argument("--iterations", type=int, default=200, help="cmaes iterations (the paper's 200)")
     p.add_argument("--rollouts", type=int, default=250, help="shooting rollouts (the paper's 250)")
     p.add_argument("--horizon-seconds", type=float, default=5, help="shooting horizon (the paper's 5 s)")
+    p.add_argument("--ppo-steps", type=int, default=1000000, help="ppo: training steps (the paper's 1M)")
     p.add_argument("--seconds", type=float, default=0, help="episode length (default: the paper's 4 s, standup 5 s)")
     p.add_argument("--torque", action="store_true",
                    help="add a column of raw joint torques (the paper's raw actions; raw is the env's target angles)")
@@ -67,8 +99,8 @@ def main():
     envs, tasks, hlcs = args.envs.split(","), args.tasks.split(","), args.hlcs.split(",")
     seeds = [int(s) for s in args.seeds.split(",")]
     for hlc in hlcs:
-        if hlc not in ("cmaes", "shooting"):
-            p.error(f"--hlcs: unknown high-level controller {hlc!r} (cmaes, shooting)")
+        if hlc not in ("cmaes", "shooting", "ppo"):
+            p.error(f"--hlcs: unknown high-level controller {hlc!r} (cmaes, shooting, ppo)")
     os.makedirs(args.runs, exist_ok=True)
 
     results = {}
@@ -81,13 +113,19 @@ def main():
                     llc = template.replace("{env}", env) if template else None
                     for seed in seeds:
                         done += 1
+                        if hlc == "ppo" and name == "torque":
+                            continue  # train acts on the env's actions or an LLC's, not torques
                         out = os.path.join(args.runs, run_name(hlc, env, task, name, seed))
                         result = os.path.join(out, "result.json")
                         if not os.path.exists(result) and not args.collect_only:
                             if llc and not os.path.exists(llc):
                                 sys.exit(f"llc_table: {llc} (column {name}, env {env}) does not exist")
                             print(f"[{done}/{total}] {os.path.basename(out)}", file=sys.stderr, flush=True)
-                            r = subprocess.run(hlc_command(args, hlc, env, task, llc, seed, out, name == "torque"), capture_output=True, text=True)
+                            if hlc == "ppo":
+                                r = run_ppo(args, env, task, llc, seed, out)
+                            else:
+                                r = subprocess.run(hlc_command(args, hlc, env, task, llc, seed, out, name == "torque"),
+                                                   capture_output=True, text=True)
                             if r.returncode != 0:
                                 sys.exit(f"llc_table: {os.path.basename(out)} failed ({r.returncode}): {r.stderr.strip()[-500:]}")
                         if os.path.exists(result):
@@ -107,7 +145,7 @@ def main():
                     if not got:
                         cells.append("-")
                         continue
-                    text = " ".join(f"{r['return']:.3f}" + ("*" if r["episode_steps"] < r["steps"] else "") for r in got)
+                    text = " ".join(f"{r['return']:.3f}" + ("*" if r.get("fell", r["episode_steps"] < r["steps"]) else "") for r in got)
                     medians[name] = statistics.median(r["return"] for r in got)
                     cells.append(f"{text} ({medians[name]:.3f})")
                 best = max(medians, key=medians.get) if medians else "-"

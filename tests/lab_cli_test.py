@@ -275,6 +275,16 @@ try:
     lines = [line for line in table.stdout.splitlines() if line.startswith("| hopper | walk |")]
     assert len(lines) == 2 and all(line.count("(") == 2 for line in lines), table.stdout
     assert len(os.listdir(os.path.join(tmp, "table"))) == 8, os.listdir(os.path.join(tmp, "table"))
+    # Its PPO column: trained in each action space, then rolled out over the same episode.
+    table = subprocess.run([sys.executable, script, "--lab", lab, "--runs", os.path.join(tmp, "ppo"), "--envs", "hopper",
+                            "--tasks", "walk", "--seeds", "1", "--hlcs", "ppo", "--ppo-steps", "500", "--seconds", "0.5",
+                            "--llc", "h2=" + os.path.join(llc, "llc.json")], capture_output=True, text=True, timeout=600)
+    assert table.returncode == 0, table.stderr
+    lines = [line for line in table.stdout.splitlines() if line.startswith("| hopper | walk |")]
+    assert len(lines) == 1 and lines[0].count("(") == 2, table.stdout
+    for column in ("raw", "h2"):
+        result = json.load(open(os.path.join(tmp, "ppo", f"ppo-hopper-walk-{column}-1", "result.json")))
+        assert result["ppo_steps"] == 500 and 0 < result["episode_steps"] <= 6, result
     p = call("hlc", "--method", "shooting", "--env", "hopper", "--actions", "torque", "--rollouts", "4",
              "--horizon-seconds", "0.2", "--seconds", "0.3", "--out", os.path.join(tmp, "torque"))
     assert "raw torques" in p.stdout and json.load(open(os.path.join(tmp, "torque", "result.json")))["actions"] == "torque"
