@@ -36,11 +36,17 @@ def run_ppo(args, env, task, llc, seed, out):
              "--iteration-steps", "500", "--lr", "1e-4", "--minibatch", "25", "--epochs", "25", "--clip", "0.2",
              "--eval-every", "100000", "--snapshot-every", "100000", "--out", out]
     train += ["--llc", llc] if llc else ["--action-repeat", "12"]
-    for cmd in (train, [args.lab, "rollout", "--policy", os.path.join(out, "policy.json"), "--seed", "1",
-                        "--seconds", str(episode_seconds(args, task)), "--out", os.path.join(out, "rollout.csv")]):
-        r = subprocess.run(cmd, capture_output=True, text=True)
-        if r.returncode != 0:
-            return r
+    r = subprocess.run(train, capture_output=True, text=True)
+    return r if r.returncode != 0 else score_ppo(args, env, task, llc, seed, out)
+
+
+def score_ppo(args, env, task, llc, seed, out):
+    """Rolls the trained policy in out/ over the table's episode into out/result.json."""
+    r = subprocess.run([args.lab, "rollout", "--policy", os.path.join(out, "policy.json"), "--seed", "1",
+                        "--seconds", str(episode_seconds(args, task)), "--out", os.path.join(out, "rollout.csv")],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        return r
     with open(os.path.join(out, "rollout.csv")) as f:
         rows = list(csv.DictReader(f))
     fell = bool(rows) and rows[-1]["terminated"] == "1"

@@ -70,7 +70,7 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
     auto make = [&] { return makeEnv(env, assets, options); };
     const EnvSpec spec = make()->spec();  // a bad env, task or LLC fails here, before any work
     const double length = seconds > 0 ? seconds : task == "standup" ? 5.0 : 4.0;
-    o.steps = std::max(1, static_cast<int>(length / spec.stepSeconds + 1e-9));
+    o.steps = stepsIn(length, spec.stepSeconds);
     fs::create_directories(out);
     std::ofstream csv(fs::path(out) / "progress.csv");
     const std::string what = env + (task.empty() ? "" : " " + task) + (llcFile.empty() ? " (raw " + actionSpace + " actions)" : " via " + llcFile);
@@ -89,7 +89,7 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
       bestReturn = r.bestReturn, episodeSteps = r.episodeSteps, evaluations = r.evaluations, wall = r.seconds, actions = r.actions;
     } else {
       shooting.steps = o.steps;
-      shooting.horizon = std::max(1, static_cast<int>(horizonSeconds / spec.stepSeconds + 1e-9));
+      shooting.horizon = stepsIn(horizonSeconds, spec.stepSeconds);
       shooting.seed = o.seed, shooting.startSeed = o.startSeed, shooting.threads = o.threads;
       csv << "step,reward,return,best_planned_return\n";
       std::fprintf(stderr, "hlc shooting %s: %d steps of %.3f s, %d rollouts of %d steps each\n", what.c_str(), o.steps, spec.stepSeconds,

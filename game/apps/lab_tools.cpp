@@ -253,7 +253,7 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
     if (seconds > 0) {
       const double dt = makeEnv(env, assets, options)->spec().stepSeconds;
       if (dt <= 0) throw std::invalid_argument("--seconds is for the physics envs; env '" + env + "' keeps its own episode length");
-      options.maxSteps = std::max(1, static_cast<int>(std::lround(seconds / dt)));
+      options.maxSteps = stepsIn(seconds, dt);
     }
     auto e = makeEnv(env, assets, options);
     const EnvSpec& spec = e->spec();

@@ -2,6 +2,7 @@
 // `sparring-lab grid` and `rollout` (lab_tools.cpp), `plot` (lab_plot.cpp), `landscape`
 // (lab_landscape.cpp).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,13 @@ void addHlcCommand(CLI::App& app, const std::string& assets);                   
 
 // "64,64": hidden layer widths (--hidden of train and llc); std::invalid_argument otherwise.
 std::vector<int> parseWidths(const std::string& text);  // lab_train.cpp
+
+// Whole env steps in `seconds`, at least 1: int(T / dt) as the LLC paper, so an episode
+// never runs past T. rollout --seconds and hlc's episode and horizon share it, so a PPO
+// policy's rollout and an hlc result of the same length compare step for step.
+inline int stepsIn(double seconds, double stepSeconds) {
+  return std::max(1, static_cast<int>(seconds / stepSeconds + 1e-9));
+}
 
 // gnuplot, shared by plot and landscape (lab_plot.cpp): a clear error when it is
 // missing, a script run from a temporary file, a quoted name it cannot misread.
