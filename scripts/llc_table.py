@@ -49,14 +49,19 @@ def score_ppo(args, env, task, llc, seed, out):
         return r
     with open(os.path.join(out, "rollout.csv")) as f:
         rows = list(csv.DictReader(f))
-    fell = bool(rows) and rows[-1]["terminated"] == "1"
+    fallen = bool(rows) and rows[-1]["terminated"] == "1"
     result = {"format": "sparring-llc-table-ppo", "method": "ppo", "env": env, "task": task, "llc": llc or "",
               "seed": seed, "ppo_steps": args.ppo_steps, "return": sum(float(row["reward"]) for row in rows),
-              "episode_steps": len(rows), "steps": len(rows) + (1 if fell else 0), "fell": fell}
+              "episode_steps": len(rows), "fell": fallen}
     with open(os.path.join(out, "result.json.tmp"), "w") as f:
         json.dump(result, f)
     os.replace(os.path.join(out, "result.json.tmp"), os.path.join(out, "result.json"))
     return r
+
+
+def fell(result):
+    """Whether a fall ended the run's episode: PPO's result says so, an hlc result by ending early."""
+    return result["fell"] if "fell" in result else result["episode_steps"] < result["steps"]
 
 
 def hlc_command(args, hlc, env, task, llc, seed, out, torque=False):
@@ -151,7 +156,7 @@ def main():
                     if not got:
                         cells.append("-")
                         continue
-                    text = " ".join(f"{r['return']:.3f}" + ("*" if r.get("fell", r["episode_steps"] < r["steps"]) else "") for r in got)
+                    text = " ".join(f"{r['return']:.3f}" + ("*" if fell(r) else "") for r in got)
                     medians[name] = statistics.median(r["return"] for r in got)
                     cells.append(f"{text} ({medians[name]:.3f})")
                 best = max(medians, key=medians.get) if medians else "-"
