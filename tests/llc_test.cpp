@@ -196,9 +196,9 @@ TEST_CASE("offline trajectory optimization improves a task's return, the same at
   CHECK(stepAction(x, 2, 4, 3, 2) == w);
   const auto make = taskEnv("hopper", "walk");
   TrajectoryOptimization o;
-  o.steps = 15, o.population = 8, o.iterations = 12, o.seed = 2;
+  o.episode.steps = 15, o.population = 8, o.iterations = 12, o.episode.seed = 2;
   const TrajectoryResult one = optimizeTrajectory(make, 0, 0, o);
-  o.threads = 2;
+  o.episode.threads = 2;
   const TrajectoryResult two = optimizeTrajectory(make, 0, 0, o);
   CHECK(one.bestReturn == two.bestReturn);
   CHECK(one.bestPerIteration == two.bestPerIteration);
@@ -247,9 +247,9 @@ TEST_CASE("a locomotion env continues bit-identically from a snapshot, directly 
 TEST_CASE("random shooting beats holding still on walk, the same at 1 and 2 threads, and its actions replay its return", "[llc][hlc]") {
   const auto make = taskEnv("walker2d", "walk");
   RandomShooting o;
-  o.rollouts = 16, o.horizon = 6, o.steps = 12, o.seed = 5;
+  o.rollouts = 16, o.horizon = 6, o.episode.steps = 12, o.episode.seed = 5;
   const ShootingResult one = runRandomShooting(make, o);
-  o.threads = 2;
+  o.episode.threads = 2;
   const ShootingResult two = runRandomShooting(make, o);
   CHECK(one.totalReturn == two.totalReturn);
   CHECK(one.rewards == two.rewards);
@@ -258,12 +258,12 @@ TEST_CASE("random shooting beats holding still on walk, the same at 1 and 2 thre
   // The executed episode is the env's own: reset with the start seed, the actions give the rewards.
   auto env = make();
   Eigen::VectorXd obs(env->spec().observations);
-  env->reset(o.startSeed, obs);
+  env->reset(o.episode.startSeed, obs);
   double replayed = 0, still = 0;
   for (const auto& a : one.actions) replayed += env->step(a, obs).reward;
   CHECK(replayed == one.totalReturn);
-  env->reset(o.startSeed, obs);
-  for (int t = 0; t < o.steps; ++t) {
+  env->reset(o.episode.startSeed, obs);
+  for (int t = 0; t < o.episode.steps; ++t) {
     const StepResult r = env->step(Eigen::VectorXd::Zero(env->spec().actions), obs);
     still += r.reward;
     if (r.terminated) break;

@@ -39,7 +39,7 @@ ShootingResult runRandomShooting(const std::function<std::unique_ptr<Env>()>& ma
                                  const std::function<void(int, double, double)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (o.rollouts < 2) throw std::invalid_argument("random shooting needs at least 2 rollouts");
-  const int threads = std::max(1, o.threads);
+  const int threads = std::max(1, o.episode.threads);
   std::vector<std::unique_ptr<Env>> workers;
   for (int t = 0; t < threads; ++t) workers.push_back(make());
   std::unique_ptr<Env> actor = make();
@@ -48,11 +48,11 @@ ShootingResult runRandomShooting(const std::function<std::unique_ptr<Env>()>& ma
   if (!actor->snapshot(now)) throw std::invalid_argument("env '" + spec.name + "' cannot branch rollouts from a snapshot (the ODE locomotion envs can)");
   const int N = o.rollouts;
   const int horizon = o.horizon > 0 ? o.horizon : std::max(1, static_cast<int>(5.0 / spec.stepSeconds));
-  const int steps = o.steps > 0 ? o.steps : spec.maxSteps;
+  const int steps = o.episode.steps > 0 ? o.episode.steps : spec.maxSteps;
   const int planned = static_cast<int>(o.planShare * N);  // rollouts n <= planned follow the plan
   const Eigen::VectorXd mid = 0.5 * (spec.low + spec.high), range = spec.high - spec.low;
 
-  std::mt19937_64 rng(o.seed);
+  std::mt19937_64 rng(o.episode.seed);
   std::normal_distribution<double> normal(0, 1);
   std::uniform_real_distribution<double> uniform(0, 1);
   RolloutPool pool(threads);
@@ -63,7 +63,7 @@ ShootingResult runRandomShooting(const std::function<std::unique_ptr<Env>()>& ma
   for (int w = 0; w < threads; ++w) observation.emplace_back(spec.observations);
   std::vector<Eigen::VectorXd> lastPlan;
   Eigen::VectorXd obs(spec.observations);
-  actor->reset(o.startSeed, obs);
+  actor->reset(o.episode.startSeed, obs);
 
   ShootingResult out;
   Plan plan;

@@ -15,17 +15,15 @@
 #include <vector>
 
 #include "controllers/learning/env.h"
+#include "controllers/llc/hlc_episode.h"
 
 namespace sparring {
 
 struct RandomShooting {
+  HlcEpisode episode;     // its steps are the executed ones; its seed the sampler's
   int rollouts = 250;     // N
   int horizon = 0;        // planned steps (0: 5 s of env steps, as the released code)
-  int steps = 0;          // executed steps: the episode (0: the env's time limit)
   double planShare = 0.5; // of the rollouts seeded by the last plan
-  uint64_t seed = 1;      // the sampler's; the start is the env's reset(startSeed)
-  uint64_t startSeed = 1;
-  int threads = 1;
 };
 
 struct ShootingResult {

@@ -20,22 +20,22 @@ TrajectoryResult optimizeTrajectory(const std::function<std::unique_ptr<Env>()>&
                                     const std::function<void(int, double, double)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::unique_ptr<Env>> envs;
-  const int threads = std::max(1, o.threads);
+  const int threads = std::max(1, o.episode.threads);
   for (int t = 0; t < threads; ++t) envs.push_back(make());
   const EnvSpec& spec = envs[0]->spec();
-  const int steps = o.steps > 0 ? o.steps : spec.maxSteps;
+  const int steps = o.episode.steps > 0 ? o.episode.steps : spec.maxSteps;
   const int block = llcHorizon > 0 ? targetSize : spec.actions;
   const int n = steps * block;
   OptimizerOptions oo;
   oo.populationSize = o.population;
-  oo.seed = o.seed;
+  oo.seed = o.episode.seed;
   oo.tolFun = 0, oo.tolX = 0;  // the budget ends the run, as the released code's
   SepCmaEs es(n, oo);
   es.reset(Eigen::VectorXd::Zero(n), o.sigma0, true);
   RolloutPool pool(threads);
   auto episode = [&](Env& env, const Eigen::Ref<const Eigen::VectorXd>& x, std::vector<Eigen::VectorXd>* actions, int* length) {
     Eigen::VectorXd obs(spec.observations);
-    env.reset(o.startSeed, obs);
+    env.reset(o.episode.startSeed, obs);
     double total = 0;
     for (int t = 0; t < steps; ++t) {
       const Eigen::VectorXd a = stepAction(x, t, steps, llcHorizon, block);

@@ -12,16 +12,14 @@
 #include <vector>
 
 #include "controllers/learning/env.h"
+#include "controllers/llc/hlc_episode.h"
 
 namespace sparring {
 
 struct TrajectoryOptimization {
-  int steps = 0;           // the episode's length in env steps (0: the env's time limit)
+  HlcEpisode episode;      // its seed is the optimizer's
   int population = 32, iterations = 200;
   double sigma0 = 1;
-  uint64_t seed = 1;       // the optimizer's; the start is the env's reset(startSeed)
-  uint64_t startSeed = 1;
-  int threads = 1;
 };
 
 struct TrajectoryResult {

@@ -22,6 +22,7 @@ namespace fs = std::filesystem;
 void addHlcCommand(CLI::App& app, const std::string& assets) {
   auto* cmd = app.add_subcommand("hlc", "A high-level controller solves a task, on raw actions or through an LLC: DIR/result.json (its return and trajectory)");
   static std::string method = "cmaes", env = "walker2d", task, llcFile, out;
+  static HlcEpisode episode;  // both methods' episode, seed and threads
   static TrajectoryOptimization o;
   static RandomShooting shooting;
   static double seconds = 0, horizonSeconds = 5;
@@ -45,9 +46,9 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--horizon-seconds", horizonSeconds, "shooting: each rollout's length")->capture_default_str()->check(CLI::Range(0.01, 1000.0));
   cmd->add_option("--population", o.population, "cmaes: population")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--iterations", o.iterations, "cmaes: iterations")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", o.seed, "Optimizer seed (the start is the env's reset of --start-seed)")->capture_default_str();
-  cmd->add_option("--start-seed", o.startSeed, "The fixed start: the env's reset with this seed")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--seed", episode.seed, "Optimizer seed (the start is the env's reset of --start-seed)")->capture_default_str();
+  cmd->add_option("--start-seed", episode.startSeed, "The fixed start: the env's reset with this seed")->capture_default_str();
+  cmd->add_option("--threads", episode.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--out", out, "Result directory")->required();
   cmd->callback([&assets] {
     EnvOptions options;
@@ -70,7 +71,8 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
     auto make = [&] { return makeEnv(env, assets, options); };
     const EnvSpec spec = make()->spec();  // a bad env, task or LLC fails here, before any work
     const double length = seconds > 0 ? seconds : task == "standup" ? 5.0 : 4.0;
-    o.steps = stepsIn(length, spec.stepSeconds);
+    episode.steps = stepsIn(length, spec.stepSeconds);
+    o.episode = shooting.episode = episode;
     fs::create_directories(out);
     std::ofstream csv(fs::path(out) / "progress.csv");
     const std::string what = env + (task.empty() ? "" : " " + task) + (llcFile.empty() ? " (raw " + actionSpace + " actions)" : " via " + llcFile);
@@ -80,27 +82,25 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
     std::vector<Eigen::VectorXd> actions;
     if (method == "cmaes") {
       csv << "iteration,best_return,mean_return\n";
-      std::fprintf(stderr, "hlc cmaes %s: %d steps of %.3f s, %d variables, population %d x %d iterations\n", what.c_str(), o.steps,
-                   spec.stepSeconds, o.steps * (horizon > 0 ? targetSize : spec.actions), o.population, o.iterations);
+      std::fprintf(stderr, "hlc cmaes %s: %d steps of %.3f s, %d variables, population %d x %d iterations\n", what.c_str(), episode.steps,
+                   spec.stepSeconds, episode.steps * (horizon > 0 ? targetSize : spec.actions), o.population, o.iterations);
       const TrajectoryResult r = optimizeTrajectory(make, horizon, targetSize, o, [&](int it, double best, double mean) {
         csv << it << "," << best << "," << mean << "\n";
         if (it % 20 == 0 || it == o.iterations) std::fprintf(stderr, "  iteration %d/%d  best return %.3f  mean %.3f\n", it, o.iterations, best, mean);
       });
       bestReturn = r.bestReturn, episodeSteps = r.episodeSteps, evaluations = r.evaluations, wall = r.seconds, actions = r.actions;
     } else {
-      shooting.steps = o.steps;
       shooting.horizon = stepsIn(horizonSeconds, spec.stepSeconds);
-      shooting.seed = o.seed, shooting.startSeed = o.startSeed, shooting.threads = o.threads;
       csv << "step,reward,return,best_planned_return\n";
-      std::fprintf(stderr, "hlc shooting %s: %d steps of %.3f s, %d rollouts of %d steps each\n", what.c_str(), o.steps, spec.stepSeconds,
+      std::fprintf(stderr, "hlc shooting %s: %d steps of %.3f s, %d rollouts of %d steps each\n", what.c_str(), episode.steps, spec.stepSeconds,
                    shooting.rollouts, shooting.horizon);
       double sum = 0;
       const ShootingResult r = runRandomShooting(make, shooting, [&](int step, double reward, double planned) {
         sum += reward;
         csv << step << "," << reward << "," << sum << "," << planned << "\n";
         csv.flush();
-        if (step % 5 == 0 || step == o.steps)
-          std::fprintf(stderr, "  step %d/%d  return %.3f  best planned %.3f\n", step, o.steps, sum, planned);
+        if (step % 5 == 0 || step == episode.steps)
+          std::fprintf(stderr, "  step %d/%d  return %.3f  best planned %.3f\n", step, episode.steps, sum, planned);
       });
       bestReturn = r.totalReturn, episodeSteps = r.episodeSteps, evaluations = r.simulatedSteps, wall = r.seconds, actions = r.actions;
     }
@@ -108,12 +108,12 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
     for (const auto& a : actions) trajectory.push_back(std::vector<double>(a.data(), a.data() + a.size()));
     const nlohmann::json result = {{"format", "sparring-hlc-result"}, {"version", 1}, {"method", method}, {"env", env},
                                    {"task", task.empty() ? "default" : task}, {"llc", options.llc}, {"actions", actionSpace}, {"action_repeat", options.actionRepeat},
-                                   {"seed", o.seed}, {"start_seed", o.startSeed}, {"steps", o.steps}, {"episode_steps", episodeSteps},
+                                   {"seed", episode.seed}, {"start_seed", episode.startSeed}, {"steps", episode.steps}, {"episode_steps", episodeSteps},
                                    {"return", bestReturn}, {"evaluations", evaluations}, {"wall_seconds", wall},
                                    {"trajectory", trajectory}};
     writeFileAtomically((fs::path(out) / "result.json").string(), result.dump() + "\n");
     std::printf("hlc %s %s %s%s: return %.4f (%d of %d steps) after %ld %s, %.0f s -> %s\n", method.c_str(), env.c_str(),
-                task.empty() ? "default" : task.c_str(), llcFile.empty() ? (actionSpace == "torque" ? " raw torques" : " raw") : " via LLC", bestReturn, episodeSteps, o.steps,
+                task.empty() ? "default" : task.c_str(), llcFile.empty() ? (actionSpace == "torque" ? " raw torques" : " raw") : " via LLC", bestReturn, episodeSteps, episode.steps,
                 evaluations, method == "cmaes" ? "evaluations" : "simulated steps", wall, (fs::path(out) / "result.json").c_str());
   });
 }
