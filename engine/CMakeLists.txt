@@ -23,4 +23,6 @@ target_link_options(sparring_engine INTERFACE
   "LINKER:--export-dynamic-symbol=dRand"
   "LINKER:--export-dynamic-symbol=dRandGetSeed"
   "LINKER:--export-dynamic-symbol=dRandSetSeed")
-target_compile_definitions(sparring_engine PUBLIC SPARRING_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+# The source tree's path only where it is read (assetDir()): a path on every command line
+# would keep a clone in another folder from hitting the compiler cache.
+set_source_files_properties(scene_def.cpp PROPERTIES COMPILE_DEFINITIONS SPARRING_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -27,7 +27,7 @@ add_executable(sparring-bench
   apps/bench_net.cpp
   apps/bench_learning.cpp
 )
-target_compile_definitions(sparring-bench PRIVATE SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_source_files_properties(apps/bench_optimize.cpp PROPERTIES COMPILE_DEFINITIONS SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-bench <nlohmann/json.hpp> <CLI/CLI.hpp>)
 

@@ -20,12 +20,14 @@ add_executable(sparring-tests
   engine_pose_test.cpp
   llc_test.cpp
   replay_test.cpp
+  test_data.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-tests <nlohmann/json.hpp> <catch2/catch.hpp>)
 # main.cpp defines CATCH_CONFIG_MAIN before it includes Catch: a precompiled Catch would come first.
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-target_compile_definitions(sparring-tests PRIVATE SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The source tree's path in one file only, so the others hit the compiler cache from any clone.
+set_source_files_properties(test_data.cpp PROPERTIES COMPILE_DEFINITIONS SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(SPARRING_CLIENT)
   target_sources(sparring-tests PRIVATE client_core_test.cpp)
   target_link_libraries(sparring-tests PRIVATE sparring_client_core)

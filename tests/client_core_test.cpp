@@ -164,7 +164,7 @@ TEST_CASE("the practice session plays the human's command and scores by the rule
 }
 
 TEST_CASE("the gait viewer's playback loops the cycle, walking on by its stride", "[client]") {
-  const Cycle cycle = loadCycle(std::string(SPARRING_TEST_DATA) + "/mech-cycle.json");
+  const Cycle cycle = loadCycle(test::testDataPath("mech-cycle.json"));
   const int n = static_cast<int>(cycle.frames.size());
   CyclePlayback p(cycle);
   CHECK(p.frame() == 1);
@@ -193,7 +193,7 @@ namespace {
 std::string mechPolicy(const test::TempDir& dir) {
   EnvOptions options;
   options.character = "mech";
-  options.reference = std::string(SPARRING_TEST_DATA) + "/mech-cycle.json";
+  options.reference = test::testDataPath("mech-cycle.json");
   auto env = makeEnv("imitate", assetDir(), options);
   std::mt19937_64 rng(4);
   PolicyConfig pc;
@@ -210,7 +210,7 @@ TEST_CASE("the policy viewer's playback steps the env in time and is pushed when
   test::TempDir dir;
   const std::string path = mechPolicy(dir);
   CHECK(isPolicyFile(path));
-  CHECK_FALSE(isPolicyFile(std::string(SPARRING_TEST_DATA) + "/mech-cycle.json"));
+  CHECK_FALSE(isPolicyFile(test::testDataPath("mech-cycle.json")));
   CHECK_FALSE(isPolicyFile(dir.file("missing.json")));
 
   PolicyPlayback quiet(path, assetDir()), pushed(path, assetDir());

@@ -39,7 +39,7 @@ CharacterPose randomPose(const World& w, std::mt19937_64& rng, bool planar) {
 
 TEST_CASE("setPose puts hinge and ball characters in the pose the world then observes", "[world][pose]") {
   for (const char* name : {"walker2d", "humanoid", "halfcheetah", "hopper"}) {
-    World w(loadScene(std::string(SPARRING_ASSET_DIR) + "/scenes/" + name + ".json"));
+    World w(loadScene(assetPath(std::string("scenes/") + name + ".json")));
     const CharacterDef& def = w.character(0);
     std::mt19937_64 rng(11);
     for (int trial = 0; trial < 5; ++trial) {
@@ -73,7 +73,7 @@ TEST_CASE("setPose puts hinge and ball characters in the pose the world then obs
 }
 
 TEST_CASE("setPose refuses a pose of the wrong size", "[world][pose]") {
-  World w(loadScene(std::string(SPARRING_ASSET_DIR) + "/scenes/hopper.json"));
+  World w(loadScene(assetPath("scenes/hopper.json")));
   CharacterPose p = currentPose(w, 0);
   p.angles.pop_back();
   CHECK_THROWS_WITH(setPose(w, 0, p), Catch::Contains("joint angles and rates expected"));

@@ -13,7 +13,7 @@ using namespace sparring;
 
 namespace {
 
-const std::string kMechCycle = std::string(SPARRING_TEST_DATA) + "/mech-cycle.json";
+const std::string kMechCycle = test::testDataPath("mech-cycle.json");
 
 SceneDef gaitScene(const std::string& name) { return loadScene(assetPath("scenes/" + name + ".json")); }
 

@@ -14,6 +14,7 @@
 #include "net/messages.h"
 #include "net/state_codec.h"
 #include "net_samples.h"
+#include "test_files.h"
 
 using namespace sparring;
 
@@ -299,7 +300,7 @@ TEST_CASE("random bytes never crash the decoder", "[protocol]") {
 
 TEST_CASE("the fuzz corpus replays without a crash", "[protocol]") {
   const MatchCore sim = ringSimulation(5);
-  const std::filesystem::path dir = std::filesystem::path(SPARRING_TEST_DATA) / "net_corpus";
+  const std::filesystem::path dir = std::filesystem::path(test::testDataPath("net_corpus"));
   REQUIRE(std::filesystem::is_directory(dir));
   int files = 0, valid = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -315,7 +316,7 @@ TEST_CASE("the fuzz corpus replays without a crash", "[protocol]") {
 // Writes the seed corpus (run by hand: sparring-tests "[.corpus]"). The fuzzer grows it.
 TEST_CASE("write the fuzz seed corpus", "[.corpus]") {
   const MatchCore sim = ringSimulation(5);
-  const std::filesystem::path dir = std::filesystem::path(SPARRING_TEST_DATA) / "net_corpus";
+  const std::filesystem::path dir = std::filesystem::path(test::testDataPath("net_corpus"));
   std::filesystem::create_directories(dir);
   int i = 0;
   for (const net::Message& m : test::sampleMessages(sim)) {

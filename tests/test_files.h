@@ -29,4 +29,7 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// A file of tests/data in the source tree (test_data.cpp alone knows where that is).
+std::string testDataPath(const std::string& name);
+
 }  // namespace sparring::test
