@@ -14,6 +14,7 @@ add_library(sparring_controllers STATIC
   boxer_settings.cpp
   boxer_controller.cpp
   learning/mlp.cpp
+  learning/dense_kernels.cpp
   learning/adam.cpp
   learning/gaussian_policy.cpp
   learning/pendulum_env.cpp
@@ -38,6 +39,8 @@ add_library(sparring_controllers STATIC
   locomotion/gait_actor.cpp
   locomotion/fdi_mcts.cpp
   locomotion/cycle.cpp
+  locomotion/cycle_quality.cpp
+  locomotion/walk_evaluation.cpp
   locomotion/gait_run.cpp
   landscape/objective.cpp
   landscape/slice.cpp

@@ -4,7 +4,25 @@
 
 namespace sparring {
 
-RolloutPool::RolloutPool(int threads) {
+namespace {
+
+// Spins until done() or the spin time has passed; true if done.
+template <class Done>
+bool spinUntil(std::chrono::microseconds spin, Done done) {
+  if (spin.count() <= 0) return done();
+  const auto until = std::chrono::steady_clock::now() + spin;
+  for (int k = 0;; ++k) {
+    if (done()) return true;
+    if ((k & 63) == 63 && std::chrono::steady_clock::now() > until) return done();
+#if defined(__x86_64__)
+    __builtin_ia32_pause();
+#endif
+  }
+}
+
+}  // namespace
+
+RolloutPool::RolloutPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
   for (int w = 1; w < std::max(1, threads); ++w) helpers_.emplace_back([this, w] { helperLoop(w); });
 }
 
@@ -24,16 +42,16 @@ void RolloutPool::work(int worker) {
 void RolloutPool::helperLoop(int worker) {
   long seen = 0;
   for (;;) {
-    {
+    if (!spinUntil(spin_, [&] { return quit_ || batch_.load() != seen; })) {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return quit_ || batch_ != seen; });
-      if (quit_) return;
-      seen = batch_;
+      wake_.wait(lock, [&] { return quit_ || batch_.load() != seen; });
     }
+    if (quit_) return;
+    seen = batch_.load();
     work(worker);
-    {
-      std::lock_guard lock(mutex_);
-      if (--busy_ == 0) done_.notify_one();
+    if (busy_.fetch_sub(1) == 1) {
+      std::lock_guard lock(mutex_);  // the caller checks busy_ under the lock before it sleeps
+      done_.notify_one();
     }
   }
 }
@@ -53,8 +71,10 @@ void RolloutPool::run(int count, const std::function<void(int, int)>& fn) {
   }
   wake_.notify_all();
   work(0);
-  std::unique_lock lock(mutex_);
-  done_.wait(lock, [&] { return busy_ == 0; });
+  if (!spinUntil(spin_, [&] { return busy_.load() == 0; })) {
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [&] { return busy_.load() == 0; });
+  }
   job_ = nullptr;
 }
 

@@ -3,7 +3,14 @@
 // for every index, each on some worker; worker ids are stable, so each worker can
 // own a simulation copy. The caller's thread is worker 0. Results must depend only
 // on the index (not on the worker), which keeps parallel rollouts deterministic.
+//
+// A pool made with a spin time keeps its threads awake that long after a batch, waiting
+// for the next: for callers that run many short batches back to back (an env step, a
+// minibatch), where waking a sleeping thread (an idle virtual CPU most of all) costs
+// more than the work. Spinning takes a core: the boxer's controllers, which share the
+// machine with another controller, do not spin.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -14,7 +21,7 @@ namespace sparring {
 
 class RolloutPool {
  public:
-  explicit RolloutPool(int threads);
+  explicit RolloutPool(int threads, std::chrono::microseconds spin = std::chrono::microseconds(0));
   ~RolloutPool();
   RolloutPool(const RolloutPool&) = delete;
   RolloutPool& operator=(const RolloutPool&) = delete;
@@ -32,9 +39,10 @@ class RolloutPool {
   const std::function<void(int, int)>* job_ = nullptr;
   int count_ = 0;
   std::atomic<int> next_{0};
-  int busy_ = 0;
-  long batch_ = 0;
-  bool quit_ = false;
+  std::atomic<int> busy_{0};
+  std::atomic<long> batch_{0};
+  std::atomic<bool> quit_{false};
+  std::chrono::microseconds spin_;
 };
 
 }  // namespace sparring

@@ -20,6 +20,8 @@ add_executable(sparring-tests
   engine_pose_test.cpp
   llc_test.cpp
   replay_test.cpp
+  dense_kernels_test.cpp
+  self_imitation_test.cpp
   test_data.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)

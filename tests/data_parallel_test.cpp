@@ -67,8 +67,9 @@ class ThreadRanks {
   std::vector<Rank> ranks_;
 };
 
-TrainerConfig pendulumConfig() {
+TrainerConfig pendulumConfig(Precision precision = Precision::Single) {
   TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+  c.precision = precision;
   c.envs = 4;
   c.iterationSteps = 1024;
   c.totalSteps = 8192;
@@ -89,13 +90,13 @@ struct RankResult {
   Eigen::VectorXd observationMean, observationVariance, value;
 };
 
-std::vector<RankResult> trainRanks(int ranks, int iterations) {
+std::vector<RankResult> trainRanks(int ranks, int iterations, Precision precision) {
   ThreadRanks group(ranks);
   std::vector<RankResult> out(ranks);
   std::vector<std::thread> threads;
   for (int r = 0; r < ranks; ++r)
     threads.emplace_back([&, r] {
-      Trainer t(pendulumConfig(), pendulum, group.rank(r));
+      Trainer t(pendulumConfig(precision), pendulum, group.rank(r));
       for (int i = 0; i < iterations; ++i) {
         out[r].reports.push_back(t.iterate());
         out[r].parameters.push_back(t.policy().meanParameters());
@@ -110,15 +111,21 @@ std::vector<RankResult> trainRanks(int ranks, int iterations) {
 }  // namespace
 
 TEST_CASE("two ranks train pendulum as one process with the same envs and seed does", "[learning][parallel]") {
+  // In double precision only the split gradient sums round differently: measured 1.9e-16
+  // after one iteration, 6.1e-16 after four. The single-precision update (the default)
+  // rounds each rank's share in float: 6e-8 after two iterations, 3e-7 after four.
+  const Precision precision = GENERATE(Precision::Double, Precision::Single);
+  const bool exact = precision == Precision::Double;
+  INFO((exact ? "double" : "single") << " precision");
   const int iterations = 4;
-  Trainer one(pendulumConfig(), pendulum);
+  Trainer one(pendulumConfig(precision), pendulum);
   RankResult single;
   for (int i = 0; i < iterations; ++i) {
     single.reports.push_back(one.iterate());
     single.parameters.push_back(one.policy().meanParameters());
     if (i == 0) single.observationMean = one.observationNormalizer().mean(), single.observationVariance = one.observationNormalizer().variance();
   }
-  const auto ranks = trainRanks(2, iterations);
+  const auto ranks = trainRanks(2, iterations, precision);
   // The first iteration's experience comes before any update: the same bits (the same
   // envs, noise, episodes and scales, gathered from both ranks).
   CHECK(ranks[0].reports[0].meanReturn == single.reports[0].meanReturn);
@@ -129,16 +136,14 @@ TEST_CASE("two ranks train pendulum as one process with the same envs and seed d
   for (int i = 0; i < iterations; ++i) {
     // Both ranks hold the same networks after every iteration, bit for bit.
     CHECK(ranks[1].parameters[i] == ranks[0].parameters[i]);
-    // Against one process only the split gradient sums round differently. The
-    // difference can grow through the experience it changes; measured: 1.9e-16 after
-    // one iteration, 6.1e-16 after four.
+    // The difference can grow through the experience it changes.
     const double d = relativeDifference(ranks[0].parameters[i], single.parameters[i]);
     INFO("iteration " << i + 1 << ": relative parameter difference " << d);
-    CHECK(d < (i == 0 ? 1e-14 : 1e-12));
+    CHECK(d < (exact ? (i == 0 ? 1e-14 : 1e-12) : 1e-6));
     CHECK(d > 0);  // not secretly one process: the split is real
   }
   CHECK(ranks[1].value == ranks[0].value);
-  CHECK(relativeDifference(ranks[0].value, one.value().parameters()) < 1e-12);
+  CHECK(relativeDifference(ranks[0].value, one.value().parameters()) < (exact ? 1e-12 : 1e-6));
 }
 
 TEST_CASE("a data-parallel job refuses what it cannot split before any work", "[learning][parallel]") {

@@ -48,8 +48,10 @@ def relative(a, b):
 
 try:
     # 1. Two ranks of two envs each against one process of four envs.
+    # In double precision, so that the split sums are all that differs (the float update's
+    # rounding of each rank's share is pinned by data_parallel_test.cpp).
     train = ["train", "--env", "pendulum", "--envs", "4", "--iteration-steps", "2048", "--steps", "10240", "--seed", "5",
-             "--eval-every", "5"]
+             "--eval-every", "5", "--precision", "double"]
     p = call(*train, "--out", os.path.join(tmp, "job"))
     assert "data-parallel over 2 ranks, 2 envs each" in p.stderr, p.stderr
     assert p.stdout.count("pendulum ppo seed 5") == 1, "only rank 0 prints the summary:\n" + p.stdout

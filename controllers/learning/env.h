@@ -33,6 +33,8 @@ struct EnvSnapshot {
 struct StepResult {
   double reward = 0;
   bool terminated = false, truncated = false;
+  // Terminated by a low step reward (the imitation env's termination threshold), not by a fall.
+  bool lowReward = false;
   bool done() const { return terminated || truncated; }
 };
 
@@ -62,7 +64,11 @@ class Env {
 // What an env needs beyond its name.
 struct EnvOptions {
   std::string task;                       // pendulum: "" (Gymnasium's reward) or "thesis" (cost sum of angle^2 + torque^2)
-  std::string actions = "target";         // ODE envs: "target" (target angles) or "torque" (joint torques, for analysis)
+  // ODE envs: "target" (target angles) or "torque" (joint torques, for analysis);
+  // imitate: "target" (absolute target angles, as released) or "residual" (corrections
+  // to the reference's own targets, residualScale of the half range at 1).
+  std::string actions = "target";
+  double residualScale = 0.5;
   std::string character;                  // imitate: the character (its gait scene, ASSETS/scenes/NAME.json)
   std::string reference;                  // imitate: the cycle file (sparring-lab gait writes DIR/cycle.json)
   std::string termination = "curriculum";  // imitate: curriculum, none or constant:X
@@ -70,6 +76,12 @@ struct EnvOptions {
   bool evaluation = false;                // evaluation episodes: no curriculum or early termination by reward
   int startFrame = -1;                    // imitate: every episode at this cycle frame (-1: random)
   int maxSteps = 0;                       // the time limit in steps (0: the env's own)
+  // imitate: the training time limit grows from maxStepsStart steps (0: no anneal) to
+  // the limit over maxStepsIterations training iterations.
+  int maxStepsStart = 0;
+  long maxStepsIterations = 0;
+  std::string observation = "released";   // imitate: released (section A1 and the phase) or heading (DeepMimic's frame)
+  std::string taskSpeed;                  // imitate: the task term's speed in m/s ("": 1, as released; "reference": the cycle's)
   std::string pushes = "off";             // imitate: random pushes, off, on or FMIN:FMAX:IMIN:IMAX (N, steps)
   // ODE locomotion envs: each action held for this many of the env's own steps (its
   // frame_skip physics steps each), the episode's time limit kept in seconds; 0 or 1:

@@ -60,6 +60,9 @@ class GaussianPolicy {
   Mlp& stdNet() { return std_; }
   const Eigen::VectorXd& freeLogStd() const { return freeLogStd_; }
 
+  // The arithmetic of forward() and the backward passes, for both networks.
+  void setPrecision(Precision p) { mean_.setPrecision(p), std_.setPrecision(p); }
+
   // Used by loading: replace the networks (shapes are checked by the caller).
   void assign(Mlp mean, Mlp std, Eigen::VectorXd freeLogStd);
 

@@ -1,5 +1,7 @@
 #include "controllers/learning/mlp.h"
 
+#include "controllers/learning/dense_kernels.h"
+
 #include <Eigen/QR>
 #include <cmath>
 #include <stdexcept>
@@ -90,6 +92,7 @@ void Mlp::initOrthogonal(std::mt19937_64& rng, double hiddenGain, double outputG
 
 const Eigen::MatrixXd& Mlp::forward(const Eigen::MatrixXd& x) {
   if (x.rows() != inputs()) throw std::invalid_argument("MLP input has the wrong size");
+  if (precision_ == Precision::Single) return forwardSingle(x);
   z_.resize(layers());
   a_.resize(layers() + 1);
   a_[0] = x;
@@ -105,6 +108,7 @@ const Eigen::MatrixXd& Mlp::forward(const Eigen::MatrixXd& x) {
 }
 
 void Mlp::backward(const Eigen::MatrixXd& dOutput, Eigen::VectorXd& grad, Eigen::MatrixXd* dInput) {
+  if (precision_ == Precision::Single) return backwardSingle(dOutput, grad, dInput);
   if (a_.empty() || dOutput.rows() != outputs() || dOutput.cols() != a_[0].cols())
     throw std::logic_error("MLP backward without a matching forward");
   if (grad.size() != params_.size()) grad = Eigen::VectorXd::Zero(params_.size());
@@ -124,6 +128,60 @@ void Mlp::backward(const Eigen::MatrixXd& dOutput, Eigen::VectorXd& grad, Eigen:
     }
   }
   if (dInput) *dInput = delta;
+}
+
+const Eigen::MatrixXd& Mlp::forwardSingle(const Eigen::MatrixXd& x) {
+  SingleCache& c = single_;
+  const int n = static_cast<int>(x.cols());
+  c.batch = n;
+  c.weights.resize(params_.size());
+  for (long k = 0; k < params_.size(); ++k) c.weights[k] = static_cast<float>(params_[k]);
+  c.z.resize(layers());
+  c.a.resize(layers() + 1);
+  c.a[0].resize(size_t(inputs()) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < inputs(); ++i) c.a[0][size_t(i) * n + j] = static_cast<float>(x(i, j));
+  for (int l = 0; l < layers(); ++l) {
+    const int out = widths_[l + 1], in = widths_[l];
+    c.z[l].resize(size_t(out) * n);
+    c.a[l + 1].resize(size_t(out) * n);
+    dense::affine(c.weights.data() + weightOffset(l), c.weights.data() + biasOffset(l), c.a[l].data(), c.z[l].data(), out, in, n);
+    dense::activate(activationOf(l), c.z[l].data(), c.a[l + 1].data(), long(out) * n);
+  }
+  singleOutput_.resize(outputs(), n);
+  const std::vector<float>& y = c.a.back();
+  for (int j = 0; j < n; ++j)
+    for (int o = 0; o < outputs(); ++o) singleOutput_(o, j) = y[size_t(o) * n + j];
+  return singleOutput_;
+}
+
+void Mlp::backwardSingle(const Eigen::MatrixXd& dOutput, Eigen::VectorXd& grad, Eigen::MatrixXd* dInput) {
+  SingleCache& c = single_;
+  const int n = c.batch;
+  if (c.a.empty() || dOutput.rows() != outputs() || dOutput.cols() != n)
+    throw std::logic_error("MLP backward without a matching forward");
+  if (grad.size() != params_.size()) grad = Eigen::VectorXd::Zero(params_.size());
+  c.delta.resize(size_t(outputs()) * n);
+  for (int j = 0; j < n; ++j)
+    for (int o = 0; o < outputs(); ++o) c.delta[size_t(o) * n + j] = static_cast<float>(dOutput(o, j));
+  for (int l = layers() - 1; l >= 0; --l) {
+    const int out = widths_[l + 1], in = widths_[l];
+    dense::multiplyDerivative(activationOf(l), c.z[l].data(), c.a[l + 1].data(), c.delta.data(), long(out) * n);
+    c.gradient.assign(size_t(out) * (in + 1), 0.0f);  // weights, then biases, as the parameters
+    dense::accumulateGradient(c.delta.data(), c.a[l].data(), c.gradient.data(), c.gradient.data() + size_t(out) * in, out, in, n);
+    double* g = grad.data() + weightOffset(l);
+    for (size_t k = 0; k < c.gradient.size(); ++k) g[k] += c.gradient[k];
+    if (l > 0 || dInput) {
+      c.below.resize(size_t(in) * n);
+      dense::backpropagate(c.weights.data() + weightOffset(l), c.delta.data(), c.below.data(), out, in, n);
+      c.delta.swap(c.below);
+    }
+  }
+  if (dInput) {
+    dInput->resize(inputs(), n);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < inputs(); ++i) (*dInput)(i, j) = c.delta[size_t(i) * n + j];
+  }
 }
 
 void Mlp::infer(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> y) const {

@@ -3,6 +3,10 @@
 // Adam, gradient clipping, save/load and finite-difference checks treat a network as
 // a vector). Samples are columns. forward() keeps what backward() needs; infer() is
 // the allocation-free single-state path that policies run inside rollouts.
+//
+// The parameters are double. The batch passes run in double (Eigen) by default, or in
+// single precision through the dense kernels (dense_kernels.h), several times faster:
+// what training uses; finite-difference checks need double.
 #include <Eigen/Core>
 #include <random>
 #include <string>
@@ -11,6 +15,7 @@
 namespace sparring {
 
 enum class Activation { Linear, Tanh, Relu, LeakyRelu, Swish };
+enum class Precision { Double, Single };
 
 // LeakyRelu's negative slope is 0.2, TensorFlow's default, which PPO-CMA's code uses.
 constexpr double kLeakySlope = 0.2;
@@ -36,6 +41,9 @@ class Mlp {
   Activation outputActivation() const { return output_; }
   long parameterCount() const { return static_cast<long>(params_.size()); }
   Eigen::VectorXd& parameters() { return params_; }
+  // The arithmetic of forward() and backward() (infer() is always double).
+  void setPrecision(Precision p) { precision_ = p; }
+  Precision precision() const { return precision_; }
   const Eigen::VectorXd& parameters() const { return params_; }
 
   // Batch forward (inputs x B -> outputs x B); keeps the activations for backward.
@@ -51,6 +59,8 @@ class Mlp {
   long weightOffset(int layer) const { return offsets_[layer]; }
   long biasOffset(int layer) const { return offsets_[layer] + long(widths_[layer + 1]) * widths_[layer]; }
   Activation activationOf(int layer) const { return layer + 1 == layers() ? output_ : hidden_; }
+  const Eigen::MatrixXd& forwardSingle(const Eigen::MatrixXd& x);
+  void backwardSingle(const Eigen::MatrixXd& dOutput, Eigen::VectorXd& grad, Eigen::MatrixXd* dInput);
 
   std::vector<int> widths_;
   Activation hidden_ = Activation::Tanh, output_ = Activation::Linear;
@@ -59,6 +69,15 @@ class Mlp {
   // forward cache: pre-activations z[l] and outputs a[l] (a[0] = input)
   std::vector<Eigen::MatrixXd> z_, a_;
   Eigen::MatrixXd delta_, below_;  // backward scratch
+  Precision precision_ = Precision::Double;
+  // The single-precision passes' state: the weights as float, and per layer the
+  // pre-activations and outputs, feature-major (the kernels' layout).
+  struct SingleCache {
+    std::vector<float> weights, delta, below, gradient;
+    std::vector<std::vector<float>> z, a;
+    int batch = 0;
+  } single_;
+  Eigen::MatrixXd singleOutput_;
 };
 
 }  // namespace sparring

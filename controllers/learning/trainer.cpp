@@ -85,6 +85,30 @@ TrainerConfig TrainerConfig::defaults(Algorithm a) {
   return c;
 }
 
+TrainerConfig TrainerConfig::selfImitation() {
+  // It differs from the released code in three ways: its lr and clip fall by
+  // max(1 - iteration / 5000, 1e-3) where here that takes annealIterations = 5000 (the
+  // default anneals the lr over the run); it collects whole episodes until it has over
+  // 4096 steps where here an iteration is 4096 steps; and it gives every episode end the
+  // value 0 where here a time limit bootstraps.
+  TrainerConfig c;
+  c.iterationSteps = 4096;
+  c.learningRate = 1e-4;
+  c.clip = 0.2;
+  c.valueCoef = 1;
+  c.entropyCoef = 0;
+  c.epochs = 25;
+  c.minibatch = 256;
+  c.gamma = 0.99, c.lambda = 0.95;
+  c.maxGradNorm = 0;
+  c.normalizeObservations = c.normalizeRewards = false;
+  c.policy.hidden = c.valueHidden = {64, 64};
+  c.policy.activation = Activation::Tanh;
+  c.policy.softClip = true;  // a squashed mean, as its tanh
+  c.policy.initStd = 1.0;    // log-std 0 over the [-1, 1] action range
+  return c;
+}
+
 namespace {
 // This rank's share of the job's envs; the checks a data-parallel job needs first.
 int rankEnvs(const TrainerConfig& c, const Communicator& comm) {
@@ -305,13 +329,50 @@ double Trainer::trainCritic(int steps, int minibatch) {
   return loss;
 }
 
-double Trainer::updatePpo() {
+RolloutPool& Trainer::updatePool() {
+  // Minibatches follow each other every millisecond or so: the threads spin between them.
+  if (!updatePool_) updatePool_ = std::make_unique<RolloutPool>(std::max(1, config_.threads), std::chrono::microseconds(2000));
+  return *updatePool_;
+}
+
+void Trainer::minibatchGradient(UpdateChunk& c, const std::vector<int>& idx, const std::vector<double>& adv, double minibatch) {
   const Batch& b = batch_;
+  const double share = idx.size() / minibatch;  // of the minibatch's mean
+  c.policy.meanParameters() = policy_.meanParameters();
+  c.policy.stdParameters() = policy_.stdParameters();
+  c.value.parameters() = value_.parameters();
+  c.policy.setPrecision(config_.precision);
+  c.value.setPrecision(config_.precision);
+  c.gMean.setZero(policy_.meanParameters().size());
+  c.gStd.setZero(policy_.stdParameters().size());
+  c.gValue.setZero(value_.parameterCount());
+  const Eigen::MatrixXd x = columns(b.obs, idx), a = columns(b.actions, idx);
+  const Eigen::Map<const Eigen::RowVectorXd> advantages(adv.data(), adv.size());
+  Eigen::MatrixXd mean, logStd, dMeanLp, dStdLp;
+  c.policy.forward(x, mean, logStd);
+  const Eigen::RowVectorXd logp = GaussianLogProb::value(a, mean, logStd);
+  GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);
+  Eigen::RowVectorXd oldLogp(idx.size()), dLogp, dV;
+  for (size_t k = 0; k < idx.size(); ++k) oldLogp[k] = b.logProb[idx[k]];
+  clippedSurrogateLoss(logp, oldLogp, advantages, clip_, dLogp);
+  if (share != 1) dLogp *= share;
+  c.policy.backwardMean(dMeanLp.array().rowwise() * dLogp.array(), c.gMean);
+  Eigen::MatrixXd dStd = dStdLp.array().rowwise() * dLogp.array();
+  dStd.array() -= config_.entropyCoef / minibatch;  // - c_e * mean entropy; d entropy / d logStd = 1
+  c.policy.backwardStd(dStd, c.gStd);
+  const Eigen::MatrixXd v = c.value.forward(x);
+  Eigen::RowVectorXd ret(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) ret[k] = b.returns[idx[k]];
+  c.valueLoss = criticLoss(v.row(0), ret, dV);
+  if (share != 1) dV *= share, c.valueLoss *= share;
+  c.value.backward(config_.valueCoef * dV, c.gValue);
+}
+
+double Trainer::updatePpo() {
   gatherAdvantages();
   const int n = static_cast<int>(jobAdvantages_.size()), envs = envs_.count(), jobEnvs = config_.envs;
   const long nMean = policy_.meanParameters().size(), nStd = policy_.stdParameters().size(), nValue = value_.parameterCount();
   Eigen::VectorXd gMean(nMean), gStd(nStd), gValue(nValue), shares(nMean + nStd + nValue + 1);
-  Eigen::MatrixXd mean, logStd, dMeanLp, dStdLp;
   double valueLoss = 0;
   std::vector<int> idx;
   for (int epoch = 0; epoch < config_.epochs; ++epoch) {
@@ -334,31 +395,23 @@ double Trainer::updatePpo() {
         idx.push_back(t * envs + i - firstEnv_);
         mine.push_back(all[k - start]);
       }
-      const double share = idx.size() / m;
+      // The rank's columns in chunks of kUpdateChunk, each its share of the minibatch's
+      // mean gradient, computed side by side and summed in chunk order: the same bits
+      // at any thread count.
+      const int count = static_cast<int>(idx.size()), chunks = (count + kUpdateChunk - 1) / kUpdateChunk;
+      if (static_cast<int>(chunks_.size()) < chunks) chunks_.resize(chunks, UpdateChunk{policy_, value_, {}, {}, {}, 0});
+      updatePool().run(chunks, [&](int c, int) {
+        const int from = c * kUpdateChunk, to = std::min(count, from + kUpdateChunk);
+        minibatchGradient(chunks_[c], std::vector<int>(idx.begin() + from, idx.begin() + to),
+                          std::vector<double>(mine.begin() + from, mine.begin() + to), m);
+      });
       gMean.setZero();
       gStd.setZero();
       gValue.setZero();
       valueLoss = 0;
-      if (!idx.empty()) {
-        const Eigen::MatrixXd x = columns(b.obs, idx), a = columns(b.actions, idx);
-        const Eigen::Map<const Eigen::RowVectorXd> adv(mine.data(), mine.size());
-        policy_.forward(x, mean, logStd);
-        const Eigen::RowVectorXd logp = GaussianLogProb::value(a, mean, logStd);
-        GaussianLogProb::gradients(a, mean, logStd, dMeanLp, dStdLp);
-        Eigen::RowVectorXd oldLogp(idx.size()), dLogp, dV;
-        for (size_t k = 0; k < idx.size(); ++k) oldLogp[k] = b.logProb[idx[k]];
-        clippedSurrogateLoss(logp, oldLogp, adv, config_.clip, dLogp);
-        if (share != 1) dLogp *= share;
-        policy_.backwardMean(dMeanLp.array().rowwise() * dLogp.array(), gMean);
-        Eigen::MatrixXd dStd = dStdLp.array().rowwise() * dLogp.array();
-        dStd.array() -= config_.entropyCoef / m;  // - c_e * mean entropy; d entropy / d logStd = 1
-        policy_.backwardStd(dStd, gStd);
-        const Eigen::MatrixXd v = value_.forward(x);
-        Eigen::RowVectorXd ret(idx.size());
-        for (size_t k = 0; k < idx.size(); ++k) ret[k] = b.returns[idx[k]];
-        valueLoss = criticLoss(v.row(0), ret, dV);
-        if (share != 1) dV *= share, valueLoss *= share;
-        value_.backward(config_.valueCoef * dV, gValue);
+      for (int c = 0; c < chunks; ++c) {
+        gMean += chunks_[c].gMean, gStd += chunks_[c].gStd, gValue += chunks_[c].gValue;
+        valueLoss += chunks_[c].valueLoss;
       }
       if (comm_.size() > 1) {
         shares << gMean, gStd, gValue, valueLoss;
@@ -368,7 +421,7 @@ double Trainer::updatePpo() {
       }
       clipGradientNorm({&gMean, &gStd, &gValue}, config_.maxGradNorm);
       meanAdam_.step(policy_.meanParameters(), gMean);
-      stdAdam_.step(policy_.stdParameters(), gStd);
+      if (config_.learnStd) stdAdam_.step(policy_.stdParameters(), gStd);
       valueAdam_.step(value_.parameters(), gValue);
     }
   }
@@ -447,6 +500,7 @@ double Trainer::updatePpoCma() {
     weightedLikelihoodLoss(GaussianLogProb::value(a, mean, logStd), w, dLogp);
     // Only one of the two networks learns from this step: the other is held fixed.
     if (variance) {
+      if (!config_.learnStd) return;
       grad = Eigen::VectorXd::Zero(policy_.stdParameters().size());
       policy_.backwardStd((dStdLp.array().rowwise() * dLogp.array()).matrix(), grad);
       clipGradientNorm({&grad}, config_.maxGradNorm);
@@ -472,20 +526,31 @@ IterationReport Trainer::iterate() {
   rng_.seed(mixSeed(config_.seed, 0x5A, iteration_));
   IterationReport rep;
   double lr = config_.learningRate;
-  if (config_.annealLearningRate && config_.totalSteps > 0)
+  clip_ = config_.clip;
+  if (config_.annealLearningRate && config_.annealIterations > 0) {
+    const double factor = std::max(1.0 - double(iteration_) / double(config_.annealIterations), 1e-3);
+    lr *= factor, clip_ *= factor;
+  } else if (config_.annealLearningRate && config_.totalSteps > 0) {
     lr *= std::max(0.0, 1.0 - double(steps_) / double(config_.totalSteps));
+  }
   meanAdam_.setLearningRate(lr);
   stdAdam_.setLearningRate(lr);
   valueAdam_.setLearningRate(lr);
+  // Here rather than once: a loaded checkpoint replaces the networks.
+  policy_.setPrecision(config_.precision);
+  value_.setPrecision(config_.precision);
   collect();
   estimateAdvantages();
   rep.valueLoss = config_.algorithm == Algorithm::Ppo ? updatePpo() : updatePpoCma();
   ++iteration_;
   if (comm_.size() > 1) shareFromRoot();
   // The job's episodes and policy spread: sums over the ranks.
-  double totals[5] = {0, 0, 0, batch_.logStd.array().exp().sum(), static_cast<double>(batch_.logStd.size())};
-  for (const auto& e : envs_.takeFinishedEpisodes()) totals[0] += 1, totals[1] += e.reward, totals[2] += e.length;
-  comm_.sum(totals, 5);
+  double totals[8] = {0, 0, 0, batch_.logStd.array().exp().sum(), static_cast<double>(batch_.logStd.size()), 0, 0, 0};
+  for (const auto& e : envs_.takeFinishedEpisodes()) {
+    totals[0] += 1, totals[1] += e.reward, totals[2] += e.length;
+    totals[5] += e.fell, totals[6] += e.lowReward, totals[7] += e.timeLimit;
+  }
+  comm_.sum(totals, 8);
   rep.iteration = iteration_;
   rep.steps = steps_;
   rep.episodes = static_cast<int>(totals[0]);
@@ -493,6 +558,7 @@ IterationReport Trainer::iterate() {
   if (rep.episodes > 0) {
     rep.meanReturn = totals[1] / totals[0];
     rep.meanLength = totals[2] / totals[0];
+    rep.fellShare = totals[5] / totals[0], rep.lowRewardShare = totals[6] / totals[0], rep.timeLimitShare = totals[7] / totals[0];
   }
   rep.policyStd = totals[3] / totals[4];
   rep.learningRate = lr;
@@ -526,6 +592,7 @@ Evaluation evaluateEpisodes(const GaussianPolicy& policy, const RunningNormalize
   Eigen::VectorXd obs(spec.observations), x(spec.observations), mean(spec.actions), logStd(spec.actions);
   double total = 0;
   long steps = 0;
+  int falls = 0;
   for (int e = 0; e < episodes; ++e) {
     env.reset(mixSeed(seed, 0xE7, e), obs);
     for (;;) {
@@ -535,10 +602,13 @@ Evaluation evaluateEpisodes(const GaussianPolicy& policy, const RunningNormalize
       const StepResult r = env.step(mean, obs);
       total += r.reward;
       ++steps;
+      if (r.terminated) ++falls;
       if (r.done()) break;
     }
   }
   Evaluation out;
+  out.episodes = episodes;
+  out.falls = falls;
   out.meanReturn = total / std::max(1, episodes);
   out.meanLength = static_cast<double>(steps) / std::max(1, episodes);
   return out;

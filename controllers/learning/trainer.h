@@ -24,6 +24,7 @@
 // are summed, and every rank takes the same Adam step. The result equals a one-process
 // run with the same envs and seed up to the rounding of the split gradient sums.
 #include <deque>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -34,6 +35,7 @@
 #include "controllers/learning/running_norm.h"
 #include "controllers/learning/shrinking_scaler.h"
 #include "controllers/learning/vector_env.h"
+#include "controllers/rollout_pool.h"
 
 namespace sparring {
 
@@ -57,11 +59,18 @@ struct TrainerConfig {
   double gamma = 0.99, lambda = 0.95;
   double learningRate = 3e-4;
   bool annealLearningRate = true;
+  // > 0: the learning rate and PPO's clip fall by max(1 - iteration / K, 1e-3), as
+  // Publication II's code (K 5000); 0: the learning rate falls to 0 at totalSteps.
+  long annealIterations = 0;
   double maxGradNorm = 0.5;       // <= 0: none
   bool normalizeObservations = true, normalizeRewards = true;
   ObservationScaling observationScaling = ObservationScaling::Running;
   PolicyConfig policy;
+  bool learnStd = true;           // false: the policy's std stays at its initial value
   std::vector<int> valueHidden{64, 64};
+  // The update's arithmetic (the networks' parameters and rollouts stay double):
+  // single precision is several times faster and learns the same.
+  Precision precision = Precision::Single;
   // The critic's loss and the lambda of its targets (TD(lambda) returns; 1 = Monte Carlo,
   // bootstrapped only where an episode is cut by a time limit or by the batch's end).
   // Both algorithms default to CleanRL's squared error on the GAE lambda's returns.
@@ -80,6 +89,9 @@ struct TrainerConfig {
 
   // The published defaults of each algorithm (CleanRL's PPO; PPO-CMA's paper and code).
   static TrainerConfig defaults(Algorithm a);
+  // Publication II's PPO as released (baselines ppo1, section A4): 64x64 tanh, a squashed
+  // mean, N 4096, lr 1e-4, 25 epochs of 256, value weight 1, no normalization, std 1.
+  static TrainerConfig selfImitation();
 };
 
 struct IterationReport {
@@ -87,6 +99,8 @@ struct IterationReport {
   int episodes = 0;               // finished during the iteration
   double meanReturn = 0;          // of those episodes (NaN if none)
   double meanLength = 0;
+  // The shares of those episodes that a fall, a low step reward and the time limit ended.
+  double fellShare = 0, lowRewardShare = 0, timeLimitShare = 0;
   double policyStd = 0;           // mean over the batch and the action dimensions
   double valueLoss = 0;
   double learningRate = 0;
@@ -131,6 +145,18 @@ class Trainer {
     Eigen::VectorXd weights;
   };
 
+  // A share of a PPO minibatch (at most kUpdateChunk of its columns): networks of its
+  // own, so that chunks compute side by side, and its gradients.
+  static constexpr int kUpdateChunk = 128;
+  struct UpdateChunk {
+    GaussianPolicy policy;
+    Mlp value;
+    Eigen::VectorXd gMean, gStd, gValue;
+    double valueLoss = 0;
+  };
+  void minibatchGradient(UpdateChunk& chunk, const std::vector<int>& columns, const std::vector<double>& advantages, double minibatch);
+  RolloutPool& updatePool();
+
   void collect();
   void estimateAdvantages();
   double updatePpo();
@@ -166,13 +192,17 @@ class Trainer {
   Eigen::MatrixXd jobObservations_;       // every rank's current observations (env order)
   std::vector<double> jobAdvantages_;     // every rank's advantages, in one process's column order
   std::deque<WeightedSamples> history_;
+  std::vector<UpdateChunk> chunks_;
+  std::unique_ptr<RolloutPool> updatePool_;  // the update's threads (config threads)
   long steps_ = 0, iteration_ = 0;
+  double clip_ = 0;  // this iteration's PPO clip (annealed with the learning rate as released)
   bool envsReady_ = false;
 };
 
 // Deterministic (mean-action) episodes of a policy: their mean return and length.
 struct Evaluation {
   double meanReturn = 0, meanLength = 0;
+  int episodes = 0, falls = 0;  // falls: episodes that terminated before the time limit
   double rewardPerStep() const { return meanLength > 0 ? meanReturn / meanLength : 0; }  // the imitation papers' measure
 };
 Evaluation evaluateEpisodes(const GaussianPolicy& policy, const RunningNormalizer* normalizer, Env& env, int episodes, uint64_t seed);

@@ -19,7 +19,8 @@ uint64_t mixSeed(uint64_t a, uint64_t b, uint64_t c) {
 VectorEnv::VectorEnv(const Factory& make, int count, int threads, int first) : first_(first) {
   if (count < 1) throw std::invalid_argument("a vector env needs at least one env");
   for (int i = 0; i < count; ++i) envs_.push_back(make());
-  pool_ = std::make_unique<RolloutPool>(std::max(1, std::min(threads, count)));
+  // Steps follow each other every few tens of microseconds: the threads spin between them.
+  pool_ = std::make_unique<RolloutPool>(std::max(1, std::min(threads, count)), std::chrono::microseconds(2000));
   const EnvSpec& s = spec();
   obs_ = Eigen::MatrixXd::Zero(s.observations, count);
   final_ = obs_;
@@ -54,6 +55,9 @@ void VectorEnv::step(const Eigen::MatrixXd& actions) {
     running_[i].reward += results_[i].reward;
     ++running_[i].length;
     if (results_[i].done()) {
+      running_[i].lowReward = results_[i].terminated && results_[i].lowReward;
+      running_[i].fell = results_[i].terminated && !results_[i].lowReward;
+      running_[i].timeLimit = !results_[i].terminated;
       finished_.push_back(running_[i]);
       running_[i] = {};
       ++episodes_[i];

@@ -17,6 +17,8 @@ namespace sparring {
 struct EpisodeRecord {
   double reward = 0;  // undiscounted return
   int length = 0;
+  // How it ended: a fall (terminated), a low step reward (terminated too), or the time limit.
+  bool fell = false, lowReward = false, timeLimit = false;
 };
 
 class VectorEnv {

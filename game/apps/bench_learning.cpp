@@ -4,6 +4,8 @@
 #include <random>
 
 #include "controllers/learning/adam.h"
+#include "controllers/learning/dense_kernels.h"
+#include "controllers/learning/trainer.h"
 #include "controllers/learning/env.h"
 #include "controllers/learning/vector_env.h"
 #include "engine/scene_def.h"
@@ -17,7 +19,7 @@ namespace {
 
 struct NnOptions {
   int observations = 17, actions = 6, hidden = 64, layers = 2, batch = 512, repeats = 9;
-  std::string activation = "tanh", json;
+  std::string activation = "tanh", json, precision = "single";
 };
 
 // Median seconds per call of fn over `repeats` timed blocks of `calls` calls.
@@ -42,6 +44,9 @@ void runNn(const NnOptions& o) {
   GaussianPolicy policy(o.observations, Eigen::VectorXd::Constant(o.actions, -1), Eigen::VectorXd::Constant(o.actions, 1), c, rng);
   Mlp value(std::vector<int>{o.observations, o.hidden, o.hidden, 1}, act);
   value.initOrthogonal(rng, 1, 1);
+  const Precision precision = o.precision == "double" ? Precision::Double : Precision::Single;
+  policy.setPrecision(precision);
+  value.setPrecision(precision);
   std::normal_distribution<double> n(0, 1);
   Eigen::VectorXd x(o.observations), mean(o.actions), logStd(o.actions);
   for (int i = 0; i < x.size(); ++i) x[i] = n(rng);
@@ -113,8 +118,9 @@ void runNn(const NnOptions& o) {
     stdAdam.step(policy.stdParameters(), gStd);
     valueAdam.step(value.parameters(), gValue);
   });
-  std::printf("nn: %d -> %d x %s (%s) -> %d, %ld policy-mean parameters; medians of %d\n", o.observations, o.layers,
-              std::to_string(o.hidden).c_str(), o.activation.c_str(), o.actions, net.parameterCount(), o.repeats);
+  std::printf("nn: %d -> %d x %s (%s) -> %d, %ld policy-mean parameters; batch passes in %s precision (%s); medians of %d\n",
+              o.observations, o.layers, std::to_string(o.hidden).c_str(), o.activation.c_str(), o.actions, net.parameterCount(),
+              o.precision.c_str(), precision == Precision::Single ? dense::kernelName() : "Eigen", o.repeats);
   std::printf("  single state, the same GEMVs + tanh inline  %7.2f us  (reference)\n", rawGemv * 1e6);
   std::printf("  single state, Mlp::infer                    %7.2f us  (%.2fx the reference)\n", infer * 1e6, infer / rawGemv);
   std::printf("  single state, GaussianPolicy::infer         %7.2f us\n", policyInfer * 1e6);
@@ -151,9 +157,80 @@ void runEnvSteps(const EnvStepsOptions& o) {
   writeJson(o.json, {{"env", o.env}, {"envs", o.envs}, {"threads", o.threads}, {"steps_per_s", stepsPerSecond}});
 }
 
+struct TrainBenchOptions {
+  std::string env = "imitate", character = "mech", reference, assets, json;
+  int iterations = 4, envs = 2;
+};
+
+// Training throughput with Publication II's PPO (the imitate preset): the update in
+// double on one thread (the learning core before the float kernels) against single
+// precision on one and two threads, measured in one run. The first iteration of each
+// is a warm-up; the figures are medians over the rest.
+void runTrainBench(const TrainBenchOptions& o) {
+  const std::string assets = o.assets.empty() ? assetDir() : o.assets;
+  EnvOptions env;
+  env.character = o.character;
+  env.reference = o.reference.empty() ? assets + "/../tests/data/mech-cycle.json" : o.reference;
+  struct Variant {
+    const char* name;
+    Precision precision;
+    int threads;
+  };
+  const Variant variants[] = {{"double, 1 thread", Precision::Double, 1},
+                              {"single, 1 thread", Precision::Single, 1},
+                              {"single, 2 threads", Precision::Single, 2}};
+  std::printf("train %s%s%s: --preset sil (N 4096, 25 epochs of 256, 64x64), %d envs, medians of %d iterations after a warm-up, "
+              "the variants in turns\n",
+              o.env.c_str(), o.env == "imitate" ? " " : "", o.env == "imitate" ? o.character.c_str() : "", o.envs, o.iterations);
+  // The variants take turns, an iteration each, so that the machine's slow and fast
+  // moments fall on all of them alike.
+  std::vector<std::unique_ptr<Trainer>> trainers;
+  for (const Variant& v : variants) {
+    TrainerConfig c = TrainerConfig::selfImitation();
+    c.envs = o.envs;
+    c.threads = v.threads;
+    c.precision = v.precision;
+    c.totalSteps = 1L << 40;
+    trainers.push_back(std::make_unique<Trainer>(c, [&] { return makeEnv(o.env, assets, env); }));
+  }
+  const size_t n = trainers.size();
+  std::vector<std::vector<double>> rate(n), update(n), envTime(n);
+  for (int i = 0; i <= o.iterations; ++i)
+    for (size_t k = 0; k < n; ++k) {
+      const IterationReport r = trainers[k]->iterate();
+      if (i == 0) continue;  // warm-up
+      rate[k].push_back(trainers[k]->config().iterationSteps / r.seconds);
+      update[k].push_back(r.seconds - r.envSeconds);
+      envTime[k].push_back(r.envSeconds);
+    }
+  nlohmann::json out = nlohmann::json::array();
+  const double baseline = median(update[0]);
+  for (size_t k = 0; k < n; ++k) {
+    const double steps = median(rate[k]), updateSeconds = median(update[k]);
+    std::printf("  %-18s %7.0f steps/s  update %6.3f s per iteration (%.2fx faster)  env %.3f s\n", variants[k].name, steps,
+                updateSeconds, baseline / updateSeconds, median(envTime[k]));
+    out.push_back({{"variant", variants[k].name}, {"steps_per_s", steps}, {"update_s", updateSeconds}, {"env_s", median(envTime[k])},
+                   {"update_speedup", baseline / updateSeconds}});
+  }
+  std::printf("  dense kernels: %s\n", dense::kernelName());
+  writeJson(o.json, {{"env", o.env}, {"character", o.character}, {"kernels", dense::kernelName()}, {"variants", out}});
+}
+
 }  // namespace
 
 void addLearningCommand(CLI::App& app) {
+  {
+    auto* cmd = app.add_subcommand("train", "Training steps/s with the imitate preset: the update in double vs single precision, 1 and 2 threads");
+    static TrainBenchOptions o;
+    cmd->add_option("--env", o.env, "Environment")->capture_default_str();
+    cmd->add_option("--character", o.character, "imitate: the character")->capture_default_str();
+    cmd->add_option("--reference", o.reference, "imitate: its cycle (default: the mech's test fixture)");
+    cmd->add_option("--assets", o.assets, "Assets folder (default: SPARRING_ASSETS or the build's)");
+    cmd->add_option("--envs", o.envs, "Envs")->capture_default_str()->check(CLI::Range(1, 256));
+    cmd->add_option("--iterations", o.iterations, "Timed iterations per variant")->capture_default_str()->check(CLI::Range(1, 1000));
+    cmd->add_option("--json", o.json, "Also write the results to this JSON file");
+    cmd->callback([] { runTrainBench(o); });
+  }
   {
     auto* cmd = app.add_subcommand("envsteps", "Env steps/s of a lab env with random actions (the Python envs' baseline)");
     static EnvStepsOptions o;
@@ -166,17 +243,20 @@ void addLearningCommand(CLI::App& app) {
     cmd->add_option("--json", o.json, "Also write the result to this JSON file");
     cmd->callback([] { runEnvSteps(o); });
   }
-  auto* cmd = app.add_subcommand("nn", "Neural-network speed: single-state policy inference and a batch update");
-  static NnOptions o;
-  cmd->add_option("--observations", o.observations, "Observation size")->capture_default_str()->check(CLI::Range(1, 4096));
-  cmd->add_option("--actions", o.actions, "Action size")->capture_default_str()->check(CLI::Range(1, 4096));
-  cmd->add_option("--hidden", o.hidden, "Hidden width")->capture_default_str()->check(CLI::Range(1, 4096));
-  cmd->add_option("--layers", o.layers, "Hidden layers")->capture_default_str()->check(CLI::Range(1, 16));
-  cmd->add_option("--activation", o.activation, "tanh, relu, leaky_relu, swish, linear")->capture_default_str();
-  cmd->add_option("--batch", o.batch, "Update batch size")->capture_default_str()->check(CLI::Range(1, 1 << 20));
-  cmd->add_option("--repeats", o.repeats, "Timed repeats (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
-  cmd->add_option("--json", o.json, "Also write the results to this JSON file");
-  cmd->callback([] { runNn(o); });
+  {
+    auto* cmd = app.add_subcommand("nn", "Neural-network speed: single-state policy inference and a batch update");
+    static NnOptions o;
+    cmd->add_option("--observations", o.observations, "Observation size")->capture_default_str()->check(CLI::Range(1, 4096));
+    cmd->add_option("--actions", o.actions, "Action size")->capture_default_str()->check(CLI::Range(1, 4096));
+    cmd->add_option("--hidden", o.hidden, "Hidden width")->capture_default_str()->check(CLI::Range(1, 4096));
+    cmd->add_option("--layers", o.layers, "Hidden layers")->capture_default_str()->check(CLI::Range(1, 16));
+    cmd->add_option("--activation", o.activation, "tanh, relu, leaky_relu, swish, linear")->capture_default_str();
+    cmd->add_option("--batch", o.batch, "Update batch size")->capture_default_str()->check(CLI::Range(1, 1 << 20));
+    cmd->add_option("--repeats", o.repeats, "Timed repeats (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
+    cmd->add_option("--json", o.json, "Also write the results to this JSON file");
+    cmd->add_option("--precision", o.precision, "The batch passes' arithmetic: single or double")->capture_default_str()->check(CLI::IsMember({"single", "double"}));
+    cmd->callback([] { runNn(o); });
+  }
 }
 
 }  // namespace sparring::bench
