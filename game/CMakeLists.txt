@@ -31,7 +31,7 @@ set_source_files_properties(apps/bench_optimize.cpp PROPERTIES COMPILE_DEFINITIO
 target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-bench <nlohmann/json.hpp> <CLI/CLI.hpp>)
 
-add_executable(sparring-lab apps/lab_main.cpp apps/lab_train.cpp apps/lab_tools.cpp apps/lab_plot.cpp apps/lab_csv.cpp apps/lab_gait.cpp apps/lab_landscape.cpp apps/lab_explore.cpp apps/lab_llc.cpp apps/lab_hlc.cpp apps/train_parameters.cpp)
+add_executable(sparring-lab apps/lab_main.cpp apps/lab_train.cpp apps/lab_tools.cpp apps/lab_plot.cpp apps/lab_csv.cpp apps/lab_gait.cpp apps/lab_landscape.cpp apps/lab_explore.cpp apps/lab_llc.cpp apps/lab_hlc.cpp apps/lab_self_imitate.cpp apps/train_parameters.cpp)
 target_link_libraries(sparring-lab PRIVATE sparring_game sparring_mpi sparring_controllers sparring_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-lab <nlohmann/json.hpp> <CLI/CLI.hpp>)
 

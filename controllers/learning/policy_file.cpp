@@ -92,6 +92,14 @@ json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNo
   if (envOptions.actionRepeat > 1) j["env_options"]["action_repeat"] = envOptions.actionRepeat;
   if (!envOptions.task.empty()) j["env_options"]["task"] = envOptions.task;
   if (!envOptions.llc.empty()) j["env_options"]["llc"] = envOptions.llc;
+  // The imitation env's observation and actions (written only where they differ from
+  // the released ones, so older readers still read the file).
+  if (envOptions.observation != "released") j["env_options"]["observation"] = envOptions.observation;
+  if (envOptions.actions != "target") {
+    j["env_options"]["actions"] = envOptions.actions;
+    j["env_options"]["residual_scale"] = envOptions.residualScale;
+  }
+  if (!envOptions.taskSpeed.empty()) j["env_options"]["task_speed"] = envOptions.taskSpeed;
   return j;
 }
 
@@ -108,12 +116,16 @@ PolicyFile readPolicy(const JsonField& f, std::initializer_list<const char*> ext
   PolicyFile out;
   out.env = f["env"].string();
   if (auto e = f.optional("env_options")) {
-    e->allowOnlyKeys({"character", "reference", "action_repeat", "task", "llc"});
+    e->allowOnlyKeys({"character", "reference", "action_repeat", "task", "llc", "observation", "actions", "residual_scale", "task_speed"});
     if (e->has("character")) out.envOptions.character = (*e)["character"].string();
     if (e->has("reference")) out.envOptions.reference = (*e)["reference"].string();
     if (e->has("action_repeat")) out.envOptions.actionRepeat = (*e)["action_repeat"].integer();
     if (e->has("task")) out.envOptions.task = (*e)["task"].string();
     if (e->has("llc")) out.envOptions.llc = (*e)["llc"].string();
+    if (e->has("observation")) out.envOptions.observation = (*e)["observation"].string();
+    if (e->has("actions")) out.envOptions.actions = (*e)["actions"].string();
+    if (e->has("residual_scale")) out.envOptions.residualScale = (*e)["residual_scale"].number();
+    if (e->has("task_speed")) out.envOptions.taskSpeed = (*e)["task_speed"].string();
   }
   const int obs = f["observations"].integer();
   if (obs < 1 || obs > 100000) f["observations"].fail("must be between 1 and 100000");

@@ -74,9 +74,12 @@ GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& o, const std:
     row.cost = planner.bestCost();
     r.rows.push_back(row);
     if (progress) progress(GaitProgress{r.rows.back(), wall(), r.cycle.has_value()});
+    if (o.stopAtCycle && r.cycle) break;
   }
   r.cycleRestarts = recorder.restarts();
-  const double from = o.seconds - o.summarySeconds;
+  // The summary's window ends where the run did (at the cycle, with stopAtCycle).
+  const double end = o.stopAtCycle && !r.rows.empty() ? r.rows.back().time : o.seconds;
+  const double from = end - o.summarySeconds;
   double speed = 0;
   int n = 0, fallsBefore = 0;
   for (const GaitRow& row : r.rows) {

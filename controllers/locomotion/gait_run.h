@@ -19,6 +19,7 @@ struct GaitRunOptions {
   double settleSeconds = 60;   // cycle recording starts here (the released code: 120 s)
   double summarySeconds = 60;  // the summary's window: the last this many seconds
   int maxCycleFrames = 150;    // a recording this long without a repeat starts over
+  bool stopAtCycle = false;    // end the run at the control step that completes the cycle
   int threads = 2;
   FdiMctsSettings planner;
   GaitGoal goal;

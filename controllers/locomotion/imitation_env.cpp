@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 namespace sparring {
@@ -77,6 +78,18 @@ PushSettings parsePushes(const std::string& text) {
   return p;
 }
 
+ImitationObservation parseImitationObservation(const std::string& text) {
+  if (text == "released") return ImitationObservation::Released;
+  if (text == "heading") return ImitationObservation::Heading;
+  throw std::invalid_argument("unknown imitation observation '" + text + "' (expected released or heading)");
+}
+
+ImitationActions parseImitationActions(const std::string& text) {
+  if (text == "absolute") return ImitationActions::Absolute;
+  if (text == "residual") return ImitationActions::Residual;
+  throw std::invalid_argument("unknown imitation actions '" + text + "' (expected absolute or residual)");
+}
+
 double ImitationTerms::reward() const {
   return 0.65 * std::exp(-26 * pose / bones) + 0.1 * std::exp(-1.3 * velocity / bones) +
          0.15 * std::exp(-160 * effectors / effectorCount) + 0.1 * std::exp(-10 * com);
@@ -105,7 +118,11 @@ ImitationEnv::ImitationEnv(const SceneDef& scene, Cycle cycle, const std::string
   if (std::abs(cycle_.rateHz * world_->timestep() - 1) > 1e-6)
     throw std::invalid_argument(cyclePath + ": recorded at " + std::to_string(cycle_.rateHz) + " Hz, but the scene steps at " +
                                 std::to_string(1 / world_->timestep()) + " Hz");
+  if (settings_.maxSeconds > 0) settings_.maxSteps = std::max(1, static_cast<int>(settings_.maxSeconds / world_->timestep() + 1e-9));
   if (settings_.maxSteps < 1) throw std::invalid_argument("imitate: max steps must be at least 1");
+  if (settings_.maxStepsStart < 0 || (settings_.maxStepsStart > 0 && settings_.maxStepsIterations < 1))
+    throw std::invalid_argument("imitate: an annealed time limit needs a start of at least 1 step and at least 1 iteration");
+  if (!(settings_.residualScale > 0)) throw std::invalid_argument("imitate: the residual scale must be positive");
   task_ = std::make_unique<GaitTask>(*world_, 0, settings_.goal);
   framer_ = std::make_unique<CycleRecorder>(*world_, 0);
   for (const JointDef& j : world_->character(0).joints)
@@ -115,14 +132,30 @@ ImitationEnv::ImitationEnv(const SceneDef& scene, Cycle cycle, const std::string
   // advance over the n - 1 recorded steps, extended by one average step.
   const int n = static_cast<int>(cycle_.frames.size());
   stride_ = (cycle_.frames.back().com - cycle_.frames.front().com).head<2>() * n / (n - 1.0);
-  threshold_ = settings_.termination.threshold(0);
+  taskSpeed_ = settings_.referenceSpeed ? referenceSpeed() : settings_.goal.speed;
   spec_.name = "imitate";
-  spec_.observations = task_->stateSize();
+  // Heading: the released state less its spare slot, plus the root's velocity (3), the
+  // walking direction (2) and the phase (2).
+  spec_.observations = task_->stateSize() + (settings_.observation == ImitationObservation::Heading ? 6 : 0);
   spec_.actions = static_cast<int>(lo_.size());
   spec_.low = Eigen::VectorXd::Constant(spec_.actions, -1);
   spec_.high = Eigen::VectorXd::Constant(spec_.actions, 1);
-  spec_.maxSteps = settings_.maxSteps;
   spec_.stepSeconds = world_->timestep();
+  setTrainingIteration(0);
+}
+
+void ImitationEnv::setTrainingIteration(long iteration) {
+  threshold_ = settings_.termination.threshold(iteration);
+  spec_.maxSteps = settings_.maxSteps;
+  if (settings_.maxStepsStart > 0) {
+    const double t = std::clamp(static_cast<double>(iteration) / settings_.maxStepsIterations, 0.0, 1.0);
+    spec_.maxSteps = static_cast<int>(std::lround(settings_.maxStepsStart + t * (settings_.maxSteps - settings_.maxStepsStart)));
+  }
+}
+
+double ImitationEnv::referenceSpeed() const {
+  const double seconds = cycle_.frames.size() / cycle_.rateHz;
+  return stride_.norm() / seconds;
 }
 
 void ImitationEnv::setStartFrame(int frame) {
@@ -139,8 +172,35 @@ Eigen::Vector3d ImitationEnv::referenceCom() const {
 }
 
 void ImitationEnv::observe(Eigen::Ref<Eigen::VectorXd> o) const {
-  task_->state(*world_, std::span<double>(o.data(), o.size()));
-  o[o.size() - 1] = static_cast<double>(frame_) / cycle_.frames.size();  // the phase, in the spare slot
+  const double phase = static_cast<double>(frame_) / cycle_.frames.size();
+  if (settings_.observation == ImitationObservation::Released) {
+    task_->state(*world_, std::span<double>(o.data(), o.size()));
+    o[o.size() - 1] = phase;  // the spare slot
+    return;
+  }
+  const CharacterDef& def = world_->character(0);
+  const int root = def.rootBone;
+  const Eigen::Matrix3d facing = world_->boneRotation(0, root) * def.bones[root].rotation.toRotationMatrix().transpose();
+  const double heading = headingOf(facing);
+  const Eigen::Quaterniond unturn(Eigen::AngleAxisd(-heading, Eigen::Vector3d::UnitZ()));
+  long k = 0;
+  o[k++] = world_->bonePosition(0, root).z();
+  Eigen::Quaterniond q = unturn * Eigen::Quaterniond(world_->boneRotation(0, root));
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  o[k++] = q.w(), o[k++] = q.x(), o[k++] = q.y(), o[k++] = q.z();
+  const Eigen::Vector3d v = unturn * world_->boneLinearVelocity(0, root);
+  o[k++] = v.x(), o[k++] = v.y(), o[k++] = v.z();
+  for (int b = 0; b < static_cast<int>(def.bones.size()); ++b) {
+    const Eigen::Vector3d w = unturn * world_->boneAngularVelocity(0, b);
+    o[k++] = w.x(), o[k++] = w.y(), o[k++] = w.z();
+  }
+  const int dofs = static_cast<int>(lo_.size());
+  world_->jointAngles(0, std::span<double>(o.data() + k, dofs), {});
+  k += dofs;
+  const Eigen::Vector3d& goal = settings_.goal.direction;
+  const double toGoal = std::atan2(goal.y(), goal.x()) - heading;
+  o[k++] = std::cos(toGoal), o[k++] = std::sin(toGoal);
+  o[k++] = std::cos(2 * std::numbers::pi * phase), o[k++] = std::sin(2 * std::numbers::pi * phase);
 }
 
 void ImitationEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) {
@@ -190,12 +250,18 @@ void ImitationEnv::randomPush() {
 }
 
 StepResult ImitationEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
+  advanceReference();
+  // The reference's control into the frame it now shows (its world state holds the
+  // targets that stepped into it).
+  const std::vector<double>& feedForward = cycle_.frames[frame_].state.targets;
   for (size_t d = 0; d < targets_.size(); ++d) {
     const double a = std::isfinite(action[d]) ? std::clamp(action[d], -1.0, 1.0) : 0.0;
-    targets_[d] = lo_[d] + (a + 1) / 2 * (hi_[d] - lo_[d]);
+    if (settings_.actions == ImitationActions::Residual)
+      targets_[d] = std::clamp(feedForward[d] + a * settings_.residualScale * (hi_[d] - lo_[d]) / 2, lo_[d], hi_[d]);
+    else
+      targets_[d] = lo_[d] + (a + 1) / 2 * (hi_[d] - lo_[d]);
   }
   world_->setTargets(0, targets_);
-  advanceReference();
   if (nextPush_ >= 0 && steps_ >= nextPush_) randomPush();
   if (!queuedPush_.isZero()) {
     dBodyAddForce(world_->odeBody(0, world_->character(0).rootBone), queuedPush_.x(), queuedPush_.y(), queuedPush_.z());
@@ -218,10 +284,10 @@ StepResult ImitationEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, E
   const CycleFrame now = framer_->frame(*world_);
   terms_ = imitationTerms(now, cycle_.frames[frame_], referenceCom());
   const Eigen::Vector3d v = world_->centerOfMassVelocity(0);
-  const Eigen::Vector2d dv = v.head<2>() - settings_.goal.speed * settings_.goal.direction.head<2>().normalized();
+  const Eigen::Vector2d dv = v.head<2>() - taskSpeed_ * settings_.goal.direction.head<2>().normalized();
   taskReward_ = std::exp(-2.5 * dv.squaredNorm());
   r.reward = settings_.taskWeight * taskReward_ + settings_.imitationWeight * terms_.reward();
-  r.terminated = r.reward < threshold_;
+  r.terminated = r.lowReward = r.reward < threshold_;
   r.truncated = !r.terminated && steps_ >= spec_.maxSteps;
   return r;
 }

@@ -3,10 +3,17 @@
 // walk like the cycle FDI-MCTS found (cycle.json), with Reference State Initialization
 // and the Termination Curriculum.
 //
-// Observation: the planner's state vector (GaitTask::state, section A1) with the cycle
-// phase (reference frame / frames) in its spare slot.
-// Action: one value in [-1, 1] per DOF, the target angle lo + (a + 1) / 2 (hi - lo) as
-// released (clipped here; the released code passed unclipped samples to the motors).
+// Observation, "released": the planner's state vector (GaitTask::state, section A1) with
+// the cycle phase (reference frame / frames) in its spare slot. "heading": as DeepMimic
+// reads it, everything in the root's heading frame: root height, root rotation without
+// its heading, root linear velocity, bone angular velocities, DOF angles, the walking
+// direction (cos, sin) and the phase (cos, sin), so that a turned character sees the
+// same state and the phase has no jump at the wrap.
+// Action, "absolute": one value in [-1, 1] per DOF, the target angle lo + (a + 1) / 2
+// (hi - lo) as released (clipped here; the released code passed unclipped samples to the
+// motors). "residual": the reference's own target for the step (the control FDI-MCTS
+// executed into the next frame) plus a x residualScale x (hi - lo) / 2, so that the zero
+// action replays the reference and the policy learns the feedback around it.
 // Reset (RSI): the exact world state of a uniformly random cycle frame.
 // Step: the reference advances one frame, then the world steps once; at the cycle's
 // end it wraps to frame 0 re-anchored to the character (its COM target moves on from
@@ -57,9 +64,27 @@ struct PushSettings {
 // throws std::invalid_argument naming the problem.
 PushSettings parsePushes(const std::string& text);
 
+enum class ImitationObservation { Released, Heading };
+enum class ImitationActions { Absolute, Residual };
+// "released" | "heading", "absolute" | "residual"; throw std::invalid_argument.
+ImitationObservation parseImitationObservation(const std::string& text);
+ImitationActions parseImitationActions(const std::string& text);
+
+// Evaluation episodes of the imitation env: 20 s, the length a walker must last.
+constexpr double kImitationEvaluationSeconds = 20;
+
 struct ImitationSettings {
   TerminationRule termination;
   int maxSteps = 100;  // a training episode (section A4); evaluations pass their own
+  double maxSeconds = 0;  // > 0: the time limit in seconds instead (whole steps)
+  // The time limit anneals from maxStepsStart (> 0) to maxSteps over maxStepsIterations
+  // training iterations (DeepMimic: 0.5 s to 20 s).
+  int maxStepsStart = 0;
+  long maxStepsIterations = 0;
+  ImitationObservation observation = ImitationObservation::Released;
+  ImitationActions actions = ImitationActions::Absolute;
+  double residualScale = 0.5;  // residual actions: a = 1 moves the target this share of the half range
+  bool referenceSpeed = false;  // the task term asks for the cycle's own speed instead of goal.speed
   double taskWeight = 0.3, imitationWeight = 0.7;
   PushSettings pushes;
   GaitGoal goal;       // the task reward's speed and direction
@@ -83,7 +108,7 @@ class ImitationEnv : public Env {
   const EnvSpec& spec() const override { return spec_; }
   void reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) override;
   StepResult step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) override;
-  void setTrainingIteration(long iteration) override { threshold_ = settings_.termination.threshold(iteration); }
+  void setTrainingIteration(long iteration) override;
   std::vector<std::string> stateNames() const override;
   std::vector<double> state() const override;
   const World* world() const override { return world_.get(); }
@@ -97,6 +122,9 @@ class ImitationEnv : public Env {
   double lastTaskReward() const { return taskReward_; }
   bool fallen() const { return fallen_; }
   const Cycle& cycle() const { return cycle_; }
+  double referenceSpeed() const;  // the cycle's mean speed over the ground (m/s)
+  double taskSpeed() const { return taskSpeed_; }  // what the task term asks
+  double forwardPosition() const { return task_->forwardPosition(*world_); }  // the COM along the walking direction (m)
   Eigen::Vector3d referenceCom() const;  // the current reference frame's COM, anchored
 
  private:
@@ -116,6 +144,7 @@ class ImitationEnv : public Env {
   int frame_ = 0, startFrame_ = -1, steps_ = 0, nextPush_ = 0;
   Eigen::Vector3d queuedPush_{0, 0, 0};
   double threshold_ = -std::numeric_limits<double>::infinity();
+  double taskSpeed_ = 1;
   ImitationTerms terms_;
   double taskReward_ = 0;
   bool fallen_ = false;

@@ -22,16 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct GaitOptions {
-  std::string character, out, record;
-  double seconds = 180, settle = 60;  // settle: the default becomes seconds / 3 for runs shorter than it
-  uint64_t seed = 1;
-  int threads = 2, trajectories = 64, horizon = 36, maxCycleFrames = 150;
-  bool noActor = false, quiet = false;
-  bool summaryLine = true;  // the run's result on stdout (an MPI job's rank 0 prints every rank's)
-  std::string solver;  // empty: the scene's
-  int iterations = 0;  // 0: the scene's
-};
 
 // The lab has no GL: the strip is drawn by the client binary beside it (under xvfb-run
 // when there is no display). A failure here is reported, not fatal: the run's files stand.
@@ -70,7 +60,9 @@ void writeCsv(const fs::path& file, const std::vector<GaitRow>& rows) {
   writeFileAtomically(file.string(), out.str());
 }
 
-void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
+}  // namespace
+
+void runGaitSearch(GaitOptions o, const fs::path& assets, bool settleGiven) {
   SceneDef scene = loadGaitScene(assets, o.character);
   if (!settleGiven && o.settle >= o.seconds) o.settle = o.seconds / 3;  // short runs: cut the cycle after a third
   if (o.settle >= o.seconds)
@@ -85,6 +77,7 @@ void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
   r.settleSeconds = o.settle;
   r.summarySeconds = std::min(60.0, o.seconds - o.settle);
   r.maxCycleFrames = o.maxCycleFrames;
+  r.stopAtCycle = o.stopAtCycle;
   r.threads = o.threads;
   r.planner.seed = o.seed;
   r.planner.trajectories = o.trajectories;
@@ -157,6 +150,8 @@ void run(GaitOptions o, const fs::path& assets, bool settleGiven) {
                              " s (the run's gait.csv and summary.json are in " + o.out + ")");
 }
 
+namespace {
+
 // K independent searches, one per rank (seeds seed .. seed + K - 1); rank 0 collects.
 void runJob(GaitOptions o, const fs::path& assets, bool settleGiven, Communicator& comm) {
   const fs::path job = o.out;
@@ -170,7 +165,7 @@ void runJob(GaitOptions o, const fs::path& assets, bool settleGiven, Communicato
     std::printf("gait: %d searches (seeds %llu-%llu), one per rank, into %s\n", comm.size(), static_cast<unsigned long long>(firstSeed),
                 static_cast<unsigned long long>(firstSeed + comm.size() - 1), job.c_str());
   try {
-    run(o, assets, settleGiven);
+    runGaitSearch(o, assets, settleGiven);
   } catch (const std::runtime_error& e) {  // no cycle: a result of this search, not of the job
     if (!fs::exists(fs::path(o.out) / "summary.json")) throw;
     std::fprintf(stderr, "gait: seed %llu: %s\n", static_cast<unsigned long long>(o.seed), e.what());
@@ -219,10 +214,11 @@ void addGaitCommand(CLI::App& app, const std::string& assets, Communicator& comm
   cmd->add_option("--iterations", o.iterations, "Override the scene's QuickStep iterations")->check(CLI::Range(1, 500));
   cmd->add_option("--record", o.record, "After the run, draw six snapshots across the cycle into this PNG (needs the client)");
   cmd->add_flag("--no-actor", o.noActor, "Do not train or use the online actor network");
+  cmd->add_flag("--stop-at-cycle", o.stopAtCycle, "End the run as soon as the cycle is cut out (--seconds becomes a budget)");
   cmd->add_flag("--quiet", o.quiet, "No progress lines");
   cmd->add_option("--out", o.out, "Run directory")->required();
   cmd->callback([&assets, cmd, &comm] {
-    if (comm.size() == 1) return run(o, assets, cmd->count("--settle-seconds") > 0);
+    if (comm.size() == 1) return runGaitSearch(o, assets, cmd->count("--settle-seconds") > 0);
     runJob(o, assets, cmd->count("--settle-seconds") > 0, comm);
   });
 }

@@ -6,6 +6,7 @@
 #include "engine/scene_def.h"
 #include "game/apps/cli_main.h"
 #include "game/apps/lab_gait.h"
+#include "game/apps/lab_self_imitate.h"
 #include "game/apps/lab_tools.h"
 #include "game/apps/lab_train.h"
 
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
   sparring::lab::addExploreCommand(app, assets, comm);
   sparring::lab::addLlcCommand(app, assets);
   sparring::lab::addHlcCommand(app, assets);
+  sparring::lab::addSelfImitateCommand(app, assets);
+  sparring::lab::addCycleCommand(app, assets);
   for (CLI::App* command : app.get_subcommands({}))
     if (command->get_name() != "train" && command->get_name() != "grid" && command->get_name() != "gait" &&
         command->get_name() != "explore")

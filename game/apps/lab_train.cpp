@@ -45,7 +45,8 @@ std::string formatDuration(double s) {
 }
 
 const char* const kProgressHeader =
-    "iteration,steps,episodes,mean_return,eval_return,policy_std,value_loss,steps_per_s,env_fraction,eval_reward_per_step";
+    "iteration,steps,episodes,mean_return,eval_return,policy_std,value_loss,steps_per_s,env_fraction,eval_reward_per_step,"
+    "mean_length,ended_by_fall,ended_by_low_reward,ended_by_time_limit,eval_length,eval_falls";
 
 // After a resume, the rows past the checkpoint are replayed: drop them first. A log of
 // an older version, with fewer columns, gets the new ones (empty in its old rows).
@@ -82,26 +83,8 @@ TrainerConfig TrainOptions::trainerConfig() const {
   if (!parseAlgorithm(algo, a)) throw std::invalid_argument("--algo: unknown algorithm '" + algo + "' (ppo, ppo-cma, ppo-cma-m)");
   TrainerConfig c = TrainerConfig::defaults(a);
   if (preset == "sil") {
-    // Publication II's PPO as released (baselines ppo1, section A4). It differs in
-    // three ways: its lr and clip fall by max(1 - iteration / 5000, 1e-3) where here
-    // the lr falls linearly over --steps and the clip stays; it collects whole episodes
-    // until it has over 4096 steps where here an iteration is 4096 steps; and it gives
-    // every episode end the value 0 where here a time limit bootstraps.
     if (a != Algorithm::Ppo) throw std::invalid_argument("--preset sil is PPO's settings: use it with --algo ppo");
-    c.iterationSteps = 4096;
-    c.learningRate = 1e-4;
-    c.clip = 0.2;
-    c.valueCoef = 1;
-    c.entropyCoef = 0;
-    c.epochs = 25;
-    c.minibatch = 256;
-    c.gamma = 0.99, c.lambda = 0.95;
-    c.maxGradNorm = 0;
-    c.normalizeObservations = c.normalizeRewards = false;
-    c.policy.hidden = c.valueHidden = {64, 64};
-    c.policy.activation = Activation::Tanh;
-    c.policy.softClip = true;  // a squashed mean, as its tanh
-    c.policy.initStd = 1.0;    // log-std 0 over the [-1, 1] action range
+    c = TrainerConfig::selfImitation();
   } else if (!preset.empty()) {
     throw std::invalid_argument("--preset: unknown preset '" + preset + "' (sil)");
   }
@@ -128,6 +111,15 @@ TrainerConfig TrainOptions::trainerConfig() const {
   if (updateSteps > 0) c.updateSteps = updateSteps;
   if (initStd > 0) c.policy.initStd = initStd;
   if (!hidden.empty()) c.policy.hidden = c.valueHidden = parseWidths(hidden);
+  if (precision != "single" && precision != "double") throw std::invalid_argument("--precision: '" + precision + "' is not single or double");
+  c.precision = precision == "double" ? Precision::Double : Precision::Single;
+  c.annealIterations = annealIterations;
+  if (policyStd != "learned" && policyStd != "fixed") throw std::invalid_argument("--policy-std: '" + policyStd + "' is not learned or fixed");
+  c.learnStd = policyStd == "learned";
+  if (normalizeObservations == "on") c.normalizeObservations = true;
+  else if (normalizeObservations == "off") c.normalizeObservations = false;
+  else if (!normalizeObservations.empty())
+    throw std::invalid_argument("--normalize-observations: '" + normalizeObservations + "' is not on or off");
   return c;
 }
 
@@ -142,6 +134,13 @@ EnvOptions TrainOptions::envOptions(bool evaluation) const {
   e.task = task;
   e.llc = llc;
   if (!evaluation) e.pushes = pushes;
+  if (!evaluation) e.maxSteps = maxSteps;
+  e.maxStepsStart = maxStepsStart;
+  e.maxStepsIterations = maxStepsIterations;
+  e.observation = observation;
+  e.actions = actions;
+  e.residualScale = residualScale;
+  e.taskSpeed = taskSpeed;
   return e;
 }
 
@@ -165,7 +164,7 @@ void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
 }
 
 TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bool resume, bool progress, const std::string& assets,
-                         Communicator& comm) {
+                         Communicator& comm, const std::function<bool()>& stop) {
   const bool root = comm.root();  // writes the run directory and prints
   progress = progress && root;
   TrainOptions o = options;
@@ -202,8 +201,20 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
   std::vector<double> returns;
   double wall = 0, envWall = 0;
   long stepsAtStart = trainer.steps();
-  double eval = std::nan(""), evalPerStep = std::nan(""), lastPrint = -1e9;
+  double eval = std::nan(""), evalPerStep = std::nan(""), evalLength = std::nan(""), lastPrint = -1e9;
+  int evalFalls = 0;
+  auto save = [&] {
+    saveCheckpoint(checkpoint.string(), o.env, trainer);
+    savePolicy((runDir / "policy.json").string(), o.env, trainer.policy(), normalizer, envOptions);
+    savePolicy((runDir / "snapshots" / ("policy-" + std::to_string(trainer.steps()) + ".json")).string(), o.env, trainer.policy(),
+               normalizer, envOptions);
+  };
+  bool saved = true;
   while (trainer.steps() < o.steps) {
+    if (stop && stop()) {
+      if (root && !saved) save();
+      break;
+    }
     const long previousSteps = trainer.steps();
     const IterationReport r = trainer.iterate();
     wall += r.seconds;
@@ -211,21 +222,19 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
     const bool evaluate = root && (r.iteration % o.evalEvery == 0 || trainer.steps() >= o.steps);
     if (evaluate) {
       const Evaluation e = evaluateEpisodes(trainer.policy(), normalizer, *evalEnv, o.evalEpisodes, o.seed);
-      eval = e.meanReturn, evalPerStep = e.rewardPerStep();
+      eval = e.meanReturn, evalPerStep = e.rewardPerStep(), evalLength = e.meanLength, evalFalls = e.falls;
     }
     const double rate = (trainer.steps() - stepsAtStart) / std::max(1e-9, wall);
-    char line[320];
-    std::snprintf(line, sizeof line, "%ld,%ld,%d,%.6g,%s,%.6g,%.6g,%.1f,%.3f,%s\n", r.iteration, r.steps, r.episodes, r.meanReturn,
-                  evaluate ? std::to_string(eval).c_str() : "", r.policyStd, r.valueLoss, (r.steps - previousSteps) / std::max(1e-9, r.seconds),
-                  r.envSeconds / std::max(1e-9, r.seconds), evaluate ? std::to_string(evalPerStep).c_str() : "");
+    char line[480];
+    std::snprintf(line, sizeof line, "%ld,%ld,%d,%.6g,%s,%.6g,%.6g,%.1f,%.3f,%s,%.4g,%.3f,%.3f,%.3f,%s,%s\n", r.iteration, r.steps, r.episodes,
+                  r.meanReturn, evaluate ? std::to_string(eval).c_str() : "", r.policyStd, r.valueLoss,
+                  (r.steps - previousSteps) / std::max(1e-9, r.seconds), r.envSeconds / std::max(1e-9, r.seconds),
+                  evaluate ? std::to_string(evalPerStep).c_str() : "", r.meanLength, r.fellShare, r.lowRewardShare, r.timeLimitShare,
+                  evaluate ? std::to_string(evalLength).c_str() : "", evaluate ? std::to_string(evalFalls).c_str() : "");
     if (root) log << line << std::flush;
     if (std::isfinite(r.meanReturn)) returns.push_back(r.meanReturn);
-    if (root && (r.iteration % o.snapshotEvery == 0 || trainer.steps() >= o.steps)) {
-      saveCheckpoint(checkpoint.string(), o.env, trainer);
-      savePolicy((runDir / "policy.json").string(), o.env, trainer.policy(), normalizer, envOptions);
-      savePolicy((runDir / "snapshots" / ("policy-" + std::to_string(trainer.steps()) + ".json")).string(), o.env,
-                 trainer.policy(), normalizer, envOptions);
-    }
+    saved = r.iteration % o.snapshotEvery == 0 || trainer.steps() >= o.steps;
+    if (root && saved) save();
     // On a terminal the line redraws in place; in a log, a line every 5 s and at the end.
     const bool tty = isatty(fileno(stderr));
     if (progress && (tty || wall - lastPrint >= 5 || trainer.steps() >= o.steps)) {

@@ -3,6 +3,7 @@
 // policy.json, snapshots/, checkpoint.json), resumable. Shared with `grid`.
 #include "controllers/learning/communicator.h"
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -39,6 +40,19 @@ struct TrainOptions {
   int actionRepeat = 0;             // ODE locomotion envs: env steps per action (0: 1)
   std::string task;                 // pendulum: thesis; ODE locomotion envs: walk, run, walkbwd, balance, standup
   std::string llc;                  // ODE locomotion envs: act through this LLC file (targets as actions)
+  // The update and the policy's noise.
+  std::string precision = "single";  // the update's arithmetic: single or double
+  long annealIterations = 0;        // > 0: lr and clip fall by max(1 - iteration / K, 1e-3), as released (0: lr over --steps)
+  std::string policyStd = "learned";  // learned or fixed (at --init-std)
+  std::string normalizeObservations;  // on or off ("": the algorithm's or preset's choice)
+  // imitate: episodes, observations, actions and the task term.
+  int maxSteps = 0;                 // the training time limit (0: the env's own, imitate 100)
+  int maxStepsStart = 0;            // > 0: the limit grows from this over --max-steps-iterations
+  long maxStepsIterations = 0;
+  std::string observation = "released";
+  std::string actions = "target";   // imitate: target (absolute, as released) or residual
+  double residualScale = 0.5;
+  std::string taskSpeed;            // imitate: "" (1 m/s), reference (the cycle's), or m/s
 
   TrainerConfig trainerConfig() const;  // the algorithm's defaults with these overrides
   EnvOptions envOptions(bool evaluation) const;
@@ -61,8 +75,9 @@ double meanOfLastFifth(std::vector<double> values);
 void addTrainOptions(CLI::App& cmd, TrainOptions& o);
 // Runs (or resumes) into dir. progress: print a progress line per iteration. With
 // several ranks (comm) the run is data-parallel and rank 0 alone writes and prints.
+// stop: asked before each iteration; true ends the run there (its files saved).
 TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets,
-                         Communicator& comm = singleProcess());
+                         Communicator& comm = singleProcess(), const std::function<bool()>& stop = {});
 
 void addTrainCommand(CLI::App& app, const std::string& assets, Communicator& comm);
 

@@ -174,6 +174,50 @@ std::vector<TrainParameter> declare() {
                 "target states; the action repeat is the LLC's",
                 CLI::Validator());
   llc.sweepable = true, llc.inJsonSinceV1 = false;
+  // The update and the policy's noise.
+  auto& precision = d("precision", &TrainOptions::precision,
+                      "The update's arithmetic: single (float kernels, AVX2 where the CPU has it) or double", CLI::IsMember({"single", "double"}), true);
+  precision.sweepable = true, precision.inJsonSinceV1 = false;
+  auto& anneal = d("anneal-iterations", &TrainOptions::annealIterations,
+                   "K > 0: the learning rate and PPO's clip fall by max(1 - iteration / K, 1e-3), as Publication II's code (5000); "
+                   "0: the learning rate falls linearly to 0 at --steps", CLI::Range(0L, 1000000000L), true);
+  anneal.sweepable = true, anneal.inJsonSinceV1 = false;
+  auto& policyStd = d("policy-std", &TrainOptions::policyStd, "The policy's std: learned, or fixed at --init-std",
+                      CLI::IsMember({"learned", "fixed"}), true);
+  policyStd.sweepable = true, policyStd.inJsonSinceV1 = false;
+  auto& normalize = d("normalize-observations", &TrainOptions::normalizeObservations,
+                      "on or off: scale observations by a running mean and std (default: the algorithm's, off under --preset sil)",
+                      CLI::IsMember({"on", "off"}));
+  normalize.sweepable = true, normalize.inJsonSinceV1 = false;
+  // imitate: episodes, observations, actions and the task term.
+  auto& maxSteps = d("max-steps", &TrainOptions::maxSteps,
+                     "imitate: the training episodes' time limit in steps (default: the env's, 100 = 3.3 s; evaluations last 20 s)",
+                     CLI::Range(1, 100000000));
+  maxSteps.sweepable = true, maxSteps.inJsonSinceV1 = false;
+  auto& maxStart = d("max-steps-start", &TrainOptions::maxStepsStart,
+                     "imitate: anneal the time limit from this many steps up to --max-steps over --max-steps-iterations",
+                     CLI::Range(1, 100000000));
+  maxStart.sweepable = true, maxStart.inJsonSinceV1 = false;
+  auto& maxIterations = d("max-steps-iterations", &TrainOptions::maxStepsIterations,
+                          "imitate: training iterations over which the time limit grows", CLI::Range(1L, 1000000000L));
+  maxIterations.sweepable = true, maxIterations.inJsonSinceV1 = false;
+  auto& observation = d("observation", &TrainOptions::observation,
+                        "imitate: released (section A1's state and the phase) or heading (DeepMimic's: in the heading frame, with the "
+                        "root's velocity, the walking direction and the phase as cos, sin)",
+                        CLI::IsMember({"released", "heading"}), true);
+  observation.sweepable = true, observation.inJsonSinceV1 = false;
+  auto& actions = d("actions", &TrainOptions::actions,
+                    "imitate: target (target angles over the joint ranges, as released) or residual (corrections to the "
+                    "reference's own targets)",
+                    CLI::IsMember({"target", "residual"}), true);
+  actions.sweepable = true, actions.inJsonSinceV1 = false;
+  auto& scale = d("residual-scale", &TrainOptions::residualScale,
+                  "imitate, residual actions: an action of 1 moves the target this share of the joint's half range",
+                  CLI::Range(1e-3, 2.0), true);
+  scale.sweepable = true, scale.inJsonSinceV1 = false;
+  auto& speed = d("task-speed", &TrainOptions::taskSpeed,
+                  "imitate: the task term's speed: m/s, or reference (the cycle's own); default 1 m/s as released", CLI::Validator());
+  speed.sweepable = true, speed.inJsonSinceV1 = false;
   return t;
 }
 

@@ -1,0 +1,273 @@
+// `sparring-lab self-imitate`: the whole self-imitation pipeline in one command. A gait
+// found from nothing (FDI-MCTS, DIR/gait/), a policy trained to imitate its cycle
+// (DIR/train/), and an evaluation of whether that policy walks (DIR/evaluation.json).
+// Each stage leaves its files, so a killed run continues with --resume where it stopped.
+#include "game/apps/lab_self_imitate.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "controllers/locomotion/cycle_quality.h"
+#include "controllers/locomotion/gait_run.h"
+#include "controllers/locomotion/walk_evaluation.h"
+#include "engine/json_fields.h"
+#include "game/apps/lab_gait.h"
+#include "game/apps/lab_train.h"
+#include "game/apps/train_parameters.h"
+
+namespace sparring::lab {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+SelfImitationRecipe selfImitationRecipe(const std::string& character) {
+  SelfImitationRecipe r;
+  r.train.env = "imitate";
+  r.train.character = character;
+  r.train.preset = "sil";
+  r.train.observation = "heading";
+  r.train.actions = "residual";
+  r.train.residualScale = 0.5;
+  r.train.initStd = 0.1;
+  r.train.policyStd = "fixed";
+  r.train.gamma = 0.95;
+  r.train.lambda = 0.95;
+  r.train.normalizeObservations = "on";
+  r.train.taskSpeed = "reference";
+  r.train.maxSteps = 600;
+  r.train.pushes = "on";
+  r.train.termination = "curriculum";
+  r.train.terminationIterations = 300;
+  r.train.evalEvery = 20;
+  r.train.evalEpisodes = 4;
+  r.train.snapshotEvery = 10;
+  r.train.steps = 4000000;
+  r.train.envs = 2;
+  r.train.threads = 2;
+  if (character == "mech") r.gaitSeconds = 120, r.settleSeconds = 30;
+  else if (character == "orc") r.gaitSeconds = 150, r.settleSeconds = 30;
+  else r.gaitSeconds = 150, r.settleSeconds = 20;
+  return r;
+}
+
+namespace {
+
+struct SelfImitateOptions {
+  std::string character, out;
+  uint64_t seed = 1;
+  double hours = 1;
+  bool resume = false;
+  int threads = 2;
+  long steps = 0;               // 0: the recipe's
+  double gaitSeconds = 0;       // 0: the recipe's
+  int episodes = 10;
+  std::vector<std::string> set;  // NAME=VALUE training overrides
+};
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+nlohmann::json walkJson(const WalkEvaluation& w) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const WalkEpisode& e : w.episodes)
+    list.push_back({{"seed", e.seed}, {"start_frame", e.startFrame}, {"fell", e.fell}, {"seconds", e.seconds},
+                    {"distance_m", e.distance}, {"speed_mps", e.speed()}, {"reward_per_step", e.rewardPerStep}});
+  return list;
+}
+
+// The stages' wall times so far (a resumed run adds to them).
+nlohmann::json readStageTimes(const fs::path& file) {
+  if (!fs::exists(file)) return nlohmann::json::object();
+  return nlohmann::json::parse(JsonField::readFile(file.string()));
+}
+
+void run(const SelfImitateOptions& o, const std::string& assets) {
+  const auto start = Clock::now();
+  const fs::path dir(o.out), gaitDir = dir / "gait", trainDir = dir / "train", times = dir / "stage_times.json";
+  const SceneDef scene = loadGaitScene(assets, o.character);  // an unknown character fails here, before anything is written
+  if (!o.resume && fs::exists(dir) && !fs::is_empty(dir))
+    throw std::runtime_error(o.out + " is not empty; use --resume to continue the run in it, or another --out");
+  fs::create_directories(dir);
+  nlohmann::json stage = readStageTimes(times);
+  auto record = [&](const char* name, double seconds) {
+    stage[name] = stage.value(name, 0.0) + seconds;
+    writeFileAtomically(times.string(), stage.dump(2) + "\n");
+  };
+  const double budget = o.hours * 3600;
+  const double spentBefore = stage.value("gait", 0.0) + stage.value("train", 0.0) + stage.value("evaluation", 0.0);
+  SelfImitationRecipe recipe = selfImitationRecipe(o.character);
+
+  // 1. A gait, until its cycle is cut out.
+  const fs::path cycleFile = gaitDir / "cycle.json";
+  if (!fs::exists(cycleFile)) {
+    GaitOptions g;
+    g.character = o.character;
+    g.out = gaitDir.string();
+    g.seed = o.seed;
+    g.threads = o.threads;
+    g.seconds = o.gaitSeconds > 0 ? o.gaitSeconds : recipe.gaitSeconds;
+    g.settle = std::min(recipe.settleSeconds, g.seconds / 2);
+    g.stopAtCycle = true;
+    std::printf("self-imitate %s: 1/3 gait (FDI-MCTS, at most %.0f s simulated) -> %s\n", o.character.c_str(), g.seconds, g.out.c_str());
+    std::fflush(stdout);
+    const auto t0 = Clock::now();
+    try {
+      runGaitSearch(g, assets, true);
+    } catch (const std::runtime_error& e) {
+      record("gait", since(t0));
+      throw std::runtime_error("self-imitate " + o.character + ": the gait found no cycle within its budget (" + e.what() +
+                               "); try another --seed or a longer --gait-seconds");
+    }
+    record("gait", since(t0));
+  } else {
+    std::printf("self-imitate %s: 1/3 gait: %s is there\n", o.character.c_str(), cycleFile.c_str());
+  }
+
+  // 2. Imitation training.
+  TrainOptions t = recipe.train;
+  t.reference = cycleFile.string();
+  t.seed = o.seed;
+  t.threads = o.threads;
+  if (o.steps > 0) t.steps = o.steps;
+  for (const std::string& assignment : o.set) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set: expected NAME=VALUE (got '" + assignment + "')");
+    trainParameter(assignment.substr(0, eq)).parse(t, assignment.substr(eq + 1));
+  }
+  {
+    const Cycle cycle = loadCycle(cycleFile.string());
+    const CycleClosure closure = cycleClosure(cycle);
+    const OracleRun oracle = replayReference(scene, cycle, 0, static_cast<int>(std::lround(kImitationEvaluationSeconds * cycle.rateHz)));
+    std::printf("self-imitate %s: the cycle: %zu frames; closing jump %.1fx a step's (angles), %.1fx (effectors); its own controls "
+                "replayed from frame 0 stay up %.1f s at %.3f per step\n",
+                o.character.c_str(), cycle.frames.size(), closure.angleRatio(), closure.effectorRatio(), oracle.secondsUp(),
+                oracle.rewardPerStep);
+  }
+  const bool trained = fs::exists(trainDir / "checkpoint.json");
+  std::printf("self-imitate %s: 2/3 imitation training, %ld steps -> %s\n", o.character.c_str(), t.steps, trainDir.c_str());
+  std::fflush(stdout);
+  {
+    const auto t0 = Clock::now();
+    // Leave the evaluation its time: stop training when the budget is nearly spent.
+    const double reserve = 120;
+    auto stop = [&] { return spentBefore + since(start) > budget - reserve; };
+    const TrainSummary s = runTraining(t, trainDir.string(), trained, true, assets, singleProcess(), stop);
+    record("train", since(t0));
+    if (s.steps < t.steps)
+      std::printf("self-imitate %s: the %.2f-hour budget ended training at %ld of %ld steps\n", o.character.c_str(), o.hours, s.steps, t.steps);
+  }
+
+  // 3. Does it walk?
+  std::printf("self-imitate %s: 3/3 evaluation: %d episodes of %.0f s, then again under pushes\n", o.character.c_str(), o.episodes,
+              kImitationEvaluationSeconds);
+  std::fflush(stdout);
+  const auto t0 = Clock::now();
+  const PolicyFile policy = loadPolicy((trainDir / "policy.json").string());
+  WalkEvaluationSettings ws;
+  ws.episodes = o.episodes;
+  ws.seconds = kImitationEvaluationSeconds;
+  ws.seed = 1000 + o.seed;
+  const WalkEvaluation plain = evaluateWalking(policy, assets, ws);
+  ws.pushes = "on";
+  const WalkEvaluation pushed = evaluateWalking(policy, assets, ws);
+  record("evaluation", since(t0));
+  double referenceSpeed = 0;
+  {
+    EnvOptions e = policy.envOptions;
+    e.evaluation = true;
+    auto env = makeEnv("imitate", assets, e);
+    referenceSpeed = dynamic_cast<ImitationEnv&>(*env).referenceSpeed();
+  }
+  const nlohmann::json progress = nlohmann::json::parse(JsonField::readFile((trainDir / "config.json").string()));
+  nlohmann::json out = {
+      {"format", "sparring-self-imitation"},
+      {"version", 1},
+      {"character", o.character},
+      {"seed", o.seed},
+      {"episodes", plain.episodes.size()},
+      {"episode_seconds", kImitationEvaluationSeconds},
+      {"walked", plain.walked()},
+      {"mean_speed_mps", plain.meanSpeed()},
+      {"reference_speed_mps", referenceSpeed},
+      {"mean_reward_per_step", plain.meanRewardPerStep()},
+      {"pushed_episodes", pushed.episodes.size()},
+      {"pushed_walked", pushed.walked()},
+      {"pushed_mean_speed_mps", pushed.meanSpeed()},
+      {"wall_seconds", stage},
+      {"train_steps", t.steps},
+      {"train_config", progress},
+      {"episodes_detail", walkJson(plain)},
+      {"pushed_episodes_detail", walkJson(pushed)},
+  };
+  writeFileAtomically((dir / "evaluation.json").string(), out.dump(2) + "\n");
+  const double total = stage.value("gait", 0.0) + stage.value("train", 0.0) + stage.value("evaluation", 0.0);
+  std::printf("self-imitate %s: walked %d of %zu (%.2f m/s, reference %.2f m/s), under pushes %d of %zu; %.0f min in all -> %s\n",
+              o.character.c_str(), plain.walked(), plain.episodes.size(), plain.meanSpeed(), referenceSpeed, pushed.walked(),
+              pushed.episodes.size(), total / 60, (dir / "evaluation.json").c_str());
+}
+
+}  // namespace
+
+void addCycleCommand(CLI::App& app, const std::string& assets) {
+  auto* cmd = app.add_subcommand("cycle", "How good a reference a gait cycle is: its speed, how its end joins its start, and its own "
+                                          "controls replayed open loop from each of some frames (the best a policy can hope for)");
+  static std::string character, reference, json;
+  static double seconds = kImitationEvaluationSeconds;
+  static int starts = 6;
+  cmd->add_option("--character", character, "The cycle's character (wolf, orc, mech)")->required();
+  cmd->add_option("--reference", reference, "The cycle file (sparring-lab gait writes DIR/cycle.json)")->required();
+  cmd->add_option("--seconds", seconds, "Longest replay")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
+  cmd->add_option("--starts", starts, "Replays from this many frames spread over the cycle")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--json", json, "Also write the figures to this JSON file");
+  cmd->callback([&assets] {
+    const SceneDef scene = loadGaitScene(assets, character);
+    const Cycle cycle = loadCycle(reference);
+    checkCycleFits(cycle, World(scene), 0, reference);
+    EnvOptions e;
+    e.character = character, e.reference = reference, e.evaluation = true;
+    const double speed = dynamic_cast<ImitationEnv&>(*makeEnv("imitate", assets, e)).referenceSpeed();
+    const CycleClosure c = cycleClosure(cycle);
+    std::printf("cycle %s: %zu frames (%.2f s) at %.2f m/s\n", reference.c_str(), cycle.frames.size(), cycle.frames.size() / cycle.rateHz, speed);
+    std::printf("  closing jump: %.3f rad (%.1fx the median step of %.3f), effectors %.3f m (%.1fx the median %.3f)\n", c.closingAngle,
+                c.angleRatio(), c.medianStepAngle, c.closingEffector, c.effectorRatio(), c.medianStepEffector);
+    nlohmann::json replays = nlohmann::json::array();
+    const int n = static_cast<int>(cycle.frames.size()), maxSteps = std::max(1, static_cast<int>(seconds * cycle.rateHz + 1e-9));
+    for (int k = 0; k < std::min(starts, n); ++k) {
+      const int frame = k * n / std::min(starts, n);
+      const OracleRun r = replayReference(scene, cycle, frame, maxSteps);
+      std::printf("  its controls from frame %2d: %s after %5.2f s, %.3f per step (first cycle %.3f)\n", frame, r.fell ? "fell" : "up",
+                  r.secondsUp(), r.rewardPerStep, r.firstCycleRewardPerStep);
+      replays.push_back({{"start_frame", frame}, {"fell", r.fell}, {"seconds", r.secondsUp()}, {"reward_per_step", r.rewardPerStep},
+                         {"first_cycle_reward_per_step", r.firstCycleRewardPerStep}});
+    }
+    if (!json.empty())
+      writeFileAtomically(json, nlohmann::json{{"frames", n}, {"speed_mps", speed}, {"closing_angle_rad", c.closingAngle},
+                                               {"angle_ratio", c.angleRatio()}, {"closing_effector_m", c.closingEffector},
+                                               {"effector_ratio", c.effectorRatio()}, {"replays", replays}}
+                                        .dump(2) + "\n");
+  });
+}
+
+void addSelfImitateCommand(CLI::App& app, const std::string& assets) {
+  auto* cmd = app.add_subcommand("self-imitate",
+                                 "Gait from nothing (FDI-MCTS), imitation training, and a walking test, in one resumable run: "
+                                 "DIR/gait/, DIR/train/, DIR/evaluation.json");
+  static SelfImitateOptions o;
+  cmd->add_option("--character", o.character, "wolf, orc or mech (a character with a gait scene)")->required();
+  cmd->add_option("--out", o.out, "Run directory")->required();
+  cmd->add_option("--seed", o.seed, "Seed of the gait search and the training")->capture_default_str();
+  cmd->add_option("--hours", o.hours, "Wall-time budget: training stops early to leave the evaluation its time")
+      ->capture_default_str()->check(CLI::Range(0.01, 1000.0));
+  cmd->add_option("--threads", o.threads, "Threads for the gait's rollouts, the envs and the update")->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--steps", o.steps, "Training steps (default: the recipe's)")->check(CLI::Range(1L, 1000000000L));
+  cmd->add_option("--gait-seconds", o.gaitSeconds, "The gait search's budget in simulated seconds (default: the recipe's)")
+      ->check(CLI::Range(5.0, 36000.0));
+  cmd->add_option("--episodes", o.episodes, "Evaluation episodes (20 s each, from cycle frames drawn by seed)")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--set", o.set, "NAME=VALUE: a training option instead of the recipe's (train's option names); repeatable");
+  cmd->add_flag("--resume", o.resume, "Continue the run in --out (a finished gait and checkpointed training are kept)");
+  cmd->callback([&assets] { run(o, assets); });
+}
+
+}  // namespace sparring::lab

@@ -1,0 +1,22 @@
+#pragma once
+// `sparring-lab self-imitate` (lab_self_imitate.cpp): gait, imitation, evaluation.
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "game/apps/lab_train.h"
+
+namespace sparring::lab {
+
+// What self-imitate runs for a character: the gait search's budget and the training
+// settings that make its cycle a walking policy.
+struct SelfImitationRecipe {
+  double gaitSeconds = 120, settleSeconds = 30;  // simulated
+  TrainOptions train;
+};
+SelfImitationRecipe selfImitationRecipe(const std::string& character);
+
+void addSelfImitateCommand(CLI::App& app, const std::string& assets);
+// `sparring-lab cycle`: a cycle's speed, closure and open-loop replay (the oracle).
+void addCycleCommand(CLI::App& app, const std::string& assets);
+
+}  // namespace sparring::lab
