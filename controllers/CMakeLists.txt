@@ -40,6 +40,7 @@ add_library(sparring_controllers STATIC
   locomotion/fdi_mcts.cpp
   locomotion/cycle.cpp
   locomotion/cycle_quality.cpp
+  locomotion/cycle_search.cpp
   locomotion/walk_evaluation.cpp
   locomotion/gait_run.cpp
   landscape/objective.cpp

@@ -160,6 +160,50 @@ try:
     assert p.returncode != 0 and "FMIN <= FMAX" in p.stderr, p.stderr
     p = call("train", "--env", "hopper", "--pushes", "on", "--steps", "10", "--out", os.path.join(tmp, "i7"), expect=1)
     assert "pushes are for env 'imitate'" in p.stderr, p.stderr
+    # progress.csv tells how episodes ended, and the imitate evaluation's 20-s episodes and falls.
+    assert {"mean_length", "ended_by_fall", "ended_by_low_reward", "ended_by_time_limit", "eval_length",
+            "eval_falls"} <= set(prog[-1]), prog[-1]
+    ends = sum(float(prog[-1][k]) for k in ("ended_by_fall", "ended_by_low_reward", "ended_by_time_limit"))
+    assert abs(ends - 1) < 0.01 or prog[-1]["episodes"] == "0", prog[-1]
+    assert 0 < float(prog[-1]["eval_length"]) <= 600 and 0 <= int(prog[-1]["eval_falls"]) <= 2, prog[-1]
+    # The recipe's options: residual actions and the heading observation reach the policy
+    # file, so a rollout rebuilds the same env; options of the imitate env elsewhere fail.
+    resid = os.path.join(tmp, "residual")
+    call("train", "--env", "imitate", "--character", "mech", "--reference", cycle, "--preset", "sil", "--steps", "200",
+         "--iteration-steps", "200", "--hidden", "8,8", "--eval-episodes", "1", "--actions", "residual", "--observation",
+         "heading", "--task-speed", "reference", "--policy-std", "fixed", "--init-std", "0.1", "--max-steps", "300",
+         "--max-steps-start", "15", "--max-steps-iterations", "10", "--anneal-iterations", "5000", "--out", resid)
+    options = json.load(open(os.path.join(resid, "policy.json")))["env_options"]
+    assert options["actions"] == "residual" and options["observation"] == "heading" and options["task_speed"] == "reference", options
+    first = rows(os.path.join(resid, "progress.csv"))[0]
+    assert float(first["policy_std"]) == 0.1 and float(first["mean_length"]) <= 15, first
+    call("rollout", "--policy", os.path.join(resid, "policy.json"), "--seconds", "1", "--out", os.path.join(tmp, "r.csv"))
+    p = call("train", "--env", "pendulum", "--observation", "heading", "--steps", "10", "--out", os.path.join(tmp, "i8"), expect=1)
+    assert "options of env 'imitate'" in p.stderr, p.stderr
+    # The cycle report: closure and the reference's own controls replayed.
+    p = call("cycle", "--character", "mech", "--reference", cycle, "--starts", "2", "--seconds", "2")
+    assert "closing jump" in p.stdout and "its controls from frame  0" in p.stdout, p.stdout
+    # self-imitate: an unknown character before anything is written; a gait budget too
+    # short for a cycle is named; with a cycle in place the run trains, evaluates and
+    # writes evaluation.json, and a finished run continues with --resume.
+    p = call("self-imitate", "--character", "dragon", "--out", os.path.join(tmp, "si0"), expect=1)
+    assert "unknown character 'dragon'" in p.stderr and not os.path.exists(os.path.join(tmp, "si0")), p.stderr
+    p = call("self-imitate", "--character", "mech", "--gait-seconds", "1", "--out", os.path.join(tmp, "si1"), expect=1)
+    assert "found no cycle within its budget" in p.stderr, p.stderr
+    si = os.path.join(tmp, "si2")
+    os.makedirs(os.path.join(si, "gait"))
+    shutil.copy(cycle, os.path.join(si, "gait", "cycle.json"))
+    p = call("self-imitate", "--character", "mech", "--resume", "--steps", "4096", "--episodes", "2", "--set", "hidden=8,8",
+             "--out", si)
+    ev = json.load(open(os.path.join(si, "evaluation.json")))
+    for key in ("character", "episodes", "walked", "mean_speed_mps", "reference_speed_mps", "pushed_episodes", "pushed_walked",
+                "wall_seconds"):
+        assert key in ev, (key, ev)
+    assert ev["episodes"] == 2 and 0 <= ev["walked"] <= 2 and ev["pushed_episodes"] == 2, ev
+    assert 0.5 < ev["reference_speed_mps"] < 1.5 and "train" in ev["wall_seconds"], ev
+    assert "walked" in p.stdout and "1/3 gait: " in p.stdout, p.stdout
+    p = call("self-imitate", "--character", "mech", "--out", si, expect=1)
+    assert "--resume" in p.stderr, p.stderr
     # Landscapes: the pendulum gain sweep's optimum, a slice of a trained policy's
     # weights, the Hessian of a trajectory, and clear errors.
     ls = os.path.join(tmp, "landscape")

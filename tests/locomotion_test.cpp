@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "controllers/locomotion/cycle.h"
+#include "controllers/locomotion/cycle_search.h"
 #include "controllers/locomotion/fdi_mcts.h"
 #include "controllers/locomotion/gait_run.h"
 #include "engine/json_fields.h"
@@ -212,6 +213,47 @@ TEST_CASE("the cycle detector finds the period of a periodic motion", "[locomoti
   CHECK(length >= 28);
   CHECK(length <= 31);
   CHECK(r.cycle().frames.front().com.head<2>().norm() < 1e-12);  // recentred on the first frame
+}
+
+TEST_CASE("the closure search cuts a periodic motion at its period, closing as smoothly as a step", "[locomotion]") {
+  World w(swingingMech());
+  for (int s = 0; s < 90; ++s) swing(w, s);
+  CycleSearchSettings settings;
+  settings.windowFrames = 120;
+  ClosedCycleSearch search(w, 0, settings);
+  int s = 90;
+  for (; s < 400 && !search.add(w); ++s) swing(w, s);
+  REQUIRE(search.complete());
+  const int length = static_cast<int>(search.cycle().frames.size());
+  // The 30-frame period or a multiple of it, closing within the accepted ratio.
+  CHECK(length % 30 == 0);
+  CHECK(search.bestRatio() <= settings.acceptRatio);
+  CHECK(search.cycle().frames.front().com.head<2>().norm() < 1e-12);
+  CHECK(search.cycle().character == "mech");
+  // A jump of a third of the period at the wrap is many steps long.
+  std::vector<CycleFrame> frames(search.cycle().frames.begin(), search.cycle().frames.end());
+  frames.push_back(frames[10]);  // the "closing" frame a third of a period on
+  CHECK(bestClosure(frames, 30, 30).ratio > 3);
+}
+
+TEST_CASE("the closure search keeps the best cut so far and never accepts a motion that does not repeat", "[locomotion]") {
+  World w(swingingMech());
+  CycleSearchSettings settings;
+  settings.windowFrames = 60;
+  settings.maxFrames = 40;
+  ClosedCycleSearch search(w, 0, settings);
+  for (int s = 0; s < 200; ++s) {
+    // Legs drift ever further: no pose comes back.
+    std::vector<double> t(w.dofCount(0), 0.0);
+    t[1] = t[4] = -0.6 + 1.2 * s / 200.0;
+    t[2] = 0.4 * s / 200.0;
+    w.setTargets(0, t);
+    w.step();
+    REQUIRE_FALSE(search.add(w));
+  }
+  CHECK(search.bestRatio() > settings.acceptRatio);
+  search.restart();
+  CHECK_FALSE(search.complete());
 }
 
 TEST_CASE("a motion that never repeats within the longest cycle is recorded over and over, never reported", "[locomotion]") {

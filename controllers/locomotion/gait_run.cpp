@@ -47,6 +47,8 @@ GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& o, const std:
   const WorldState initial = world.capture();
   FdiMcts planner(world, task, o.planner, o.threads);
   CycleRecorder recorder(world, c, o.maxCycleFrames);
+  ClosedCycleSearch search(world, c, o.search);
+  const bool closure = o.detector == GaitRunOptions::Detector::Closure;
   GaitRunResult r;
   const long steps = std::lround(o.seconds / world.timestep());
   const long settleStep = std::lround(o.settleSeconds / world.timestep());
@@ -60,8 +62,10 @@ GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& o, const std:
       world.restore(reset);
       planner.forgetPlans();
       if (!r.cycle) recorder = CycleRecorder(world, c, o.maxCycleFrames);
-    } else if (!r.cycle && s + 1 >= settleStep && recorder.add(world)) {
-      r.cycle = recorder.cycle();
+      search.restart();
+    } else if (!r.cycle && s + 1 >= settleStep && (closure ? search.add(world) : recorder.add(world))) {
+      r.cycle = closure ? search.cycle() : recorder.cycle();
+      r.cycleClosureRatio = closure ? search.bestRatio() : 0;
       r.cycleFoundAtSimSeconds = world.time();
       r.cycleFoundAtWallSeconds = wall();
     }
@@ -75,6 +79,12 @@ GaitRunResult runGait(const SceneDef& scene, const GaitRunOptions& o, const std:
     r.rows.push_back(row);
     if (progress) progress(GaitProgress{r.rows.back(), wall(), r.cycle.has_value()});
     if (o.stopAtCycle && r.cycle) break;
+  }
+  if (closure && !r.cycle && search.found() && search.bestRatio() <= 2 * o.search.acceptRatio) {
+    r.cycle = search.cycle();  // the best cut of the run, closing less well than asked
+    r.cycleClosureRatio = search.bestRatio();
+    r.cycleFoundAtSimSeconds = r.rows.empty() ? 0 : r.rows.back().time;
+    r.cycleFoundAtWallSeconds = wall();
   }
   r.cycleRestarts = recorder.restarts();
   // The summary's window ends where the run did (at the cycle, with stopAtCycle).

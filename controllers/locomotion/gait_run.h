@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "controllers/locomotion/cycle.h"
+#include "controllers/locomotion/cycle_search.h"
 #include "controllers/locomotion/fdi_mcts.h"
 #include "engine/scene_def.h"
 
@@ -20,6 +21,11 @@ struct GaitRunOptions {
   double summarySeconds = 60;  // the summary's window: the last this many seconds
   int maxCycleFrames = 150;    // a recording this long without a repeat starts over
   bool stopAtCycle = false;    // end the run at the control step that completes the cycle
+  // How the cycle is cut: Released, the first frame that matches the first by the
+  // released end-effector rule; Closure, the window that closes best (cycle_search.h),
+  // taken when it closes within the settings' ratio, or at the run's end within twice it.
+  enum class Detector { Released, Closure } detector = Detector::Released;
+  CycleSearchSettings search;
   int threads = 2;
   FdiMctsSettings planner;
   GaitGoal goal;
@@ -45,6 +51,7 @@ struct GaitRunResult {
   std::optional<Cycle> cycle;
   double cycleFoundAtSimSeconds = 0, cycleFoundAtWallSeconds = 0;
   int cycleRestarts = 0;
+  double cycleClosureRatio = 0;  // the cut's closing jump in median steps (Closure detector)
   int falls = 0;
   double meanSpeedLastWindow = 0;  // forward COM speed, mean over the summary window
   int fallsLastWindow = 0;

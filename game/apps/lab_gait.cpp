@@ -78,6 +78,8 @@ void runGaitSearch(GaitOptions o, const fs::path& assets, bool settleGiven) {
   r.summarySeconds = std::min(60.0, o.seconds - o.settle);
   r.maxCycleFrames = o.maxCycleFrames;
   r.stopAtCycle = o.stopAtCycle;
+  if (o.detector == "closure") r.detector = GaitRunOptions::Detector::Closure;
+  else if (o.detector != "released") throw std::invalid_argument("--detector: '" + o.detector + "' is not released or closure");
   r.threads = o.threads;
   r.planner.seed = o.seed;
   r.planner.trajectories = o.trajectories;
@@ -120,6 +122,8 @@ void runGaitSearch(GaitOptions o, const fs::path& assets, bool settleGiven) {
       {"cycle_found_at_sim_s", result.cycleFoundAtSimSeconds},
       {"cycle_found_at_wall_s", result.cycleFoundAtWallSeconds},
       {"cycle_restarts", result.cycleRestarts},
+      {"cycle_detector", o.detector},
+      {"cycle_closure_ratio", result.cycleClosureRatio},
       {"falls", result.falls},
       {"summary_window_s", r.summarySeconds},
       {"mean_speed_last_window_mps", result.meanSpeedLastWindow},
@@ -215,6 +219,10 @@ void addGaitCommand(CLI::App& app, const std::string& assets, Communicator& comm
   cmd->add_option("--record", o.record, "After the run, draw six snapshots across the cycle into this PNG (needs the client)");
   cmd->add_flag("--no-actor", o.noActor, "Do not train or use the online actor network");
   cmd->add_flag("--stop-at-cycle", o.stopAtCycle, "End the run as soon as the cycle is cut out (--seconds becomes a budget)");
+  cmd->add_option("--detector", o.detector,
+                  "How the cycle is cut: released (the first frame whose end effectors match the first's) or closure (the "
+                  "window of the gait that closes best, over bone orientations, spins and end effectors)")
+      ->capture_default_str()->check(CLI::IsMember({"released", "closure"}));
   cmd->add_flag("--quiet", o.quiet, "No progress lines");
   cmd->add_option("--out", o.out, "Run directory")->required();
   cmd->callback([&assets, cmd, &comm] {

@@ -16,6 +16,7 @@ struct GaitOptions {
   int threads = 2, trajectories = 64, horizon = 36, maxCycleFrames = 150;
   bool noActor = false, quiet = false;
   bool stopAtCycle = false;  // end the run when the cycle is cut out
+  std::string detector = "released";  // released (the end-effector rule) or closure (the best-closing window)
   bool summaryLine = true;   // the run's result on stdout (an MPI job's rank 0 prints every rank's)
   std::string solver;        // empty: the scene's
   int iterations = 0;        // 0: the scene's

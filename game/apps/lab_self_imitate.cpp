@@ -110,6 +110,7 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
     g.seconds = o.gaitSeconds > 0 ? o.gaitSeconds : recipe.gaitSeconds;
     g.settle = std::min(recipe.settleSeconds, g.seconds / 2);
     g.stopAtCycle = true;
+    g.detector = "closure";
     std::printf("self-imitate %s: 1/3 gait (FDI-MCTS, at most %.0f s simulated) -> %s\n", o.character.c_str(), g.seconds, g.out.c_str());
     std::fflush(stdout);
     const auto t0 = Clock::now();
@@ -263,7 +264,7 @@ void addSelfImitateCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--threads", o.threads, "Threads for the gait's rollouts, the envs and the update")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--steps", o.steps, "Training steps (default: the recipe's)")->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--gait-seconds", o.gaitSeconds, "The gait search's budget in simulated seconds (default: the recipe's)")
-      ->check(CLI::Range(5.0, 36000.0));
+      ->check(CLI::Range(1.0, 36000.0));
   cmd->add_option("--episodes", o.episodes, "Evaluation episodes (20 s each, from cycle frames drawn by seed)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--set", o.set, "NAME=VALUE: a training option instead of the recipe's (train's option names); repeatable");
   cmd->add_flag("--resume", o.resume, "Continue the run in --out (a finished gait and checkpointed training are kept)");
