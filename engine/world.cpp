@@ -263,7 +263,7 @@ void World::projectPlanarRoots() {
 
 std::unique_ptr<World> World::clone() const {
   auto copy = std::make_unique<World>(def_);
-  copy->setSolverIterations(solverIterations_);
+  copy->setSolverIterations(solverIterations_);  // def_ holds the solver method
   copy->restore(capture());
   return copy;
 }

@@ -78,9 +78,12 @@ class World {
   void restore(const WorldState& s);  // throws std::invalid_argument on a mismatched state
   uint64_t stateHash() const { return hashState(capture()); }
 
-  // Cheaper planning models may run fewer solver iterations than the match.
+  // Cheaper planning models may run fewer solver iterations than the match, or the
+  // iterative solver where the match runs the exact one.
   void setSolverIterations(int iterations);
   int solverIterations() const { return solverIterations_; }
+  void setSolverMethod(SolverParams::Method method) { def_.solver.method = method; }
+  SolverParams::Method solverMethod() const { return def_.solver.method; }
 
   // Raw ODE handles, for renderers and the raw-ODE baseline benchmark.
   dWorldID odeWorld() const { return world_; }

@@ -45,7 +45,7 @@ catch_discover_tests(sparring-tests TEST_SPEC "[udp]" EXTRA_ARGS --warn NoTests 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lab_trains_resumes_rolls_out_and_plots
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lab_cli_test.py $<TARGET_FILE:sparring-lab>)
-set_tests_properties(lab_trains_resumes_rolls_out_and_plots PROPERTIES TIMEOUT 600)
+set_tests_properties(lab_trains_resumes_rolls_out_and_plots PROPERTIES TIMEOUT 600 COST 20)
 # A hosted match over real UDP in wall time: alone, as the [udp] tests.
 add_test(NAME server_writes_replays_that_verify
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/server_replay_test.py
@@ -58,30 +58,45 @@ if(SPARRING_MPI)
   set_tests_properties(lab_mpi_job_trains_as_one_process PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
+# The sanitizer build runs the unit tests and the shorter end-to-end scripts. The two
+# multi-process sessions in wall time (a hosted match with a bot joining, a 20-s match
+# watched live) run in the release build only: under ASan they take over two minutes,
+# and their code (server, network player, client sessions) runs under ASan in the
+# [netsim] and [udp] tests and in the other client scripts.
+set(SPARRING_RELEASE_ONLY_SESSIONS ON)
+if(SPARRING_SANITIZE)
+  set(SPARRING_RELEASE_ONLY_SESSIONS OFF)
+endif()
+
 if(SPARRING_CLIENT)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME client_under_xvfb_punches_and_draws
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_xvfb_test.py
                    $<TARGET_FILE:sparring> ${CMAKE_CURRENT_SOURCE_DIR}/data/punch.script)
-  set_tests_properties(client_under_xvfb_punches_and_draws PROPERTIES TIMEOUT 900)
-  add_test(NAME client_hosts_a_match_a_bot_joins
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_host_xvfb_test.py
-                   $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bot> ${CMAKE_CURRENT_SOURCE_DIR}/data/net_punch.script)
-  set_tests_properties(client_hosts_a_match_a_bot_joins PROPERTIES TIMEOUT 900)
+  set_tests_properties(client_under_xvfb_punches_and_draws PROPERTIES TIMEOUT 900 COST 30)
+  if(SPARRING_RELEASE_ONLY_SESSIONS)
+    add_test(NAME client_hosts_a_match_a_bot_joins
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_host_xvfb_test.py
+                     $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bot> ${CMAKE_CURRENT_SOURCE_DIR}/data/net_punch.script)
+    # COST: the longest tests start first, so that no long one is left running alone at the end.
+    set_tests_properties(client_hosts_a_match_a_bot_joins PROPERTIES TIMEOUT 900 COST 60)
+  endif()
   add_test(NAME client_views_a_gait_cycle_a_policy_and_an_hlc_result
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_view_xvfb_test.py
                    $<TARGET_FILE:sparring> ${CMAKE_CURRENT_SOURCE_DIR}/data/mech-cycle.json
                    $<TARGET_FILE:sparring-lab>)
-  set_tests_properties(client_views_a_gait_cycle_a_policy_and_an_hlc_result PROPERTIES TIMEOUT 600)
+  set_tests_properties(client_views_a_gait_cycle_a_policy_and_an_hlc_result PROPERTIES TIMEOUT 600 COST 20)
   add_test(NAME client_saves_plays_and_reenters_a_replay
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_replay_xvfb_test.py
                    $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-bench>)
-  set_tests_properties(client_saves_plays_and_reenters_a_replay PROPERTIES TIMEOUT 600)
-  # Over real UDP in wall time: alone, as the [udp] tests.
-  add_test(NAME client_spectates_a_hosted_match
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_spectate_xvfb_test.py
-                   $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot>)
-  set_tests_properties(client_spectates_a_hosted_match PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  set_tests_properties(client_saves_plays_and_reenters_a_replay PROPERTIES TIMEOUT 600 COST 30)
+  if(SPARRING_RELEASE_ONLY_SESSIONS)
+    # Over real UDP in wall time: alone, as the [udp] tests.
+    add_test(NAME client_spectates_a_hosted_match
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_spectate_xvfb_test.py
+                     $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot>)
+    set_tests_properties(client_spectates_a_hosted_match PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  endif()
 endif()
 
 # The packet decoder's fuzz target: only in a clang build with -DSPARRING_FUZZ=ON.

@@ -119,9 +119,16 @@ TEST_CASE("termination rules: the curriculum's schedule, constants, none, and ba
   CHECK(parseTermination("constant:0.25").threshold(7000) == Approx(0.25));
   CHECK(parseTermination("constant:0.25").name() == "constant:0.25");
   CHECK(std::isinf(parseTermination("none").threshold(3)));
+  const TerminationRule low = parseTermination("curriculum:0.75:0.3");
+  CHECK(low.threshold(2500) == Approx(0.525));
+  CHECK(low.threshold(5000) == Approx(0.3));
+  CHECK(low.name() == "curriculum:0.75:0.3");
+  CHECK(parseTermination("curriculum").name() == "curriculum");
+  CHECK_THROWS_WITH(parseTermination("curriculum:0.75"), Catch::Contains("curriculum:FROM:TO"));
+  CHECK_THROWS_WITH(parseTermination("curriculum:0.75:1.5"), Catch::Contains("curriculum:FROM:TO"));
   CHECK_THROWS_WITH(parseTermination("constant:2"), Catch::Contains("in (0, 1]"));
   CHECK_THROWS_WITH(parseTermination("constant:"), Catch::Contains("in (0, 1]"));
-  CHECK_THROWS_WITH(parseTermination("sometimes"), Catch::Contains("curriculum, none or constant:X"));
+  CHECK_THROWS_WITH(parseTermination("sometimes"), Catch::Contains("curriculum, curriculum:FROM:TO, none or constant:X"));
 }
 
 TEST_CASE("a step reward below the threshold terminates, the time limit truncates, a fall ends with zero", "[imitate]") {

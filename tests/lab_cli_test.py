@@ -148,7 +148,7 @@ try:
     assert "--reference" in p.stderr, p.stderr
     p = subprocess.run([lab, "train", "--env", "imitate", "--termination", "sometimes", "--out", os.path.join(tmp, "i5")],
                        capture_output=True, text=True, timeout=60)
-    assert p.returncode != 0 and "curriculum, none or constant:X" in p.stderr, p.stderr
+    assert p.returncode != 0 and "curriculum, curriculum:FROM:TO, none or constant:X" in p.stderr, p.stderr
     # Random pushes: a rollout under pushes is another episode than without; bad ranges
     # and pushes on an env without them are refused.
     pushed = os.path.join(tmp, "pushed.csv")

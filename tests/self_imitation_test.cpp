@@ -183,3 +183,27 @@ TEST_CASE("the walking evaluation counts a fall, and the reference replayed walk
   CHECK(evaluateWalking(constantPolicy(0.0, "residual"), assetDir(), s).episodes[1].distance == replay.episodes[1].distance);
   CHECK_THROWS_WITH(evaluateWalking(PolicyFile{}, assetDir(), s), Catch::Contains("imitate policy"));
 }
+
+TEST_CASE("after a push a low step reward ends no episode for the grace steps, a fall still does", "[imitate][self-imitation]") {
+  auto run = [](int grace) {
+    ImitationSettings s = replaying(300);
+    s.termination = parseTermination("constant:0.9");  // the replay earns about 0.95 until pushed
+    s.pushes = parsePushes("3000:3000:10:10");
+    s.pushes.graceSteps = grace;
+    ImitationEnv env(mechScene(), loadCycle(kMechCycle), kMechCycle, s);
+    env.setStartFrame(0);
+    Eigen::VectorXd obs(env.spec().observations), zero = Eigen::VectorXd::Zero(env.spec().actions);
+    env.reset(1, obs);
+    StepResult r;
+    int steps = 0;
+    while (!r.done()) r = env.step(zero, obs), ++steps;
+    return std::make_pair(steps, r);
+  };
+  const auto [without, endWithout] = run(0);
+  const auto [with, endWith] = run(1000);
+  INFO("without grace: " << without << " steps, with: " << with);
+  CHECK(endWithout.lowReward);
+  CHECK(without > 10);  // the first push comes after 10 steps
+  CHECK(with > without);
+  CHECK_FALSE(endWith.lowReward);  // a fall or the time limit
+}

@@ -83,6 +83,7 @@ struct EnvOptions {
   std::string observation = "released";   // imitate: released (section A1 and the phase) or heading (DeepMimic's frame)
   std::string taskSpeed;                  // imitate: the task term's speed in m/s ("": 1, as released; "reference": the cycle's)
   std::string pushes = "off";             // imitate: random pushes, off, on or FMIN:FMAX:IMIN:IMAX (N, steps)
+  int pushGrace = 0;                      // imitate: steps after a push in which a low reward ends no episode
   // ODE locomotion envs: each action held for this many of the env's own steps (its
   // frame_skip physics steps each), the episode's time limit kept in seconds; 0 or 1:
   // every step. The LLC paper controls at about 10 Hz: exploreActionRepeat().

@@ -33,6 +33,8 @@ std::unique_ptr<Env> makeImitationEnv(const std::string& assetsDir, const EnvOpt
   else if (o.evaluation) s.maxSeconds = kImitationEvaluationSeconds;
   if (!o.evaluation) s.maxStepsStart = o.maxStepsStart, s.maxStepsIterations = o.maxStepsIterations;
   s.pushes = parsePushes(o.pushes);
+  if (o.pushGrace < 0) throw std::invalid_argument("the push grace must not be negative");
+  s.pushes.graceSteps = o.pushGrace;
   s.observation = parseImitationObservation(o.observation);
   if (o.actions != "target" && o.actions != "residual")
     throw std::invalid_argument("env 'imitate' has no '" + o.actions + "' actions (known: target, residual)");

@@ -23,7 +23,11 @@ FdiMcts::FdiMcts(const World& world, GaitTask task, FdiMctsSettings settings, in
       actor_(task_.stateSize(), world.dofCount(task_.character()), settings.actor, settings.seed ^ 0xac7u) {
   if (settings_.trajectories < 2 || settings_.horizon < 1)
     throw std::invalid_argument("FDI-MCTS needs at least 2 trajectories and a horizon of at least 1 step");
-  for (int w = 0; w < pool_.threads(); ++w) workers_.push_back(world.clone());
+  for (int w = 0; w < pool_.threads(); ++w) {
+    workers_.push_back(world.clone());
+    if (settings_.quickPlanning) workers_.back()->setSolverMethod(SolverParams::Method::Quick);
+    if (settings_.planningIterations > 0) workers_.back()->setSolverIterations(settings_.planningIterations);
+  }
   const CharacterDef& def = world.character(task_.character());
   for (const JointDef& j : def.joints)
     for (const DofDef& d : j.dofs) lo_.push_back(d.lo), hi_.push_back(d.hi);

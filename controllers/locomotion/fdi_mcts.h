@@ -41,6 +41,11 @@ struct FdiMctsSettings {
   double brokenCost = 1e6;
   GaitActorSettings actor;
   uint64_t seed = 1;
+  // The planning rollouts' solver: the world's own (exact for the gait scenes, as
+  // released), or QuickStep with this many iterations (0: the world's), a cheaper model
+  // whose plans the exact solver then executes.
+  bool quickPlanning = false;
+  int planningIterations = 0;
 };
 
 // Where one control step's time went (seconds, wall clock; for reports, never for control).

@@ -22,7 +22,12 @@ double TerminationRule::threshold(long iteration) const {
 
 std::string TerminationRule::name() const {
   if (kind == Kind::None) return "none";
-  if (kind == Kind::Curriculum) return "curriculum";
+  if (kind == Kind::Curriculum) {
+    if (from == 0.75 && to == 0.5) return "curriculum";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "curriculum:%g:%g", from, to);
+    return buf;
+  }
   char buf[32];
   std::snprintf(buf, sizeof buf, "constant:%g", from);
   return buf;
@@ -31,6 +36,19 @@ std::string TerminationRule::name() const {
 TerminationRule parseTermination(const std::string& text) {
   TerminationRule r;
   if (text == "curriculum") return r;
+  const std::string ends = "curriculum:";
+  if (text.rfind(ends, 0) == 0) {
+    // curriculum:FROM:TO, both in (0, 1]
+    const std::string rest = text.substr(ends.size());
+    const size_t colon = rest.find(':');
+    char *endFrom = nullptr, *endTo = nullptr;
+    const std::string from = rest.substr(0, colon), to = colon == std::string::npos ? "" : rest.substr(colon + 1);
+    r.from = std::strtod(from.c_str(), &endFrom);
+    r.to = std::strtod(to.c_str(), &endTo);
+    if (from.empty() || to.empty() || *endFrom || *endTo || !(r.from > 0 && r.from <= 1 && r.to > 0 && r.to <= 1))
+      throw std::invalid_argument("termination '" + text + "': expected curriculum:FROM:TO with both thresholds in (0, 1]");
+    return r;
+  }
   if (text == "none") {
     r.kind = TerminationRule::Kind::None;
     return r;
@@ -47,7 +65,7 @@ TerminationRule parseTermination(const std::string& text) {
     }
     throw std::invalid_argument("termination '" + text + "': the constant threshold must be a number in (0, 1]");
   }
-  throw std::invalid_argument("unknown termination '" + text + "' (expected curriculum, none or constant:X)");
+  throw std::invalid_argument("unknown termination '" + text + "' (expected curriculum, curriculum:FROM:TO, none or constant:X)");
 }
 
 PushSettings parsePushes(const std::string& text) {
@@ -214,6 +232,7 @@ void ImitationEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation)
   terms_ = {};
   taskReward_ = 0;
   queuedPush_.setZero();
+  lastPush_ = -1000000;
   nextPush_ = settings_.pushes.enabled
                   ? std::uniform_int_distribution<int>(settings_.pushes.minInterval, settings_.pushes.maxInterval)(rng_)
                   : -1;
@@ -247,6 +266,7 @@ void ImitationEnv::randomPush() {
   const double fx = signed_(), fy = signed_(), fz = force(rng_) / 5;
   dBodyAddForce(world_->odeBody(0, bone), fx, fy, fz);
   nextPush_ = steps_ + std::uniform_int_distribution<int>(p.minInterval, p.maxInterval)(rng_);
+  lastPush_ = steps_;
 }
 
 StepResult ImitationEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
@@ -287,7 +307,8 @@ StepResult ImitationEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, E
   const Eigen::Vector2d dv = v.head<2>() - taskSpeed_ * settings_.goal.direction.head<2>().normalized();
   taskReward_ = std::exp(-2.5 * dv.squaredNorm());
   r.reward = settings_.taskWeight * taskReward_ + settings_.imitationWeight * terms_.reward();
-  r.terminated = r.lowReward = r.reward < threshold_;
+  const bool grace = steps_ - lastPush_ <= settings_.pushes.graceSteps;
+  r.terminated = r.lowReward = r.reward < threshold_ && !grace;
   r.truncated = !r.terminated && steps_ >= spec_.maxSteps;
   return r;
 }

@@ -59,6 +59,10 @@ struct PushSettings {
   bool enabled = false;
   double minForce = 200, maxForce = 500;  // N
   int minInterval = 60, maxInterval = 150;  // steps
+  // For this many steps after a push a low step reward does not end the episode (a fall
+  // still does): the push put the character off its reference, and what training must
+  // see is whether it recovers, not that the push worked.
+  int graceSteps = 0;
 };
 // "off", "on" (the released ranges) or "FMIN:FMAX:IMIN:IMAX" (N, N, steps, steps);
 // throws std::invalid_argument naming the problem.
@@ -141,7 +145,7 @@ class ImitationEnv : public Env {
   std::vector<double> lo_, hi_, targets_;
   Eigen::Vector2d anchor_{0, 0}, stride_{0, 0};
   std::mt19937_64 rng_;
-  int frame_ = 0, startFrame_ = -1, steps_ = 0, nextPush_ = 0;
+  int frame_ = 0, startFrame_ = -1, steps_ = 0, nextPush_ = 0, lastPush_ = -1000000;
   Eigen::Vector3d queuedPush_{0, 0, 0};
   double threshold_ = -std::numeric_limits<double>::infinity();
   double taskSpeed_ = 1;

@@ -85,6 +85,8 @@ void runGaitSearch(GaitOptions o, const fs::path& assets, bool settleGiven) {
   r.planner.trajectories = o.trajectories;
   r.planner.horizon = o.horizon;
   r.planner.actor.enabled = !o.noActor;
+  r.planner.quickPlanning = o.planningSolver == "quick";
+  r.planner.planningIterations = o.planningIterations;
   const double rate = 1.0 / scene.timestep;
   if (!o.quiet)
     std::printf("gait: %s, %.0f s simulated at %.0f Hz (%s solver), %d trajectories x %d steps, %d threads, seed %llu -> %s\n",
@@ -103,7 +105,7 @@ void runGaitSearch(GaitOptions o, const fs::path& assets, bool settleGiven) {
   writeCsv(fs::path(o.out) / "gait.csv", result.rows);
   const int frames = result.cycle ? static_cast<int>(result.cycle->frames.size()) : 0;
   if (result.cycle) saveCycle(*result.cycle, (fs::path(o.out) / "cycle.json").string());
-  const double sim = o.seconds;
+  const double sim = result.rows.empty() ? 0 : result.rows.back().time;  // simulated (less than --seconds when stopped at the cycle)
   const FdiMctsTiming& t = result.timing;
   nlohmann::json summary = {
       {"character", o.character},
@@ -112,6 +114,7 @@ void runGaitSearch(GaitOptions o, const fs::path& assets, bool settleGiven) {
       {"seed", o.seed},
       {"threads", o.threads},
       {"solver", solverName(scene.solver)},
+      {"planning_solver", o.planningSolver == "quick" ? "quick, " + std::to_string(o.planningIterations > 0 ? o.planningIterations : scene.solver.iterations) + " iterations" : solverName(scene.solver)},
       {"rate_hz", rate},
       {"trajectories", o.trajectories},
       {"horizon_steps", o.horizon},
@@ -216,6 +219,10 @@ void addGaitCommand(CLI::App& app, const std::string& assets, Communicator& comm
   cmd->add_option("--max-cycle-frames", o.maxCycleFrames, "A cycle recording this long without a repeat starts over")->capture_default_str()->check(CLI::Range(11, 100000));
   cmd->add_option("--solver", o.solver, "Override the scene's solver: exact (dWorldStep) or quick (QuickStep)")->check(CLI::IsMember({"exact", "quick"}));
   cmd->add_option("--iterations", o.iterations, "Override the scene's QuickStep iterations")->check(CLI::Range(1, 500));
+  cmd->add_option("--planning-solver", o.planningSolver,
+                  "The planning rollouts' solver only: exact or quick (QuickStep; the executed step keeps the scene's)")
+      ->check(CLI::IsMember({"exact", "quick"}));
+  cmd->add_option("--planning-iterations", o.planningIterations, "QuickStep iterations of the planning rollouts")->check(CLI::Range(1, 500));
   cmd->add_option("--record", o.record, "After the run, draw six snapshots across the cycle into this PNG (needs the client)");
   cmd->add_flag("--no-actor", o.noActor, "Do not train or use the online actor network");
   cmd->add_flag("--stop-at-cycle", o.stopAtCycle, "End the run as soon as the cycle is cut out (--seconds becomes a budget)");

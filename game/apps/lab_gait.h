@@ -20,6 +20,8 @@ struct GaitOptions {
   bool summaryLine = true;   // the run's result on stdout (an MPI job's rank 0 prints every rank's)
   std::string solver;        // empty: the scene's
   int iterations = 0;        // 0: the scene's
+  std::string planningSolver;  // empty: the scene's; quick: QuickStep for the planning rollouts only
+  int planningIterations = 0;  // 0: the scene's
 };
 
 // One search into o.out: gait.csv, summary.json and, when one is found, cycle.json.

@@ -134,6 +134,7 @@ EnvOptions TrainOptions::envOptions(bool evaluation) const {
   e.task = task;
   e.llc = llc;
   if (!evaluation) e.pushes = pushes;
+  e.pushGrace = pushGrace;
   if (!evaluation) e.maxSteps = maxSteps;
   e.maxStepsStart = maxStepsStart;
   e.maxStepsIterations = maxStepsIterations;

@@ -37,6 +37,7 @@ struct TrainOptions {
   std::string termination = "curriculum";
   long terminationIterations = 5000;
   std::string pushes = "off";       // imitate: random pushes while training (off, on, FMIN:FMAX:IMIN:IMAX)
+  int pushGrace = 0;                // imitate: steps after a push in which a low step reward ends no episode
   int actionRepeat = 0;             // ODE locomotion envs: env steps per action (0: 1)
   std::string task;                 // pendulum: thesis; ODE locomotion envs: walk, run, walkbwd, balance, standup
   std::string llc;                  // ODE locomotion envs: act through this LLC file (targets as actions)

@@ -144,9 +144,9 @@ std::vector<TrainParameter> declare() {
       .inJsonSinceV1 = false;
   d("reference", &TrainOptions::reference, "imitate: the cycle file (sparring-lab gait writes DIR/cycle.json)", CLI::Validator())
       .inJsonSinceV1 = false;
-  static const CLI::Validator termination = parsedBy(parseTermination, "curriculum|none|constant:X");
+  static const CLI::Validator termination = parsedBy(parseTermination, "curriculum|curriculum:FROM:TO|none|constant:X");
   auto& term = d("termination", &TrainOptions::termination,
-                 "imitate: end an episode on a low step reward: curriculum (0.75 falling to 0.5), none or constant:X",
+                 "imitate: end an episode on a low step reward: curriculum (0.75 falling to 0.5), curriculum:FROM:TO, none or constant:X",
                  termination, true);
   term.sweepable = true, term.inJsonSinceV1 = false;
   auto& termIterations = d("termination-iterations", &TrainOptions::terminationIterations,
@@ -159,6 +159,10 @@ std::vector<TrainParameter> declare() {
                  "FMIN:FMAX:IMIN:IMAX (newtons, steps); evaluations are not pushed",
                  pushes, true);
   push.sweepable = true, push.inJsonSinceV1 = false;
+  auto& grace = d("push-grace", &TrainOptions::pushGrace,
+                  "imitate: for this many steps after a push a low step reward ends no episode (a fall still does)",
+                  CLI::Range(0, 100000), true);
+  grace.sweepable = true, grace.inJsonSinceV1 = false;
   auto& repeat = d("action-repeat", &TrainOptions::actionRepeat,
                    "ODE locomotion envs: hold each action for K env steps, the episode as long in seconds (the LLC paper's "
                    "10 Hz: 12)",
