@@ -106,6 +106,7 @@ void pretrainLlc(Llc& l, Adam& adam, long& done, const ExplorationData& data, co
   const int n = l.observations(), inputs = n * (1 + l.horizon), actions = static_cast<int>(data.actions.rows());
   Eigen::MatrixXd x(inputs, o.batch), a(actions, o.batch), mean, logStd;
   Eigen::VectorXd grad(l.policy.meanParameters().size());
+  l.policy.setPrecision(Precision::Single);  // the batch passes in float: several times faster
   double lossSum = 0;
   int lossCount = 0;
   for (; done < o.steps; ++done) {

@@ -15,6 +15,7 @@ namespace sparring {
 LlcReinforcer::LlcReinforcer(Llc& llc, std::vector<const Llc*> children, const ExplorationData& data, const MakeLocomotionEnv& make,
                              const LlcReinforcement& o)
     : llc_(llc), children_(std::move(children)), data_(data), o_(o) {
+  llc_.policy.setPrecision(Precision::Single);  // the batch passes in float: several times faster
   if (static_cast<int>(children_.size()) != llc.horizon - 1)
     throw std::invalid_argument("an LLC of horizon " + std::to_string(llc.horizon) + " needs its " + std::to_string(llc.horizon - 1) +
                                 " children (horizons " + std::to_string(llc.horizon - 1) + " .. 1), not " + std::to_string(children_.size()));

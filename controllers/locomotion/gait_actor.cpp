@@ -76,6 +76,7 @@ void GaitActor::train(Job& job, const GaitActorSettings& s, uint64_t seed) {
   const int held = std::max(1, static_cast<int>(n * s.holdout));
   const int trainCount = n - held;
   const int batch = std::clamp(trainCount / 10, 1, s.maxMinibatch);
+  job.net.setPrecision(Precision::Single);  // the batch passes in float: several times faster
   Eigen::VectorXd grad(job.net.parameterCount());
   Eigen::MatrixXd x, y;
   for (int epoch = 0; epoch < s.epochs; ++epoch) {

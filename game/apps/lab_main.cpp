@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   sparring::lab::addHlcCommand(app, assets);
   sparring::lab::addSelfImitateCommand(app, assets);
   sparring::lab::addCycleCommand(app, assets);
+  sparring::lab::addWalkCommand(app, assets);
   for (CLI::App* command : app.get_subcommands({}))
     if (command->get_name() != "train" && command->get_name() != "grid" && command->get_name() != "gait" &&
         command->get_name() != "explore")

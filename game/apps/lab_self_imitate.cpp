@@ -25,31 +25,40 @@ using Clock = std::chrono::steady_clock;
 
 SelfImitationRecipe selfImitationRecipe(const std::string& character) {
   SelfImitationRecipe r;
-  r.train.env = "imitate";
-  r.train.character = character;
-  r.train.preset = "sil";
-  r.train.observation = "heading";
-  r.train.actions = "residual";
-  r.train.residualScale = 0.5;
-  r.train.initStd = 0.1;
-  r.train.policyStd = "fixed";
-  r.train.gamma = 0.95;
-  r.train.lambda = 0.95;
-  r.train.normalizeObservations = "on";
-  r.train.taskSpeed = "reference";
-  r.train.maxSteps = 600;
-  r.train.pushes = "on";
-  r.train.termination = "curriculum";
-  r.train.terminationIterations = 300;
-  r.train.evalEvery = 20;
-  r.train.evalEpisodes = 4;
-  r.train.snapshotEvery = 10;
-  r.train.steps = 4000000;
-  r.train.envs = 2;
-  r.train.threads = 2;
-  if (character == "mech") r.gaitSeconds = 120, r.settleSeconds = 30;
-  else if (character == "orc") r.gaitSeconds = 150, r.settleSeconds = 30;
-  else r.gaitSeconds = 150, r.settleSeconds = 20;
+  TrainOptions& t = r.train;
+  t.env = "imitate";
+  t.character = character;
+  // Publication II's PPO (64 x 64, N 4096, 25 epochs of 256, lr 1e-4), with what made
+  // it walk (docs/self-imitation.md has each lever's measurements):
+  t.preset = "sil";
+  t.actions = "residual";       // corrections to the reference's own controls
+  t.residualScale = 0.5;
+  t.observation = "heading";    // DeepMimic's frame, with the root's velocity
+  t.normalizeObservations = "on";
+  t.initStd = 0.1;              // a small fixed noise: the action is what the mean learned
+  t.policyStd = "fixed";
+  t.gamma = 0.95, t.lambda = 0.95;
+  t.taskSpeed = "reference";    // walk at the cycle's own speed
+  t.maxSteps = 600;             // 20-s training episodes, as long as the test
+  t.pushes = "on";              // the released pushes while training
+  t.pushGrace = 30;             // a push is not an imitation failure: TC waits a second
+  t.termination = "curriculum:0.75:0.3";
+  t.terminationIterations = 300;
+  t.evalEvery = 20;
+  t.evalEpisodes = 4;
+  t.snapshotEvery = 10;
+  t.envs = 2;
+  t.threads = 2;
+  if (character == "wolf") {
+    // The released 64 x 36 exact-solver planning runs the wolf at 0.05x real time; 32 x 24
+    // walks it at 0.9 m/s without a fall and cuts a cycle in under 3 minutes.
+    r.gaitSeconds = 90, r.settleSeconds = 25;
+    r.trajectories = 32, r.horizon = 24;
+    t.steps = 12000000;
+  } else {
+    r.gaitSeconds = 120, r.settleSeconds = 30;
+    t.steps = 16000000;
+  }
   return r;
 }
 
@@ -75,6 +84,20 @@ nlohmann::json walkJson(const WalkEvaluation& w) {
     list.push_back({{"seed", e.seed}, {"start_frame", e.startFrame}, {"fell", e.fell}, {"seconds", e.seconds},
                     {"distance_m", e.distance}, {"speed_mps", e.speed()}, {"reward_per_step", e.rewardPerStep}});
   return list;
+}
+
+// The walking test's figures, with and without pushes (evaluation.json and walk --json).
+nlohmann::json walkFigures(const WalkEvaluation& plain, const WalkEvaluation& pushed) {
+  return {{"episodes", plain.episodes.size()},
+          {"episode_seconds", plain.episodes.empty() ? 0.0 : plain.episodes.front().seconds},
+          {"walked", plain.walked()},
+          {"mean_speed_mps", plain.meanSpeed()},
+          {"mean_reward_per_step", plain.meanRewardPerStep()},
+          {"pushed_episodes", pushed.episodes.size()},
+          {"pushed_walked", pushed.walked()},
+          {"pushed_mean_speed_mps", pushed.meanSpeed()},
+          {"episodes_detail", walkJson(plain)},
+          {"pushed_episodes_detail", walkJson(pushed)}};
 }
 
 // The stages' wall times so far (a resumed run adds to them).
@@ -111,6 +134,8 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
     g.settle = std::min(recipe.settleSeconds, g.seconds / 2);
     g.stopAtCycle = true;
     g.detector = "closure";
+    g.trajectories = recipe.trajectories;
+    g.horizon = recipe.horizon;
     std::printf("self-imitate %s: 1/3 gait (FDI-MCTS, at most %.0f s simulated) -> %s\n", o.character.c_str(), g.seconds, g.out.c_str());
     std::fflush(stdout);
     const auto t0 = Clock::now();
@@ -182,26 +207,16 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
     referenceSpeed = dynamic_cast<ImitationEnv&>(*env).referenceSpeed();
   }
   const nlohmann::json progress = nlohmann::json::parse(JsonField::readFile((trainDir / "config.json").string()));
-  nlohmann::json out = {
-      {"format", "sparring-self-imitation"},
-      {"version", 1},
-      {"character", o.character},
-      {"seed", o.seed},
-      {"episodes", plain.episodes.size()},
-      {"episode_seconds", kImitationEvaluationSeconds},
-      {"walked", plain.walked()},
-      {"mean_speed_mps", plain.meanSpeed()},
-      {"reference_speed_mps", referenceSpeed},
-      {"mean_reward_per_step", plain.meanRewardPerStep()},
-      {"pushed_episodes", pushed.episodes.size()},
-      {"pushed_walked", pushed.walked()},
-      {"pushed_mean_speed_mps", pushed.meanSpeed()},
-      {"wall_seconds", stage},
-      {"train_steps", t.steps},
-      {"train_config", progress},
-      {"episodes_detail", walkJson(plain)},
-      {"pushed_episodes_detail", walkJson(pushed)},
-  };
+  nlohmann::json out = walkFigures(plain, pushed);
+  out["format"] = "sparring-self-imitation";
+  out["version"] = 1;
+  out["character"] = o.character;
+  out["seed"] = o.seed;
+  out["episode_seconds"] = kImitationEvaluationSeconds;
+  out["reference_speed_mps"] = referenceSpeed;
+  out["wall_seconds"] = stage;
+  out["train_steps"] = t.steps;
+  out["train_config"] = progress;
   writeFileAtomically((dir / "evaluation.json").string(), out.dump(2) + "\n");
   const double total = stage.value("gait", 0.0) + stage.value("train", 0.0) + stage.value("evaluation", 0.0);
   std::printf("self-imitate %s: walked %d of %zu (%.2f m/s, reference %.2f m/s), under pushes %d of %zu; %.0f min in all -> %s\n",
@@ -210,6 +225,28 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
 }
 
 }  // namespace
+
+void addWalkCommand(CLI::App& app, const std::string& assets) {
+  auto* cmd = app.add_subcommand("walk", "Does an imitate policy walk? Its mean action over 20-s episodes from cycle frames drawn by "
+                                         "seed, with and without the released pushes: falls and speeds");
+  static std::string policyFile, json;
+  static WalkEvaluationSettings s;
+  cmd->add_option("--policy", policyFile, "An imitate policy (sparring-lab train writes DIR/policy.json)")->required();
+  cmd->add_option("--episodes", s.episodes, "Episodes per condition")->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--seconds", s.seconds, "Episode length")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
+  cmd->add_option("--seed", s.seed, "Episode e starts from the frame that seed + e draws")->capture_default_str();
+  cmd->add_option("--json", json, "Also write the figures to this JSON file");
+  cmd->callback([&assets] {
+    const PolicyFile policy = loadPolicy(policyFile);
+    WalkEvaluationSettings plainSettings = s, pushedSettings = s;
+    plainSettings.pushes = "off", pushedSettings.pushes = "on";
+    const WalkEvaluation plain = evaluateWalking(policy, assets, plainSettings), pushed = evaluateWalking(policy, assets, pushedSettings);
+    std::printf("walk %s: walked %d of %zu (%.2f m/s, %.3f per step); under pushes %d of %zu (%.2f m/s)\n", policyFile.c_str(),
+                plain.walked(), plain.episodes.size(), plain.meanSpeed(), plain.meanRewardPerStep(), pushed.walked(), pushed.episodes.size(),
+                pushed.meanSpeed());
+    if (!json.empty()) writeFileAtomically(json, walkFigures(plain, pushed).dump(2) + "\n");
+  });
+}
 
 void addCycleCommand(CLI::App& app, const std::string& assets) {
   auto* cmd = app.add_subcommand("cycle", "How good a reference a gait cycle is: its speed, how its end joins its start, and its own "

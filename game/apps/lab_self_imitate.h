@@ -11,6 +11,7 @@ namespace sparring::lab {
 // settings that make its cycle a walking policy.
 struct SelfImitationRecipe {
   double gaitSeconds = 120, settleSeconds = 30;  // simulated
+  int trajectories = 64, horizon = 36;           // FDI-MCTS (the released 64 x 36)
   TrainOptions train;
 };
 SelfImitationRecipe selfImitationRecipe(const std::string& character);
@@ -18,5 +19,7 @@ SelfImitationRecipe selfImitationRecipe(const std::string& character);
 void addSelfImitateCommand(CLI::App& app, const std::string& assets);
 // `sparring-lab cycle`: a cycle's speed, closure and open-loop replay (the oracle).
 void addCycleCommand(CLI::App& app, const std::string& assets);
+// `sparring-lab walk`: an imitate policy's walking test (the self-imitate evaluation).
+void addWalkCommand(CLI::App& app, const std::string& assets);
 
 }  // namespace sparring::lab
