@@ -39,7 +39,14 @@ endif()
 # runs over the simulated network in virtual time ([netsim]) beside everything else.
 # --warn NoTests: a test whose name CTest cannot pass back intact (a ';' splits it)
 # matches nothing, and must fail rather than pass without running.
-catch_discover_tests(sparring-tests TEST_SPEC "~[udp]" EXTRA_ARGS --warn NoTests)
+# [trains]: tests of what a training loop learns run in the release build only; under the
+# sanitizers the same code runs in the shorter training tests (a sanitizer run of a
+# minute-long loop finds nothing a two-iteration one does not).
+set(SPARRING_UNIT_SPEC "~[udp]")
+if(SPARRING_SANITIZE)
+  set(SPARRING_UNIT_SPEC "~[udp]~[trains]")
+endif()
+catch_discover_tests(sparring-tests TEST_SPEC "${SPARRING_UNIT_SPEC}" EXTRA_ARGS --warn NoTests)
 catch_discover_tests(sparring-tests TEST_SPEC "[udp]" EXTRA_ARGS --warn NoTests PROPERTIES RUN_SERIAL TRUE)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -130,7 +130,7 @@ TEST_CASE("the chunked single-precision update gives the same networks at 1 and 
   CHECK(one.second == two.second);
 }
 
-TEST_CASE("PPO learns the pendulum as well in single precision as in double", "[learning][dense]") {
+TEST_CASE("PPO learns the pendulum as well in single precision as in double", "[learning][dense][trains]") {
   auto finalReturn = [](Precision p) {
     Trainer t(pendulumConfig(p, 2), [] { return std::make_unique<PendulumEnv>(); });
     double first = 0, last = 0;

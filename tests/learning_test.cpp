@@ -321,7 +321,7 @@ std::vector<double> quadraticStd(Algorithm a, double& finalReturn, long totalSte
 }
 }  // namespace
 
-TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close to it, PPO narrows it early", "[learning]") {
+TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close to it, PPO narrows it early", "[learning][trains]") {
   double cmaReturn = 0, ppoReturn = 0;
   const auto cma = quadraticStd(Algorithm::PpoCmaMirror, cmaReturn);
   const auto ppo = quadraticStd(Algorithm::Ppo, ppoReturn);
@@ -338,31 +338,34 @@ TEST_CASE("PPO-CMA widens its variance far from the optimum and narrows it close
   CHECK(ppo.back() < 0.8 * start);
 }
 
-TEST_CASE("a small PPO run on pendulum improves its return, and training is deterministic", "[learning]") {
-  // iterations: how many of the run's 10 to do (the schedule is always the 10's).
-  auto train = [](int iterations, Eigen::VectorXd* afterTwo) {
-    TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
-    c.envs = 4;
-    c.iterationSteps = 4096;
-    c.gamma = 0.9;
-    c.learningRate = 1e-3;
-    c.totalSteps = 40960;
-    c.seed = 1;
-    Trainer t(c, [] { return std::make_unique<PendulumEnv>(); });
-    std::vector<double> returns;
-    for (int i = 0; i < iterations; ++i) {
-      returns.push_back(t.iterate().meanReturn);
-      if (i == 1 && afterTwo) *afterTwo = t.policy().meanParameters();
-    }
-    return std::make_pair(returns, Eigen::VectorXd(t.policy().meanParameters()));
-  };
-  Eigen::VectorXd afterTwo;
-  const auto [returns, params] = train(10, &afterTwo);
+namespace {
+// A small PPO run on pendulum: the returns of its first `iterations` iterations (the
+// schedule is always that of 10) and its mean network then.
+std::pair<std::vector<double>, Eigen::VectorXd> smallPendulumRun(int iterations) {
+  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+  c.envs = 4;
+  c.iterationSteps = 4096;
+  c.gamma = 0.9;
+  c.learningRate = 1e-3;
+  c.totalSteps = 40960;
+  c.seed = 1;
+  Trainer t(c, [] { return std::make_unique<PendulumEnv>(); });
+  std::vector<double> returns;
+  for (int i = 0; i < iterations; ++i) returns.push_back(t.iterate().meanReturn);
+  return {returns, t.policy().meanParameters()};
+}
+}  // namespace
+
+// [trains]: a learning outcome, in the release build only (a sanitizer run of the same
+// loop finds nothing that the two-iteration test below does not).
+TEST_CASE("a small PPO run on pendulum improves its return", "[learning][trains]") {
+  const auto [returns, params] = smallPendulumRun(10);
   INFO("first " << returns.front() << " last " << returns.back());
   CHECK(returns.back() > returns.front() + 200);
-  // The same seed again gives the same parameters bit for bit (two iterations show it;
-  // the whole run again cost the sanitizer build four minutes).
-  CHECK(train(2, nullptr).second == afterTwo);
+}
+
+TEST_CASE("PPO training is deterministic: the same seed gives the same networks bit for bit", "[learning]") {
+  CHECK(smallPendulumRun(2).second == smallPendulumRun(2).second);
 }
 
 TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", "[learning]") {
@@ -564,7 +567,7 @@ class TimeLimitEnv : public Env {
 };
 }  // namespace
 
-TEST_CASE("time limits are bootstrapped: the critic learns the value past the cut", "[learning]") {
+TEST_CASE("time limits are bootstrapped: the critic learns the value past the cut", "[learning][trains]") {
   TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
   c.gamma = 0.9;
   c.iterationSteps = 500;
@@ -606,7 +609,7 @@ TEST_CASE("evaluatePolicy runs the mean action through the normalizer, episode a
   CHECK(evaluatePolicy(policy, &norm, env, 3, 10) != Approx(byHand / 3).epsilon(1e-6));   // and the seed
 }
 
-TEST_CASE("PPO-CMA without mirroring drops negative advantages and still finds the optimum", "[learning]") {
+TEST_CASE("PPO-CMA without mirroring drops negative advantages and still finds the optimum", "[learning][trains]") {
   double plain = 0;
   const auto stdPlain = quadraticStd(Algorithm::PpoCma, plain, 8000);
   INFO("final return " << plain << ", std from " << stdPlain.front() << " to a peak of "
@@ -700,7 +703,7 @@ TEST_CASE("the boxer reach env draws the benchmark's targets and pays the hand's
   CHECK(again == obs);
 }
 
-TEST_CASE("a trained boxer reach policy moves the hand closer than holding still", "[learning]") {
+TEST_CASE("a trained boxer reach policy moves the hand closer than holding still", "[learning][trains]") {
   TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
   c.envs = 4;
   c.iterationSteps = 2048;
