@@ -73,7 +73,7 @@ def main():
             for r in rows:
                 f.write(f"\"{r['character']} {r['variant']}\" {statistics.median(r['walked'])} {statistics.median(r['pushed_walked'])} "
                         f"{10 * r['reward']:.3f}\n")
-        script = f"""set terminal pngcairo size 1100,500
+        script = f"""set terminal pngcairo noenhanced size 1100,500
 set output '{a.png}'
 set style data histograms
 set style histogram clustered gap 1
