@@ -51,10 +51,11 @@ SelfImitationRecipe selfImitationRecipe(const std::string& character) {
   t.threads = 2;
   if (character == "wolf") {
     // The released 64 x 36 exact-solver planning runs the wolf at 0.05x real time; 32 x 24
-    // walks it at 0.9 m/s without a fall and cuts a cycle in under 3 minutes.
+    // walks it at 0.9 m/s without a fall and cuts a cycle in under 3 minutes. Its cycle
+    // closes well, and 4M steps already walk it under pushes.
     r.gaitSeconds = 90, r.settleSeconds = 25;
     r.trajectories = 32, r.horizon = 24;
-    t.steps = 12000000;
+    t.steps = 4000000;
   } else {
     r.gaitSeconds = 120, r.settleSeconds = 30;
     t.steps = 16000000;
