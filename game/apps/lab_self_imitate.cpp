@@ -177,11 +177,21 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
   std::fflush(stdout);
   {
     const auto t0 = Clock::now();
+    // The training time is written as it goes, so that a killed run's resume counts it.
+    double recorded = 0;
+    auto recordTraining = [&] {
+      const double now = since(t0);
+      record("train", now - recorded);
+      recorded = now;
+    };
     // Leave the evaluation its time: stop training when the budget is nearly spent.
     const double reserve = 120;
-    auto stop = [&] { return spentBefore + since(start) > budget - reserve; };
+    auto stop = [&] {
+      if (since(t0) - recorded > 30) recordTraining();
+      return spentBefore + since(start) > budget - reserve;
+    };
     const TrainSummary s = runTraining(t, trainDir.string(), trained, true, assets, singleProcess(), stop);
-    record("train", since(t0));
+    recordTraining();
     if (s.steps < t.steps)
       std::printf("self-imitate %s: the %.2f-hour budget ended training at %ld of %ld steps\n", o.character.c_str(), o.hours, s.steps, t.steps);
   }
