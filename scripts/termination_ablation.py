@@ -82,7 +82,7 @@ set boxwidth 0.9
 set ylabel 'episodes of {rows[0]["episodes"]} (median over seeds)'
 set yrange [0:{rows[0]["episodes"] + 1}]
 set xtics rotate by -30
-set key top left
+set key outside right top
 set title 'Termination variants: 20-s walks without and with pushes, and reward per step x 10'
 plot '{data}' using 2:xtic(1) title 'walked', '' using 3 title 'walked under pushes', '' using 4 title 'reward per step x 10'
 """
