@@ -204,6 +204,13 @@ try:
     assert "walked" in p.stdout and "1/3 gait: " in p.stdout, p.stdout
     p = call("self-imitate", "--character", "mech", "--out", si, expect=1)
     assert "--resume" in p.stderr, p.stderr
+    # walk: the same test on the trained policy, its figures naming the episodes' length
+    # (an episode that falls is shorter; the 8 x 8 policy falls within 6 s).
+    figures = os.path.join(tmp, "walk.json")
+    p = call("walk", "--policy", os.path.join(si, "train", "policy.json"), "--episodes", "2", "--seconds", "6", "--json", figures)
+    walked = json.load(open(figures))
+    assert walked["episodes"] == 2 == walked["pushed_episodes"] and walked["episode_seconds"] == 6, walked
+    assert "walked" in p.stdout and "under pushes" in p.stdout, p.stdout
     # Landscapes: the pendulum gain sweep's optimum, a slice of a trained policy's
     # weights, the Hessian of a trajectory, and clear errors.
     ls = os.path.join(tmp, "landscape")

@@ -87,18 +87,33 @@ nlohmann::json walkJson(const WalkEvaluation& w) {
   return list;
 }
 
-// The walking test's figures, with and without pushes (evaluation.json and walk --json).
-nlohmann::json walkFigures(const WalkEvaluation& plain, const WalkEvaluation& pushed) {
-  return {{"episodes", plain.episodes.size()},
-          {"episode_seconds", plain.episodes.empty() ? 0.0 : plain.episodes.front().seconds},
-          {"walked", plain.walked()},
-          {"mean_speed_mps", plain.meanSpeed()},
-          {"mean_reward_per_step", plain.meanRewardPerStep()},
-          {"pushed_episodes", pushed.episodes.size()},
-          {"pushed_walked", pushed.walked()},
-          {"pushed_mean_speed_mps", pushed.meanSpeed()},
-          {"episodes_detail", walkJson(plain)},
-          {"pushed_episodes_detail", walkJson(pushed)}};
+// The walking test: the settings' episodes without pushes, then under the released ones.
+struct WalkTest {
+  double seconds = 0;  // the episodes' length (a fallen episode's own is shorter)
+  WalkEvaluation plain, pushed;
+};
+WalkTest walkTest(const PolicyFile& policy, const std::string& assets, WalkEvaluationSettings s) {
+  WalkTest w;
+  w.seconds = s.seconds;
+  s.pushes = "off";
+  w.plain = evaluateWalking(policy, assets, s);
+  s.pushes = "on";
+  w.pushed = evaluateWalking(policy, assets, s);
+  return w;
+}
+
+// Its figures (evaluation.json and walk --json).
+nlohmann::json walkFigures(const WalkTest& w) {
+  return {{"episodes", w.plain.episodes.size()},
+          {"episode_seconds", w.seconds},
+          {"walked", w.plain.walked()},
+          {"mean_speed_mps", w.plain.meanSpeed()},
+          {"mean_reward_per_step", w.plain.meanRewardPerStep()},
+          {"pushed_episodes", w.pushed.episodes.size()},
+          {"pushed_walked", w.pushed.walked()},
+          {"pushed_mean_speed_mps", w.pushed.meanSpeed()},
+          {"episodes_detail", walkJson(w.plain)},
+          {"pushed_episodes_detail", walkJson(w.pushed)}};
 }
 
 // The stages' wall times so far (a resumed run adds to them).
@@ -206,9 +221,8 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
   ws.episodes = o.episodes;
   ws.seconds = kImitationEvaluationSeconds;
   ws.seed = 1000 + o.seed;
-  const WalkEvaluation plain = evaluateWalking(policy, assets, ws);
-  ws.pushes = "on";
-  const WalkEvaluation pushed = evaluateWalking(policy, assets, ws);
+  const WalkTest walked = walkTest(policy, assets, ws);
+  const WalkEvaluation &plain = walked.plain, &pushed = walked.pushed;
   record("evaluation", since(t0));
   double referenceSpeed = 0;
   {
@@ -218,12 +232,11 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
     referenceSpeed = dynamic_cast<ImitationEnv&>(*env).referenceSpeed();
   }
   const nlohmann::json progress = nlohmann::json::parse(JsonField::readFile((trainDir / "config.json").string()));
-  nlohmann::json out = walkFigures(plain, pushed);
+  nlohmann::json out = walkFigures(walked);
   out["format"] = "sparring-self-imitation";
   out["version"] = 1;
   out["character"] = o.character;
   out["seed"] = o.seed;
-  out["episode_seconds"] = kImitationEvaluationSeconds;
   out["reference_speed_mps"] = referenceSpeed;
   out["wall_seconds"] = stage;
   out["train_steps"] = t.steps;
@@ -248,14 +261,12 @@ void addWalkCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--seed", s.seed, "Episode e starts from the frame that seed + e draws")->capture_default_str();
   cmd->add_option("--json", json, "Also write the figures to this JSON file");
   cmd->callback([&assets] {
-    const PolicyFile policy = loadPolicy(policyFile);
-    WalkEvaluationSettings plainSettings = s, pushedSettings = s;
-    plainSettings.pushes = "off", pushedSettings.pushes = "on";
-    const WalkEvaluation plain = evaluateWalking(policy, assets, plainSettings), pushed = evaluateWalking(policy, assets, pushedSettings);
+    const WalkTest walked = walkTest(loadPolicy(policyFile), assets, s);
+    const WalkEvaluation &plain = walked.plain, &pushed = walked.pushed;
     std::printf("walk %s: walked %d of %zu (%.2f m/s, %.3f per step); under pushes %d of %zu (%.2f m/s)\n", policyFile.c_str(),
                 plain.walked(), plain.episodes.size(), plain.meanSpeed(), plain.meanRewardPerStep(), pushed.walked(), pushed.episodes.size(),
                 pushed.meanSpeed());
-    if (!json.empty()) writeFileAtomically(json, walkFigures(plain, pushed).dump(2) + "\n");
+    if (!json.empty()) writeFileAtomically(json, walkFigures(walked).dump(2) + "\n");
   });
 }
 
