@@ -10,7 +10,6 @@ add_library(sparring_game STATIC
   content.cpp
   net/net_common.cpp
   net/match_server.cpp
-  net/ban_list.cpp
   net/net_player.cpp
   net/net_match_runner.cpp
 )

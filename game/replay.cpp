@@ -1,5 +1,11 @@
 #include "game/replay.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -149,14 +155,63 @@ std::vector<uint8_t> encodeReplay(const Replay& replayIn) {
 void saveReplay(const Replay& replay, const std::string& path) {
   const std::vector<uint8_t> bytes = encodeReplay(replay);
   const std::string temporary = path + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw ReplayError(path + ": cannot write the replay");
+  // A leftover (or planted) temporary is removed, never followed: unlink takes a
+  // symlink itself, and O_EXCL | O_NOFOLLOW refuse whatever appears in between.
+  ::unlink(temporary.c_str());
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw ReplayError(path + ": cannot write the replay (" + std::strerror(errno) + ")");
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? std::strerror(errno) : "short write";
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      throw ReplayError(path + ": cannot write the replay (" + why + ")");
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    ::unlink(temporary.c_str());
+    throw ReplayError(path + ": cannot write the replay (" + std::strerror(errno) + ")");
   }
   std::error_code ec;
   std::filesystem::rename(temporary, path, ec);
   if (ec) throw ReplayError(path + ": cannot write the replay (" + ec.message() + ")");
+}
+
+std::vector<std::string> pruneReplays(const std::string& dir, size_t keepFiles, uint64_t maxBytes, const std::string& spare) {
+  struct File {
+    std::filesystem::file_time_type written;
+    std::string path;
+    uint64_t bytes;
+  };
+  std::vector<File> files;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file(ec) || entry.is_symlink(ec) || name.rfind("match-", 0) != 0 ||
+        entry.path().extension() != ".replay")
+      continue;
+    files.push_back({entry.last_write_time(ec), entry.path().string(), entry.file_size(ec)});
+  }
+  std::sort(files.begin(), files.end(), [](const File& a, const File& b) {
+    return a.written != b.written ? a.written > b.written : a.path > b.path;  // newest first
+  });
+  std::vector<std::string> removed;
+  uint64_t total = 0;
+  size_t kept = 0;
+  for (const File& f : files) {
+    const bool fits = kept < keepFiles && total + f.bytes <= maxBytes;
+    if (fits || f.path == spare) {
+      ++kept;
+      total += f.bytes;
+      continue;
+    }
+    if (std::filesystem::remove(f.path, ec)) removed.push_back(f.path);
+  }
+  return removed;
 }
 
 Replay loadReplay(const std::string& path) {
@@ -195,6 +250,11 @@ Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) 
   if (!serialize(s, r.opening, r.shape) || !serialize(s, r.openingScore)) fail(name, "truncated in the opening state");
   uint32_t ticks = 0;
   if (!net::serializeUint(s, ticks, kMaxTicks)) fail(name, "truncated or malformed tick count");
+  // Counts are checked against the bytes that are there before anything is allocated:
+  // a tick is at least two flags and a checksum.
+  constexpr size_t kMinTickBytes = 2 + 8;
+  if (static_cast<uint64_t>(ticks) * kMinTickBytes > s.remaining())
+    fail(name, "truncated: the header counts " + std::to_string(ticks) + " ticks, the file holds fewer");
   r.ticks.resize(ticks);
   for (uint32_t t = 0; t < ticks; ++t) {
     ReplayTick& k = r.ticks[t];
@@ -204,11 +264,20 @@ Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) 
   }
   uint32_t keyframes = 0;
   if (!net::serializeUint(s, keyframes, ticks + 1)) fail(name, "truncated after the last tick");
+  constexpr size_t kMinKeyframeBytes = 4 + 8;  // a tick and at least a checksum's worth of state
+  if (static_cast<uint64_t>(keyframes) * kMinKeyframeBytes > s.remaining())
+    fail(name, "truncated: the file counts " + std::to_string(keyframes) + " keyframes, it holds fewer");
   r.keyframes.resize(keyframes);
   for (uint32_t i = 0; i < keyframes; ++i) {
     ReplayKeyframe& k = r.keyframes[i];
     if (!net::serializeUint(s, k.tick, ticks) || !serialize(s, k.state, r.shape) || !serialize(s, k.status))
       fail(name, "truncated or corrupted in keyframe " + std::to_string(i) + " of " + std::to_string(keyframes));
+    // A seek restores a keyframe as it is: it must be the recorded state of its tick.
+    if (i > 0 && k.tick <= r.keyframes[i - 1].tick)
+      fail(name, "keyframe " + std::to_string(i) + " (tick " + std::to_string(k.tick) + ") is out of order");
+    const uint64_t recorded = k.tick == 0 ? hashState(r.opening) : r.ticks[k.tick - 1].checksum;
+    if (hashState(k.state) != recorded)
+      fail(name, "keyframe " + std::to_string(i) + " (tick " + std::to_string(k.tick) + ") is not the state recorded for its tick");
   }
   uint64_t hash = 0;
   if (!serialize(s, r.final) || !net::serializeBool(s, r.forfeit) || !net::serializeUint(s, hash)) fail(name, "truncated at the end");

@@ -74,7 +74,12 @@ struct ReplayError : std::runtime_error {
 };
 
 std::vector<uint8_t> encodeReplay(const Replay& replay);
-void saveReplay(const Replay& replay, const std::string& path);  // atomically (temporary file, rename)
+// Atomically (a temporary file beside it, then rename); never follows a symlink.
+void saveReplay(const Replay& replay, const std::string& path);
+// Deletes the oldest replays (match-*.replay) in `dir` until at most keepFiles of at most
+// maxBytes in all remain; `spare` (the one just written) always stays. Returns what it deleted.
+std::vector<std::string> pruneReplays(const std::string& dir, size_t keepFiles, uint64_t maxBytes,
+                                      const std::string& spare = {});
 // Throws ReplayError naming the file and the problem (not a replay, another format
 // version, truncated or corrupted, at which tick).
 Replay loadReplay(const std::string& path);

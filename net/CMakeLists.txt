@@ -11,6 +11,9 @@ add_library(sparring_net STATIC
   sim_transport.cpp
   status_query.cpp
   join_password.cpp
+  ban_list.cpp
+  server_connections.cpp
+  client_handshake.cpp
 )
 target_include_directories(sparring_net PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_net PUBLIC sparring_engine PkgConfig::ENET PRIVATE PkgConfig::SODIUM)

@@ -30,9 +30,6 @@ uint16_t boundPort(const ENetHost* host);
 // "host:port" or "host" (default port); throws std::invalid_argument with the reason.
 ENetAddress parseAddress(const std::string& text, uint16_t defaultPort);
 std::string addressText(const ENetAddress& a);
-// The host part of "host:port" (the whole text when it has no port): what bans and
-// password back-off are keyed by, whatever port a peer connects from.
-inline std::string addressHost(const std::string& address) { return address.substr(0, address.rfind(':')); }
 
 void configurePeer(ENetPeer* peer);
 

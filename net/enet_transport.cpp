@@ -60,6 +60,7 @@ int EnetServerTransport::interceptDatagram() {
 bool EnetServerTransport::poll(double now, TransportEvent& event) {
   if (!host_) return false;
   dropHalfOpen(now);
+  resetLingering(now);
   now_ = now;
   struct Servicing {
     explicit Servicing(EnetServerTransport* t) { servicing = t; }
@@ -125,6 +126,23 @@ void EnetServerTransport::dropHalfOpen(double now) {
   }
 }
 
+void EnetServerTransport::resetLingering(double now) {
+  for (auto it = closing_.begin(); it != closing_.end();) {
+    ENetPeer* p = it->first;
+    const bool same = p->connectID == it->second.connectID && p->state != ENET_PEER_STATE_DISCONNECTED;
+    if (!same) {
+      it = closing_.erase(it);
+    } else if (now >= it->second.deadline) {
+      peers_.erase(static_cast<PeerId>(reinterpret_cast<uintptr_t>(p->data)));
+      p->data = nullptr;
+      enet_peer_reset(p);
+      it = closing_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
 void EnetServerTransport::send(PeerId peer, Channel channel, std::span<const uint8_t> bytes) {
   if (ENetPeer* p = find(peer)) net::send(p, channel, bytes);
 }
@@ -138,6 +156,7 @@ void EnetServerTransport::disconnect(PeerId peer, uint32_t reason, Close when) {
     enet_peer_disconnect_now(p, reason);
   } else {
     enet_peer_disconnect_later(p, reason);
+    closing_[p] = {p->connectID, now_ + kCloseLingerSeconds};
   }
 }
 
@@ -247,6 +266,28 @@ void EnetClientTransport::disconnect(PeerId, uint32_t reason, Close when) {
 
 void EnetClientTransport::flush() {
   if (host_) enet_host_flush(host_.get());
+}
+
+}  // namespace sparring::net
+
+namespace sparring::net {
+
+HostPort parseHostPort(const std::string& text, uint16_t defaultPort) {
+  const ENetAddress a = parseAddress(text, defaultPort);  // the one parser of addresses
+  HostPort hp;
+  const size_t colon = text.rfind(':');
+  hp.host = colon == std::string::npos ? text : text.substr(0, colon);
+  hp.port = a.port;
+  return hp;
+}
+
+std::unique_ptr<ServerTransport> listenUdp(const std::string& bindAddress, uint16_t port, size_t peers,
+                                           double halfOpenSeconds) {
+  return std::make_unique<EnetServerTransport>(bindAddress, port, peers, halfOpenSeconds);
+}
+
+std::unique_ptr<ClientTransport> connectUdp(const std::string& address, uint16_t defaultPort) {
+  return std::make_unique<EnetClientTransport>(parseAddress(address, defaultPort));
 }
 
 }  // namespace sparring::net

@@ -13,6 +13,7 @@ class EnetServerTransport : public ServerTransport {
   // Connections that stay half-open longer than halfOpenSeconds are reset: they take a
   // peer slot with no event to us.
   EnetServerTransport(const std::string& bindAddress, uint16_t port, size_t peers, double halfOpenSeconds);
+  static constexpr double kCloseLingerSeconds = 0.5;  // for a closed peer's last packets to be acknowledged
   ~EnetServerTransport() override;
 
   bool poll(double now, TransportEvent& event) override;
@@ -42,6 +43,13 @@ class EnetServerTransport : public ServerTransport {
   PeerId next_ = 1;
   std::unordered_map<PeerId, ENetPeer*> peers_;
   std::unordered_map<ENetPeer*, double> halfOpen_;  // ENet-level connects in progress, first seen
+  // Peers we closed after their queued packets (a Refuse): reset if they have not gone
+  // by the deadline, so that a client that never acknowledges cannot hold the slot for
+  // ENet's whole disconnect timeout. Keyed with the connection's id: a slot reused by a
+  // new connection is left alone.
+  struct Closing { uint32_t connectID; double deadline; };
+  std::unordered_map<ENetPeer*, Closing> closing_;
+  void resetLingering(double now);
   long halfOpenDropped_ = 0;
   std::function<ServerStatus()> status_;
   StatusLimiter statusLimiter_;

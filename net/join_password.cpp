@@ -13,41 +13,68 @@ void ensureSodium() {
   if (!ready) throw std::runtime_error("libsodium could not be initialised");
 }
 
-constexpr char kContext[] = "sparring-join-v1";
-
-}  // namespace
-
-PasswordKey passwordKey(const std::string& password) {
-  ensureSodium();
-  PasswordKey key;
-  crypto_generichash(key.data(), key.size(), reinterpret_cast<const unsigned char*>(password.data()), password.size(),
-                     reinterpret_cast<const unsigned char*>(kContext), sizeof kContext - 1);
-  return key;
-}
-
-PasswordProof passwordProof(const PasswordKey& key, uint64_t serverNonce, const std::string& name) {
+// Keyed BLAKE2b over a role label and the parts, each prefixed by its length so that
+// no two different part lists hash the same bytes.
+Proof keyedProof(const PasswordKey& key, const char* role, std::initializer_list<std::pair<const void*, size_t>> parts) {
   ensureSodium();
   crypto_generichash_state state;
-  crypto_generichash_init(&state, key.data(), key.size(), 32);
-  uint8_t nonce[8];
-  for (int i = 0; i < 8; ++i) nonce[i] = static_cast<uint8_t>(serverNonce >> (8 * i));
-  crypto_generichash_update(&state, nonce, sizeof nonce);
-  crypto_generichash_update(&state, reinterpret_cast<const unsigned char*>(name.data()), name.size());
-  PasswordProof proof;
+  crypto_generichash_init(&state, key.data(), key.size(), Proof{}.size());
+  crypto_generichash_update(&state, reinterpret_cast<const unsigned char*>(role), std::char_traits<char>::length(role) + 1);
+  for (const auto& [data, size] : parts) {
+    const unsigned char length[2] = {static_cast<unsigned char>(size), static_cast<unsigned char>(size >> 8)};
+    crypto_generichash_update(&state, length, sizeof length);
+    crypto_generichash_update(&state, static_cast<const unsigned char*>(data), size);
+  }
+  Proof proof;
   crypto_generichash_final(&state, proof.data(), proof.size());
   return proof;
 }
 
-bool proofMatches(const PasswordKey& key, uint64_t serverNonce, const std::string& name, const PasswordProof& proof) {
-  const PasswordProof expected = passwordProof(key, serverNonce, name);
-  return sodium_memcmp(expected.data(), proof.data(), proof.size()) == 0;
+}  // namespace
+
+PasswordKey passwordKey(const std::string& password, const Salt& salt) {
+  ensureSodium();
+  static_assert(sizeof(Salt) == crypto_pwhash_SALTBYTES);
+  PasswordKey key;
+  if (crypto_pwhash(key.data(), key.size(), password.data(), password.size(), salt.data(),
+                    crypto_pwhash_OPSLIMIT_INTERACTIVE, crypto_pwhash_MEMLIMIT_INTERACTIVE,
+                    crypto_pwhash_ALG_ARGON2ID13) != 0)
+    throw std::runtime_error("cannot derive the password key: out of memory (Argon2id needs 64 MiB)");
+  return key;
 }
 
-uint64_t randomNonce() {
+Proof serverProof(const PasswordKey& key, const Nonce& clientNonce, const Nonce& serverNonce) {
+  return keyedProof(key, "sparring-join-v3 server",
+                    {{clientNonce.data(), clientNonce.size()}, {serverNonce.data(), serverNonce.size()}});
+}
+
+Proof clientProof(const PasswordKey& key, const Nonce& serverNonce, const Nonce& clientNonce, const std::string& name) {
+  return keyedProof(key, "sparring-join-v3 client",
+                    {{serverNonce.data(), serverNonce.size()}, {clientNonce.data(), clientNonce.size()},
+                     {name.data(), name.size()}});
+}
+
+bool sameProof(const Proof& a, const Proof& b) { return sodium_memcmp(a.data(), b.data(), a.size()) == 0; }
+
+Nonce randomNonce() {
   ensureSodium();
-  uint64_t n;
-  randombytes_buf(&n, sizeof n);
+  Nonce n;
+  randombytes_buf(n.data(), n.size());
   return n;
+}
+
+Salt randomSalt() {
+  ensureSodium();
+  Salt s;
+  randombytes_buf(s.data(), s.size());
+  return s;
+}
+
+uint64_t randomToken() {
+  ensureSodium();
+  uint64_t t = 0;
+  while (t == 0) randombytes_buf(&t, sizeof t);
+  return t;
 }
 
 std::string readPasswordFile(const std::string& path) {

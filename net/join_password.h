@@ -1,24 +1,34 @@
 #pragma once
-// Private matches: joining needs the server's password, proven by a keyed BLAKE2b hash
-// (libsodium) over a nonce the server draws for each connection. The password never
-// crosses the wire, and an answer recorded from one connection fails on the next.
-// A recorded exchange still lets an eavesdropper test guesses offline: a password
-// should be long and random (README, "Hosting").
+// Private matches: a password both sides prove to each other without sending it.
+//
+// The key is Argon2id (libsodium's interactive limits: slow and memory-hard) of the
+// password with the server's salt, drawn afresh each time the server starts and sent in
+// the Challenge; so a recorded exchange costs an attacker one Argon2id per guess, and
+// only against this server's run. The server proves first, over both nonces, that it
+// holds the key; the client answers only a server that did, over both nonces and the
+// name it sent. A rogue server (anyone answering on the LAN) thus learns nothing to
+// test guesses against, and no proof from one connection passes on another.
 #include <array>
 #include <cstdint>
 #include <string>
 
+#include "net/messages.h"
+
 namespace sparring::net {
 
 using PasswordKey = std::array<uint8_t, 32>;
-using PasswordProof = std::array<uint8_t, 32>;
 
-PasswordKey passwordKey(const std::string& password);
-PasswordProof passwordProof(const PasswordKey& key, uint64_t serverNonce, const std::string& name);
-// Constant-time comparison against the proof this key gives.
-bool proofMatches(const PasswordKey& key, uint64_t serverNonce, const std::string& name, const PasswordProof& proof);
-// A fresh unpredictable nonce (the system's random source).
-uint64_t randomNonce();
+// Throws std::runtime_error if libsodium cannot allocate Argon2id's memory.
+PasswordKey passwordKey(const std::string& password, const Salt& salt);
+Proof serverProof(const PasswordKey& key, const Nonce& clientNonce, const Nonce& serverNonce);
+Proof clientProof(const PasswordKey& key, const Nonce& serverNonce, const Nonce& clientNonce, const std::string& name);
+// Constant-time comparison.
+bool sameProof(const Proof& a, const Proof& b);
+
+// Unpredictable values from the system's random source.
+Nonce randomNonce();
+Salt randomSalt();
+uint64_t randomToken();  // never 0
 
 // The password in a file's first line (trailing spaces and the newline dropped).
 // Throws std::runtime_error naming the file if it cannot be read or the line is empty.

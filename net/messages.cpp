@@ -22,7 +22,7 @@ template <class S>
 bool serialize(S& s, Hello& m, const Shape&) {
   return serializeUint(s, m.magic) && serializeUint(s, m.protocol) && serializeString(s, m.gameVersion, kMaxNameLength) &&
          serializeUint(s, m.contentHash) && serializeEnum(s, m.role, 2) && serializeUint(s, m.reconnectToken) &&
-         serializeString(s, m.name, kMaxNameLength);
+         serializeString(s, m.name, kMaxNameLength) && s.bytes(m.clientNonce.data(), m.clientNonce.size());
 }
 
 template <class S>
@@ -51,10 +51,15 @@ template <class S>
 bool serialize(S& s, Ready& m, const Shape&) { return serializeBool(s, m.ready); }
 
 template <class S>
-bool serialize(S& s, Challenge& m, const Shape&) { return serializeUint(s, m.nonce); }
+bool serialize(S& s, Challenge& m, const Shape&) {
+  return s.bytes(m.serverNonce.data(), m.serverNonce.size()) && serializeBool(s, m.password) &&
+         s.bytes(m.salt.data(), m.salt.size()) && s.bytes(m.serverProof.data(), m.serverProof.size());
+}
 
 template <class S>
-bool serialize(S& s, Answer& m, const Shape&) { return s.bytes(m.proof.data(), m.proof.size()); }
+bool serialize(S& s, Answer& m, const Shape&) {
+  return s.bytes(m.serverNonce.data(), m.serverNonce.size()) && s.bytes(m.proof.data(), m.proof.size());
+}
 
 template <class S>
 bool serializePlan(S& s, PlanWire& p, int dofs) {

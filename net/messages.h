@@ -20,7 +20,7 @@
 namespace sparring::net {
 
 constexpr uint32_t kProtocolMagic = 0x47525053;  // "SPRG"
-constexpr uint16_t kProtocolVersion = 2;  // 2: Challenge and Answer (private matches)
+constexpr uint16_t kProtocolVersion = 3;  // 2: Challenge and Answer; 3: every join answers a challenge, salted mutual password proofs
 constexpr int kMaxInputsPerPacket = 8;
 constexpr size_t kMaxNameLength = 32;
 constexpr size_t kMaxTextLength = 160;
@@ -46,6 +46,10 @@ enum class Reason : uint8_t {
 };
 const char* reasonText(Reason r);
 
+using Nonce = std::array<uint8_t, 16>;
+using Salt = std::array<uint8_t, 16>;
+using Proof = std::array<uint8_t, 32>;
+
 struct Hello {
   uint32_t magic = kProtocolMagic;
   uint16_t protocol = kProtocolVersion;
@@ -53,7 +57,8 @@ struct Hello {
   uint64_t contentHash = 0;      // the scene and rules this peer simulates
   Role role = Role::Player;
   uint64_t reconnectToken = 0;   // from an earlier Welcome: take back that slot
-  std::string name;
+  std::string name;              // at most kMaxNameLength bytes: the server sees no more
+  Nonce clientNonce{};           // fresh per connection: the server's password proof covers it
 };
 
 struct Welcome {
@@ -70,13 +75,20 @@ struct Refuse {
   std::string text;
 };
 
-// A private server's answer to a Hello: prove the password over this nonce (join_password.h).
+// The server's answer to every acceptable Hello. Echoing the nonce proves the client
+// receives at the address it sent from (no Welcome, and no snapshots, to a spoofed
+// one). A private server also sends its salt and proves first that it knows the
+// password (join_password.h), so that a client gives nothing to one that does not.
 struct Challenge {
-  uint64_t nonce = 0;
+  Nonce serverNonce{};
+  bool password = false;
+  Salt salt{};
+  Proof serverProof{};           // zeros on an open server
 };
 
 struct Answer {
-  std::array<uint8_t, 32> proof{};
+  Nonce serverNonce{};           // the Challenge's, echoed
+  Proof proof{};                 // the client's password proof; zeros on an open server
 };
 
 struct LobbyStatus {

@@ -1,5 +1,7 @@
 #include "net/sim_transport.h"
 
+#include <string>
+
 #include <algorithm>
 #include <map>
 #include <random>
@@ -25,6 +27,7 @@ struct SimNetwork::Impl {
   };
   struct Conn {
     uint16_t port = 0;
+    std::string host = "sim";  // what the server sees as the client's address (host:connection)
     PeerId serverPeer = 0;   // 0 until the server accepted
     bool clientOpen = true, serverOpen = true;
     double reliableDue[2] = {0, 0};            // [toServer]: the newest reliable packet's arrival
@@ -188,7 +191,10 @@ class SimServer : public ServerTransport {
   }
 
   void flush() override {}
-  std::string address(PeerId peer) const override { return "sim:" + std::to_string(find(peer)); }
+  std::string address(PeerId peer) const override {
+    const int conn = find(peer);
+    return (conn < 0 ? std::string("sim") : net_->conns[conn].host) + ":" + std::to_string(conn);
+  }
   double roundTripMs(PeerId) const override { return net_->roundTripMs(); }
   bool deliveredAll(PeerId peer) const override {
     const int conn = find(peer);
@@ -230,8 +236,8 @@ class SimServer : public ServerTransport {
 
 class SimClient : public ClientTransport {
  public:
-  SimClient(std::shared_ptr<Impl> net, uint16_t port)
-      : net_(std::move(net)), port_(port), index_(static_cast<int>(net_->clientConn.size())) {
+  SimClient(std::shared_ptr<Impl> net, uint16_t port, std::string host)
+      : net_(std::move(net)), port_(port), host_(std::move(host)), index_(static_cast<int>(net_->clientConn.size())) {
     net_->clientConn.push_back(-1);
   }
   ~SimClient() override { close(); }
@@ -242,6 +248,7 @@ class SimClient : public ClientTransport {
     conn_ = static_cast<int>(net_->conns.size());
     Impl::Conn c;
     c.port = port_;
+    c.host = host_;
     net_->conns.push_back(c);
     net_->clientConn[index_] = conn_;
     connected_ = false;
@@ -325,6 +332,7 @@ class SimClient : public ClientTransport {
  private:
   std::shared_ptr<Impl> net_;
   uint16_t port_;
+  std::string host_;
   int index_;
   int conn_ = -1;
   bool connected_ = false;
@@ -341,7 +349,9 @@ std::unique_ptr<ServerTransport> SimNetwork::listen(uint16_t port) {
   return std::make_unique<SimServer>(impl_, port);
 }
 
-std::unique_ptr<ClientTransport> SimNetwork::client(uint16_t port) { return std::make_unique<SimClient>(impl_, port); }
+std::unique_ptr<ClientTransport> SimNetwork::client(uint16_t port, const std::string& host) {
+  return std::make_unique<SimClient>(impl_, port, host);
+}
 
 const LinkStats& SimNetwork::stats() const { return impl_->stats; }
 

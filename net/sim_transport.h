@@ -23,8 +23,9 @@ class SimNetwork {
 
   // The server's end at a port (one server per port).
   std::unique_ptr<ServerTransport> listen(uint16_t port = kDefaultPort);
-  // A client's end that connects to that port on open().
-  std::unique_ptr<ClientTransport> client(uint16_t port = kDefaultPort);
+  // A client's end that connects to that port on open(); the server sees it at
+  // "HOST:N" (N: the connection), so clients given one host share an address.
+  std::unique_ptr<ClientTransport> client(uint16_t port = kDefaultPort, const std::string& host = "sim");
   const LinkStats& stats() const;
   // Pull the cable of the k-th client made by client() (0-based), at `now`: its current
   // connection carries nothing more, and each side notices by timeout.

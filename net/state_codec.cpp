@@ -76,7 +76,12 @@ bool serializeQuaternion(Stream& s, double q[4]) {
     if (!serializeUint(s, u)) return false;
     r = static_cast<int16_t>(u);
   }
-  if constexpr (Stream::kReading) return unpack(p, q);
+  if constexpr (Stream::kReading) {
+    // Only the one encoding the writer gives is accepted: a hostile sender must not
+    // have two byte strings for one state (they would hash alike and differ on the wire).
+    if (!unpack(p, q)) return false;
+    return pack(q) == p;
+  }
   return true;
 }
 

@@ -103,8 +103,12 @@ bool StatusLimiter::allow(uint32_t host, double now) {
   auto it = buckets_.find(host);
   if (it == buckets_.end()) {
     // Forget addresses whose buckets are full again; refuse newcomers while the table is full.
-    if (buckets_.size() >= maxAddresses_)
+    // At most one sweep a second: a flood of new addresses must not buy a full scan each.
+    if (buckets_.size() >= maxAddresses_ && now - lastSweep_ >= 1) {
+      lastSweep_ = now;
+      ++sweeps_;
       std::erase_if(buckets_, [&](const auto& kv) { return kv.second.tokens + (now - kv.second.at) * perAddress_ >= 2 * perAddress_; });
+    }
     if (buckets_.size() >= maxAddresses_) return ++refused_, false;
     it = buckets_.emplace(host, Bucket{2 * perAddress_, now}).first;
   }
@@ -158,7 +162,7 @@ std::vector<FoundServer> queryServers(std::span<const ENetAddress> to, double se
     const std::string where = addressText(from);
     bool seen = false;
     for (const FoundServer& f : found) seen |= f.address == where;
-    if (!seen) found.push_back({where, *status, std::chrono::duration<double, std::milli>(Clock::now() - start).count()});
+    if (!seen && found.size() < kMaxFoundServers) found.push_back({where, *status, std::chrono::duration<double, std::milli>(Clock::now() - start).count()});
   }
   return found;
 }

@@ -50,6 +50,8 @@ class StatusLimiter {
   StatusLimiter(double perAddressPerSecond = 2, double totalPerSecond = 50, size_t maxAddresses = 1024);
   bool allow(uint32_t host, double now);
   long refused() const { return refused_; }
+  long sweeps() const { return sweeps_; }   // scans of the full table for idle addresses
+  size_t addresses() const { return buckets_.size(); }
 
  private:
   struct Bucket { double tokens, at; };
@@ -58,7 +60,8 @@ class StatusLimiter {
   size_t maxAddresses_;
   std::map<uint32_t, Bucket> buckets_;
   Bucket all_;
-  long refused_ = 0;
+  long refused_ = 0, sweeps_ = 0;
+  double lastSweep_ = -1e300;
 };
 
 // One line for people: "NAME (game V, protocol P): lobby, red ANN, blue free, 0/8 spectators, 3 matches".
@@ -70,8 +73,11 @@ struct FoundServer {
   double pingMs = 0;
 };
 
+// A LAN answering with more servers than this is junk beyond them.
+constexpr size_t kMaxFoundServers = 256;
+
 // Sends one query to each of `to` (servers, or ENET_HOST_BROADCAST for the local
-// network) and collects the answers that arrive within `seconds`, one per address.
+// network) and collects the answers that arrive within `seconds`, one per address, at most kMaxFoundServers.
 // Throws std::runtime_error if no UDP socket can be made or no query could be sent.
 std::vector<FoundServer> queryServers(std::span<const ENetAddress> to, double seconds);
 inline std::vector<FoundServer> queryServers(const ENetAddress& to, double seconds) { return queryServers(std::span(&to, 1), seconds); }

@@ -7,6 +7,7 @@
 // (sim_transport.h), where a whole match is fast and deterministic. Time is passed in.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,6 +18,25 @@
 namespace sparring::net {
 
 constexpr uint16_t kDefaultPort = 27960;
+
+// The host part of "host:port" (the whole text when it has no port): what bans and
+// per-address limits are keyed by, whatever port a peer connects from.
+inline std::string addressHost(const std::string& address) {
+  const size_t colon = address.rfind(':');
+  return colon == std::string::npos ? address : address.substr(0, colon);
+}
+
+// "host[:port]" split, the port checked (1-65535) or the default; throws
+// std::invalid_argument saying what is wrong. The host is resolved only on connect.
+struct HostPort {
+  std::string host;
+  uint16_t port = kDefaultPort;
+  std::string text() const { return host + ":" + std::to_string(port); }
+};
+HostPort parseHostPort(const std::string& text, uint16_t defaultPort = kDefaultPort);
+
+// One line of a log (joins, leaves, refusals, problems).
+using LogLine = std::function<void(const std::string&)>;
 
 using PeerId = uint32_t;  // unique per connection for the transport's lifetime; 0 is none
 
@@ -81,5 +101,13 @@ class ClientTransport : public Transport {
   virtual void ping() {}
   virtual std::string serverAddress() const = 0;
 };
+
+// Real UDP (ENet, enet_transport.h), made without the caller including ENet.
+// The server's end on bindAddress:port (port 0: any free one) with room for `peers`
+// connections; throws std::runtime_error naming the address if it cannot be bound.
+std::unique_ptr<ServerTransport> listenUdp(const std::string& bindAddress, uint16_t port, size_t peers,
+                                           double halfOpenSeconds);
+// A client's end to "host[:port]"; throws std::invalid_argument if the address is bad.
+std::unique_ptr<ClientTransport> connectUdp(const std::string& address, uint16_t defaultPort = kDefaultPort);
 
 }  // namespace sparring::net

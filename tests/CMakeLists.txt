@@ -22,6 +22,7 @@ add_executable(sparring-tests
   replay_test.cpp
   dense_kernels_test.cpp
   self_imitation_test.cpp
+  fuzz_corpus_test.cpp
   test_data.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
@@ -53,6 +54,8 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME lab_trains_resumes_rolls_out_and_plots
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/lab_cli_test.py $<TARGET_FILE:sparring-lab>)
 set_tests_properties(lab_trains_resumes_rolls_out_and_plots PROPERTIES TIMEOUT 600 COST 20)
+add_test(NAME deploy_unit_is_sandboxed
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deploy_unit_test.py)
 # A hosted match over real UDP in wall time: alone, as the [udp] tests.
 add_test(NAME server_writes_replays_that_verify
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/server_replay_test.py
@@ -106,9 +109,17 @@ if(SPARRING_CLIENT)
   endif()
 endif()
 
-# The packet decoder's fuzz target: only in a clang build with -DSPARRING_FUZZ=ON.
-if(SPARRING_FUZZ)
-  add_executable(sparring-net-fuzz fuzz/decode_fuzzer.cpp)
-  target_link_libraries(sparring-net-fuzz PRIVATE sparring_game)
-  target_link_options(sparring-net-fuzz PRIVATE -fsanitize=fuzzer)
-endif()
+# Every parser of outside bytes has a fuzz target (fuzz/*_fuzzer.cpp): a libFuzzer
+# binary in a clang build with -DSPARRING_FUZZ=ON (see README, "Fuzzing"); in every
+# other build the same code replays its seed corpus (data/fuzz/NAME) under CTest.
+set(SPARRING_FUZZ_TARGETS decode status replay ban_list files server)
+foreach(name ${SPARRING_FUZZ_TARGETS})
+  add_executable(sparring-fuzz-${name} fuzz/${name}_fuzzer.cpp)
+  target_link_libraries(sparring-fuzz-${name} PRIVATE sparring_game sparring_controllers sparring_net sparring_engine)
+  if(SPARRING_FUZZ)
+    target_link_options(sparring-fuzz-${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    target_sources(sparring-fuzz-${name} PRIVATE fuzz/replay_corpus.cpp)
+    add_test(NAME fuzz_corpus_${name} COMMAND sparring-fuzz-${name} ${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz/${name})
+  endif()
+endforeach()

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -31,6 +32,7 @@ struct Setup {
     server = std::make_unique<MatchServer>(content, o, kQuiet);
   }
   ENetAddress address() const { return net::parseAddress("127.0.0.1", server->port()); }
+  std::string url() const { return "127.0.0.1:" + std::to_string(server->port()); }
   net::Shape shape() const { return server->core().shape(); }
   std::unique_ptr<NetPlayer> player() const {
     Content mine = content;
@@ -46,18 +48,30 @@ struct RawPeer {
   net::HostPtr host = net::createClientHost();
   ENetPeer* peer = nullptr;
   bool connected = false;
-  RawPeer(const ENetAddress& a) { peer = enet_host_connect(host.get(), &a, net::kChannelCount, 0); }
+  net::Shape shape;
+  std::optional<net::Challenge> challenge;
+  RawPeer(const ENetAddress& a, net::Shape s = {}) : shape(s) { peer = enet_host_connect(host.get(), &a, net::kChannelCount, 0); }
   void service() {
     ENetEvent e;
     while (enet_host_service(host.get(), &e, 0) > 0) {
       if (e.type == ENET_EVENT_TYPE_CONNECT) connected = true;
       if (e.type == ENET_EVENT_TYPE_DISCONNECT) connected = false;
-      if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
+      if (e.type == ENET_EVENT_TYPE_RECEIVE) {
+        auto m = net::decode(std::span<const uint8_t>(e.packet->data, e.packet->dataLength), shape);
+        if (m && std::holds_alternative<net::Challenge>(*m)) challenge = std::get<net::Challenge>(*m);
+        enet_packet_destroy(e.packet);
+      }
     }
   }
   void sendBytes(const std::vector<uint8_t>& b, uint8_t channel, bool reliable = true) {
     ENetPacket* p = enet_packet_create(b.data(), b.size(), reliable ? ENET_PACKET_FLAG_RELIABLE : 0);
     if (enet_peer_send(peer, channel, p) != 0) enet_packet_destroy(p);
+  }
+  // The open server's Answer to the challenge received (its nonce echoed).
+  void answer() {
+    net::Answer a;
+    a.serverNonce = challenge->serverNonce;
+    sendBytes(net::encode(a, shape), net::kControlChannel);
   }
 };
 
@@ -79,7 +93,9 @@ bool pump(MatchServer& server, std::vector<RawPeer*> raws, std::vector<NetPlayer
 }  // namespace
 
 TEST_CASE("a real player gets in within 3 s through junk connects and garbage datagrams", "[net][udp][flood]") {
-  Setup s;
+  ServerOptions o;
+  o.maxPeersPerHost = 64;  // the junk stands for many hosts here, all of them 127.0.0.1
+  Setup s(o);
   // Half-open connects: a CONNECT is sent, the host is never serviced again.
   std::vector<net::HostPtr> halfOpen;
   for (int i = 0; i < 40; ++i) {
@@ -110,14 +126,14 @@ TEST_CASE("a real player gets in within 3 s through junk connects and garbage da
 
   auto p = s.player();
   const double t0 = now();
-  p->connect(s.address(), t0);
+  p->connect(s.url(), t0);
   REQUIRE(pump(*s.server, raws, {p.get()}, 3.0, [&] { return p->status() == NetPlayer::Status::Lobby; }, blast));
   const double joined = now() - t0;
   INFO("joined after " << joined << " s, " << garbage << " garbage datagrams");
   CHECK(joined < 3.0);
   // The silent ones are dropped once the handshake timeout passes.
-  pump(*s.server, raws, {p.get()}, 2.5, [&] { return s.server->stats().handshakeTimeouts >= 10; }, blast);
-  CHECK(s.server->stats().handshakeTimeouts >= 10);
+  pump(*s.server, raws, {p.get()}, 2.5, [&] { return s.server->connectionStats().handshakeTimeouts >= 10; }, blast);
+  CHECK(s.server->connectionStats().handshakeTimeouts >= 10);
   CHECK(p->status() == NetPlayer::Status::Lobby);
   enet_socket_destroy(junk);
 }
@@ -134,12 +150,12 @@ TEST_CASE("half-open connects that fill every slot are cleared after the handsha
   pump(*s.server, {}, {}, 0.2, [] { return false; });
   auto p = s.player();
   const double t0 = now();
-  p->connect(s.address(), t0);
+  p->connect(s.url(), t0);
   // ENet ignores a CONNECT while no slot is free; the server frees the stale ones at 2 s
   // and the player's retransmitted CONNECT gets in.
   REQUIRE(pump(*s.server, {}, {p.get()}, 8.0, [&] { return p->status() == NetPlayer::Status::Lobby; }));
   INFO("joined after " << now() - t0 << " s");
-  CHECK(s.server->stats().halfOpenDropped > 50);
+  CHECK(s.server->connectionStats().halfOpenDropped > 50);
 }
 
 TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted", "[net][udp][hostile]") {
@@ -147,15 +163,17 @@ TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted"
   o.recordTicks = true;
   Setup s(o);
   auto red = s.player();
-  red->connect(s.address(), now());
+  red->connect(s.url(), now());
   REQUIRE(pump(*s.server, {}, {red.get()}, 5, [&] { return red->slot() == 0; }));
-  RawPeer evil(s.address());
+  RawPeer evil(s.address(), s.shape());
   REQUIRE(pump(*s.server, {&evil}, {red.get()}, 5, [&] { return evil.connected; }));
   net::Hello hello;
   hello.gameVersion = gameVersion();
   hello.contentHash = s.hash;
   hello.name = "mallory";
   evil.sendBytes(net::encode(hello, s.shape()), net::kControlChannel);
+  REQUIRE(pump(*s.server, {&evil}, {red.get()}, 2, [&] { return evil.challenge.has_value(); }));
+  evil.answer();
   pump(*s.server, {&evil}, {red.get()}, 0.5, [] { return false; });
   REQUIRE(s.server->playersConnected() == 2);
   evil.sendBytes(net::encode(net::Ready{true}, s.shape()), net::kControlChannel);
@@ -181,7 +199,7 @@ TEST_CASE("malformed, out-of-place and replayed packets are dropped and counted"
   const long ticksBefore = s.server->stats().ticks;
   pump(*s.server, {&evil}, {red.get()}, 2.0, [] { return false; });  // past the 1 s countdown
   const ServerStats& st = s.server->stats();
-  CHECK(st.malformed >= 25);
+  CHECK(s.server->connectionStats().malformed >= 25);
   CHECK(st.inputsFuture == 30);
   CHECK(st.unexpected == 30);
   CHECK(st.ticks > ticksBefore + 5);  // still ticking
@@ -206,21 +224,23 @@ TEST_CASE("a peer that floods is rate limited and then dropped", "[net][udp][hos
   ServerOptions o;
   o.packetsPerSecond = 100;
   Setup s(o);
-  RawPeer evil(s.address());
+  RawPeer evil(s.address(), s.shape());
   REQUIRE(pump(*s.server, {&evil}, {}, 5, [&] { return evil.connected; }));
   net::Hello hello;
   hello.gameVersion = gameVersion();
   hello.contentHash = s.hash;
   hello.role = net::Role::Spectator;
   evil.sendBytes(net::encode(hello, s.shape()), net::kControlChannel);
+  REQUIRE(pump(*s.server, {&evil}, {}, 2, [&] { return evil.challenge.has_value(); }));
+  evil.answer();
   pump(*s.server, {&evil}, {}, 0.3, [] { return false; });
   REQUIRE(s.server->spectators() == 1);
   for (int i = 0; i < 1000; ++i) {
     evil.sendBytes(net::encode(net::Ready{true}, s.shape()), net::kInputChannel, false);
     if (i % 50 == 0) evil.service();
   }
-  REQUIRE(pump(*s.server, {&evil}, {}, 5, [&] { return s.server->stats().kicked > 0; }));
-  CHECK(s.server->stats().rateLimited > 500);
+  REQUIRE(pump(*s.server, {&evil}, {}, 5, [&] { return s.server->connectionStats().kicked > 0; }));
+  CHECK(s.server->connectionStats().rateLimited > 500);
   CHECK(s.server->spectators() == 0);
 }
 
@@ -233,15 +253,15 @@ TEST_CASE("a banned address is refused at connect and a reloaded list takes effe
   o.banFile = bans;
   Setup s(o);
   auto banned = s.player();
-  banned->connect(s.address(), now());
+  banned->connect(s.url(), now());
   REQUIRE(pump(*s.server, {}, {banned.get()}, 3.0, [&] { return banned->status() == NetPlayer::Status::Refused; }));
   CHECK(banned->refusal() == net::Reason::Banned);
-  CHECK(s.server->stats().banned == 1);
+  CHECK(s.server->connectionStats().banned == 1);
 
   std::ofstream(bans) << "192.0.2.7\n";  // 127.0.0.1 forgiven
   CHECK(s.server->reloadBans());
   auto forgiven = s.player();
-  forgiven->connect(s.address(), now());
+  forgiven->connect(s.url(), now());
   REQUIRE(pump(*s.server, {}, {forgiven.get()}, 3.0, [&] { return forgiven->status() == NetPlayer::Status::Lobby; }));
 
   std::ofstream(bans) << "127.0.0.1\nnot-an-address\n";  // a broken edit keeps the old list
@@ -257,4 +277,54 @@ TEST_CASE("a banned address is refused at connect and a reloaded list takes effe
   bad.banFile = bans;
   CHECK_THROWS_WITH(Setup(bad), Catch::Contains("bans.txt:2") && Catch::Contains("not an IPv4 address"));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("one socket sending bad Hellos at 50 per second cannot keep a player out of a match", "[net][udp][flood]") {
+  // Refused peers that never acknowledge their Refuse used to keep their ENet slot for
+  // ENet's disconnect timeout (4-12 s): at 50 a second the 74 slots filled within 2 s.
+  Setup s;
+  net::HostPtr evil(enet_host_create(nullptr, 256, net::kChannelCount, 0, 0));
+  REQUIRE(evil);
+  evil->checksum = enet_crc32;  // as every Sparring host, or the server drops its packets unread
+  net::Hello bad;
+  bad.gameVersion = gameVersion();
+  bad.contentHash = s.hash ^ 1;  // other content: refused at once
+  bad.name = "mallory";
+  const std::vector<uint8_t> badBytes = net::encode(bad, s.shape());
+  long sent = 0;
+  double nextConnect = now();
+  auto flood = [&] {
+    // One host, many connections: each connects, says its bad Hello, and then never
+    // answers again (no acknowledgement of the Refuse or the disconnect).
+    if (now() >= nextConnect) {
+      nextConnect += 1.0 / 50;
+      const ENetAddress a = s.address();
+      enet_host_connect(evil.get(), &a, net::kChannelCount, 0);
+    }
+    ENetEvent e;
+    std::vector<ENetPeer*> greeted;
+    while (enet_host_service(evil.get(), &e, 0) > 0) {
+      if (e.type == ENET_EVENT_TYPE_CONNECT) {
+        ENetPacket* p = enet_packet_create(badBytes.data(), badBytes.size(), ENET_PACKET_FLAG_RELIABLE);
+        if (enet_peer_send(e.peer, net::kControlChannel, p) != 0) enet_packet_destroy(p);
+        greeted.push_back(e.peer);
+        ++sent;
+      }
+      if (e.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(e.packet);
+    }
+    enet_host_flush(evil.get());
+    // Then silence: the peers that said their Hello never acknowledge anything again.
+    for (ENetPeer* p : greeted) enet_peer_reset(p);
+  };
+  pump(*s.server, {}, {}, 3.0, [] { return false; }, flood);  // past the point where the slots used to run out
+  INFO(sent << " bad Hellos sent");
+  CHECK(sent >= 100);
+  auto red = s.player(), blue = s.player();
+  red->connect(s.url(), now());
+  blue->connect(s.url(), now());
+  REQUIRE(pump(*s.server, {}, {red.get(), blue.get()}, 8, [&] { return red->slot() >= 0 && blue->slot() >= 0; }, flood));
+  red->setReady(true);
+  blue->setReady(true);
+  REQUIRE(pump(*s.server, {}, {red.get(), blue.get()}, 5, [&] { return s.server->stats().ticks > 30; }, flood));
+  CHECK(s.server->connectionStats().refused >= 100);
 }

@@ -3,6 +3,7 @@
 // (impaired links, handshake refusals, spectators, reconnects, forfeits, the end of a
 // server's last match, giving up on an absent server): fast and deterministic.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -10,6 +11,8 @@
 #include "game/net/net_match_runner.h"
 #include "game/stats.h"
 #include "net/enet_host.h"
+#include "net/join_password.h"
+#include "net/sim_transport.h"
 #include "net_test_support.h"
 
 using namespace sparring;
@@ -436,14 +439,15 @@ TEST_CASE("the opponent models differ where they should and plans predicts a per
   CHECK(hold > plan);
 }
 
-TEST_CASE("a private server admits only players who prove its password and slows down guessing", "[netsim][password]") {
+TEST_CASE("a private server admits only players who prove its password", "[netsim][password]") {
   ServerOptions o;
   o.password = "correct horse";
   Ring s(o);
-  auto attempt = [&](const std::string& password) {
+  auto attempt = [&](const std::string& password, const std::string& name = "player") {
     NetPlayerOptions po;
     po.autoReady = false;
     po.password = password;
+    po.name = name;
     auto p = makePlayer(po);
     s.join(*p);
     s.runUntil({p.get()}, 5, [&] { return p->welcome().has_value() || p->status() == NetPlayer::Status::Refused; });
@@ -451,20 +455,247 @@ TEST_CASE("a private server admits only players who prove its password and slows
   };
   auto right = attempt("correct horse");
   CHECK(right->status() == NetPlayer::Status::Lobby);
+  auto wrong = attempt("correct hose");
+  CHECK(wrong->status() == NetPlayer::Status::Refused);
+  CHECK(wrong->refusalText().rfind("wrong password", 0) == 0);
+  // Right after a wrong guess from the same address, a player without a password is
+  // told what the server needs, not that its address guessed wrong too often.
   auto none = attempt("");
   CHECK(none->status() == NetPlayer::Status::Refused);
   CHECK(none->refusal() == net::Reason::WrongPassword);
   CHECK_THAT(none->refusalText(), Catch::Contains("needs a password"));
-  auto wrong = attempt("correct hose");
-  CHECK(wrong->status() == NetPlayer::Status::Refused);
-  CHECK(wrong->refusalText() == "wrong password");
-  CHECK(s.server->stats().wrongPasswords == 1);
-  // From the same address right after a wrong guess, even the right one waits.
-  auto hasty = attempt("correct horse");
-  CHECK(hasty->status() == NetPlayer::Status::Refused);
-  CHECK_THAT(hasty->refusalText(), Catch::Contains("too many wrong passwords"));
-  s.runUntil({right.get()}, 1.1, [] { return false; });
-  auto patient = attempt("correct horse");
-  CHECK(patient->status() == NetPlayer::Status::Lobby);
-  CHECK(patient->slot() == 1);
+  // A name longer than the Hello carries: the proof covers the name as sent (it used to
+  // cover the full name, and the server, seeing 32 bytes, refused the right password).
+  auto longName = attempt("correct horse", std::string(40, 'x') + "\xc3\xa9");
+  CHECK(longName->status() == NetPlayer::Status::Lobby);
+  CHECK(s.server->connectionStats().wrongPasswords == 0);  // no client gave a proof it could not back
+}
+
+namespace {
+
+// A client's end driven by hand over the simulated network: it says what it likes and
+// keeps what it hears.
+struct RawSimClient {
+  std::unique_ptr<net::ClientTransport> link;
+  net::Shape shape;
+  std::vector<net::Message> heard;
+  bool connected = false, closed = false;
+  RawSimClient(Ring& ring, const std::string& host) : link(ring.network.client(net::kDefaultPort, host)) {
+    shape = ring.server->core().shape();
+    link->open(ring.clock);
+  }
+  void poll(double now) {
+    net::TransportEvent e;
+    while (link->isOpen() && link->poll(now, e)) {
+      if (e.type == net::TransportEvent::Type::Connect) connected = true;
+      if (e.type == net::TransportEvent::Type::Disconnect) closed = true;
+      if (e.type == net::TransportEvent::Type::Receive)
+        if (auto m = net::decode(e.bytes, shape)) heard.push_back(*m);
+    }
+  }
+  void say(const net::Message& m) { link->sendMessage(link->server(), net::kControlChannel, m, shape); }
+  template <class T> int count() const {
+    return static_cast<int>(std::count_if(heard.begin(), heard.end(), [](const net::Message& m) { return std::holds_alternative<T>(m); }));
+  }
+  template <class T> const T* last() const {
+    for (auto it = heard.rbegin(); it != heard.rend(); ++it)
+      if (auto* t = std::get_if<T>(&*it)) return t;
+    return nullptr;
+  }
+};
+
+net::Hello validHello(const std::string& name = "raw", net::Role role = net::Role::Player) {
+  net::Hello h;
+  h.gameVersion = gameVersion();
+  h.contentHash = loadContent().hash;
+  h.role = role;
+  h.name = name;
+  h.clientNonce = net::randomNonce();
+  return h;
+}
+
+void runRaw(Ring& ring, std::vector<RawSimClient*> raws, double seconds, std::vector<NetPlayer*> players = {}) {
+  for (const double until = ring.clock + seconds; ring.clock < until;) {
+    ring.clock += 1e-3;
+    ring.server->update(ring.clock);
+    for (RawSimClient* r : raws) r->poll(ring.clock);
+    for (NetPlayer* p : players) p->update(ring.clock);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a Hello alone gets a challenge, never a Welcome or snapshots: a spoofed address receives nothing else", "[netsim][hostile]") {
+  Ring ring;
+  RawSimClient spoofed(ring, "203.0.113.5");  // says Hello, never hears (it is not at that address)
+  runRaw(ring, {&spoofed}, 0.1);
+  REQUIRE(spoofed.connected);
+  spoofed.say(validHello("spoofed", net::Role::Spectator));
+  runRaw(ring, {&spoofed}, 0.5);
+  CHECK(spoofed.count<net::Challenge>() == 1);
+  CHECK(spoofed.count<net::Welcome>() == 0);
+  CHECK(spoofed.count<net::Snapshot>() == 0);
+  CHECK(ring.server->spectators() == 0);
+  runRaw(ring, {&spoofed}, 2.0);  // it cannot answer: dropped at the handshake deadline
+  CHECK(ring.server->connectionStats().handshakeTimeouts == 1);
+  // A guessed echo is refused.
+  RawSimClient guesser(ring, "203.0.113.6");
+  runRaw(ring, {&guesser}, 0.1);
+  guesser.say(validHello("guesser", net::Role::Spectator));
+  guesser.say(net::Answer{});  // before the challenge arrived: all zeros
+  runRaw(ring, {&guesser}, 0.5);
+  CHECK(guesser.count<net::Welcome>() == 0);
+  CHECK(ring.server->connectionStats().badEchoes == 1);
+  // The echo of the challenge it heard lets a real client in.
+  RawSimClient honest(ring, "198.51.100.1");
+  runRaw(ring, {&honest}, 0.1);
+  honest.say(validHello("honest", net::Role::Spectator));
+  runRaw(ring, {&honest}, 0.2);
+  REQUIRE(honest.last<net::Challenge>());
+  honest.say(net::Answer{honest.last<net::Challenge>()->serverNonce, {}});
+  runRaw(ring, {&honest}, 0.2);
+  CHECK(honest.count<net::Welcome>() == 1);
+  CHECK(ring.server->spectators() == 1);
+}
+
+TEST_CASE("a client gives no password proof to a server that cannot prove it knows the password", "[netsim][password]") {
+  net::SimNetwork network(net::linkProfile("perfect"), 3);
+  auto rogue = network.listen();  // answers like a private server, without the password
+  NetPlayerOptions po;
+  po.password = "correct horse";
+  auto p = makePlayer(po);
+  p->connect(network.client(), 0);
+  const net::Shape shape = MatchCore::shapeOf(World(loadContent().scene));
+  int answers = 0;
+  net::PeerId peer = 0;
+  for (double t = 0; t < 3 && p->status() != NetPlayer::Status::Refused; t += 1e-3) {
+    net::TransportEvent e;
+    while (rogue->poll(t, e)) {
+      if (e.type == net::TransportEvent::Type::Connect) peer = e.peer;
+      if (e.type != net::TransportEvent::Type::Receive) continue;
+      auto m = net::decode(e.bytes, shape);
+      REQUIRE(m);
+      if (std::holds_alternative<net::Answer>(*m)) ++answers;
+      if (std::holds_alternative<net::Hello>(*m)) {
+        net::Challenge c;
+        c.serverNonce = net::randomNonce();
+        c.password = true;
+        c.salt = net::randomSalt();
+        c.serverProof = net::Proof{1, 2, 3};  // not a proof of anything
+        rogue->sendMessage(peer, net::kControlChannel, c, shape);
+      }
+    }
+    p->update(t);
+  }
+  CHECK(p->status() == NetPlayer::Status::Refused);
+  CHECK_THAT(p->refusalText(), Catch::Contains("could not prove"));
+  CHECK(answers == 0);  // nothing to test guesses against
+}
+
+TEST_CASE("wrong passwords from parallel connections of one host draw on one small bucket", "[netsim][password]") {
+  ServerOptions o;
+  o.password = "correct horse";
+  Ring ring(o);
+  std::vector<std::unique_ptr<RawSimClient>> raws;
+  std::vector<RawSimClient*> all;
+  for (int i = 0; i < 8; ++i) all.push_back(raws.emplace_back(std::make_unique<RawSimClient>(ring, "198.51.100.7")).get());
+  runRaw(ring, all, 0.1);
+  for (RawSimClient* r : all) r->say(validHello("guesser", net::Role::Spectator));
+  runRaw(ring, all, 0.2);
+  // Every connection has its challenge before any guess: the old back-off, checked only
+  // at the Hello, let all eight guesses through.
+  for (RawSimClient* r : all) {
+    REQUIRE(r->last<net::Challenge>());
+    net::Answer guess;
+    guess.serverNonce = r->last<net::Challenge>()->serverNonce;
+    guess.proof = net::Proof{9};
+    r->say(guess);
+  }
+  runRaw(ring, all, 0.3);
+  CHECK(ring.server->connectionStats().wrongPasswords == 5);
+  CHECK(ring.server->connectionStats().guessesRefused == 3);
+  // Another host is not held back by it.
+  NetPlayerOptions po;
+  po.password = "correct horse";
+  auto player = makePlayer(po);
+  player->connect(ring.network.client(net::kDefaultPort, "192.0.2.1"), ring.clock);
+  ring.runUntil({player.get()}, 5, [&] { return player->welcome().has_value() || player->status() == NetPlayer::Status::Refused; });
+  CHECK(player->status() == NetPlayer::Status::Lobby);
+}
+
+TEST_CASE("one host holds at most max-per-address connections and others still get in", "[netsim][hostile]") {
+  ServerOptions o;
+  o.maxPeersPerHost = 4;
+  Ring ring(o);
+  std::vector<std::unique_ptr<RawSimClient>> raws;
+  std::vector<RawSimClient*> all;
+  for (int i = 0; i < 10; ++i) all.push_back(raws.emplace_back(std::make_unique<RawSimClient>(ring, "198.51.100.9")).get());
+  runRaw(ring, all, 0.3);
+  CHECK(ring.server->connectionStats().hostLimited == 6);
+  const int refused = static_cast<int>(std::count_if(all.begin(), all.end(), [](RawSimClient* r) { return r->last<net::Refuse>() != nullptr; }));
+  CHECK(refused == 6);
+  CHECK_THAT(all.back()->last<net::Refuse>()->text, Catch::Contains("too many connections from this address"));
+  NetPlayerOptions po;
+  auto player = makePlayer(po);
+  player->connect(ring.network.client(net::kDefaultPort, "192.0.2.2"), ring.clock);
+  ring.runUntil({player.get()}, 3, [&] { return player->welcome().has_value(); });
+  CHECK(player->status() == NetPlayer::Status::Lobby);
+}
+
+TEST_CASE("a repeated Ready changes nothing: no log line, no broadcast", "[netsim]") {
+  std::vector<std::string> lines;
+  net::SimNetwork network(net::linkProfile("perfect"), 5);
+  Content content = loadContent();
+  MatchServer server(content, {}, [&](const std::string& l) { lines.push_back(l); }, network.listen());
+  auto link = network.client();
+  const net::Shape shape = server.core().shape();
+  link->open(0);
+  std::vector<net::Message> heard;
+  auto run = [&](double& t, double seconds) {
+    for (const double until = t + seconds; t < until; t += 1e-3) {
+      server.update(t);
+      net::TransportEvent e;
+      while (link->poll(t, e))
+        if (e.type == net::TransportEvent::Type::Receive)
+          if (auto m = net::decode(e.bytes, shape)) heard.push_back(*m);
+    }
+  };
+  double t = 0;
+  run(t, 0.1);
+  link->sendMessage(link->server(), net::kControlChannel, validHello("ann"), shape);
+  run(t, 0.1);
+  auto challenge = std::find_if(heard.begin(), heard.end(), [](const net::Message& m) { return std::holds_alternative<net::Challenge>(m); });
+  REQUIRE(challenge != heard.end());
+  link->sendMessage(link->server(), net::kControlChannel, net::Answer{std::get<net::Challenge>(*challenge).serverNonce, {}}, shape);
+  run(t, 0.1);
+  const auto lobbies = [&] { return std::count_if(heard.begin(), heard.end(), [](const net::Message& m) { return std::holds_alternative<net::LobbyStatus>(m); }); };
+  const long before = lobbies();
+  for (int i = 0; i < 100; ++i) link->sendMessage(link->server(), net::kControlChannel, net::Ready{true}, shape);
+  run(t, 0.3);
+  CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) { return l.find("is ready") != std::string::npos; }) == 1);
+  CHECK(lobbies() == before + 1);
+  CHECK(server.stats().readyRepeats == 99);
+}
+
+TEST_CASE("the server's tick timings stay bounded however long it runs", "[protocol]") {
+  ServerStats stats;
+  for (size_t i = 0; i < 3 * ServerStats::kTickCpuSamples; ++i) stats.addTickCpu(static_cast<double>(i));
+  CHECK(stats.tickCpuSeconds.size() == ServerStats::kTickCpuSamples);
+  // The latest ones are kept.
+  CHECK(*std::min_element(stats.tickCpuSeconds.begin(), stats.tickCpuSeconds.end()) == 2.0 * ServerStats::kTickCpuSamples);
+}
+
+TEST_CASE("a private server's status names no players", "[netsim][password]") {
+  ServerOptions o;
+  o.password = "correct horse";
+  Ring ring(o);
+  NetPlayerOptions po;
+  po.password = "correct horse";
+  po.name = "ann";
+  auto p = makePlayer(po);
+  ring.join(*p);
+  REQUIRE(ring.runUntil({p.get()}, 5, [&] { return p->welcome().has_value(); }));
+  const net::ServerStatus st = ring.server->status();
+  CHECK(st.players[0] == "(private)");
+  CHECK(st.players[1].empty());  // a free seat is still shown as free
 }

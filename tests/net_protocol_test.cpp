@@ -300,7 +300,7 @@ TEST_CASE("random bytes never crash the decoder", "[protocol]") {
 
 TEST_CASE("the fuzz corpus replays without a crash", "[protocol]") {
   const MatchCore sim = ringSimulation(5);
-  const std::filesystem::path dir = std::filesystem::path(test::testDataPath("net_corpus"));
+  const std::filesystem::path dir = std::filesystem::path(test::testDataPath("fuzz/decode"));
   REQUIRE(std::filesystem::is_directory(dir));
   int files = 0, valid = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -316,7 +316,7 @@ TEST_CASE("the fuzz corpus replays without a crash", "[protocol]") {
 // Writes the seed corpus (run by hand: sparring-tests "[.corpus]"). The fuzzer grows it.
 TEST_CASE("write the fuzz seed corpus", "[.corpus]") {
   const MatchCore sim = ringSimulation(5);
-  const std::filesystem::path dir = std::filesystem::path(test::testDataPath("net_corpus"));
+  const std::filesystem::path dir = std::filesystem::path(test::testDataPath("fuzz/decode"));
   std::filesystem::create_directories(dir);
   int i = 0;
   for (const net::Message& m : test::sampleMessages(sim)) {
@@ -412,14 +412,22 @@ TEST_CASE("a client that restores a snapshot hashes to the server's checksum at 
   CHECK(mismatches == 0);
 }
 
-TEST_CASE("a password proof holds only for its nonce, name and password", "[protocol][password]") {
-  const net::PasswordKey key = net::passwordKey("correct horse battery staple");
-  const net::PasswordProof proof = net::passwordProof(key, 41, "ann");
-  CHECK(net::proofMatches(key, 41, "ann", proof));
-  CHECK_FALSE(net::proofMatches(key, 42, "ann", proof));  // replayed on a new connection: a new nonce
-  CHECK_FALSE(net::proofMatches(key, 41, "bob", proof));
-  CHECK_FALSE(net::proofMatches(net::passwordKey("correct horse battery stapler"), 41, "ann", proof));
-  CHECK(net::randomNonce() != net::randomNonce());
+TEST_CASE("password proofs hold only for their nonces, name, password and salt, and each side's is its own", "[protocol][password]") {
+  const net::Salt salt = net::randomSalt(), otherSalt = net::randomSalt();
+  const net::PasswordKey key = net::passwordKey("correct horse battery staple", salt);
+  CHECK(key == net::passwordKey("correct horse battery staple", salt));  // the client derives the server's key
+  CHECK(key != net::passwordKey("correct horse battery staple", otherSalt));  // another server run, another key
+  CHECK(key != net::passwordKey("correct horse battery stapler", salt));
+  const net::Nonce client = net::randomNonce(), server = net::randomNonce();
+  const net::Proof proof = net::clientProof(key, server, client, "ann");
+  CHECK(net::sameProof(proof, net::clientProof(key, server, client, "ann")));
+  CHECK_FALSE(net::sameProof(proof, net::clientProof(key, net::randomNonce(), client, "ann")));  // a new connection
+  CHECK_FALSE(net::sameProof(proof, net::clientProof(key, server, client, "bob")));
+  CHECK_FALSE(net::sameProof(proof, net::clientProof(net::passwordKey("correct horse battery stapler", salt), server, client, "ann")));
+  // The server's proof is not the client's: neither side can reflect the other's.
+  CHECK_FALSE(net::sameProof(net::serverProof(key, client, server), net::clientProof(key, server, client, "")));
+  CHECK(client != server);
+  CHECK(net::randomToken() != net::randomToken());
   const auto dir = std::filesystem::temp_directory_path() / "sparring-password-test";
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "good") << "s3cret  \n second line is ignored\n";

@@ -66,8 +66,14 @@ inline std::vector<net::Message> sampleMessages(const MatchCore& sim) {
   o.forfeit = true;
   o.text = "blue wins by forfeit";
   m.push_back(o);
-  m.push_back(net::Challenge{0x0123456789abcdefull});
+  net::Challenge c;
+  for (size_t i = 0; i < c.serverNonce.size(); ++i) c.serverNonce[i] = static_cast<uint8_t>(3 * i + 5);
+  c.password = true;
+  for (size_t i = 0; i < c.salt.size(); ++i) c.salt[i] = static_cast<uint8_t>(11 * i);
+  for (size_t i = 0; i < c.serverProof.size(); ++i) c.serverProof[i] = static_cast<uint8_t>(13 * i + 2);
+  m.push_back(c);
   net::Answer a;
+  a.serverNonce = c.serverNonce;
   for (size_t i = 0; i < a.proof.size(); ++i) a.proof[i] = static_cast<uint8_t>(7 * i + 1);
   m.push_back(a);
   return m;

@@ -101,5 +101,17 @@ TEST_CASE("a server on loopback answers status queries and rate-limits a flood o
   serving.join();
   INFO("refused " << server.statusQueriesRefused());
   CHECK(server.statusQueriesRefused() >= 190);
-  CHECK(server.stats().malformed == 0);  // our datagrams never reach ENet as junk
+  CHECK(server.connectionStats().malformed == 0);  // our datagrams never reach ENet as junk
+}
+
+TEST_CASE("a flood of new addresses against a full status table buys at most one sweep a second", "[protocol][status]") {
+  net::StatusLimiter limit(2, 1e9, 64);
+  for (uint32_t a = 1; a <= 64; ++a) REQUIRE(limit.allow(a, 0.0));
+  for (uint32_t a = 1; a <= 64; ++a) limit.allow(a, 0.0);  // busy: none can be forgotten
+  // Every newcomer used to scan the whole table.
+  long answered = 0;
+  for (uint32_t a = 1000; a < 21000; ++a) answered += limit.allow(a, 0.5 + (a - 1000) * 1e-4);  // 2 s of newcomers
+  CHECK(limit.sweeps() <= 3);
+  CHECK(answered <= 3 * 64);  // only what each sweep freed
+  CHECK(limit.addresses() <= 64);
 }

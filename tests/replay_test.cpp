@@ -1,7 +1,10 @@
 // Replays: a recorded match re-simulates to the same checksums, and a broken file is
 // named as truncated, corrupted or foreign, with the tick where there is one.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "game/match_core.h"
 #include "game/replay.h"
@@ -85,6 +88,71 @@ TEST_CASE("a truncated, corrupted, foreign or other-version replay gets a clear 
   Replay older = r;
   older.gameVersion = "0.0.1";
   CHECK_THAT(verifyReplay(older, content).problem, Catch::Contains("recorded by Sparring 0.0.1"));
+}
+
+TEST_CASE("a replay's counts are checked against its bytes, and its keyframes against its checksums", "[replay]") {
+  const Content content = loadContent();
+  const Replay r = recordSwings(content, Quantization::Off, 30, 10);
+  const std::vector<uint8_t> bytes = encodeReplay(r);
+  // Where the tick count sits: the first byte where an empty replay's encoding differs.
+  Replay empty = r;
+  empty.ticks.clear();
+  empty.keyframes.clear();
+  const std::vector<uint8_t> none = encodeReplay(empty);
+  size_t at = 0;
+  while (at < none.size() && none[at] == bytes[at]) ++at;
+  REQUIRE(bytes[at] == 30);
+  // 400,000 ticks claimed by a file of a few kilobytes: refused before allocating them.
+  std::vector<uint8_t> inflated = bytes;
+  const uint32_t claimed = 400000;
+  for (int i = 0; i < 4; ++i) inflated[at + i] = static_cast<uint8_t>(claimed >> (8 * i));
+  CHECK_THROWS_WITH(decodeReplay(inflated, "m.replay"), Catch::Contains("the header counts 400000 ticks"));
+  // A keyframe that is not the recorded state (the file's own hash made to match): a
+  // seek would restore it as it is.
+  Replay forged = r;
+  REQUIRE(forged.keyframes.size() >= 2);
+  forged.keyframes[1].state.bodies[0].position[2] += 0.5;
+  CHECK_THROWS_WITH(decodeReplay(encodeReplay(forged), "m.replay"), Catch::Contains("keyframe 1") && Catch::Contains("not the state recorded"));
+  Replay shuffled = r;
+  std::swap(shuffled.keyframes[0], shuffled.keyframes[1]);
+  CHECK_THROWS_WITH(decodeReplay(encodeReplay(shuffled), "m.replay"), Catch::Contains("out of order"));
+  CHECK_NOTHROW(decodeReplay(bytes, "m.replay"));
+}
+
+TEST_CASE("saving a replay never follows a symlink, and old replays are pruned by count and bytes", "[replay]") {
+  test::TempDir dir;
+  const Content content = loadContent();
+  const Replay r = recordSwings(content, Quantization::Off, 10);
+  // A planted link where the temporary file goes used to be written through.
+  const std::string victim = dir.file("victim");
+  { std::ofstream(victim) << "keep me"; }
+  const std::string path = dir.file("match-1.replay");
+  std::filesystem::create_symlink(victim, path + ".partial");
+  saveReplay(r, path);
+  std::ifstream in(victim);
+  std::string text;
+  std::getline(in, text);
+  CHECK(text == "keep me");
+  CHECK_NOTHROW(loadReplay(path));
+  CHECK_FALSE(std::filesystem::exists(path + ".partial"));
+  // Retention: the newest stay.
+  const auto size = std::filesystem::file_size(path);
+  for (int i = 2; i <= 6; ++i) {
+    saveReplay(r, dir.file("match-" + std::to_string(i) + ".replay"));
+    std::filesystem::last_write_time(dir.file("match-" + std::to_string(i) + ".replay"),
+                                     std::filesystem::last_write_time(path) + std::chrono::seconds(i));
+  }
+  std::ofstream(dir.file("notes.txt")) << "not a replay";
+  auto removed = pruneReplays(dir.path().string(), 4, 1ull << 40, dir.file("match-6.replay"));
+  CHECK(removed.size() == 2);
+  CHECK_FALSE(std::filesystem::exists(path));
+  CHECK_FALSE(std::filesystem::exists(dir.file("match-2.replay")));
+  CHECK(std::filesystem::exists(dir.file("match-3.replay")));
+  CHECK(std::filesystem::exists(dir.file("notes.txt")));
+  removed = pruneReplays(dir.path().string(), 100, 2 * size, dir.file("match-6.replay"));
+  CHECK(removed.size() == 2);  // two files' bytes: match-5 and match-6 stay
+  CHECK(std::filesystem::exists(dir.file("match-5.replay")));
+  CHECK(std::filesystem::exists(dir.file("match-6.replay")));
 }
 
 #include "game/net/net_match_runner.h"

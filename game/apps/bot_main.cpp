@@ -44,7 +44,7 @@ void playOnServer(const BotOptions& o) {
   NetPlayer player(content, po, stderrLog(o.name));
   std::unique_ptr<AiCommander> ai;
   const auto start = std::chrono::steady_clock::now();
-  player.connect(net::parseAddress(o.server, net::kDefaultPort), 0);
+  player.connect(o.server, 0);
   int played = 0;
   bool wasOver = false;
   while (true) {

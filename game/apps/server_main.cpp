@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
                                           "re-read on SIGHUP")
       ->check(CLI::ExistingFile);
   app.add_option("--replays", o.replayDir, "Write each match's replay into this folder (check one with sparring-bench replay --verify FILE)");
+  app.add_option("--replay-keep", o.replayKeep, "Keep at most this many replays in --replays (the oldest go first)")->capture_default_str()->check(CLI::Range(1, 10000000));
+  uint64_t replayMiB = o.replayMaxBytes >> 20;
+  app.add_option("--replay-max-mib", replayMiB, "Keep at most this many MiB of replays in --replays")->capture_default_str()->check(CLI::Range(1, 100000000));
+  app.add_option("--max-per-address", o.maxPeersPerHost, "Connections one IP address may hold (players, spectators and joining)")->capture_default_str()->check(CLI::Range(1, 1000));
   app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
   app.set_config("--config", "", "Read options from this file (KEY = VALUE lines, as deploy/sparring-server.conf); flags override it");
   app.add_flag("--quiet", quiet, "Log only results and problems");
@@ -70,6 +74,7 @@ int main(int argc, char** argv) {
         throw std::runtime_error("no server answered at " + (lan ? "port " + std::to_string(o.port) + " of the local network" : statusOf) + within);
       return;
     }
+    o.replayMaxBytes = replayMiB << 20;
     if (!passwordFile.empty()) o.password = net::readPasswordFile(passwordFile);
     Content c = content.load();
     if (rounds) c.rules.rounds = rounds;
@@ -95,12 +100,13 @@ int main(int argc, char** argv) {
       server.update(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    const ServerStats& s = server.stats();
-    log("shutting down after " + std::to_string(server.results().size()) + " match(es); dropped packets: " +
-        std::to_string(s.malformed) + " malformed, " + std::to_string(s.unexpected) + " unexpected, " +
-        std::to_string(s.rateLimited) + " over the rate limit; " + std::to_string(s.refused) + " refused (" +
-        std::to_string(s.wrongPasswords) + " wrong passwords, " + std::to_string(s.banned) + " banned), " +
-        std::to_string(s.handshakeTimeouts + s.halfOpenDropped) + " timed out in the handshake");
     server.shutdown();
+    const net::ConnectionStats& s = server.connectionStats();
+    log("shutting down after " + std::to_string(server.results().size()) + " match(es); dropped packets: " +
+        std::to_string(s.malformed) + " malformed, " + std::to_string(s.outOfPlace + server.stats().unexpected) +
+        " unexpected, " + std::to_string(s.rateLimited) + " over the rate limit; " + std::to_string(s.refused) +
+        " refused (" + std::to_string(s.wrongPasswords + s.guessesRefused) + " wrong or throttled passwords, " +
+        std::to_string(s.banned) + " banned, " + std::to_string(s.hostLimited) + " over the per-address limit), " +
+        std::to_string(s.handshakeTimeouts + s.halfOpenDropped) + " timed out in the handshake");
   });
 }

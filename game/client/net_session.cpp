@@ -6,7 +6,7 @@ namespace sparring::client {
 
 NetSession::NetSession(const Content& content, const NetParams& params) {
   tickSeconds_ = 1.0 / content.rules.tickHz;
-  ENetAddress address;
+  std::string address;
   if (params.host) {
     ServerOptions o;
     o.port = params.port;
@@ -15,10 +15,11 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
     o.password = params.password;
     server_ = std::make_unique<MatchServer>(content, o, [this](const std::string& l) { addLog("server: " + l); });
     port_ = server_->port();
-    address = net::parseAddress("127.0.0.1", port_);
+    address = "127.0.0.1:" + std::to_string(port_);
   } else {
-    address = net::parseAddress(params.address, net::kDefaultPort);
-    port_ = address.port;
+    const net::HostPort server = net::parseHostPort(params.address);
+    address = server.text();
+    port_ = server.port;
   }
   NetPlayerOptions po;
   po.name = params.name;

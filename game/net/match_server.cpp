@@ -10,7 +10,7 @@
 #include <random>
 #include <sstream>
 
-#include "net/enet_transport.h"
+#include "net/join_password.h"
 
 namespace sparring {
 namespace {
@@ -31,23 +31,35 @@ std::vector<double> readyTargets(const World& w, int c) {
 
 }  // namespace
 
+void ServerStats::addTickCpu(double seconds) {
+  if (tickCpuSeconds.size() < kTickCpuSamples) {
+    tickCpuSeconds.push_back(seconds);
+    return;
+  }
+  tickCpuSeconds[tickCpuNext] = seconds;
+  tickCpuNext = (tickCpuNext + 1) % kTickCpuSamples;
+}
+
 MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink log,
                          std::unique_ptr<net::ServerTransport> transport)
     : options_(std::move(options)), log_(std::move(log)), contentHash_(content.hash),
-      core_(content.scene, content.rules, Quantization::On), transport_(std::move(transport)) {
+      core_(content.scene, content.rules, Quantization::On) {
   if (!(options_.gameSpeed > 0 && options_.gameSpeed <= 10))
     throw std::invalid_argument("game speed must be in (0, 10], got " + std::to_string(options_.gameSpeed));
   // Two players, the spectators, and spare slots so that junk connects cannot take
   // the last free one while we wait to time them out.
   const size_t peers = 2 + options_.maxSpectators + 64;
-  if (!transport_)
-    transport_ = std::make_unique<net::EnetServerTransport>(options_.bindAddress, options_.port, peers,
-                                                            options_.handshakeTimeout);
-  transport_->answerStatusQueries([this] { return status(); });
-  if (!options_.password.empty()) passwordKey_ = net::passwordKey(options_.password);
-  if (!options_.banFile.empty()) bans_ = BanList::load(options_.banFile);
-  std::random_device rd;
-  tokenSeed_ = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  if (!transport) transport = net::listenUdp(options_.bindAddress, options_.port, peers, options_.handshakeTimeout);
+  net::ConnectionSettings c;
+  c.gameVersion = gameVersion();
+  c.contentHash = contentHash_;
+  c.password = options_.password;
+  c.banFile = options_.banFile;
+  c.handshakeTimeout = options_.handshakeTimeout;
+  c.packetsPerSecond = options_.packetsPerSecond;
+  c.maxPeersPerHost = options_.maxPeersPerHost;
+  connections_ = std::make_unique<net::ServerConnections>(core_.shape(), c, log_, std::move(transport));
+  connections_->answerStatusQueries([this] { return status(); });
   for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(core_.world(), c);
   char speed[32];
   std::snprintf(speed, sizeof speed, "%g", options_.gameSpeed);
@@ -57,20 +69,21 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
 
 MatchServer::~MatchServer() { shutdown(); }
 
-uint16_t MatchServer::port() const { return transport_ ? transport_->port() : 0; }
+uint16_t MatchServer::port() const { return connections_ ? connections_->port() : 0; }
 
 bool MatchServer::finished() const {
   if (options_.matches <= 0 || static_cast<int>(results_.size()) < options_.matches) return false;
   if (lastNow_ - endedAt_ >= kResultDeliverySeconds) return true;
   for (const auto& [p, peer] : peers_)
-    if (peer.state != Peer::State::Handshake && !transport_->deliveredAll(p)) return false;
+    if (!connections_->deliveredAll(p)) return false;
   return true;
 }
 
 void MatchServer::shutdown() {
-  if (!transport_) return;
-  transport_->shutdown(static_cast<uint32_t>(net::Reason::ServerShutdown));
-  transport_.reset();
+  if (!connections_) return;
+  connections_->shutdown(static_cast<uint32_t>(net::Reason::ServerShutdown));
+  connectionStats_ = connections_->stats();
+  connections_.reset();
   peers_.clear();
 }
 
@@ -86,7 +99,7 @@ int MatchServer::spectators() const {
 
 std::string MatchServer::who(net::PeerId p) const {
   auto it = peers_.find(p);
-  if (it == peers_.end()) return transport_->address(p);
+  if (it == peers_.end()) return connections_ ? connections_->address(p) : "(gone)";
   const Peer& peer = it->second;
   std::string s = peer.address;
   if (!peer.name.empty()) s = "'" + peer.name + "' (" + s + ")";
@@ -95,10 +108,10 @@ std::string MatchServer::who(net::PeerId p) const {
 }
 
 void MatchServer::update(double now) {
-  if (!transport_) return;
+  if (!connections_) return;
   lastNow_ = now;
   service(now);
-  dropStalePeers(now);
+  forfeitAbsentPlayers(now);
   if (phase_ == net::Phase::Running) runTicks(now);
   // After the end, keep sending the final state at the tick rate: on a lossy link the
   // unreliable snapshots tell the result even while the reliable MatchOver is retried.
@@ -120,64 +133,38 @@ void MatchServer::update(double now) {
     }
     broadcastLobby();
   }
-  transport_->flush();
+  connections_->flush();
 }
 
 void MatchServer::service(double now) {
-  net::TransportEvent e;
-  // Bounded, so that a flood cannot keep update() from returning.
-  for (int i = 0; i < 4096 && transport_ && transport_->poll(now, e); ++i) {
+  connections_->update(now);
+  net::ConnectionEvent e;
+  while (connections_ && connections_->next(e)) {
     switch (e.type) {
-      case net::TransportEvent::Type::Connect: onConnect(e.peer, now); break;
-      case net::TransportEvent::Type::Disconnect: onDisconnect(e.peer, now); break;
-      case net::TransportEvent::Type::Receive: onPacket(e.peer, e.bytes, now); break;
-      case net::TransportEvent::Type::None: break;
+      case net::ConnectionEvent::Type::Joined: onJoined(e.peer, e.hello); break;
+      case net::ConnectionEvent::Type::Left: onLeft(e.peer, now); break;
+      case net::ConnectionEvent::Type::Message: onMessage(e.peer, e.message, now); break;
     }
   }
-  stats_.halfOpenDropped = transport_->halfOpenDropped();
-}
-
-void MatchServer::onConnect(net::PeerId p, double now) {
-  Peer peer;
-  peer.connectedAt = now;
-  peer.address = transport_->address(p);
-  peer.tokens = options_.packetsPerSecond;
-  peer.lastRefill = now;
-  peers_[p] = peer;
-  if (bans_.contains(peer.address)) {
-    ++stats_.banned;
-    refuse(p, net::Reason::Banned, "this address is banned from the server");
-  }
+  if (connections_) connectionStats_ = connections_->stats();
 }
 
 bool MatchServer::reloadBans() {
-  if (options_.banFile.empty()) return true;
-  try {
-    bans_ = BanList::load(options_.banFile);
-  } catch (const std::exception& e) {
-    log_(std::string("keeping the old ban list: ") + e.what());
-    return false;
-  }
-  log_("ban list reloaded: " + std::to_string(bans_.size()) + " address(es)");
-  std::vector<net::PeerId> now;
-  for (const auto& [p, peer] : peers_)
-    if (bans_.contains(peer.address)) now.push_back(p);
-  for (net::PeerId p : now) {
-    ++stats_.banned;
-    kick(p, net::Reason::Banned, "banned");
-  }
-  return true;
+  if (!connections_) return true;
+  const bool ok = connections_->reloadBans();
+  service(lastNow_);  // the kicked players' Left events
+  return ok;
 }
 
-void MatchServer::onDisconnect(net::PeerId p, double now) {
+void MatchServer::onLeft(net::PeerId p, double now) {
   auto it = peers_.find(p);
   if (it == peers_.end()) return;
   const Peer peer = it->second;
   peers_.erase(it);
-  if (peer.state == Peer::State::Handshake) return;
   log_(std::string(peer.state == Peer::State::Player ? "player " : "spectator ") + (peer.name.empty() ? peer.address : "'" + peer.name + "' (" + peer.address + ")") + " left");
   if (peer.slot < 0) return;
   Slot& s = slots_[peer.slot];
+  if (s.peer != p) return;  // its slot was already taken back by a reconnect
   s.peer = 0;
   s.ready = false;
   if (phase_ == net::Phase::Running) {
@@ -191,98 +178,35 @@ void MatchServer::onDisconnect(net::PeerId p, double now) {
   broadcastLobby();
 }
 
-void MatchServer::onPacket(net::PeerId p, std::span<const uint8_t> bytes, double now) {
-  ++stats_.packets;
+void MatchServer::onMessage(net::PeerId p, const net::Message& message, double now) {
   auto it = peers_.find(p);
   if (it == peers_.end()) return;
   Peer& peer = it->second;
-  // Token bucket: packetsPerSecond sustained, two seconds' worth of burst.
-  peer.tokens = std::min(2 * options_.packetsPerSecond, peer.tokens + (now - peer.lastRefill) * options_.packetsPerSecond);
-  peer.lastRefill = now;
-  if (peer.tokens < 1) {
-    ++stats_.rateLimited;
-    if (++peer.dropped > 5 * options_.packetsPerSecond) kick(p, net::Reason::Flooding, "sent too many packets");
-    return;
-  }
-  peer.tokens -= 1;
-
-  std::string error;
-  auto message = net::decode(bytes, core_.shape(), &error);
-  if (!message) {
-    ++stats_.malformed;
-    if (peer.state == Peer::State::Handshake) {
-      refuse(p, net::Reason::BadHandshake, "malformed handshake: " + error);
-    } else if (++peer.malformed > 50) {
-      kick(p, net::Reason::BadHandshake, "sent too many malformed packets (" + error + ")");
-    }
-    return;
-  }
-  if (peer.state == Peer::State::Handshake) {
-    if (auto* hello = std::get_if<net::Hello>(&*message); hello && !peer.challenged) {
-      onHello(p, peer, *hello, now);
-    } else if (auto* answer = std::get_if<net::Answer>(&*message); answer && peer.challenged) {
-      onAnswer(p, peer, *answer, now);
-    } else {
-      ++stats_.unexpected;
-      refuse(p, net::Reason::BadHandshake, peer.challenged ? "expected the answer to the password challenge" : "the first message must be a Hello");
-    }
-    return;
-  }
   if (peer.state != Peer::State::Player) {
     ++stats_.unexpected;  // spectators only listen
     return;
   }
   Slot& slot = slots_[peer.slot];
-  if (auto* ready = std::get_if<net::Ready>(&*message)) {
+  if (auto* ready = std::get_if<net::Ready>(&message)) {
     if (phase_ != net::Phase::Lobby) return;
+    if (slot.ready == ready->ready) {
+      ++stats_.readyRepeats;  // nothing changed: nothing to log or broadcast
+      return;
+    }
     slot.ready = ready->ready;
     log_(who(p) + (slot.ready ? " is ready" : " is not ready"));
     broadcastLobby();
     if (slots_[0].ready && slots_[1].ready && slots_[0].peer && slots_[1].peer) startMatch(now);
-  } else if (auto* input = std::get_if<net::Input>(&*message)) {
+  } else if (auto* input = std::get_if<net::Input>(&message)) {
     if (phase_ == net::Phase::Running) onInput(slot, *input);
   } else {
     ++stats_.unexpected;
   }
 }
 
-void MatchServer::onAnswer(net::PeerId p, Peer& peer, const net::Answer& answer, double now) {
-  const net::Hello hello = *peer.challenged;
-  const std::string host = net::addressHost(peer.address);
-  if (!net::proofMatches(*passwordKey_, peer.nonce, hello.name, answer.proof)) {
-    ++stats_.wrongPasswords;
-    WrongTries& w = wrongTries_[host];
-    w.until = now + std::min(30.0, std::ldexp(1.0, w.count++));
-    if (wrongTries_.size() > 4096) std::erase_if(wrongTries_, [&](const auto& kv) { return kv.second.until < now; });
-    return refuse(p, net::Reason::WrongPassword, "wrong password");
-  }
-  wrongTries_.erase(host);
-  peer.provedPassword = true;
-  peer.challenged.reset();
-  onHello(p, peer, hello, now);
-}
-
-void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello, double now) {
-  if (hello.magic != net::kProtocolMagic || hello.protocol != net::kProtocolVersion) {
-    return refuse(p, net::Reason::ProtocolMismatch,
-                  "this server speaks protocol " + std::to_string(net::kProtocolVersion) + ", the client " +
-                      std::to_string(hello.protocol));
-  }
-  if (hello.gameVersion != gameVersion())
-    return refuse(p, net::Reason::GameMismatch,
-                  "this server runs Sparring " + std::string(gameVersion()) + ", the client " + hello.gameVersion);
-  if (hello.contentHash != contentHash_)
-    return refuse(p, net::Reason::ContentMismatch, "the scene or rules files differ from the server's");
-  if (passwordKey_ && !peer.provedPassword) {
-    const std::string host = net::addressHost(peer.address);
-    if (auto w = wrongTries_.find(host); w != wrongTries_.end() && now < w->second.until)
-      return refuse(p, net::Reason::WrongPassword,
-                    "too many wrong passwords from this address: try again in " + std::to_string(static_cast<int>(std::ceil(w->second.until - now))) + " s");
-    peer.challenged = hello;
-    peer.nonce = net::randomNonce();
-    send(p, net::kControlChannel, net::Challenge{peer.nonce});
-    return;
-  }
+void MatchServer::onJoined(net::PeerId p, const net::Hello& hello) {
+  Peer peer;
+  peer.address = connections_->address(p);
   peer.name = hello.name.empty() ? "player" : hello.name;
 
   int slot = -1;
@@ -295,7 +219,7 @@ void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello, do
       log_("replacing the stale connection of " + who(stale));
       peers_.erase(stale);
       slots_[slot].peer = 0;
-      transport_->disconnect(stale, static_cast<uint32_t>(net::Reason::None), net::Transport::Close::Now);
+      connections_->drop(stale);
     }
     // Between matches a free seat is anyone's; a player of the last match who lost the
     // link near its end gets its own seat back if it is free (it was a spectator before).
@@ -307,33 +231,34 @@ void MatchServer::onHello(net::PeerId p, Peer& peer, const net::Hello& hello, do
     }
   }
   if (slot < 0 && spectators() >= options_.maxSpectators)
-    return refuse(p, net::Reason::MatchFull,
-                  hello.role == net::Role::Player ? "both player slots are taken and the spectator seats are full"
-                                                  : "the spectator seats are full");
+    return connections_->refuse(p, net::Reason::MatchFull,
+                                hello.role == net::Role::Player
+                                    ? "both player slots are taken and the spectator seats are full"
+                                    : "the spectator seats are full");
   net::Welcome w;
   w.slot = slot;
   w.gameSpeed = options_.gameSpeed;
   w.tickHz = static_cast<uint16_t>(core_.tickHz());
   w.inputDelayTicks = static_cast<uint16_t>(options_.inputDelayTicks);
   w.serverName = options_.name.substr(0, net::kMaxNameLength);
+  peers_[p] = peer;
+  Peer& joined = peers_[p];
   if (slot >= 0) {
     Slot& s = slots_[slot];
     const bool reconnect = s.occupied;
     if (!reconnect) {
-      std::mt19937_64 rng(tokenSeed_ ^ (static_cast<uint64_t>(slot) << 40) ^ static_cast<uint64_t>(results_.size()));
-      tokenSeed_ = rng();
-      s.token = rng() | 1;
-      s.name = peer.name;
+      s.token = net::randomToken();
+      s.name = joined.name;
       s.ready = false;
     }
     s.occupied = true;
     s.peer = p;
-    peer.state = Peer::State::Player;
-    peer.slot = slot;
+    joined.state = Peer::State::Player;
+    joined.slot = slot;
     w.token = s.token;
     log_(who(p) + (reconnect ? " reconnected" : " joined"));
   } else {
-    peer.state = Peer::State::Spectator;
+    joined.state = Peer::State::Spectator;
     log_(who(p) + " joined as a spectator" + (hello.role == net::Role::Player ? " (the player slots are taken)" : ""));
   }
   send(p, net::kControlChannel, w);
@@ -368,36 +293,9 @@ void MatchServer::onInput(Slot& slot, const net::Input& input) {
     slot.plan = input.plan;
 }
 
-void MatchServer::send(net::PeerId p, net::Channel ch, const net::Message& m) {
-  transport_->sendMessage(p, ch, m, core_.shape());
-}
+void MatchServer::send(net::PeerId p, net::Channel ch, const net::Message& m) { connections_->send(p, ch, m); }
 
-void MatchServer::refuse(net::PeerId p, net::Reason reason, const std::string& text) {
-  ++stats_.refused;
-  log_("refused " + who(p) + ": " + text);
-  send(p, net::kControlChannel, net::Refuse{reason, text.substr(0, net::kMaxTextLength)});
-  transport_->disconnect(p, static_cast<uint32_t>(reason), net::Transport::Close::AfterQueued);
-  peers_.erase(p);
-}
-
-void MatchServer::kick(net::PeerId p, net::Reason reason, const std::string& why) {
-  ++stats_.kicked;
-  log_("dropping " + who(p) + ": " + why);
-  if (peers_.count(p)) onDisconnect(p, lastNow_);  // frees or holds the slot, as a leave would
-  transport_->disconnect(p, static_cast<uint32_t>(reason), net::Transport::Close::Now);
-}
-
-void MatchServer::dropStalePeers(double now) {
-  // Connected at the ENet level but silent in our handshake.
-  std::vector<net::PeerId> late;
-  for (auto& [p, peer] : peers_)
-    if (peer.state == Peer::State::Handshake && now - peer.connectedAt > options_.handshakeTimeout) late.push_back(p);
-  for (net::PeerId p : late) {
-    ++stats_.handshakeTimeouts;
-    log_("dropping " + who(p) + ": no handshake within " + std::to_string(options_.handshakeTimeout) + " s");
-    peers_.erase(p);
-    transport_->disconnect(p, static_cast<uint32_t>(net::Reason::HandshakeTimeout), net::Transport::Close::Now);
-  }
+void MatchServer::forfeitAbsentPlayers(double now) {
   // Players who did not come back in time forfeit.
   if (phase_ == net::Phase::Running)
     for (int c = 0; c < 2; ++c)
@@ -470,7 +368,7 @@ void MatchServer::simulateTick() {
   ++stats_.ticks;
   if (options_.recordTicks) applied_.push_back(std::move(record));
   broadcastSnapshot();
-  stats_.tickCpuSeconds.push_back(cpuSeconds() - cpu0);
+  stats_.addTickCpu(cpuSeconds() - cpu0);
   if (core_.match().over()) endMatch(lastNow_, false, -1);
 }
 
@@ -503,8 +401,7 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   }
   over.forfeit = forfeit;
   over.text = text.str().substr(0, net::kMaxTextLength);
-  for (auto& [p, peer] : peers_)
-    if (peer.state != Peer::State::Handshake) send(p, net::kControlChannel, over);
+  for (auto& [p, peer] : peers_) send(p, net::kControlChannel, over);
   lastOver_ = over;
   for (int c = 0; c < 2; ++c) lastMatchTokens_[c] = slots_[c].token;
   phase_ = net::Phase::Over;
@@ -525,6 +422,11 @@ void MatchServer::writeReplay(bool forfeit) {
     saveReplay(replay_.replay(), path);
     replaysWritten_.push_back(path);
     log_("replay of match " + std::to_string(results_.size()) + ": " + path);
+    const auto removed = sparring::pruneReplays(options_.replayDir, static_cast<size_t>(std::max(1, options_.replayKeep)),
+                                      options_.replayMaxBytes, path);
+    if (!removed.empty())
+      log_("removed " + std::to_string(removed.size()) + " old replay(s), keeping at most " +
+           std::to_string(options_.replayKeep) + " files and " + std::to_string(options_.replayMaxBytes >> 20) + " MiB");
   } catch (const std::exception& e) {  // a full disk must not stop the server
     log_(std::string("cannot write the replay: ") + e.what());
   }
@@ -535,8 +437,10 @@ net::ServerStatus MatchServer::status() const {
   st.name = options_.name;
   st.gameVersion = gameVersion();
   st.phase = phase_;
+  // A private server tells strangers whether a seat is free, not who sits in it.
   for (int c = 0; c < 2; ++c)
-    if (slots_[c].occupied) st.players[c] = slots_[c].name.empty() ? "?" : slots_[c].name;
+    if (slots_[c].occupied)
+      st.players[c] = !options_.password.empty() ? "(private)" : slots_[c].name.empty() ? "?" : slots_[c].name;
   st.spectators = static_cast<uint16_t>(spectators());
   st.maxSpectators = static_cast<uint16_t>(options_.maxSpectators);
   st.matchesPlayed = static_cast<uint16_t>(std::min<size_t>(results_.size(), 65535));
@@ -555,8 +459,7 @@ void MatchServer::broadcastLobby() {
   }
   l.spectators = static_cast<uint16_t>(spectators());
   l.matchesPlayed = static_cast<uint16_t>(std::min<size_t>(results_.size(), 65535));
-  for (auto& [p, peer] : peers_)
-    if (peer.state != Peer::State::Handshake) send(p, net::kControlChannel, l);
+  for (auto& [p, peer] : peers_) send(p, net::kControlChannel, l);
 }
 
 void MatchServer::broadcastSnapshot() {
@@ -575,8 +478,7 @@ void MatchServer::broadcastSnapshot() {
   s.checksum = core_.checksum();
   const std::vector<uint8_t> bytes = net::encode(s, core_.shape());
   for (auto& [p, peer] : peers_) {
-    if (peer.state == Peer::State::Handshake) continue;
-    transport_->send(p, net::kSnapshotChannel, bytes);
+    connections_->sendBytes(p, net::kSnapshotChannel, bytes);
     ++stats_.snapshotsSent;
     stats_.snapshotBytes += static_cast<long>(bytes.size());
   }

@@ -6,16 +6,16 @@
 // one is replaced by holding the player's last targets), steps the MatchCore
 // and sends every peer a snapshot. After the match, back to the lobby for a rematch.
 //
-// Everything from the network is hostile: packets are decoded with bounds checks,
-// dropped and counted when malformed, out of place, stale or too far in the future;
-// peers that do not finish the game handshake within the timeout are dropped (also
-// ENet-level half-open connects, which otherwise hold a slot for ~30 s); each peer
-// has a packet rate limit. A player who drops out mid-match may reconnect to the
-// slot with its token within a grace period; after that the match is forfeited.
+// Who may talk to it is net::ServerConnections' business (the handshake, password
+// proofs, bans, per-host and per-peer limits): this class is the game's state machine,
+// fed (peer, message, now) for peers that joined. Game messages are still checked:
+// out of place, stale or too far in the future, they are dropped and counted. A player
+// who drops out mid-match may reconnect to the slot with its token within a grace
+// period; after that the match is forfeited.
 //
-// Time is passed in (seconds of any monotonic clock); update() never blocks. The game
-// logic speaks to a net::ServerTransport: ENet over UDP by default, or an in-process
-// simulated link (virtual time, deterministic) in tests and benches.
+// Time is passed in (seconds of any monotonic clock); update() never blocks. The
+// connections run over a net::ServerTransport: ENet over UDP by default, or an
+// in-process simulated link (virtual time, deterministic) in tests and benches.
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,9 +26,8 @@
 #include "game/content.h"
 #include "game/match_core.h"
 #include "game/replay.h"
-#include "game/net/ban_list.h"
 #include "game/net/net_common.h"
-#include "net/join_password.h"
+#include "net/server_connections.h"
 #include "net/transport.h"
 
 namespace sparring {
@@ -49,17 +48,26 @@ struct ServerOptions {
   bool recordTicks = false;            // keep every applied action (tests)
   std::string replayDir;               // write each match's replay here (game/replay.h); empty: none
   std::string password;                // joining needs it (net/join_password.h); empty: an open server
-  std::string banFile;                 // addresses refused at connect (ban_list.h); empty: none
+  std::string banFile;                 // addresses refused at connect (net/ban_list.h); empty: none
+  int maxPeersPerHost = 8;             // connections from one IP address
+  // Replays kept in replayDir (the oldest go first): at most this many files and bytes.
+  int replayKeep = 500;
+  uint64_t replayMaxBytes = 2ull << 30;
 };
 
+// The game's counts; what the connections refused or dropped is in net::ConnectionStats.
 struct ServerStats {
-  long packets = 0, malformed = 0, unexpected = 0, rateLimited = 0;
+  static constexpr size_t kTickCpuSamples = 9000;  // 5 min at 30 Hz: a server that runs for days stays this size
+  long unexpected = 0;                 // messages a joined peer may not send now
   long inputsStale = 0, inputsFuture = 0, inputsDuplicate = 0, inputsConflicting = 0;
-  long handshakeTimeouts = 0, halfOpenDropped = 0, refused = 0, kicked = 0;
-  long wrongPasswords = 0, banned = 0;
+  long readyRepeats = 0;               // Ready messages that changed nothing
   long ticks = 0, snapshotsSent = 0, snapshotBytes = 0;
   long missingInputs[2] = {0, 0};      // ticks a player's action was replaced
-  std::vector<double> tickCpuSeconds;  // per simulated tick (simulation + snapshot encoding)
+  // CPU seconds per simulated tick (simulation + snapshot encoding): the latest
+  // kTickCpuSamples ticks, in no particular order.
+  std::vector<double> tickCpuSeconds;
+  void addTickCpu(double seconds);
+  size_t tickCpuNext = 0;              // where addTickCpu writes once the samples are full
 };
 
 // What the server applied at one tick (recordTicks).
@@ -102,8 +110,9 @@ class MatchServer {
   net::Phase phase() const { return phase_; }
   // What a status query is answered with (net/status_query.h).
   net::ServerStatus status() const;
-  long statusQueriesRefused() const { return transport_ ? transport_->statusQueriesRefused() : 0; }
+  long statusQueriesRefused() const { return connections_ ? connections_->statusQueriesRefused() : 0; }
   const ServerStats& stats() const { return stats_; }
+  const net::ConnectionStats& connectionStats() const { return connectionStats_; }
   const MatchCore& core() const { return core_; }
   const std::vector<MatchResult>& results() const { return results_; }
   const std::vector<AppliedTick>& applied() const { return applied_; }
@@ -116,16 +125,11 @@ class MatchServer {
 
  private:
   void writeReplay(bool forfeit);
+  // A peer that joined (the handshake is the connections' business).
   struct Peer {
-    enum class State { Handshake, Player, Spectator } state = State::Handshake;
-    double connectedAt = 0;
+    enum class State { Player, Spectator } state = State::Spectator;
     int slot = -1;
     std::string address, name;
-    double tokens = 0, lastRefill = 0;  // rate limit bucket
-    long dropped = 0, malformed = 0;
-    std::optional<net::Hello> challenged;  // a private server's Hello waiting for its Answer
-    uint64_t nonce = 0;                    // of that challenge
-    bool provedPassword = false;
   };
   struct Slot {
     bool occupied = false;
@@ -142,15 +146,11 @@ class MatchServer {
   };
 
   void service(double now);
-  void onConnect(net::PeerId p, double now);
-  void onDisconnect(net::PeerId p, double now);
-  void onPacket(net::PeerId p, std::span<const uint8_t> bytes, double now);
-  void onHello(net::PeerId p, Peer& peer, const net::Hello& hello, double now);
-  void onAnswer(net::PeerId p, Peer& peer, const net::Answer& answer, double now);
+  void onJoined(net::PeerId p, const net::Hello& hello);
+  void onLeft(net::PeerId p, double now);
+  void onMessage(net::PeerId p, const net::Message& message, double now);
   void onInput(Slot& slot, const net::Input& input);
-  void refuse(net::PeerId p, net::Reason reason, const std::string& text);
-  void kick(net::PeerId p, net::Reason reason, const std::string& why);
-  void dropStalePeers(double now);
+  void forfeitAbsentPlayers(double now);
   void startMatch(double now);
   void runTicks(double now);
   void simulateTick();
@@ -164,8 +164,9 @@ class MatchServer {
   LogSink log_;
   uint64_t contentHash_;
   MatchCore core_;
-  std::unique_ptr<net::ServerTransport> transport_;
-  std::map<net::PeerId, Peer> peers_;  // ordered, so that broadcasts go out in one order
+  std::unique_ptr<net::ServerConnections> connections_;
+  net::ConnectionStats connectionStats_;  // kept after shutdown
+  std::map<net::PeerId, Peer> peers_;  // joined peers, ordered so that broadcasts go out in one order
   Slot slots_[2];
   net::Phase phase_ = net::Phase::Lobby;
   double nextTickAt_ = 0, overUntil_ = 0, lastNow_ = 0, startAt_ = 0, endedAt_ = 0;
@@ -176,12 +177,6 @@ class MatchServer {
   ReplayRecorder replay_;
   std::vector<std::string> replaysWritten_;
   ServerStats stats_;
-  uint64_t tokenSeed_;
-  std::optional<net::PasswordKey> passwordKey_;
-  BanList bans_;
-  // Wrong passwords per address: after each, the address waits twice as long (to 30 s).
-  struct WrongTries { int count = 0; double until = 0; };
-  std::map<std::string, WrongTries> wrongTries_;
 };
 
 }  // namespace sparring

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "controllers/boxer_settings.h"
+#include "net/enet_host.h"
 #include "game/ai_commander.h"
 
 namespace sparring {
@@ -75,7 +76,7 @@ struct Rig {
         log(std::string(b == 0 ? "red bot: " : "blue bot: ") + l);
       });
       if (simulated()) bots[b]->connect(network->client(), clock());
-      else bots[b]->connect(serverAddress, clock());
+      else bots[b]->connect(net::addressText(serverAddress), clock());
       for (double until = clock() + 20; clock() < until && bots[b]->status() != NetPlayer::Status::Lobby;) {
         server->update(clock());
         pumpLink(clock());

@@ -1,14 +1,11 @@
 #include "game/net/net_player.h"
 
-#include "net/join_password.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "game/local_match.h"
-#include "net/enet_transport.h"
 #include "net/state_codec.h"
 
 namespace sparring {
@@ -73,15 +70,13 @@ const char* statusName(NetPlayer::Status s) {
 NetPlayer::NetPlayer(const Content& content, NetPlayerOptions options, LogSink log)
     : content_(content), settings_(underRules(content.controller, content.rules)), options_(std::move(options)),
       log_(std::move(log)), predictor_(content.scene, content.rules, Quantization::Off),
-      shape_(predictor_.shape()) {
+      shape_(predictor_.shape()), handshake_(options_.password) {
   options_.redundancy = std::clamp(options_.redundancy, 1, net::kMaxInputsPerPacket);
 }
 
 NetPlayer::~NetPlayer() { disconnect(); }
 
-void NetPlayer::connect(const ENetAddress& server, double now) {
-  connect(std::make_unique<net::EnetClientTransport>(server), now);
-}
+void NetPlayer::connect(const std::string& address, double now) { connect(net::connectUdp(address), now); }
 
 void NetPlayer::connect(std::unique_ptr<net::ClientTransport> link, double now) {
   link_ = std::move(link);
@@ -223,7 +218,7 @@ void NetPlayer::update(double now) {
         h.role = options_.role;
         h.reconnectToken = options_.reconnectToken;
         h.name = options_.name;
-        send(net::kControlChannel, h);
+        send(net::kControlChannel, handshake_.start(h));
         break;
       }
       case net::TransportEvent::Type::Disconnect:
@@ -281,15 +276,16 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
     }
   } else if (auto* c = std::get_if<net::Challenge>(&m)) {
     if (status_ != Status::Handshake && status_ != Status::Reconnecting) return;
-    if (options_.password.empty()) {
+    auto reply = handshake_.answer(*c);
+    if (auto* refusal = std::get_if<net::ClientHandshake::Refusal>(&reply)) {
       status_ = Status::Refused;
-      refusal_ = net::Reason::WrongPassword;
-      refusalText_ = "the server is private: it needs a password";
+      refusal_ = refusal->reason;
+      refusalText_ = refusal->text;
       log_("refused: " + refusalText_);
       disconnect();
       return;
     }
-    send(net::kControlChannel, net::Answer{net::passwordProof(net::passwordKey(options_.password), c->nonce, options_.name)});
+    send(net::kControlChannel, std::get<net::Answer>(reply));
   } else if (auto* r = std::get_if<net::Refuse>(&m)) {
     status_ = Status::Refused;
     refusal_ = r->reason;

@@ -19,7 +19,7 @@
 #include "game/content.h"
 #include "game/match_core.h"
 #include "game/net/net_common.h"
-#include "net/enet_host.h"
+#include "net/client_handshake.h"
 #include "net/transport.h"
 
 namespace sparring {
@@ -82,8 +82,9 @@ class NetPlayer {
   NetPlayer(const NetPlayer&) = delete;
   NetPlayer& operator=(const NetPlayer&) = delete;
 
-  // Over UDP (ENet) to this address, or over any transport (a simulated link in tests).
-  void connect(const ENetAddress& server, double now);
+  // Over UDP (ENet) to "host[:port]" (throws std::invalid_argument for a bad address),
+  // or over any transport (a simulated link in tests).
+  void connect(const std::string& address, double now);
   void connect(std::unique_ptr<net::ClientTransport> link, double now);
   void update(double now);
   void disconnect();
@@ -138,6 +139,7 @@ class NetPlayer {
   std::vector<double> oppLo_, oppHi_;
   std::unique_ptr<BoxerController> controller_;
   std::unique_ptr<net::ClientTransport> link_;
+  net::ClientHandshake handshake_;
   double reconnectAt_ = -1, reconnectUntil_ = 0, connectUntil_ = 0;
   double attemptStartedAt_ = 0, lastUpdate_ = 0;
   bool connected_ = false;             // the current attempt reached the transport's Connect

@@ -4,13 +4,16 @@
 // the old list kept).
 #include <set>
 #include <string>
+#include <string_view>
 
-namespace sparring {
+namespace sparring::net {
 
 class BanList {
  public:
   // Throws std::runtime_error naming the file and line of the first bad entry.
   static BanList load(const std::string& path);
+  // The same for text already read; `name` names it in errors.
+  static BanList parse(std::string_view text, const std::string& name);
   // `address` is "a.b.c.d" or "a.b.c.d:port".
   bool contains(const std::string& address) const;
   size_t size() const { return hosts_.size(); }
@@ -19,4 +22,4 @@ class BanList {
   std::set<std::string> hosts_;
 };
 
-}  // namespace sparring
+}  // namespace sparring::net

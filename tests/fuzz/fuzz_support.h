@@ -1,0 +1,45 @@
+#pragma once
+// Shared by the fuzz targets. Each target defines LLVMFuzzerTestOneInput; built with
+// -DSPARRING_FUZZ=ON (clang) it is a libFuzzer binary, otherwise replay_corpus.cpp gives
+// it a main() that runs every file of its seed corpus once (CTest does, in every build).
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "engine/scene_def.h"
+#include "engine/world.h"
+#include "game/match_core.h"
+#include "net/messages.h"
+
+namespace sparring::fuzz {
+
+inline const net::Shape& ringShape() {
+  static const net::Shape shape = [] {
+    World world(loadScene(assetPath("scenes/ring.json")));
+    return MatchCore::shapeOf(world);
+  }();
+  return shape;
+}
+
+// The bytes as a file that loaders given a path can read (an anonymous memory file).
+class MemoryFile {
+ public:
+  MemoryFile(const uint8_t* data, size_t size) : fd_(memfd_create("fuzz-input", MFD_CLOEXEC)) {
+    if (fd_ < 0) std::abort();
+    for (size_t done = 0; done < size;) {
+      const ssize_t n = ::write(fd_, data + done, size - done);
+      if (n <= 0) std::abort();
+      done += static_cast<size_t>(n);
+    }
+  }
+  ~MemoryFile() { ::close(fd_); }
+  std::string path() const { return "/proc/self/fd/" + std::to_string(fd_); }
+
+ private:
+  int fd_;
+};
+
+}  // namespace sparring::fuzz

@@ -1,0 +1,24 @@
+// Status datagrams, both ways: a query the server reads, an answer a client reads.
+// An answer never outgrows a query (no amplification).
+#include <span>
+#include <vector>
+
+#include "fuzz_support.h"
+#include "net/status_query.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace sparring::net;
+  const std::vector<uint8_t> bytes(data, data + size);
+  looksLikeStatusDatagram(bytes);
+  if (auto nonce = decodeStatusQuery(bytes)) {
+    ServerStatus s;
+    s.name = std::string(200, 'n');
+    if (encodeStatus(s, *nonce).size() > kStatusQueryBytes) std::abort();
+  }
+  const uint32_t nonce = size >= 4 ? data[0] | data[1] << 8 | data[2] << 16 | static_cast<uint32_t>(data[3]) << 24 : 0;
+  if (auto status = decodeStatus(bytes, nonce)) {
+    if (encodeStatus(*status, nonce).size() > kStatusQueryBytes) std::abort();
+    statusSummary(*status);
+  }
+  return 0;
+}

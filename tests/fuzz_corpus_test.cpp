@@ -1,0 +1,101 @@
+// Writes the seed corpora of the fuzz targets (tests/fuzz), run by hand after a format
+// changes: sparring-tests "[.corpus]". The fuzzers grow them; CTest replays them.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "controllers/learning/policy_file.h"
+#include "controllers/llc/exploration.h"
+#include "game/match_core.h"
+#include "game/replay.h"
+#include "net/status_query.h"
+#include "net_samples.h"
+#include "test_files.h"
+
+using namespace sparring;
+
+namespace {
+
+void writeSeed(const std::string& target, const std::string& name, const std::vector<uint8_t>& bytes) {
+  const std::filesystem::path dir = std::filesystem::path(test::testDataPath("fuzz")) / target;
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<long>(bytes.size()));
+}
+
+std::vector<uint8_t> fileBytes(const std::string& path, uint8_t prefix) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint8_t> bytes{prefix};
+  bytes.insert(bytes.end(), std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return bytes;
+}
+
+std::vector<uint8_t> text(const std::string& s) { return {s.begin(), s.end()}; }
+
+}  // namespace
+
+TEST_CASE("write the fuzz seed corpora", "[.corpus]") {
+  Content content = loadContent();
+  MatchCore sim(content.scene, content.rules, Quantization::On);
+  std::vector<double> swing(static_cast<size_t>(sim.world().dofCount(0)), 0.4);
+  for (int t = 0; t < 5; ++t) sim.tick(swing, swing);
+  int i = 0;
+  for (const net::Message& m : test::sampleMessages(sim)) writeSeed("decode", "seed-" + std::to_string(i++), net::encode(m, sim.shape()));
+
+  writeSeed("status", "query", net::encodeStatusQuery(0x01020304));
+  net::ServerStatus st;
+  st.name = "ring";
+  st.gameVersion = "0.9";
+  st.players[0] = "ann";
+  writeSeed("status", "answer", net::encodeStatus(st, 0x01020304));
+
+  MatchCore core(content.scene, content.rules, Quantization::On);
+  ReplayRecorder recorder;
+  recorder.begin(core, content.hash, 4);
+  for (int t = 0; t < 9; ++t) {
+    core.tick(swing, t % 2 ? std::span<const double>() : std::span<const double>(swing));
+    recorder.add(core, swing, t % 2 ? std::span<const double>() : std::span<const double>(swing));
+  }
+  recorder.finish(core);
+  writeSeed("replay", "nine-ticks", encodeReplay(recorder.replay()));
+
+  writeSeed("ban_list", "list", text("# troublemakers\n192.0.2.7\n10.0.0.1  # a comment\n\n127.0.0.1\r\n"));
+  writeSeed("ban_list", "bad", text("10.0.0.300\n"));
+
+  test::TempDir dir;
+  writeSeed("files", "cycle", fileBytes(test::testDataPath("mech-cycle.json"), 0));
+  PolicyConfig pc;
+  pc.hidden = {2};
+  std::mt19937_64 rng(3);
+  GaussianPolicy policy(3, Eigen::Vector2d(-1, -2), Eigen::Vector2d(1, 2), pc, rng);
+  savePolicy(dir.file("policy.json"), "pendulum", policy, nullptr);
+  writeSeed("files", "policy", fileBytes(dir.file("policy.json"), 1));
+  ExplorationData x;
+  x.env = "hopper";
+  x.method = "contact";
+  x.stepSeconds = 0.01;
+  x.stepsPerEpisode = 2;
+  x.observationNames = {"a", "b"};
+  x.jointLow = Eigen::VectorXd::Constant(1, -1);
+  x.jointHigh = Eigen::VectorXd::Constant(1, 1);
+  x.observations = Eigen::MatrixXd::Constant(2, 2, 0.5);
+  x.next = x.observations;
+  x.actions = Eigen::MatrixXd::Constant(1, 2, 0.25);
+  x.parent = {-1, 0};
+  saveExploration(x, dir.file("x.explore"));
+  writeSeed("files", "exploration", fileBytes(dir.file("x.explore"), 2));
+
+  // The server: peer 0 and 1 connect, say Hello, answer, get ready, play a little;
+  // peer 2 sends junk; peer 0 leaves and comes back. (Op bytes: peer | op << 2.)
+  auto op = [](int peer, int code) { return static_cast<uint8_t>(peer | code << 2); };
+  std::vector<uint8_t> match = {op(0, 0), op(1, 0), op(0, 6), 20, op(0, 2), 0x20, op(1, 2), 0x18, op(0, 6), 20,
+                                op(0, 3), op(1, 3), op(0, 6), 20, op(0, 4), 1, op(1, 4), 1, op(0, 6), 60,
+                                op(0, 7), 0, op(1, 7), 1, op(0, 6), 30, op(2, 0), op(2, 6), 10, op(2, 5), 1, 4, 6, 1, 2, 3,
+                                op(0, 1), op(0, 6), 100, op(0, 0), op(0, 2), 0x20, op(0, 6), 10, op(0, 3), op(0, 6), 50};
+  writeSeed("server", "match", match);
+  std::vector<uint8_t> crowd;
+  for (int p = 0; p < 4; ++p) crowd.insert(crowd.end(), {op(p, 0), op(p, 6), 5, op(p, 2), static_cast<uint8_t>(p & 1), op(p, 6), 5, op(p, 3)});
+  crowd.insert(crowd.end(), {op(0, 6), 100});
+  writeSeed("server", "crowd", crowd);
+}
