@@ -124,7 +124,7 @@ case "${1:-}" in
     trap print_stages EXIT
     stage setup setup
     compiler_cache
-    stage "build (release)" build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    stage "build (release)" build build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPARRING_STRICT_TESTS=ON
     stage "tests (release)" suite build
     echo "dev.sh: again with AddressSanitizer + UndefinedBehaviorSanitizer"
     stage "build (sanitizers)" build build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPARRING_SANITIZE=ON

@@ -84,6 +84,8 @@ std::string readPasswordFile(const std::string& path) {
   std::getline(in, line);
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ' || line.back() == '\t')) line.pop_back();
   if (line.empty()) throw std::runtime_error("the password file " + path + " has no password on its first line");
+  if (line.size() > kMaxPasswordBytes)
+    throw std::runtime_error("the password in " + path + " is longer than " + std::to_string(kMaxPasswordBytes) + " bytes");
   return line;
 }
 

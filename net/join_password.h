@@ -30,8 +30,11 @@ Nonce randomNonce();
 Salt randomSalt();
 uint64_t randomToken();  // never 0
 
+constexpr size_t kMaxPasswordBytes = 1023;
+
 // The password in a file's first line (trailing spaces and the newline dropped).
-// Throws std::runtime_error naming the file if it cannot be read or the line is empty.
+// Throws std::runtime_error naming the file if it cannot be read, the line is empty or
+// longer than kMaxPasswordBytes (never cut: a cut password would fail without a word).
 std::string readPasswordFile(const std::string& path);
 
 }  // namespace sparring::net

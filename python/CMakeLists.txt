@@ -33,12 +33,27 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION sparring/assets COMP
 
 # The pytest suite, with the interpreter of the project's virtual environment
 # (./dev.sh setup makes .venv with gymnasium, numpy and pytest).
+# dev.sh, which installs both, builds with SPARRING_STRICT_TESTS: a missing virtual
+# environment or EGL renderer is then an error, not tests silently skipped.
 set(SPARRING_TEST_PYTHON "${PROJECT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH "Python with gymnasium and pytest, for the Python tests")
+option(SPARRING_STRICT_TESTS "Fail the configuration when the Python or offscreen-render tests cannot run" OFF)
+if(SPARRING_TESTS AND SPARRING_STRICT_TESTS)
+  if(NOT EXISTS "${SPARRING_TEST_PYTHON}")
+    message(FATAL_ERROR "SPARRING_STRICT_TESTS: no ${SPARRING_TEST_PYTHON} for the Python tests (./dev.sh setup makes it)")
+  endif()
+  if(NOT TARGET _render)
+    message(FATAL_ERROR "SPARRING_STRICT_TESTS: sparring._render cannot be built (needs the client and EGL: apt-get install libegl-dev libegl-mesa0)")
+  endif()
+endif()
 if(SPARRING_TESTS AND EXISTS "${SPARRING_TEST_PYTHON}")
+  set(SPARRING_EXPECT_RENDER 0)
+  if(TARGET _render)
+    set(SPARRING_EXPECT_RENDER 1)
+  endif()
   add_test(NAME python_gymnasium_envs
            COMMAND ${SPARRING_TEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_gymnasium_envs PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SPARRING_LAB=$<TARGET_FILE:sparring-lab>;SPARRING_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SPARRING_LAB=$<TARGET_FILE:sparring-lab>;SPARRING_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data;SPARRING_EXPECT_RENDER=${SPARRING_EXPECT_RENDER}")
 elseif(SPARRING_TESTS)
   message(STATUS "sparring: Python tests skipped, no ${SPARRING_TEST_PYTHON} (./dev.sh setup makes it)")
 endif()

@@ -341,7 +341,9 @@ TEST_CASE("the synthesized thumps grow with the punch and the bell rings twice",
   const auto soft = punchThump(0.1, 44100), hard = punchThump(1.0, 44100);
   CHECK(hard.size() > soft.size());
   CHECK(peak(hard) > peak(soft));
-  CHECK(peak(hard) <= 32767);
+  // The hardest thump keeps headroom: no sample at full scale (a clipped one cracks).
+  CHECK(peak(hard) < 32000);
+  CHECK(std::count_if(hard.begin(), hard.end(), [](int16_t v) { return v <= -32767 || v == 32767; }) == 0);
   CHECK(punchThump(0.5, 44100, 3) == punchThump(0.5, 44100, 3));
   CHECK(std::abs(int(soft.back())) < peak(soft) / 20);  // it dies away, no click at the end
   const auto bell = roundBell(44100);

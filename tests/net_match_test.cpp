@@ -699,3 +699,58 @@ TEST_CASE("a private server's status names no players", "[netsim][password]") {
   CHECK(st.players[0] == "(private)");
   CHECK(st.players[1].empty());  // a free seat is still shown as free
 }
+
+namespace {
+
+// A client's link that still says it is connected but hears nothing after `deafAt`: a
+// server that dropped the player without a word (ENet on a lossy link times a peer out
+// on the server's side; the client, sending only unreliable inputs, has nothing to
+// time out on).
+class DeafLink : public net::ClientTransport {
+ public:
+  DeafLink(std::unique_ptr<net::ClientTransport> inner, double deafAt) : inner_(std::move(inner)), deafAt_(deafAt) {}
+  void open(double now) override { inner_->open(now); reopened_ = now >= deafAt_; }
+  void close() override { inner_->close(); }
+  bool isOpen() const override { return inner_->isOpen(); }
+  net::PeerId server() const override { return inner_->server(); }
+  std::string serverAddress() const override { return inner_->serverAddress(); }
+  bool poll(double now, net::TransportEvent& e) override {
+    while (inner_->poll(now, e)) {
+      if (now >= deafAt_ && !reopened_ && e.type == net::TransportEvent::Type::Receive) continue;
+      return true;
+    }
+    return false;
+  }
+  void send(net::PeerId p, net::Channel c, std::span<const uint8_t> b) override { inner_->send(p, c, b); }
+  void disconnect(net::PeerId p, uint32_t r, Close w) override { inner_->disconnect(p, r, w); }
+  void flush() override { inner_->flush(); }
+  std::string address(net::PeerId p) const override { return inner_->address(p); }
+  double roundTripMs(net::PeerId p) const override { return inner_->roundTripMs(p); }
+  bool deliveredAll(net::PeerId p) const override { return inner_->deliveredAll(p); }
+  uint64_t bytesSent() const override { return inner_->bytesSent(); }
+  uint64_t bytesReceived() const override { return inner_->bytesReceived(); }
+
+ private:
+  std::unique_ptr<net::ClientTransport> inner_;
+  double deafAt_;
+  bool reopened_ = false;  // a fresh connection after the silence hears again
+};
+
+}  // namespace
+
+TEST_CASE("a player who hears nothing during a match reconnects instead of playing blind", "[netsim]") {
+  Ring s;
+  auto red = makePlayer(), blue = makePlayer();
+  red->connect(std::make_unique<DeafLink>(s.network.client(), 3.0), s.clock);
+  REQUIRE(s.runUntil({red.get()}, 2, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 1, [&] { return red->status() == NetPlayer::Status::Playing; }));
+  REQUIRE(s.clock < 3.0);
+  bool wasReconnecting = false;
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 9, [&] {
+    wasReconnecting = wasReconnecting || red->status() == NetPlayer::Status::Reconnecting;
+    return wasReconnecting && red->status() == NetPlayer::Status::Playing;
+  }));
+  CHECK(s.clock < 3.0 + 5 + 3);  // noticed within the silence limit, back in soon after
+  CHECK(red->slot() == 0);
+}

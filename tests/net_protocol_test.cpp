@@ -433,6 +433,10 @@ TEST_CASE("password proofs hold only for their nonces, name, password and salt, 
   std::ofstream(dir / "good") << "s3cret  \n second line is ignored\n";
   std::ofstream(dir / "empty") << "\n";
   CHECK(net::readPasswordFile((dir / "good").string()) == "s3cret");
+  std::ofstream(dir / "long") << std::string(net::kMaxPasswordBytes, 'p') << "\n";
+  std::ofstream(dir / "too-long") << std::string(net::kMaxPasswordBytes + 1, 'p') << "\n";
+  CHECK(net::readPasswordFile((dir / "long").string()).size() == net::kMaxPasswordBytes);
+  CHECK_THROWS_WITH(net::readPasswordFile((dir / "too-long").string()), Catch::Contains("longer than 1023 bytes"));
   CHECK_THROWS_WITH(net::readPasswordFile((dir / "empty").string()), Catch::Contains("empty") || Catch::Contains("no password"));
   CHECK_THROWS_WITH(net::readPasswordFile((dir / "missing").string()), Catch::Contains("cannot read"));
   std::filesystem::remove_all(dir);

@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<NetSession> net;
     std::string netError;
     static char address[64] = "127.0.0.1:27960";
-    static char password[64] = "";
+    static char password[net::kMaxPasswordBytes + 1] = "";  // every password a file may hold fits
     if (!o.passwordFile.empty()) {
       try {
         std::snprintf(password, sizeof password, "%s", net::readPasswordFile(o.passwordFile).c_str());

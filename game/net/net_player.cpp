@@ -210,6 +210,7 @@ void NetPlayer::update(double now) {
     switch (e.type) {
       case net::TransportEvent::Type::Connect: {
         connected_ = true;
+        lastHeard_ = now;
         if (status_ != Status::Reconnecting) status_ = Status::Handshake;
         net::Hello h;
         h.protocol = options_.protocol;
@@ -225,6 +226,7 @@ void NetPlayer::update(double now) {
         connectionLost(e.data, now);
         return;
       case net::TransportEvent::Type::Receive: {
+        lastHeard_ = now;
         std::string error;
         auto m = net::decode(e.bytes, shape_, &error);
         if (!m) {
@@ -236,6 +238,17 @@ void NetPlayer::update(double now) {
       }
       case net::TransportEvent::Type::None: break;
     }
+  }
+  // A server that dropped us sends nothing more, and during a match we send nothing
+  // reliable that ENet could time out on: while snapshots should flow, silence this
+  // long is a lost connection.
+  const bool snapshotsFlow = status_ == Status::Playing ||
+                             (status_ == Status::Spectating && snapshot_ && snapshot_->phase == net::Phase::Running);
+  if (linkOpen() && connected_ && snapshotsFlow && now - lastHeard_ > options_.silenceSeconds) {
+    log_("nothing from the server for " + std::to_string(static_cast<int>(options_.silenceSeconds)) + " s");
+    link_->close();
+    connectionLost(0, now);
+    return;
   }
   // Until planning starts, ping often: ENet's round-trip estimate learns only from
   // acknowledged reliable packets, and the first guess of the lead depends on it.

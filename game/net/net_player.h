@@ -55,6 +55,9 @@ struct NetPlayerOptions {
   double deadlineFraction = 0;
   double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
   double connectSeconds = 20;          // keep trying to get in this long, then give up (status Disconnected, failure())
+  // Nothing received for this long while a match runs (the server sends 30 snapshots
+  // a second): the connection is lost, and a player tries to take its slot back.
+  double silenceSeconds = 5;
   OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
   std::string password;                // for a private server's challenge (empty: none to give)
   int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
@@ -141,7 +144,7 @@ class NetPlayer {
   std::unique_ptr<net::ClientTransport> link_;
   net::ClientHandshake handshake_;
   double reconnectAt_ = -1, reconnectUntil_ = 0, connectUntil_ = 0;
-  double attemptStartedAt_ = 0, lastUpdate_ = 0;
+  double attemptStartedAt_ = 0, lastUpdate_ = 0, lastHeard_ = 0;
   bool connected_ = false;             // the current attempt reached the transport's Connect
   int attempts_ = 0;
   double connectStartedAt_ = 0;

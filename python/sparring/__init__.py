@@ -61,8 +61,10 @@ class SparringEnv(gymnasium.Env):
         self.render_mode = render_mode
         self._render_size = (int(render_width), int(render_height))
         self._view = None
+        # Only the modes this env draws: an env without a world (pendulum) draws none.
+        self.metadata = dict(self.metadata, render_modes=["rgb_array"] if self._env.has_world else [])
         if self._env.step_seconds > 0:
-            self.metadata = dict(self.metadata, render_fps=round(1.0 / self._env.step_seconds))
+            self.metadata["render_fps"] = round(1.0 / self._env.step_seconds)
         self.observation_space = spaces.Box(-np.inf, np.inf, (self._env.observations,), np.float64)
         self.action_space = spaces.Box(self._env.low, self._env.high, dtype=np.float64)
         self.spec_max_steps = self._env.max_steps
@@ -96,6 +98,11 @@ class SparringEnv(gymnasium.Env):
                                    "present (apt-get install libegl-dev libegl-mesa0, then rebuild)") from e
             self._view = _render.View(*self._render_size)
         return self._view.render(self._env.world())
+
+    @property
+    def dt(self):
+        """Simulated seconds per step (as Gymnasium's MuJoCo envs have it)."""
+        return self._env.step_seconds
 
     def state(self):
         """The physical state, as the named columns of a lab rollout CSV."""

@@ -29,7 +29,12 @@ def make(env_id, **kwargs):
 @pytest.mark.parametrize("env_id", sorted(sparring.ENV_IDS))
 def test_every_env_passes_check_env(env_id):
     env = make(env_id)
-    check_env(env.unwrapped, skip_render_check=True)
+    check_env(env.unwrapped)  # with its defaults, as a user runs it
+    drawn = env.unwrapped._env.has_world  # the modes it lists are the ones it draws
+    assert env.unwrapped.metadata["render_modes"] == (["rgb_array"] if drawn else [])
+    assert env.unwrapped.dt == env.unwrapped.step_seconds
+    if drawn:
+        assert env.unwrapped.dt > 0
     obs, info = env.reset(seed=3)
     assert env.observation_space.contains(obs)
     assert obs.dtype == np.float64 and info == {}
@@ -183,6 +188,11 @@ def test_bad_arguments_raise_clear_exceptions(tmp_path):
 
 
 HAVE_RENDER = importlib.util.find_spec("sparring._render") is not None
+EXPECT_RENDER = os.environ.get("SPARRING_EXPECT_RENDER") == "1"  # the build made it: a skip would hide a break
+
+
+def test_the_render_module_is_there_when_the_build_made_it():
+    assert HAVE_RENDER or not EXPECT_RENDER, "the build made sparring._render but it does not import"
 
 
 @pytest.mark.skipif(not HAVE_RENDER, reason="sparring._render was not built (no EGL)")
@@ -226,7 +236,7 @@ def test_an_llc_wrapped_env_takes_target_states_as_actions(tmp_path):
     subprocess.run([LAB, "llc", "--data", str(data), "--horizon", "2", "--steps", "50", "--eval-every", "50", "--eval-pairs", "5", "--rl-iterations", "0",
                     "--out", str(run)], check=True, capture_output=True)
     env = gymnasium.make("Sparring/Hopper-v0", llc=str(run / "llc.json"), task="walk")
-    check_env(env.unwrapped, skip_render_check=True)
+    check_env(env.unwrapped)
     assert env.action_space.shape == (2 * 11,) and env.unwrapped.step_seconds == pytest.approx(0.096)
     with pytest.raises(ValueError, match="is an LLC of 'hopper', not of 'walker2d'"):
         sparring.SparringEnv("walker2d", llc=str(run / "llc.json"))
