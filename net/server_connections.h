@@ -31,7 +31,7 @@ struct ConnectionSettings {
   uint64_t contentHash = 0;
   std::string password;           // empty: an open server
   std::string banFile;            // empty: none
-  double handshakeTimeout = 2.0;  // s from connect to a valid Answer
+  double handshakeTimeout = 5.0;  // s from connect to a valid Answer (three legs, retried on a lossy link)
   double packetsPerSecond = 150;  // per peer, sustained (twice that in a burst); clients send ~31
   int maxPeersPerHost = 8;        // connections from one IP address, joined or joining
   int guessBurst = 5;             // wrong passwords a host may give at once...

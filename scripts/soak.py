@@ -16,6 +16,7 @@ the server's RSS in the last minute is within --rss-growth of the second minute'
 """
 import argparse
 import json
+import multiprocessing
 import os
 import pathlib
 import random
@@ -28,7 +29,6 @@ import struct
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -41,13 +41,13 @@ def free_udp_port():
         return s.getsockname()[1]
 
 
-class StressProxy(threading.Thread):
+class StressProxy(multiprocessing.Process):
     """Clients talk to `port`; each gets its own upstream socket to the server. Every
     datagram, both ways, is dropped with `loss`, duplicated with `dup`, and delivered
     after latency +- jitter (seeded)."""
 
     def __init__(self, server_port, latency=0.1, jitter=0.02, loss=0.25, dup=0.25, seed=1):
-        super().__init__(daemon=True)
+        super().__init__(daemon=True)  # a process of its own: the soak's loop never delays it
         self.server = ("127.0.0.1", server_port)
         self.listen = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.listen.bind(("127.0.0.1", 0))
@@ -57,8 +57,6 @@ class StressProxy(threading.Thread):
         self.routes = {}   # client address -> upstream socket
         self.clients = {}  # upstream socket -> client address
         self.queue = []    # (due, socket, address, bytes)
-        self.stop = False
-
     def enqueue(self, sock, to, data, now):
         if self.rng.random() < self.loss:
             return
@@ -66,7 +64,7 @@ class StressProxy(threading.Thread):
             self.queue.append((now + self.latency + self.rng.uniform(-self.jitter, self.jitter), sock, to, data))
 
     def run(self):
-        while not self.stop:
+        while True:
             socks = [self.listen] + list(self.clients)
             ready, _, _ = select.select(socks, [], [], 0.002)
             now = time.monotonic()
@@ -113,7 +111,7 @@ def main():
     p.add_argument("--server", default=str(ROOT / "build-sanitize/game/sparring-server"))
     p.add_argument("--bot", default=str(ROOT / "build/game/sparring-bot"))
     p.add_argument("--round-seconds", type=float, default=20)
-    p.add_argument("--evaluations", type=int, default=12, help="the bots' planning budget per tick")
+    p.add_argument("--evaluations", type=int, default=8, help="the bots' planning budget per tick")
     p.add_argument("--rss-growth", type=float, default=0.10, help="allowed growth of RSS, second minute to last")
     p.add_argument("--keep", help="keep the logs in this folder")
     a = p.parse_args()
@@ -207,7 +205,7 @@ def main():
         except subprocess.TimeoutExpired:
             server.kill()
             failures.append("the server did not stop on SIGTERM")
-        proxy.stop = True
+        proxy.terminate()
     text = (tmp / "server.log").read_text(errors="replace")
     matches = text.count(" over after ")
     results = [(tmp / f"bot{i}.log").read_text(errors="replace").count(" over after ") for i in range(2)]

@@ -95,6 +95,7 @@ bool pump(MatchServer& server, std::vector<RawPeer*> raws, std::vector<NetPlayer
 TEST_CASE("a real player gets in within 3 s through junk connects and garbage datagrams", "[net][udp][flood]") {
   ServerOptions o;
   o.maxPeersPerHost = 64;  // the junk stands for many hosts here, all of them 127.0.0.1
+  o.handshakeTimeout = 2;
   Setup s(o);
   // Half-open connects: a CONNECT is sent, the host is never serviced again.
   std::vector<net::HostPtr> halfOpen;
@@ -139,7 +140,9 @@ TEST_CASE("a real player gets in within 3 s through junk connects and garbage da
 }
 
 TEST_CASE("half-open connects that fill every slot are cleared after the handshake timeout", "[net][udp][flood]") {
-  Setup s;
+  ServerOptions o;
+  o.handshakeTimeout = 2;
+  Setup s(o);
   std::vector<net::HostPtr> halfOpen;
   for (int i = 0; i < 120; ++i) {  // more than the server has peer slots
     halfOpen.push_back(net::createClientHost());

@@ -526,7 +526,9 @@ void runRaw(Ring& ring, std::vector<RawSimClient*> raws, double seconds, std::ve
 }  // namespace
 
 TEST_CASE("a Hello alone gets a challenge, never a Welcome or snapshots: a spoofed address receives nothing else", "[netsim][hostile]") {
-  Ring ring;
+  ServerOptions o;
+  o.handshakeTimeout = 2;
+  Ring ring(o);
   RawSimClient spoofed(ring, "203.0.113.5");  // says Hello, never hears (it is not at that address)
   runRaw(ring, {&spoofed}, 0.1);
   REQUIRE(spoofed.connected);

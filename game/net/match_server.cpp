@@ -196,7 +196,9 @@ void MatchServer::onMessage(net::PeerId p, const net::Message& message, double n
     slot.ready = ready->ready;
     log_(who(p) + (slot.ready ? " is ready" : " is not ready"));
     broadcastLobby();
-    if (slots_[0].ready && slots_[1].ready && slots_[0].peer && slots_[1].peer) startMatch(now);
+    // A server that plays a set number of matches starts no more while the last result goes out.
+    const bool allPlayed = options_.matches > 0 && static_cast<int>(results_.size()) >= options_.matches;
+    if (slots_[0].ready && slots_[1].ready && slots_[0].peer && slots_[1].peer && !allPlayed) startMatch(now);
   } else if (auto* input = std::get_if<net::Input>(&message)) {
     if (phase_ == net::Phase::Running) onInput(slot, *input);
   } else {

@@ -39,7 +39,7 @@ struct ServerOptions {
   double gameSpeed = 1.0;              // simulated seconds per wall second
   int maxSpectators = 8;
   int inputDelayTicks = 2;             // the margin clients aim their inputs ahead by
-  double handshakeTimeout = 2.0;       // s
+  double handshakeTimeout = 5.0;       // s: three legs (Hello, Challenge, Answer), each retried on a lossy link
   double reconnectGrace = 15.0;        // s
   double packetsPerSecond = 150;       // per peer; clients send ~31
   double overDuration = 2.0;           // s between the end of a match and the lobby

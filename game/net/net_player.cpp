@@ -147,8 +147,10 @@ void NetPlayer::connectionLost(uint32_t reasonData, double now) {
     return giveUp(wasConnected ? "the server at " + link_->serverAddress() + " did not finish the handshake"
                              : noAnswerText(now));
   }
-  // A player who loses the link (not one the server sent away) tries to take the slot back.
-  if (!serverSaidWhy && token() != 0 && options_.reconnectSeconds > 0) {
+  // A player who loses the link (not one the server sent away) tries to take the slot
+  // back; an attempt whose handshake was too slow on a bad link is one more try.
+  const bool retryReconnect = !serverSaidWhy || (reason == net::Reason::HandshakeTimeout && status_ == Status::Reconnecting);
+  if (retryReconnect && token() != 0 && options_.reconnectSeconds > 0) {
     if (status_ != Status::Reconnecting) {
       reconnectUntil_ = now + options_.reconnectSeconds;
       log_("connection lost; reconnecting for up to " + std::to_string(static_cast<int>(options_.reconnectSeconds)) + " s");
