@@ -1,7 +1,9 @@
 #include "net/link_proxy.h"
 
 #include <algorithm>
+#include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "net/enet_host.h"
 
@@ -34,61 +36,89 @@ ENetSocket openSocket(uint16_t port) {
 }
 }  // namespace
 
-LinkProxy::LinkProxy(const ENetAddress& server, const LinkProfile& profile, uint64_t seed)
-    : server_(server), profile_(profile), rng_(seed) {
+struct LinkProxy::Sockets {
+  struct Datagram {
+    double dueMs;
+    ENetSocket from;  // the socket to send it out of
+    ENetAddress to;
+    std::vector<uint8_t> bytes;
+  };
+  struct Route {
+    ENetAddress client;
+    ENetSocket upstream;
+  };
+  ENetAddress server;
+  LinkProfile profile;
+  std::mt19937_64 rng;
+  ENetSocket listen;
+  uint16_t port = 0;
+  std::vector<Route> routes;
+  std::vector<Datagram> queue;
+  LinkStats stats;
+
+  void enqueue(ENetSocket out, const ENetAddress& to, const uint8_t* data, size_t n, double nowMs) {
+    const int copies = copiesDelivered(profile, rng, stats);
+    for (int c = 0; c < copies; ++c)
+      queue.push_back({nowMs + oneWayDelayMs(profile, rng), out, to, std::vector<uint8_t>(data, data + n)});
+  }
+
+  void drain(ENetSocket s, double nowMs, Route* route) {
+    uint8_t buffer[65536];
+    for (int i = 0; i < 10000; ++i) {
+      ENetAddress from;
+      ENetBuffer b{buffer, sizeof buffer};
+      const int n = enet_socket_receive(s, &from, &b, 1);
+      if (n <= 0) return;
+      if (route) {  // from the server to this route's client, out of the listening socket
+        enqueue(listen, route->client, buffer, static_cast<size_t>(n), nowMs);
+        continue;
+      }
+      auto it = std::find_if(routes.begin(), routes.end(), [&](const Route& r) {
+        return r.client.host == from.host && r.client.port == from.port;
+      });
+      if (it == routes.end()) {
+        routes.push_back({from, openSocket(0)});
+        it = routes.end() - 1;
+      }
+      enqueue(it->upstream, server, buffer, static_cast<size_t>(n), nowMs);
+    }
+  }
+};
+
+LinkProxy::LinkProxy(const HostPort& server, const LinkProfile& profile, uint64_t seed)
+    : s_(std::make_unique<Sockets>()) {
   ensureEnet();
-  listen_ = openSocket(0);
+  s_->server = parseAddress(server.text(), server.port);
+  s_->profile = profile;
+  s_->rng.seed(seed);
+  s_->listen = openSocket(0);
   ENetAddress a;
-  enet_socket_get_address(listen_, &a);
-  port_ = a.port;
+  enet_socket_get_address(s_->listen, &a);
+  s_->port = a.port;
 }
 
 LinkProxy::~LinkProxy() {
-  enet_socket_destroy(listen_);
-  for (auto& r : routes_) enet_socket_destroy(r.upstream);
+  enet_socket_destroy(s_->listen);
+  for (auto& r : s_->routes) enet_socket_destroy(r.upstream);
 }
 
-void LinkProxy::enqueue(ENetSocket out, const ENetAddress& to, const uint8_t* data, size_t n, double nowMs) {
-  const int copies = copiesDelivered(profile_, rng_, stats_);
-  for (int c = 0; c < copies; ++c)
-    queue_.push_back({nowMs + oneWayDelayMs(profile_, rng_), out, to, std::vector<uint8_t>(data, data + n)});
-}
-
-void LinkProxy::drain(ENetSocket s, double nowMs, Route* route) {
-  uint8_t buffer[65536];
-  for (int i = 0; i < 10000; ++i) {
-    ENetAddress from;
-    ENetBuffer b{buffer, sizeof buffer};
-    const int n = enet_socket_receive(s, &from, &b, 1);
-    if (n <= 0) return;
-    if (route) {  // from the server to this route's client, out of the listening socket
-      enqueue(listen_, route->client, buffer, n, nowMs);
-      continue;
-    }
-    auto it = std::find_if(routes_.begin(), routes_.end(), [&](const Route& r) {
-      return r.client.host == from.host && r.client.port == from.port;
-    });
-    if (it == routes_.end()) {
-      routes_.push_back({from, openSocket(0)});
-      it = routes_.end() - 1;
-    }
-    enqueue(it->upstream, server_, buffer, n, nowMs);
-  }
-}
+uint16_t LinkProxy::port() const { return s_->port; }
+const LinkStats& LinkProxy::stats() const { return s_->stats; }
 
 void LinkProxy::pump(double nowMs) {
-  drain(listen_, nowMs, nullptr);
-  for (size_t i = 0; i < routes_.size(); ++i) drain(routes_[i].upstream, nowMs, &routes_[i]);
+  s_->drain(s_->listen, nowMs, nullptr);
+  for (size_t i = 0; i < s_->routes.size(); ++i) s_->drain(s_->routes[i].upstream, nowMs, &s_->routes[i]);
   // Deliver what is due, earliest first (jitter reorders).
-  std::stable_sort(queue_.begin(), queue_.end(), [](const Datagram& a, const Datagram& b) { return a.dueMs < b.dueMs; });
+  auto& queue = s_->queue;
+  std::stable_sort(queue.begin(), queue.end(), [](const auto& a, const auto& b) { return a.dueMs < b.dueMs; });
   size_t sent = 0;
-  for (; sent < queue_.size() && queue_[sent].dueMs <= nowMs; ++sent) {
-    Datagram& d = queue_[sent];
+  for (; sent < queue.size() && queue[sent].dueMs <= nowMs; ++sent) {
+    auto& d = queue[sent];
     ENetBuffer b{d.bytes.data(), d.bytes.size()};
     enet_socket_send(d.from, &d.to, &b, 1);
-    ++stats_.forwarded;
+    ++s_->stats.forwarded;
   }
-  queue_.erase(queue_.begin(), queue_.begin() + static_cast<long>(sent));
+  queue.erase(queue.begin(), queue.begin() + static_cast<long>(sent));
 }
 
 }  // namespace sparring::net

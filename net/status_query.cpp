@@ -127,8 +127,10 @@ std::string statusSummary(const ServerStatus& s) {
   return out;
 }
 
-std::vector<FoundServer> queryServers(std::span<const ENetAddress> to, double seconds) {
+std::vector<FoundServer> queryServers(std::span<const HostPort> targets, double seconds) {
   ensureEnet();
+  std::vector<ENetAddress> to;
+  for (const HostPort& t : targets) to.push_back(parseAddress(t.text(), t.port));
   ENetSocket socket = enet_socket_create(ENET_SOCKET_TYPE_DATAGRAM);
   if (socket == ENET_SOCKET_NULL) throw std::runtime_error("cannot create a UDP socket for the status query");
   struct Closer {

@@ -7,8 +7,6 @@
 // longer, so the server cannot be used to amplify a spoofed flood; the server also
 // rate-limits answers per address and in total (StatusLimiter). A client accepts only
 // an answer that echoes its query's nonce.
-#include <enet/enet.h>
-
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "net/address.h"
 #include "net/messages.h"
 
 namespace sparring::net {
@@ -76,10 +75,10 @@ struct FoundServer {
 // A LAN answering with more servers than this is junk beyond them.
 constexpr size_t kMaxFoundServers = 256;
 
-// Sends one query to each of `to` (servers, or ENET_HOST_BROADCAST for the local
-// network) and collects the answers that arrive within `seconds`, one per address, at most kMaxFoundServers.
+// Sends one query to each of `to` (servers, or kBroadcastHost for the local network) and collects the answers that arrive within `seconds`, one per address, at most kMaxFoundServers.
 // Throws std::runtime_error if no UDP socket can be made or no query could be sent.
-std::vector<FoundServer> queryServers(std::span<const ENetAddress> to, double seconds);
-inline std::vector<FoundServer> queryServers(const ENetAddress& to, double seconds) { return queryServers(std::span(&to, 1), seconds); }
+// Throws std::invalid_argument for an address that does not resolve.
+std::vector<FoundServer> queryServers(std::span<const HostPort> to, double seconds);
+inline std::vector<FoundServer> queryServers(const HostPort& to, double seconds) { return queryServers(std::span(&to, 1), seconds); }
 
 }  // namespace sparring::net

@@ -121,6 +121,10 @@ def main():
 
     tmp = pathlib.Path(a.keep or tempfile.mkdtemp(prefix="sparring-soak-"))
     tmp.mkdir(parents=True, exist_ok=True)
+    # Copies: a rebuild during the hour must not swap the binaries under it.
+    for name, exe in (("server", a.server), ("bot", a.bot)):
+        shutil.copy2(exe, tmp / f"sparring-{name}")
+    a.server, a.bot = str(tmp / "sparring-server"), str(tmp / "sparring-bot")
     # Other content for the bad Hellos: the same assets with a changed rule.
     other = tmp / "other-assets"
     if not other.exists():

@@ -78,7 +78,7 @@ TEST_CASE("a server on loopback answers status queries and rate-limits a flood o
     }
   });
   const ENetAddress at = net::parseAddress("127.0.0.1", server.port());
-  const auto found = net::queryServers(at, 0.5);
+  const auto found = net::queryServers(net::HostPort{"127.0.0.1", server.port()}, 0.5);
   REQUIRE(found.size() == 1);
   CHECK(found[0].status.name == "loopback ring");
   CHECK(found[0].status.gameVersion == gameVersion());

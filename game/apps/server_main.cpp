@@ -10,7 +10,6 @@
 #include "game/apps/cli_main.h"
 #include "game/apps/content_options.h"
 #include "game/net/match_server.h"
-#include "net/enet_host.h"
 #include "net/status_query.h"
 
 namespace {
@@ -65,7 +64,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     if (!statusOf.empty()) {
       const bool lan = statusOf == "lan";
-      ENetAddress to = lan ? ENetAddress{ENET_HOST_BROADCAST, o.port} : net::parseAddress(statusOf, o.port);
+      const net::HostPort to = lan ? net::HostPort{net::kBroadcastHost, o.port} : net::parseHostPort(statusOf, o.port);
       const auto found = net::queryServers(to, statusSeconds);
       for (const auto& f : found) std::printf("%s  %s  (%.0f ms)\n", f.address.c_str(), net::statusSummary(f.status).c_str(), f.pingMs);
       char within[32];

@@ -25,7 +25,7 @@ std::vector<net::FoundServer> withoutDuplicates(std::vector<net::FoundServer> fo
 void LanBrowser::refresh(uint16_t port, double seconds) {
   if (pending_.valid()) return;
   pending_ = std::async(std::launch::async, [port, seconds] {
-    const ENetAddress to[2] = {{ENET_HOST_BROADCAST, port}, {ENET_HOST_TO_NET_32(0x7f000001), port}};
+    const net::HostPort to[2] = {{net::kBroadcastHost, port}, {"127.0.0.1", port}};
     return withoutDuplicates(net::queryServers(to, seconds));
   });
 }

@@ -6,7 +6,6 @@
 #include <thread>
 
 #include "controllers/boxer_settings.h"
-#include "net/enet_host.h"
 #include "game/ai_commander.h"
 
 namespace sparring {
@@ -28,7 +27,7 @@ struct Rig {
   std::unique_ptr<net::SimNetwork> network;  // Simulated only
   std::unique_ptr<MatchServer> server;
   std::unique_ptr<net::LinkProxy> proxy;
-  ENetAddress serverAddress{};
+  net::HostPort serverAddress;
   std::unique_ptr<NetPlayer> bots[2];
   std::unique_ptr<AiCommander> ai[2];
 
@@ -47,7 +46,7 @@ struct Rig {
       server = std::make_unique<MatchServer>(content, so, serverLog, network->listen());
     } else {
       server = std::make_unique<MatchServer>(content, so, serverLog);
-      serverAddress = net::parseAddress("127.0.0.1", server->port());
+      serverAddress = {"127.0.0.1", server->port()};
       if (setup.link.name != "perfect") {
         proxy = std::make_unique<net::LinkProxy>(serverAddress, setup.link, setup.seed);
         serverAddress.port = proxy->port();
@@ -76,7 +75,7 @@ struct Rig {
         log(std::string(b == 0 ? "red bot: " : "blue bot: ") + l);
       });
       if (simulated()) bots[b]->connect(network->client(), clock());
-      else bots[b]->connect(net::addressText(serverAddress), clock());
+      else bots[b]->connect(serverAddress.text(), clock());
       for (double until = clock() + 20; clock() < until && bots[b]->status() != NetPlayer::Status::Lobby;) {
         server->update(clock());
         pumpLink(clock());
