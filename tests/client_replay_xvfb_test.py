@@ -12,7 +12,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from screen_tools import VirtualDisplay, colour_counts, decode_png_rgb  # noqa: E402
+from screen_tools import VirtualDisplay, boxer_pixels  # noqa: E402
 
 DISPLAY = None  # the script's one VirtualDisplay, set in main()
 
@@ -24,13 +24,12 @@ def run(binary, tmp, *args):
 
 
 def boxers_drawn(shot):
-    """Asserts that the red and the blue boxer both show in the screenshot."""
-    counts = colour_counts(decode_png_rgb(shot)[2])
-    total = sum(counts.values())
-    red = sum(n for (r, g, b), n in counts.items() if r > g + 60 and r > b + 60)
-    blue = sum(n for (r, g, b), n in counts.items() if b > r + 60 and b > g + 30)
-    print(f"{os.path.basename(shot)}: red {red / total:.1%}, blue {blue / total:.1%}")
-    assert red / total > 0.005 and blue / total > 0.005, "both boxers should be in the picture"
+    """Asserts that the red and the blue boxer both show in the screenshot: their solid
+    bodies and their heads, which the ring's ropes, pads and health bars are not."""
+    share = boxer_pixels(shot)
+    print(f"{os.path.basename(shot)}: red boxer {share['red']:.2%}, blue boxer {share['blue']:.2%}, heads {share['skin']:.2%}")
+    assert share["red"] > 0.004 and share["blue"] > 0.004, "both boxers' bodies should be in the picture"
+    assert share["skin"] > 0.003, "the boxers' heads should be in the picture"
 
 
 def verify(bench, path):
@@ -66,7 +65,12 @@ def main():
         boxers_drawn(shot)
         again = glob.glob(os.path.join(tmp, "data", "sparring", "replays", "saved-*.replay"))
         assert len(again) == 1, again
-        print(verify(bench, again[0]).strip())
+        checked = verify(bench, again[0])
+        print(checked.strip())
+        # It opens at the sought tick with that tick's score: 20 ticks into round 1 of 60 s.
+        first = verify(bench, os.path.join(tmp, "first.replay"))
+        assert "opens in round 1 with 60.000 s left" in first, first
+        assert "opens in round 1 with 59.333 s left" in checked, checked
 
         broken = os.path.join(tmp, "broken.replay")
         with open(os.path.join(tmp, "first.replay"), "rb") as f:

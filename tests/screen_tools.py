@@ -112,3 +112,42 @@ def free_udp_port():
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def boxer_pixels(path):
+    """Shares of the screenshot that are the red boxer, the blue boxer and their skin.
+    A boxer is a solid body: a pixel counts when every pixel of the 9 x 9 square around it
+    (sampled every 2nd pixel) has the boxer's colour, which the ring's thin ropes never
+    do; the HUD's health bars (top left) are left out. Skin is the boxers' heads and
+    nothing else in the ring."""
+    width, height, rows = decode_png_rgb(path)
+    step, radius = 2, 2  # a 5 x 5 square of samples: 9 x 9 pixels
+    xs, ys = range(0, width, step), range(0, height, step)
+    hud = lambda x, y: x < 0.32 * width and y < 0.23 * height
+
+    def kind(r, g, b):
+        if r > 50 and r > 1.6 * g and r > 1.6 * b:  # by hue, so that the shaded side counts too
+            return 1
+        if b > 40 and b > 1.8 * r and b > 1.4 * g:
+            return 2
+        if r > 60 and 0.75 * r < g < 0.9 * r and 0.6 * r < b < 0.78 * r:  # skin, lit or shaded
+            return 3
+        return 0
+
+    grid = [[kind(*rows[y][3 * x:3 * x + 3]) for x in xs] for y in ys]
+    total = len(xs) * len(ys)
+    shares = {}
+    for label, name in ((1, "red"), (2, "blue")):
+        # Erosion in two passes: a sample is solid when its row run, then its column run, is.
+        across = [[all(0 <= i + d < len(row) and row[i + d] == label for d in range(-radius, radius + 1))
+                   for i in range(len(row))] for row in grid]
+        solid = 0
+        for j in range(len(grid)):
+            for i in range(len(grid[j])):
+                if hud(xs[i], ys[j]):
+                    continue
+                if all(0 <= j + d < len(grid) and across[j + d][i] for d in range(-radius, radius + 1)):
+                    solid += 1
+        shares[name] = solid / total
+    shares["skin"] = sum(v == 3 for row in grid for v in row) / total
+    return shares

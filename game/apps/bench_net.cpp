@@ -148,6 +148,8 @@ void addNetCommands(CLI::App& app) {
     std::printf("%s: Sparring %s, %zu ticks (%.1f s), %zu keyframes, %s; final health %.1f : %.1f%s\n", ro->first.c_str(),
                 r.gameVersion.c_str(), r.ticks.size(), r.ticks.size() / static_cast<double>(content.rules.tickHz), r.keyframes.size(),
                 r.quantized ? "quantized (a server's)" : "exact", r.final.health[0], r.final.health[1], r.forfeit ? " (forfeit)" : "");
+    std::printf("opens in round %d with %.3f s left, health %.1f : %.1f\n", r.openingScore.round, r.openingScore.roundTimeLeft,
+                r.openingScore.health[0], r.openingScore.health[1]);
     const ReplayVerification v = verifyReplay(r, content);
     if (!v.ok()) throw ReplayError(ro->first + ": " + v.problem);
     std::printf("verified: all %u ticks and %d keyframes re-simulate bit for bit\n", v.ticksChecked, v.keyframesChecked);
