@@ -202,7 +202,11 @@ TEST_CASE("offline trajectory optimization improves a task's return, the same at
   const TrajectoryResult two = optimizeTrajectory(make, 0, 0, o);
   CHECK(one.bestReturn == two.bestReturn);
   CHECK(one.bestPerIteration == two.bestPerIteration);
-  CHECK(one.bestPerIteration.back() > one.meanPerIteration.front());
+  // The search moves: its population's mean return rises over the iterations, which a
+  // random search from a fixed distribution (best of many draws) does not do.
+  const auto mean3 = [](const std::vector<double>& v, size_t from) { return (v[from] + v[from + 1] + v[from + 2]) / 3; };
+  INFO("mean return, first 3 iterations " << mean3(one.meanPerIteration, 0) << ", last 3 " << mean3(one.meanPerIteration, 9));
+  CHECK(mean3(one.meanPerIteration, 9) > mean3(one.meanPerIteration, 0) + 0.2 * std::abs(mean3(one.meanPerIteration, 0)));
   CHECK(one.bestReturn == one.bestPerIteration.back());  // the replayed best is the best seen
   CHECK(static_cast<int>(one.actions.size()) == one.episodeSteps);
   CHECK(one.evaluations == 8 * 12);

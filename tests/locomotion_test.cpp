@@ -133,6 +133,31 @@ TEST_CASE("the gait cost is low at rest over the feet and grows with each term's
     moving = task.stepCost(w);
   }
   CHECK(moving.velocity < 0.01);  // on target, but for the settling bodies' last mm/s
+  // Balance: the upper body moved 0.3 m sideways over feet that stay.
+  GaitTask::StepCost leaning;
+  {
+    WorldState s = w.capture();
+    double low = 1e9;
+    for (const BodyState& b : s.bodies) low = std::min(low, b.position[2]);
+    for (BodyState& b : s.bodies)
+      if (b.position[2] > low + 0.3) b.position[1] += 0.3;
+    w.restore(s);
+    leaning = task.stepCost(w);
+  }
+  CHECK(leaning.balance > standing.balance + 1);
+  // Pose and torque: the motors drive every joint to its upper limit, away from rest.
+  World fresh(gaitScene("mech"));
+  for (int s = 0; s < 60; ++s) fresh.step();
+  const GaitTask::StepCost rest = GaitTask(fresh, 0).stepCost(fresh);
+  std::vector<double> far;
+  for (const auto& j : fresh.character(0).joints)
+    for (const auto& d : j.dofs) far.push_back(d.lo + 0.9 * (d.hi - d.lo));
+  fresh.setTargets(0, far);
+  fresh.step();
+  const GaitTask::StepCost pushing = GaitTask(fresh, 0).stepCost(fresh);
+  CHECK(pushing.torque > 10 * rest.torque + 1e-6);
+  for (int s = 0; s < 20; ++s) fresh.step();
+  CHECK(GaitTask(fresh, 0).stepCost(fresh).pose > rest.pose + 5);
 }
 
 TEST_CASE("FDI-MCTS: the same seed gives the same gait at any thread count, another seed another", "[locomotion]") {
@@ -171,12 +196,39 @@ TEST_CASE("FDI-MCTS keeps a creature up better than holding the rest pose", "[lo
 TEST_CASE("FDI-MCTS trains its actor off the control loop and starts using it", "[locomotion]") {
   World w(gaitScene("mech"));
   FdiMctsSettings s = smallPlanner(2);
+  // Enough training in this short run to learn something (the released rate, 1e-4 over
+  // 5 epochs a call, needs thousands of steps).
+  s.actor.learningRate = 1e-3;
+  s.actor.epochs = 40;
   FdiMcts planner(w, GaitTask(w, 0), s, 2);
+  const GaitTask task(w, 0);
   CHECK_FALSE(planner.actor().ready());
-  for (int t = 0; t < 12; ++t) planner.step(w);
-  CHECK(planner.actor().ready());
+  std::vector<std::vector<double>> states, controls;
+  for (int t = 0; t < 40; ++t) {
+    std::vector<double> x(static_cast<size_t>(task.stateSize()));
+    task.state(w, x);
+    states.push_back(x);
+    controls.push_back(planner.step(w));
+  }
+  REQUIRE(planner.actor().ready());
   CHECK(planner.actor().trainingCalls() >= 1);
   CHECK(std::isfinite(planner.actor().validationLoss()));
+  // It learned the planner's controls: its predictions beat the best constant guess
+  // (the mean control) on the states the planner acted in.
+  const size_t n = controls[0].size();
+  std::vector<double> mean(n, 0.0), predicted(n);
+  for (const auto& c : controls)
+    for (size_t i = 0; i < n; ++i) mean[i] += c[i] / controls.size();
+  double actorError = 0, meanError = 0;
+  for (size_t k = 0; k < states.size(); ++k) {
+    planner.actor().predict(states[k].data(), predicted.data());
+    for (size_t i = 0; i < n; ++i) {
+      actorError += std::pow(predicted[i] - controls[k][i], 2);
+      meanError += std::pow(mean[i] - controls[k][i], 2);
+    }
+  }
+  INFO("squared error: actor " << actorError << ", mean control " << meanError);
+  CHECK(actorError < 0.7 * meanError);
 }
 
 namespace {
