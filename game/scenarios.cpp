@@ -332,23 +332,29 @@ class ReachObjective : public Objective {
 
 }  // namespace
 
-LandscapeProblem reachLandscape(const ScenarioConfig& c) {
+ReachSetup reachSetup(const ScenarioConfig& c) {
   SoloTrials t(c, "reach");
   auto u = [&] { return t.uniform(t.rng); };
-  const BoxerCommand command = BoxerCommand::moveHand(0, drawReachTarget(t.match.world().character(0), 0, u));
-  const ControllerSettings s = effective(c);
-  const int knotTicks = std::max(1, static_cast<int>(std::lround(s.horizon * s.tickHz / kSplineKnots)));  // as the MPC
+  ReachSetup r;
+  r.command = BoxerCommand::moveHand(0, drawReachTarget(t.match.world().character(0), 0, u));
+  r.settings = effective(c);
+  const int knotTicks = std::max(1, static_cast<int>(std::lround(r.settings.horizon * r.settings.tickHz / kSplineKnots)));  // as the MPC
   World w(c.scene);
   w.restore(t.start);
-  const TargetPlan hold = holdPlan(w.targets(0), knotTicks);
+  r.hold = holdPlan(w.targets(0), knotTicks);
+  r.start = t.start;
+  return r;
+}
+
+LandscapeProblem reachLandscape(const ScenarioConfig& c) {
+  const ReachSetup r = reachSetup(c);
   LandscapeProblem p;
   p.kind = "boxer-reach";
   p.env = "boxer-reach";
-  p.dimension = static_cast<int>(hold.knots.size());
-  p.center = hold.knots;
-  p.scale = s.sigma * std::sqrt(static_cast<double>(p.dimension));
-  const WorldState start = t.start;
-  p.makeObjective = [c, start, command, hold] { return std::make_unique<ReachObjective>(c, start, command, hold); };
+  p.dimension = static_cast<int>(r.hold.knots.size());
+  p.center = r.hold.knots;
+  p.scale = r.settings.sigma * std::sqrt(static_cast<double>(p.dimension));
+  p.makeObjective = [c, r] { return std::make_unique<ReachObjective>(c, r.start, r.command, r.hold); };
   return p;
 }
 

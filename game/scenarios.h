@@ -5,7 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "controllers/boxer_command.h"
 #include "controllers/boxer_settings.h"
+#include "controllers/target_spline.h"
+#include "engine/world_state.h"
 #include "controllers/landscape/objective.h"
 #include "engine/scene_def.h"
 #include "game/content.h"
@@ -52,5 +55,14 @@ ScenarioResult runThroughput(const ScenarioConfig& c); // rollouts/s, ticks/s, r
 // MPC's own rollout cost. Centre: holding the current targets; a unit slice coordinate
 // moves the knots by the tick's sigma per element (RMS), the MPC's own scale.
 LandscapeProblem reachLandscape(const ScenarioConfig& c);
+// What that landscape is made of: the MPC (self 0, these settings) at this start with
+// this command, planning around holding still (`hold`). Tests compare the two.
+struct ReachSetup {
+  WorldState start;
+  BoxerCommand command;
+  ControllerSettings settings;
+  TargetPlan hold;
+};
+ReachSetup reachSetup(const ScenarioConfig& c);
 
 }  // namespace sparring

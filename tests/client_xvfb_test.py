@@ -55,13 +55,16 @@ def main():
         landed = state["red_punches_landed"] + state["blue_punches_landed"]
         hits = state["hit_frames"]
         print(f"punches landed {landed}, hit effects started at frames {hits}")
-        assert (landed == 0) == (len(hits) == 0) and len(hits) <= landed, (landed, hits)
-        if hits and hits[0] + 3 < 140:  # frames 0..139; 3 frames into the first hit its flash glows orange-gold, drawn over bodies
-            _, _, hit_rows = decode_png_rgb(os.path.join(tmp, "hit.png"))
-            hot = sum(1 for row in hit_rows for x in range(0, len(row), 3)
-                      if row[x] > 235 and row[x + 1] > 150 and row[x + 2] < 0.6 * row[x])
-            print(f"hit.png: {hot} pixels of the flash")
-            assert hot > 20, "the first landed punch's flash is not in the picture"
+        # The script's punches land (6 of them in a typical run, the first near frame 56).
+        assert landed >= 1 and hits, f"no punch landed ({landed}): the punch script no longer reaches the opponent"
+        assert len(hits) <= landed, (landed, hits)
+        assert hits[0] + 3 < 140, f"the first hit came too late to see its flash: frame {hits[0]}"
+        # frames 0..139; 3 frames into the first hit its flash glows orange-gold, drawn over bodies
+        _, _, hit_rows = decode_png_rgb(os.path.join(tmp, "hit.png"))
+        hot = sum(1 for row in hit_rows for x in range(0, len(row), 3)
+                  if row[x] > 235 and row[x + 1] > 150 and row[x + 2] < 0.6 * row[x])
+        print(f"hit.png: {hot} pixels of the flash")
+        assert hot > 20, "the first landed punch's flash is not in the picture"
         assert state["sound"] == "on", state["sound"]
         peak = wav_peak(wav)
         print(f"sound: peak {peak:.2f} of full scale (the round bell, and a thump per punch)")

@@ -150,10 +150,10 @@ TEST_CASE("a step reward below the threshold terminates, the time limit truncate
     StepResult r;
     int steps = 0;
     while (!r.done() && steps < 100) r = env.step(zero, obs), ++steps;
-    if (!r.terminated) {  // the middle pose kept it up for 7 steps
-      CHECK(steps == 7);
-      CHECK(r.truncated);
-    }
+    // Seven steps (0.12 s) from a reference frame are too short to fall: the limit ends it.
+    CHECK_FALSE(r.terminated);
+    CHECK(steps == 7);
+    CHECK(r.truncated);
   }
   {
     // The curriculum's threshold follows the training iteration it is told.

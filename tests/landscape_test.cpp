@@ -1,6 +1,8 @@
 // The landscape tool (Publication IV): directions, slices, the Hessian's numbers, the
 // pendulum's thesis cost, torque actions and early termination.
 #include <catch2/catch.hpp>
+
+#include "controllers/boxer_controller.h"
 #include <cmath>
 #include <numbers>
 
@@ -218,4 +220,14 @@ TEST_CASE("the boxer reach landscape is the MPC's spline cost around holding sti
   CHECK(objective->cost(p.center) == still);
   const SliceDirections d = randomDirections(p.dimension, p.scale, 2);
   CHECK(objective->cost(p.center + 0.5 * d.d1) != still);
+  // The MPC itself, planning one tick from the same start with the same command: the
+  // landscape prices its chosen plan exactly as the MPC did, and that plan lies below
+  // holding still (the valley the MPC found is in the landscape).
+  const ReachSetup r = reachSetup(c);
+  BoxerController mpc(c.scene, 0, r.settings, 1);
+  mpc.setCommand(r.command);
+  mpc.tick(r.start, OpponentModel{});
+  REQUIRE(mpc.plan().knots.size() == p.center.size());
+  CHECK(objective->cost(mpc.plan().knots) == mpc.stats().bestCost);
+  CHECK(mpc.stats().bestCost < still);
 }
