@@ -21,7 +21,7 @@ def main():
         env = display.env(XDG_CONFIG_HOME=tmp)
         host = subprocess.Popen([client, "--host", "--port", str(port),
                                  "--ready", "--mute", "--name", "human", "--speed", "1.0", "--input-script", script,
-                                 "--frames", "400", "--screenshot", shot, "--report", report, "--no-save"],
+                                 "--frames", "260", "--screenshot", shot, "--report", report, "--no-save"],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         # The bot retries its connect until the host listens (ENet resends the CONNECT).
         bot = subprocess.Popen([bot_binary, "--connect", f"127.0.0.1:{port}", "--name", "robo",
@@ -37,7 +37,7 @@ def main():
         state = json.load(open(report))
         print("report:", {k: v for k, v in state.items() if k != "commands_received"})
         print("bot:", bot_err.strip().splitlines()[:3])
-        # Running, or already won by knock-out (the bot's punches can end it within the 400 frames).
+        # Running, or already won by knock-out (the bot's punches can end it within the script).
         ran = state.get("net_status") == "playing" or state.get("net_match_over")
         assert ran, "the hosted match is not running: " + str(state.get("net_status"))
         assert state["net_slot"] == 0, "the host should be red"

@@ -38,8 +38,13 @@ def main():
             bots = [subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", f"bot{i}", "--evaluations", "4",
                                       "--seed", str(i + 1)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
                     for i in range(2)]
-            r = subprocess.run([client, "--width", "960", "--height", "540",
-                                "--join", f"127.0.0.1:{port}", "--spectate", "--mute", "--frames", "400", "--screenshot", shot,
+            # The script holds the client's frame clock until 45 ticks of the match are
+            # played: the picture and the report follow the match, not the wall clock.
+            watch = os.path.join(tmp, "watch.script")
+            with open(watch, "w") as f:
+                f.write("0 wait tick 45\n")
+            r = subprocess.run([client, "--width", "960", "--height", "540", "--input-script", watch,
+                                "--join", f"127.0.0.1:{port}", "--spectate", "--mute", "--frames", "30", "--screenshot", shot,
                                 "--report", report, "--no-save"], env=env, capture_output=True, text=True, timeout=300)
         finally:
             for b in bots:

@@ -276,7 +276,14 @@ int main(int argc, char** argv) {
     };
     if (o.host || !o.join.empty()) startNet(o.host, o.join, o.spectate);
 
-    while (!glfwWindowShouldClose(window) && (o.frames == 0 || frame < o.frames)) {
+    // The script's clock: it stands still while a `wait tick N` waits, and --frames
+    // counts it, so that scripted tests follow the match rather than the wall clock.
+    long scriptFrame = 0;
+    bool scriptWaiting = false;
+    auto waitStarted = std::chrono::steady_clock::now();
+    constexpr double kScriptWaitSeconds = 120;
+    const auto clockFrame = [&] { return script.empty() ? frame : scriptFrame; };
+    while (!glfwWindowShouldClose(window) && (o.frames == 0 || clockFrame() < o.frames)) {
       glfwPollEvents();
       int fbw = 0, fbh = 0;
       glfwGetFramebufferSize(window, &fbw, &fbh);
@@ -288,8 +295,18 @@ int main(int argc, char** argv) {
       // Input: scripted events for this frame, or the live mouse and keyboard.
       std::vector<std::string> keys;
       if (!script.empty()) {
-        for (; nextEvent < script.size() && script[nextEvent].frame <= frame; ++nextEvent) {
+        for (; nextEvent < script.size() && script[nextEvent].frame <= scriptFrame; ++nextEvent) {
           const ScriptEvent& e = script[nextEvent];
+          if (e.type == "wait") {
+            const uint32_t played = net ? net->view().tick : static_cast<uint32_t>(session.ticks());
+            if (played < static_cast<uint32_t>(e.x)) {
+              if (!scriptWaiting) waitStarted = std::chrono::steady_clock::now();
+              scriptWaiting = true;
+              break;
+            }
+            scriptWaiting = false;
+            continue;
+          }
           const int b = e.arg == "right" ? 1 : 0;
           if (e.type == "down") pointer.down[b] = true, pointer.x = e.x * fbw, pointer.y = e.y * fbh;
           if (e.type == "move") pointer.x = e.x * fbw, pointer.y = e.y * fbh;
@@ -466,7 +483,14 @@ int main(int argc, char** argv) {
         ImGui::TextUnformatted(toast.c_str());
         ImGui::End();
       }
-      if (!presentFrame(window, o.screenshot, o.frames, frame, fbw, fbh)) exitCode = 1;
+      const bool lastFrame = o.frames > 0 && !scriptWaiting && clockFrame() + 1 >= o.frames;
+      if (!presentFrame(window, o.screenshot, lastFrame ? frame + 1 : 0, frame, fbw, fbh)) exitCode = 1;
+      if (!script.empty() && !scriptWaiting) ++scriptFrame;
+      if (scriptWaiting && std::chrono::duration<double>(std::chrono::steady_clock::now() - waitStarted).count() > kScriptWaitSeconds) {
+        std::fprintf(stderr, "sparring: the input script waited %.0f s for its tick; giving up\n", kScriptWaitSeconds);
+        exitCode = 1;
+        break;
+      }
     }
 
     if (!o.report.empty()) {

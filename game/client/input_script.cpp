@@ -1,5 +1,6 @@
 #include "game/client/input_script.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -32,8 +33,11 @@ std::vector<ScriptEvent> loadInputScript(const std::string& path) {
       if (!(words >> e.arg)) fail("expected a key name");
     } else if (e.type == "wheel") {
       if (!(words >> e.x)) fail("expected a scroll amount");
+    } else if (e.type == "wait") {
+      if (!(words >> e.arg) || e.arg != "tick" || !(words >> e.x) || e.x < 0 || e.x != std::floor(e.x))
+        fail("expected wait tick N (a whole tick count)");
     } else {
-      fail("unknown event '" + e.type + "' (expected down, up, move, key or wheel)");
+      fail("unknown event '" + e.type + "' (expected down, up, move, key, wheel or wait)");
     }
     if (!events.empty() && e.frame < events.back().frame) fail("frames must not go backwards");
     events.push_back(e);

@@ -6,6 +6,9 @@
 //   up left|right           release a button
 //   key NAME                press a key: g (guard), p (pause), r (rematch), 1-5 (speed), f1 (debug)
 //   wheel DELTA             scroll (moves the target plane)
+//   wait tick N             hold the script's clock until the match (practice, networked
+//                           or watched) has played N ticks: later frames count from then,
+//                           and so does --frames, so a script never races the wall clock
 // Blank lines and lines starting with # are ignored.
 #include <string>
 #include <vector>
