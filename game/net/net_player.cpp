@@ -189,12 +189,10 @@ void NetPlayer::update(double now) {
   if (linkOpen() && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline && connecting) {
     closeLink();
     ++stats_.reconnects;
-    if (status_ == Status::Connecting) {
-      char text[160];
-      std::snprintf(text, sizeof text, "no answer from %s yet; trying again (%.0f s left)",
-                    link_->serverAddress().c_str(), deadline - now);
-      log_(text);
-    }
+    char text[160];
+    std::snprintf(text, sizeof text, "no answer from %s yet; trying again (%.0f s left)", link_->serverAddress().c_str(),
+                  deadline - now);
+    log_(text);
     openConnection();
   }
   // Not in by the deadline: say so now rather than wait out ENet's own timeout.
