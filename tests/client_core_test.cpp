@@ -161,6 +161,28 @@ TEST_CASE("the practice session plays the human's command and scores by the rule
   const SessionView after = session.sessionView();
   CHECK(after.roundTimeLeft == Approx(content.rules.roundSeconds - 10.0 / content.rules.tickHz));
   CHECK(after.current.stepCount > opening.current.stepCount);
+  // Punch the AI's head until punches land: health and counts follow the hits, each
+  // taking the damage the rules give it.
+  const int head = World(content.scene).character(1).boneIndex("head");
+  session.setHumanCommand(BoxerCommand::punch(1, head));
+  SessionView v = session.sessionView();
+  for (int frame = 0; frame < 240 && v.landed[0] < 1; ++frame) {
+    session.update(1.0 / 30);
+    v = session.sessionView();
+  }
+  REQUIRE(v.landed[0] >= 1);
+  double takenByBlue = 0;
+  int marksOnBlue = 0;
+  for (const HitMark& h : v.hits)
+    if (h.defender == 1) takenByBlue += h.damage, ++marksOnBlue;
+  CHECK(marksOnBlue == v.landed[0]);
+  CHECK(takenByBlue > 0);
+  CHECK(v.health[1] == Approx(content.rules.health - takenByBlue));
+  CHECK(v.health[0] == content.rules.health - [&] {
+    double t = 0;
+    for (const HitMark& h : v.hits) if (h.defender == 0) t += h.damage;
+    return t;
+  }());
 }
 
 TEST_CASE("the gait viewer's playback loops the cycle, walking on by its stride", "[client]") {

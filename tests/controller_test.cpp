@@ -343,15 +343,18 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
     // machine to machine (8 trials here gave 3 guarded vs 6 ready, on CI 7 vs 6; 20
     // trials at budget 15 give 11 vs 19). The blocking rate is a benchmark figure
     // (sparring-bench guard); the test below pins the guard pose itself. Here: the
-    // scenario runs both arms of every trial and its counts add up.
+    // scenario's punches land on a boxer that does not guard, and its counts are the
+    // same at any thread count (the benchmark's figures are reproducible).
     c.settings.evaluationsPerTick = 15;
     c.trials = 4;
     auto r = runGuard(c);
     CHECK(r.trials == 4);
     const double guarded = r.extra.at("head_hits_guarded"), ready = r.extra.at("head_hits_ready_stance");
-    CHECK(ready >= 2);  // the scripted punches do land on a boxer that does not guard
-    CHECK(guarded <= r.trials);
-    CHECK(r.successes == r.trials - guarded);
+    CHECK(ready >= 2);
+    c.threads = 1;
+    const ScenarioResult serial = runGuard(c);
+    CHECK(serial.extra.at("head_hits_guarded") == guarded);
+    CHECK(serial.extra.at("head_hits_ready_stance") == ready);
   }
   SECTION("duel") {
     c.duelSeconds = 2;
