@@ -417,7 +417,7 @@ void World::step() {
   applyMotors();
   contacts_.clear();
   droppedContacts_ = 0;
-  dSpaceCollide(space_, this, &World::nearCallback);
+  collideAll();
   setSolverSeed(solverSeed_);
   if (def_.solver.method == SolverParams::Method::Exact)
     dWorldStep(world_, def_.timestep);

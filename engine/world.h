@@ -8,6 +8,7 @@
 #include <ode/ode.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <span>
 #include <vector>
@@ -126,7 +127,7 @@ class World {
   void setMotorLimits(int c, bool on);  // the P-controller's motor force limits, or zero
   double motorSpeed(const RuntimeJoint& j, int dof, double angle) const;
   void readJoint(const RuntimeJoint& j, double* angles, double* rates) const;
-  static void nearCallback(void* self, dGeomID g1, dGeomID g2);
+  void collideAll();  // every pair that may touch, in one fixed order
   void collide(dGeomID g1, dGeomID g2);
   void finishContactReport();
 
@@ -139,6 +140,7 @@ class World {
   std::vector<RuntimeCharacter> characters_;
   std::vector<dBodyID> bodies_;
   std::vector<dGeomID> geoms_;
+  std::vector<std::array<dReal, 6>> aabbs_;  // scratch of collideAll()
   std::vector<int> bodyCharacter_;   // body index -> character
   std::vector<RuntimeJoint> joints_;
   std::vector<double> targets_, lo_, hi_;

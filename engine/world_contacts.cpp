@@ -16,7 +16,26 @@ Eigen::Vector3d pointVelocity(dBodyID body, const dReal* p) {
 }
 }  // namespace
 
-void World::nearCallback(void* self, dGeomID g1, dGeomID g2) { static_cast<World*>(self)->collide(g1, g2); }
+// ODE's simple space collides its geoms in list order and moves a geom to the front of
+// the list whenever one that was clean is dirtied, so the order (and with it the order
+// of the contact constraints, on which QuickStep's result depends) carried the history
+// of earlier steps through restore(): an MPC rollout depended on the rollout its worker
+// ran before. The pairs are visited in one fixed order instead: every bone against the
+// ground, then bone pairs by index whose boxes overlap.
+void World::collideAll() {
+  const size_t n = geoms_.size();
+  aabbs_.resize(n);
+  for (size_t i = 0; i < n; ++i) dGeomGetAABB(geoms_[i], aabbs_[i].data());
+  if (groundGeom_)
+    for (size_t i = 0; i < n; ++i) collide(geoms_[i], groundGeom_);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const auto& a = aabbs_[i];
+      const auto& b = aabbs_[j];
+      if (a[0] > b[1] || b[0] > a[1] || a[2] > b[3] || b[2] > a[3] || a[4] > b[5] || b[4] > a[5]) continue;
+      collide(geoms_[i], geoms_[j]);
+    }
+}
 
 void World::collide(dGeomID g1, dGeomID g2) {
   const int i1 = bodyIndexOf(g1), i2 = bodyIndexOf(g2);

@@ -147,6 +147,8 @@ TEST_CASE("cost terms respond to the command on hand-made states", "[controller]
 }
 
 TEST_CASE("chosen actions are identical at 1, 2 and 4 threads", "[controller][determinism]") {
+  // 40 ticks: past the first landed punches (the rollouts whose contacts once left their
+  // mark on the worker's collision order: 6 ticks passed while 9 diverged).
   SceneDef scene = test::ringScene();
   ControllerSettings s = boxerSettings();
   s.evaluationsPerTick = 45;
@@ -156,7 +158,7 @@ TEST_CASE("chosen actions are identical at 1, 2 and 4 threads", "[controller][de
     BoxerController ctl(scene, 0, s, threads);
     ctl.setCommand(BoxerCommand::punch(0, scene.characters[1].def.boneIndex("head")));
     std::vector<std::vector<double>> actions;
-    for (int t = 0; t < 6; ++t) {
+    for (int t = 0; t < 40; ++t) {
       auto a = ctl.tick(match.capture(), {});
       actions.emplace_back(a.begin(), a.end());
       match.setTargets(0, actions.back());
@@ -167,6 +169,33 @@ TEST_CASE("chosen actions are identical at 1, 2 and 4 threads", "[controller][de
     INFO(threads << " threads");
     CHECK(actions == reference);
   }
+}
+
+TEST_CASE("a rollout is a function of the state and the plan alone, whatever its worker ran before", "[controller][determinism]") {
+  // Before the fixed collision order, the first evaluation of the chosen plan after a
+  // tick differed from the next in 5 of 30 ticks (a punch that landed, then did not).
+  SceneDef scene = test::ringScene();
+  ControllerSettings s = boxerSettings();
+  s.evaluationsPerTick = 45;
+  World match(scene);
+  BoxerController ctl(scene, 0, s, 2);
+  ctl.setCommand(BoxerCommand::punch(0, scene.characters[1].def.boneIndex("head")));
+  int hits = 0;
+  for (int t = 0; t < 30; ++t) {
+    const WorldState now = match.capture();
+    auto a = ctl.tick(now, {});
+    INFO("tick " << t);
+    for (int worker : {0, 1}) {
+      const RolloutResult again = ctl.evaluate(now, {}, ctl.plan(), worker);
+      CHECK(again.cost() == ctl.stats().bestCost);
+      hits += again.hit;
+    }
+    std::vector<double> act(a.begin(), a.end());
+    match.setTargets(0, act);
+    match.step();
+    match.step();
+  }
+  CHECK(hits > 0);  // the rollouts did make contact
 }
 
 TEST_CASE("a wall-clock deadline returns the best so far", "[controller]") {

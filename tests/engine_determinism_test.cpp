@@ -20,7 +20,7 @@ uint64_t runReference(World& w, int steps) {
 // Recorded from this build of the reference scene (ring + reference motion, 1000
 // steps). If physics changes on purpose, update it; if it changes by accident, the
 // test has done its job.
-constexpr uint64_t kRingHashAt1000 = 0x3882ec9b470e1685ull;
+constexpr uint64_t kRingHashAt1000 = 0x6798c08e2c5fdf66ull;  // since contacts are collided in a fixed order
 }  // namespace
 
 TEST_CASE("the reference motion really exercises contacts and the solver RNG", "[determinism]") {
