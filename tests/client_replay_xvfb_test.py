@@ -28,7 +28,10 @@ def boxers_drawn(shot):
     bodies and their heads, which the ring's ropes, pads and health bars are not."""
     share = boxer_pixels(shot)
     print(f"{os.path.basename(shot)}: red boxer {share['red']:.2%}, blue boxer {share['blue']:.2%}, heads {share['skin']:.2%}")
-    assert share["red"] > 0.004 and share["blue"] > 0.004, "both boxers' bodies should be in the picture"
+    # One boxer may stand half behind the other; the ring alone (ropes, posts, bars) gives
+    # under 0.1 % of each and no skin.
+    assert share["red"] > 0.001 and share["blue"] > 0.001, "both boxers' bodies should be in the picture"
+    assert share["red"] + share["blue"] > 0.01, "the boxers' bodies should fill more of the picture"
     assert share["skin"] > 0.003, "the boxers' heads should be in the picture"
 
 
