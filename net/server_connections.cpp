@@ -161,6 +161,10 @@ void ServerConnections::onHello(PeerId p, Peer& peer, const Hello& hello) {
 
 bool ServerConnections::takeGuess(const std::string& host, double now, double* waitSeconds) {
   const double rate = 1 / settings_.guessSeconds, burst = settings_.guessBurst;
+  // Hosts whose bucket is full again are forgotten once the table is large: every host
+  // that answers gets an entry, right or wrong.
+  if (guesses_.size() >= kMaxGuessHosts)
+    std::erase_if(guesses_, [&](const auto& kv) { return kv.second.tokens + (now - kv.second.at) * rate >= burst; });
   auto [it, fresh] = guesses_.try_emplace(host, Guesses{burst, now});
   Guesses& g = it->second;
   g.tokens = std::min(burst, g.tokens + (now - g.at) * rate);
@@ -190,10 +194,6 @@ void ServerConnections::onAnswer(PeerId p, Peer& peer, const Answer& answer, dou
     if (!sameProof(answer.proof, clientProof(*key_, peer.serverNonce, peer.hello.clientNonce, peer.hello.name))) {
       ++stats_.wrongPasswords;
       guesses_[peer.host].tokens -= 1;
-      if (guesses_.size() > kMaxGuessHosts)
-        std::erase_if(guesses_, [&](const auto& kv) {
-          return kv.second.tokens + (now - kv.second.at) / settings_.guessSeconds >= settings_.guessBurst;
-        });
       return refuse(p, Reason::WrongPassword, "wrong password");
     }
   }
