@@ -89,7 +89,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 4: say(net::kControlChannel, net::Ready{(next() & 1) != 0}); break;
       case 5: {
         const uint8_t channel = next() % net::kChannelCount;
-        const size_t n = std::min<size_t>(next(), size - std::min(size, at));
+        const size_t wanted = next();  // read first: `at` moves past it
+        const size_t n = std::min(wanted, size - std::min(size, at));
         if (p.link->isOpen()) p.link->send(p.link->server(), static_cast<net::Channel>(channel), std::span(data + at, n));
         at += n;
         break;
