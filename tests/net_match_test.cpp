@@ -43,10 +43,10 @@ void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
   const bool virtualTime = setup.transport == NetMatchSetup::Transport::Simulated;
   INFO("link " << setup.link.name << ": " << r.failure);
   REQUIRE(r.completed);
-  // The round runs its 150 ticks unless a knock-out ends it sooner.
+  // The round runs its 150 ticks unless a knock-out ends it sooner (or on its last tick).
   const bool knockout = r.result.outcome == MatchOutcome::KnockOut;
   INFO("ticks " << r.result.ticks << (knockout ? ", knock-out" : ""));
-  if (knockout) CHECK(r.result.ticks < 150);
+  if (knockout) CHECK(r.result.ticks <= 150);
   else CHECK(r.result.ticks == 150);
   // Every action the server applied as a player's own is exactly what that player
   // sent for that very tick: nothing applied twice, late or out of order.
