@@ -738,6 +738,49 @@ class DeafLink : public net::ClientTransport {
   bool reopened_ = false;  // a fresh connection after the silence hears again
 };
 
+// A client's link on which one connection attempt (the `stalled`-th, from 1) stalls: it
+// reports the connection made, but nothing sent arrives and nothing comes back. That is
+// ENet's view when the server's end never completed (its acknowledgement lost), so the
+// server neither answers nor times the attempt out.
+class StallingLink : public net::ClientTransport {
+ public:
+  StallingLink(std::unique_ptr<net::ClientTransport> inner, int stalled) : inner_(std::move(inner)), stalled_(stalled) {}
+  void open(double now) override {
+    stalling_ = ++attempts_ == stalled_;
+    if (stalling_) inner_->close(), connectPending_ = true;
+    else inner_->open(now);
+  }
+  void close() override { inner_->close(), stalling_ = false; }
+  bool isOpen() const override { return stalling_ || inner_->isOpen(); }
+  net::PeerId server() const override { return inner_->server(); }
+  std::string serverAddress() const override { return inner_->serverAddress(); }
+  bool poll(double now, net::TransportEvent& e) override {
+    if (!stalling_) return inner_->poll(now, e);
+    if (!connectPending_) return false;
+    connectPending_ = false;
+    e = {};
+    e.type = net::TransportEvent::Type::Connect;
+    e.peer = server();
+    return true;
+  }
+  void send(net::PeerId p, net::Channel c, std::span<const uint8_t> b) override {
+    if (!stalling_) inner_->send(p, c, b);
+  }
+  void disconnect(net::PeerId p, uint32_t r, Close w) override { stalling_ ? close() : inner_->disconnect(p, r, w); }
+  void flush() override { inner_->flush(); }
+  std::string address(net::PeerId p) const override { return inner_->address(p); }
+  double roundTripMs(net::PeerId p) const override { return inner_->roundTripMs(p); }
+  bool deliveredAll(net::PeerId p) const override { return inner_->deliveredAll(p); }
+  uint64_t bytesSent() const override { return inner_->bytesSent(); }
+  uint64_t bytesReceived() const override { return inner_->bytesReceived(); }
+  int attempts() const { return attempts_; }
+
+ private:
+  std::unique_ptr<net::ClientTransport> inner_;
+  int stalled_, attempts_ = 0;
+  bool stalling_ = false, connectPending_ = false;
+};
+
 }  // namespace
 
 TEST_CASE("a player who hears nothing during a match reconnects instead of playing blind", "[netsim]") {
@@ -755,4 +798,32 @@ TEST_CASE("a player who hears nothing during a match reconnects instead of playi
   }));
   CHECK(s.clock < 3.0 + 5 + 3);  // noticed within the silence limit, back in soon after
   CHECK(red->slot() == 0);
+}
+
+TEST_CASE("a connection attempt that stalls after connecting is started over, also when reconnecting", "[netsim]") {
+  SECTION("joining") {
+    Ring s;
+    auto red = makePlayer();
+    auto link = std::make_unique<StallingLink>(s.network.client(), 1);
+    StallingLink* stalling = link.get();
+    red->connect(std::move(link), s.clock);
+    REQUIRE(s.runUntil({red.get()}, 10, [&] { return red->slot() == 0; }));
+    CHECK(stalling->attempts() == 2);
+  }
+  SECTION("taking the slot back during a match") {
+    Ring s;
+    auto red = makePlayer(), blue = makePlayer();
+    // The server goes deaf at 3 s; the first attempt to reconnect stalls.
+    red->connect(std::make_unique<StallingLink>(std::make_unique<DeafLink>(s.network.client(), 3.0), 2), s.clock);
+    REQUIRE(s.runUntil({red.get()}, 2, [&] { return red->slot() == 0; }));
+    s.join(*blue);
+    REQUIRE(s.runUntil({red.get(), blue.get()}, 1, [&] { return red->status() == NetPlayer::Status::Playing; }));
+    bool wasReconnecting = false;
+    REQUIRE(s.runUntil({red.get(), blue.get()}, 14, [&] {
+      wasReconnecting = wasReconnecting || red->status() == NetPlayer::Status::Reconnecting;
+      return wasReconnecting && red->status() == NetPlayer::Status::Playing;
+    }));
+    CHECK(red->slot() == 0);
+    CHECK(red->stats().reconnects >= 2);  // the stalled attempt, then the one that got back in
+  }
 }

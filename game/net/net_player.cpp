@@ -195,6 +195,19 @@ void NetPlayer::update(double now) {
     log_(text);
     openConnection();
   }
+  // A connection can also stall after it is made: ENet may report it while the server
+  // never completed it (its last acknowledgement lost on a bad link), and such a server
+  // neither answers the Hello nor times us out. An attempt not welcomed by then starts over.
+  const bool handshaking = status_ == Status::Handshake || status_ == Status::Reconnecting;
+  if (linkOpen() && connected_ && handshaking && now - attemptStartedAt_ > kAttemptSeconds && now < deadline) {
+    closeLink();
+    ++stats_.reconnects;
+    char text[160];
+    std::snprintf(text, sizeof text, "no welcome from %s within %.0f s; trying again (%.0f s left)",
+                  link_->serverAddress().c_str(), kAttemptSeconds, deadline - now);
+    log_(text);
+    openConnection();
+  }
   // Not in by the deadline: say so now rather than wait out ENet's own timeout.
   if (!welcome_ && now >= connectUntil_ && (status_ == Status::Connecting || status_ == Status::Handshake)) {
     return giveUp(status_ == Status::Handshake ? "the server at " + link_->serverAddress() +

@@ -56,8 +56,9 @@ struct NetPlayerOptions {
   double reconnectSeconds = 15;        // after losing the connection, try to take the slot back this long (0: never)
   double connectSeconds = 20;          // keep trying to get in this long, then give up (status Disconnected, failure())
   // Nothing received for this long while a match runs (the server sends 30 snapshots
-  // a second): the connection is lost, and a player tries to take its slot back.
-  double silenceSeconds = 5;
+  // a second): the connection is lost, and a player tries to take its slot back. Short,
+  // because the server holds the slot from when it noticed, which may be earlier.
+  double silenceSeconds = 3;
   OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
   std::string password;                // for a private server's challenge (empty: none to give)
   int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
@@ -160,6 +161,9 @@ class NetPlayer {
   net::Reason refusal_ = net::Reason::None;
   std::string refusalText_;
   bool ready_ = false;
+  // One connection attempt, the connect and the handshake: a second more than the
+  // server gives a handshake (ConnectionSettings::handshakeTimeout).
+  static constexpr double kAttemptSeconds = 6;
   static constexpr int kAdjustEvery = 5, kMaxLead = 60;
   int maxLead() const;  // late inputs from slow planning must not grow the lead forever
   int lead_ = 3;
