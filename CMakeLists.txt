@@ -81,10 +81,16 @@ find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Random's ziggurat normal distribution
 find_package(Threads REQUIRED)
 
+# Every binary in build/bin (the client, the server, the bot, the lab, the bench).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(net)
+add_subdirectory(cli)
 add_subdirectory(game)
+add_subdirectory(lab)
+add_subdirectory(bench)
 
 if(SPARRING_TESTS)
   enable_testing()

@@ -116,9 +116,9 @@ case "${1:-}" in
     setup
     compiler_cache
     build build -DCMAKE_BUILD_TYPE=RelWithDebInfo
-    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then exec ./build/game/sparring --practice "$@"; fi
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then exec ./build/bin/sparring --practice "$@"; fi
     echo "dev.sh: no display, so the headless AI-vs-AI match runs instead (the client needs a desktop or xvfb-run)"
-    exec ./build/game/sparring-bot --local --rounds 1 --round-seconds 30 --threads 2
+    exec ./build/bin/sparring-bot --local --rounds 1 --round-seconds 30 --threads 2
     ;;
   test)
     trap print_stages EXIT

@@ -1,11 +1,11 @@
-#include "game/apps/bench_control.h"
+#include "bench/control.h"
 
 #include <cstdio>
 #include <memory>
 
 #include "controllers/boxer_settings.h"
-#include "game/apps/bench_common.h"
-#include "game/apps/content_options.h"
+#include "bench/common.h"
+#include "game/content_options.h"
 #include "game/scenarios.h"
 
 namespace sparring::bench {

@@ -1,8 +1,9 @@
-#include "game/apps/bench_learning.h"
+#include "bench/learning.h"
 
 #include <cstdio>
 #include <random>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/adam.h"
 #include "controllers/learning/dense_kernels.h"
 #include "controllers/learning/trainer.h"
@@ -11,7 +12,7 @@
 #include "engine/scene_def.h"
 #include "controllers/learning/gaussian_policy.h"
 #include "controllers/learning/losses.h"
-#include "game/apps/bench_common.h"
+#include "bench/common.h"
 
 namespace sparring::bench {
 

@@ -1,12 +1,12 @@
 // sparring-bench: headless benchmarks for the engine, the optimizers and the controller.
 #include <CLI/CLI.hpp>
 
-#include "game/apps/cli_main.h"
-#include "game/apps/bench_control.h"
-#include "game/apps/bench_learning.h"
-#include "game/apps/bench_net.h"
-#include "game/apps/bench_optimize.h"
-#include "game/apps/bench_physics.h"
+#include "cli/cli_main.h"
+#include "bench/control.h"
+#include "bench/learning.h"
+#include "bench/net.h"
+#include "bench/optimize.h"
+#include "bench/physics.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"sparring-bench: headless benchmarks of Sparring's physics, optimizers and controllers"};

@@ -1,6 +1,6 @@
-#include "game/apps/bench_net.h"
+#include "bench/net.h"
 
-#include "game/apps/content_options.h"
+#include "game/content_options.h"
 #include "game/replay.h"
 
 #include <cstdio>
@@ -9,7 +9,7 @@
 
 #include "controllers/boxer_settings.h"
 #include "game/ai_commander.h"
-#include "game/apps/bench_common.h"
+#include "bench/common.h"
 #include "game/local_match.h"
 #include "net/state_codec.h"
 #include "game/net/net_match_runner.h"

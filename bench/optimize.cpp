@@ -1,4 +1,4 @@
-#include "game/apps/bench_optimize.h"
+#include "bench/optimize.h"
 
 #include <cstdio>
 #include <memory>
@@ -6,7 +6,7 @@
 
 #include "controllers/minimize.h"
 #include "controllers/test_functions.h"
-#include "game/apps/bench_common.h"
+#include "bench/common.h"
 
 namespace sparring::bench {
 

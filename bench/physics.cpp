@@ -1,4 +1,4 @@
-#include "game/apps/bench_physics.h"
+#include "bench/physics.h"
 
 #include <cstdio>
 #include <memory>
@@ -6,7 +6,7 @@
 
 #include "engine/reference_motion.h"
 #include "engine/world.h"
-#include "game/apps/bench_common.h"
+#include "bench/common.h"
 #include "game/content.h"
 
 namespace sparring::bench {

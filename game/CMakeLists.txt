@@ -1,9 +1,8 @@
-# Headless game logic: no GL here, the server and the bench link it.
+# Headless game logic: no GL here, the server and the bot link it.
 add_library(sparring_game STATIC
   hit_tracker.cpp
   ai_commander.cpp
   local_match.cpp
-  scenarios.cpp
   match_rules.cpp
   match_core.cpp
   replay.cpp
@@ -18,27 +17,19 @@ target_link_libraries(sparring_game PUBLIC sparring_controllers sparring_net spa
 sparring_precompile(sparring_game <nlohmann/json.hpp>)
 target_compile_definitions(sparring_game PRIVATE SPARRING_VERSION="${PROJECT_VERSION}")
 
-add_executable(sparring-bench
-  apps/bench_main.cpp
-  apps/bench_physics.cpp
-  apps/bench_optimize.cpp
-  apps/bench_control.cpp
-  apps/bench_net.cpp
-  apps/bench_learning.cpp
-)
-set_source_files_properties(apps/bench_optimize.cpp PROPERTIES COMPILE_DEFINITIONS SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sparring-bench PRIVATE sparring_game CLI11::CLI11 nlohmann_json::nlohmann_json)
-sparring_precompile(sparring-bench <nlohmann/json.hpp> <CLI/CLI.hpp>)
-
-add_executable(sparring-lab apps/lab_main.cpp apps/lab_train.cpp apps/lab_tools.cpp apps/lab_plot.cpp apps/lab_csv.cpp apps/lab_gait.cpp apps/lab_landscape.cpp apps/lab_explore.cpp apps/lab_llc.cpp apps/lab_hlc.cpp apps/lab_self_imitate.cpp apps/train_parameters.cpp)
-target_link_libraries(sparring-lab PRIVATE sparring_game sparring_mpi sparring_controllers sparring_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
-sparring_precompile(sparring-lab <nlohmann/json.hpp> <CLI/CLI.hpp>)
+# The boxer's controller scenarios (reach, punch, guard, duel, throughput, the reach
+# landscape): for the benchmarks, the lab and the tests; the server never links them.
+add_library(sparring_scenarios STATIC scenarios.cpp)
+target_link_libraries(sparring_scenarios PUBLIC sparring_game sparring_landscape)
 
 add_executable(sparring-bot apps/bot_main.cpp)
-target_link_libraries(sparring-bot PRIVATE sparring_game CLI11::CLI11)
+target_link_libraries(sparring-bot PRIVATE sparring_game sparring_cli)
 
+# The server's option table, also read by the fuzz target of its config file.
+add_library(sparring_server_options STATIC apps/server_options.cpp)
+target_link_libraries(sparring_server_options PUBLIC sparring_game sparring_cli)
 add_executable(sparring-server apps/server_main.cpp)
-target_link_libraries(sparring-server PRIVATE sparring_game CLI11::CLI11)
+target_link_libraries(sparring-server PRIVATE sparring_server_options)
 
 # The drawing (GL 3.3 core): the client's window, and offscreen images for Python's
 # render_mode="rgb_array" where EGL is present (also without the client, for pip install).
@@ -86,7 +77,7 @@ if(SPARRING_CLIENT)
     client/sound_synth.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
-  target_link_libraries(sparring_client_core PUBLIC sparring_game)
+  target_link_libraries(sparring_client_core PUBLIC sparring_game sparring_envs)
   sparring_precompile(sparring_client_core)
   add_executable(sparring
     client/client_main.cpp
@@ -96,6 +87,6 @@ if(SPARRING_CLIENT)
     client/replay_viewer.cpp
     client/sound.cpp
   )
-  target_link_libraries(sparring PRIVATE sparring_client_core sparring_render PkgConfig::CLIENT_LIBS PkgConfig::OPENAL CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(sparring PRIVATE sparring_client_core sparring_render PkgConfig::CLIENT_LIBS PkgConfig::OPENAL sparring_cli nlohmann_json::nlohmann_json)
   sparring_precompile(sparring <nlohmann/json.hpp> <CLI/CLI.hpp>)
 endif()

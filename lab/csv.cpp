@@ -1,4 +1,4 @@
-#include "game/apps/lab_csv.h"
+#include "lab/csv.h"
 
 #include <algorithm>
 #include <cmath>

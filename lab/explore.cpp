@@ -5,9 +5,10 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/llc/exploration.h"
-#include "game/apps/lab_tools.h"
+#include "lab/tools.h"
 
 namespace sparring::lab {
 

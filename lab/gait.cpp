@@ -1,6 +1,6 @@
 // `sparring-lab gait`: FDI-MCTS makes a character walk from nothing and cuts one cycle
 // of the gait out (self-imitation locomotion, part 1).
-#include "game/apps/lab_gait.h"
+#include "lab/gait.h"
 
 #include <cmath>
 #include <cstdio>

@@ -8,12 +8,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/policy_file.h"
 #include "controllers/llc/llc.h"
 #include "controllers/llc/random_shooting.h"
 #include "controllers/llc/trajectory_optimization.h"
-#include "game/apps/lab_tools.h"
+#include "lab/tools.h"
 
 namespace sparring::lab {
 

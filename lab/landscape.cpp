@@ -15,7 +15,7 @@
 #include "controllers/landscape/objective.h"
 #include "controllers/landscape/slice.h"
 #include "controllers/learning/policy_file.h"  // writeFileAtomically
-#include "game/apps/lab_tools.h"
+#include "lab/tools.h"
 #include "game/content.h"
 #include "game/scenarios.h"
 

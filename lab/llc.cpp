@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/adam.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/policy_file.h"
@@ -22,7 +23,7 @@
 #include "controllers/llc/llc.h"
 #include "controllers/llc/llc_reinforcement.h"
 #include "engine/json_fields.h"
-#include "game/apps/lab_tools.h"
+#include "lab/tools.h"
 
 namespace sparring::lab {
 

@@ -4,11 +4,11 @@
 
 #include "controllers/learning/mpi_job.h"
 #include "engine/scene_def.h"
-#include "game/apps/cli_main.h"
-#include "game/apps/lab_gait.h"
-#include "game/apps/lab_self_imitate.h"
-#include "game/apps/lab_tools.h"
-#include "game/apps/lab_train.h"
+#include "cli/cli_main.h"
+#include "lab/gait.h"
+#include "lab/self_imitate.h"
+#include "lab/tools.h"
+#include "lab/train.h"
 
 int main(int argc, char** argv) {
   // Started by mpirun: this process is one rank of a job (train and grid share the work).

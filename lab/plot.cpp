@@ -12,8 +12,8 @@
 #include <random>
 #include <sstream>
 
-#include "game/apps/lab_csv.h"
-#include "game/apps/lab_tools.h"
+#include "lab/csv.h"
+#include "lab/tools.h"
 
 namespace sparring::lab {
 

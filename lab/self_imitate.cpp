@@ -2,7 +2,7 @@
 // found from nothing (FDI-MCTS, DIR/gait/), a policy trained to imitate its cycle
 // (DIR/train/), and an evaluation of whether that policy walks (DIR/evaluation.json).
 // Each stage leaves its files, so a killed run continues with --resume where it stopped.
-#include "game/apps/lab_self_imitate.h"
+#include "lab/self_imitate.h"
 
 #include <chrono>
 #include <cmath>
@@ -10,13 +10,14 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/locomotion/cycle_quality.h"
 #include "controllers/locomotion/gait_run.h"
 #include "controllers/locomotion/walk_evaluation.h"
 #include "engine/json_fields.h"
-#include "game/apps/lab_gait.h"
-#include "game/apps/lab_train.h"
-#include "game/apps/train_parameters.h"
+#include "lab/gait.h"
+#include "lab/train.h"
+#include "lab/train_parameters.h"
 
 namespace sparring::lab {
 

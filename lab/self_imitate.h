@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "game/apps/lab_train.h"
+#include "lab/train.h"
 
 namespace sparring::lab {
 

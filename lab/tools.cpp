@@ -1,4 +1,4 @@
-#include "game/apps/lab_tools.h"
+#include "lab/tools.h"
 
 #include <algorithm>
 #include <atomic>
@@ -15,12 +15,13 @@
 #include <sstream>
 #include <thread>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/mpi_job.h"
 #include "controllers/learning/policy_file.h"
 #include "controllers/learning/vector_env.h"
-#include "game/apps/lab_csv.h"
-#include "game/apps/lab_train.h"
-#include "game/apps/train_parameters.h"
+#include "lab/csv.h"
+#include "lab/train.h"
+#include "lab/train_parameters.h"
 
 namespace sparring::lab {
 

@@ -1,4 +1,4 @@
-#include "game/apps/lab_train.h"
+#include "lab/train.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,10 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/policy_file.h"
 #include "engine/json_fields.h"
-#include "game/apps/train_parameters.h"
+#include "lab/train_parameters.h"
 
 namespace sparring::lab {
 

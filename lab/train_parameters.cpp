@@ -1,10 +1,11 @@
-#include "game/apps/train_parameters.h"
+#include "lab/train_parameters.h"
 
 #include <stdexcept>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/env.h"
 #include "controllers/locomotion/imitation_env.h"
-#include "game/apps/lab_train.h"
+#include "lab/train.h"
 
 namespace sparring::lab {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// ENet set up the way the protocol needs it (see ../shared engineering notes): CRC32
+// ENet set up the way the protocol needs it: CRC32
 // on, packet and waiting-data limits sized to our messages, a short peer timeout
 // (~1.5 s to notice a silent peer), and no throttling of unreliable packets (the
 // throttle drops snapshots as soon as RTT rises, even on loopback).

@@ -2,9 +2,10 @@
 # Python files in build/python/sparring, so PYTHONPATH=build/python imports the build.
 set(PYBIND11_FINDPYTHON ON)
 pybind11_add_module(_sparring MODULE src/sparring_module.cpp)
-target_link_libraries(_sparring PRIVATE sparring_controllers)
+target_link_libraries(_sparring PRIVATE sparring_envs)
 # The libraries it links go into a shared object.
-set_target_properties(sparring_engine sparring_controllers PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(sparring_engine sparring_controllers sparring_learning sparring_locomotion sparring_llc sparring_envs
+                      PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_target_properties(_sparring PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sparring)
 # Offscreen rendering (render_mode="rgb_array"): a second module, with the client's renderer.
 if(TARGET sparring_render AND SPARRING_OFFSCREEN)

@@ -7,7 +7,7 @@ other controllers (rollout from the env's reset(1), 4 s, standup 5 s), whose ret
 skipped when its result.json exists, so an interrupted table continues), then prints
 a markdown table of the seeds' returns and their median, and the falls.
 
-  scripts/llc_table.py --lab build/game/sparring-lab --runs runs/table \\
+  scripts/llc_table.py --lab build/bin/sparring-lab --runs runs/table \\
       --envs hopper,walker2d --tasks walk,run,balance,standup --seeds 1,2,3 \\
       --llc naive=runs/llc-{env}-naive/llc.json --llc contact=runs/llc-{env}-contact/llc.json
 
@@ -82,7 +82,7 @@ def hlc_command(args, hlc, env, task, llc, seed, out, torque=False):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--lab", default="build/game/sparring-lab", help="the sparring-lab binary")
+    p.add_argument("--lab", default="build/bin/sparring-lab", help="the sparring-lab binary")
     p.add_argument("--runs", required=True, help="directory of the runs")
     p.add_argument("--envs", default="hopper,walker2d")
     p.add_argument("--tasks", default="walk,run,balance,standup")

@@ -9,7 +9,7 @@ minute it prints the matches completed, the results the bots received, the sanit
 reports and the server's RSS; at the end the first and last minute's RSS.
 
   scripts/soak.py --minutes 60                 # build-sanitize's server, build's bots
-  scripts/soak.py --minutes 2 --server build/game/sparring-server   # a quick check
+  scripts/soak.py --minutes 2 --server build/bin/sparring-server   # a quick check
 
 Exit status 0 when every match's result reached both bots, no sanitizer spoke, and
 the server's RSS in the last minute is within --rss-growth of the second minute's.
@@ -108,8 +108,8 @@ def rss_kib(pid):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--minutes", type=float, default=60)
-    p.add_argument("--server", default=str(ROOT / "build-sanitize/game/sparring-server"))
-    p.add_argument("--bot", default=str(ROOT / "build/game/sparring-bot"))
+    p.add_argument("--server", default=str(ROOT / "build-sanitize/bin/sparring-server"))
+    p.add_argument("--bot", default=str(ROOT / "build/bin/sparring-bot"))
     p.add_argument("--round-seconds", type=float, default=20)
     p.add_argument("--evaluations", type=int, default=8, help="the bots' planning budget per tick")
     p.add_argument("--rss-growth", type=float, default=0.10, help="allowed growth of RSS, second minute to last")

@@ -5,7 +5,7 @@ trains on that cycle with only the termination changed, then walks 20-s episodes
 and without pushes. Prints the table (walked, pushed walked, speed and reward per step,
 medians over seeds) and draws it with gnuplot.
 
-  scripts/termination_ablation.py --lab build/game/sparring-lab --out runs/ablation \\
+  scripts/termination_ablation.py --lab build/bin/sparring-lab --out runs/ablation \\
       --cycle mech=runs/mech/gait/cycle.json --cycle orc=runs/orc/gait/cycle.json \\
       --variants curriculum,none,constant:0.5 --seeds 1,2,3 [--steps N] [--png docs/termination-ablation.png]
 

@@ -1,4 +1,6 @@
 find_package(Catch2 2 REQUIRED)
+# The test binaries stay beside their CTest files (the product's go to build/bin).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 include(Catch)
 add_executable(sparring-tests
   main.cpp
@@ -23,9 +25,10 @@ add_executable(sparring-tests
   dense_kernels_test.cpp
   self_imitation_test.cpp
   fuzz_corpus_test.cpp
+  server_options_test.cpp
   test_data.cpp
 )
-target_link_libraries(sparring-tests PRIVATE sparring_game sparring_engine sparring_controllers Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(sparring-tests PRIVATE sparring_scenarios sparring_envs sparring_server_options Catch2::Catch2 nlohmann_json::nlohmann_json)
 sparring_precompile(sparring-tests <nlohmann/json.hpp> <catch2/catch.hpp>)
 # main.cpp defines CATCH_CONFIG_MAIN before it includes Catch: a precompiled Catch would come first.
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
@@ -56,6 +59,8 @@ add_test(NAME lab_trains_resumes_rolls_out_and_plots
 set_tests_properties(lab_trains_resumes_rolls_out_and_plots PROPERTIES TIMEOUT 600 COST 20)
 add_test(NAME deploy_unit_is_sandboxed
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deploy_unit_test.py)
+add_test(NAME includes_respect_the_layers
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py)
 # A hosted match over real UDP in wall time: alone, as the [udp] tests.
 add_test(NAME server_writes_replays_that_verify
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/server_replay_test.py
@@ -112,10 +117,10 @@ endif()
 # Every parser of outside bytes has a fuzz target (fuzz/*_fuzzer.cpp): a libFuzzer
 # binary in a clang build with -DSPARRING_FUZZ=ON (see README, "Fuzzing"); in every
 # other build the same code replays its seed corpus (data/fuzz/NAME) under CTest.
-set(SPARRING_FUZZ_TARGETS decode status replay ban_list files server)
+set(SPARRING_FUZZ_TARGETS decode status replay ban_list files server server_config)
 foreach(name ${SPARRING_FUZZ_TARGETS})
   add_executable(sparring-fuzz-${name} fuzz/${name}_fuzzer.cpp)
-  target_link_libraries(sparring-fuzz-${name} PRIVATE sparring_game sparring_controllers sparring_net sparring_engine)
+  target_link_libraries(sparring-fuzz-${name} PRIVATE sparring_game sparring_envs sparring_server_options)
   if(SPARRING_FUZZ)
     target_link_options(sparring-fuzz-${name} PRIVATE -fsanitize=fuzzer)
   else()

@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <random>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/policy_file.h"
 #include "game/client/correction_smoother.h"
 #include "game/client/cycle_playback.h"

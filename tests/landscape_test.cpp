@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/landscape/hessian.h"
 #include "controllers/landscape/objective.h"
 #include "controllers/landscape/slice.h"

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/gae.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/losses.h"

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/llc/exploration.h"
 #include "engine/asset_error.h"

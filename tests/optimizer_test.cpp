@@ -1,5 +1,5 @@
 // The optimizers against the reference behaviour of CMA-ES implementations
-// (../shared/reference/methods.md; Hansen's tutorial; pycma/libcmaes figures).
+// (Hansen's tutorial; pycma/libcmaes figures).
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <vector>

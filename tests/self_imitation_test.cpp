@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/locomotion/cycle_quality.h"
 #include "controllers/locomotion/imitation_env.h"
 #include "controllers/locomotion/walk_evaluation.h"

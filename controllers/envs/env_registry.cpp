@@ -2,13 +2,13 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "controllers/envs/env_registry.h"
+
 #include "controllers/learning/boxer_reach_env.h"
-#include "controllers/learning/env.h"
-#include "controllers/llc/llc_env.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/pendulum_env.h"
 #include "controllers/learning/quadratic_env.h"
-#include "controllers/locomotion/gait_run.h"
+#include "controllers/llc/llc_env.h"
 #include "controllers/locomotion/imitation_env.h"
 
 namespace sparring {
@@ -16,45 +16,6 @@ namespace sparring {
 std::vector<std::string> envNames() {
   return {"pendulum", "quadratic2d", "hopper", "walker2d", "halfcheetah", "humanoid", "imitate", "boxer-reach"};
 }
-
-namespace {
-
-std::unique_ptr<Env> makeImitationEnv(const std::string& assetsDir, const EnvOptions& o) {
-  if (o.character.empty()) throw std::invalid_argument("env 'imitate' needs a character (--character NAME)");
-  if (o.reference.empty()) throw std::invalid_argument("env 'imitate' needs a reference cycle (--reference FILE, from sparring-lab gait)");
-  if (o.actionRepeat > 1) throw std::invalid_argument("action repeat is for the ODE locomotion envs, not 'imitate'");
-  if (!o.task.empty() && o.task != "default")
-    throw std::invalid_argument("env 'imitate' has no task '" + o.task + "' (pendulum and the ODE locomotion envs have tasks)");
-  ImitationSettings s;
-  s.termination = o.evaluation ? parseTermination("none") : parseTermination(o.termination);
-  if (o.terminationIterations < 1) throw std::invalid_argument("termination iterations must be at least 1");
-  s.termination.iterations = o.terminationIterations;
-  if (o.maxSteps > 0) s.maxSteps = o.maxSteps;
-  else if (o.evaluation) s.maxSeconds = kImitationEvaluationSeconds;
-  if (!o.evaluation) s.maxStepsStart = o.maxStepsStart, s.maxStepsIterations = o.maxStepsIterations;
-  s.pushes = parsePushes(o.pushes);
-  if (o.pushGrace < 0) throw std::invalid_argument("the push grace must not be negative");
-  s.pushes.graceSteps = o.pushGrace;
-  s.observation = parseImitationObservation(o.observation);
-  if (o.actions != "target" && o.actions != "residual")
-    throw std::invalid_argument("env 'imitate' has no '" + o.actions + "' actions (known: target, residual)");
-  s.actions = o.actions == "residual" ? ImitationActions::Residual : ImitationActions::Absolute;
-  s.residualScale = o.residualScale;
-  if (o.taskSpeed == "reference") {
-    s.referenceSpeed = true;
-  } else if (!o.taskSpeed.empty()) {
-    char* end = nullptr;
-    s.goal.speed = std::strtod(o.taskSpeed.c_str(), &end);
-    if (!end || *end || !(s.goal.speed >= 0 && s.goal.speed <= 20))
-      throw std::invalid_argument("task speed '" + o.taskSpeed + "': expected reference or a speed in m/s (0 to 20)");
-  }
-  Cycle cycle = loadCycle(o.reference);  // before the scene: a missing file is named first
-  auto env = std::make_unique<ImitationEnv>(loadGaitScene(assetsDir, o.character), std::move(cycle), o.reference, s);
-  env->setStartFrame(o.startFrame);
-  return env;
-}
-
-}  // namespace
 
 std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir, const EnvOptions& options) {
   if (!options.llc.empty()) {
@@ -116,15 +77,6 @@ std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsD
     throw std::invalid_argument("no env file " + file + " (assets folder '" + assetsDir +
                                 "': set it with --assets or SPARRING_ASSETS)");
   throw std::invalid_argument("unknown environment '" + name + "' (known: " + known + ")");
-}
-
-void Env::restore(const EnvSnapshot&) {
-  throw std::invalid_argument("env '" + spec().name + "' cannot continue from a snapshot (the ODE locomotion envs can)");
-}
-
-int exploreActionRepeat(double stepSeconds) {
-  if (!(stepSeconds > 0)) return 1;  // an env without physical time: every step
-  return std::clamp(static_cast<int>(std::min(1.0 / stepSeconds / 10.0, 1e6)), 1, 1000000);
 }
 
 }  // namespace sparring

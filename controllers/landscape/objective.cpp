@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/policy_file.h"
 
 namespace sparring {

@@ -99,11 +99,6 @@ struct EnvOptions {
 // without physical time.
 int exploreActionRepeat(double stepSeconds);
 
-// A fresh environment by name; assetsDir holds the characters and scenes. Throws
-// std::invalid_argument (or AssetError naming a file) on an unknown name or bad options.
-std::unique_ptr<Env> makeEnv(const std::string& name, const std::string& assetsDir, const EnvOptions& options = {});
-std::vector<std::string> envNames();
-
 // Seeds for derived streams (env i's episode e, an iteration's sampling...):
 // splitmix64 of the combination, so nearby inputs give unrelated seeds.
 uint64_t mixSeed(uint64_t a, uint64_t b, uint64_t c = 0);

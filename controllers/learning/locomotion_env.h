@@ -27,7 +27,7 @@
 
 namespace sparring {
 
-// The LLC paper's tasks (B4 in ../shared/reference/locomotion-and-llc.md), in place of
+// The LLC paper's tasks (its section B4), in place of
 // the env's own reward: track a target state, the rest pose's observation with a root
 // x velocity of 1 (walk), 4 (run), -1 (walkbwd) or 0 (balance, no velocity weight), or
 // stand up from lying (standup: root height and rotation weighted 50, no velocity).

@@ -1,6 +1,6 @@
 #pragma once
-// Contact-based exploration and its naive baseline (the LLC paper, Publication V; B1 in
-// ../shared/reference/locomotion-and-llc.md): (state, action, next state) tuples of an
+// Contact-based exploration and its naive baseline (the LLC paper, Publication V,
+// section B1): (state, action, next state) tuples of an
 // ODE locomotion env at the LLC's control rate, the data an LLC is pre-trained on and
 // whose continuations become its RL targets.
 //

@@ -1,6 +1,6 @@
 #pragma once
-// A task-agnostic low-level controller (the LLC paper, Publication V; B2 in
-// ../shared/reference/locomotion-and-llc.md): pi_H(a | s, g_1..g_H), the action that
+// A task-agnostic low-level controller (the LLC paper, Publication V,
+// section B2): pi_H(a | s, g_1..g_H), the action that
 // moves an env from state s toward the next H target states. States and targets are
 // normalized by the exploration data's mean and sd; a high-level controller acting
 // through it (LlcEnv) gives targets as mean + a sd with a in [-1, 1].

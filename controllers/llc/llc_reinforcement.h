@@ -1,5 +1,5 @@
 #pragma once
-// The LLC paper's RL stage (B2 in ../shared/reference/locomotion-and-llc.md), after
+// The LLC paper's RL stage (its section B2), after
 // pre-training: the LLC of horizon H learns its first action from simulated H-step
 // attempts at reaching target states.
 //

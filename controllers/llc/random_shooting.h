@@ -1,5 +1,5 @@
 #pragma once
-// The LLC paper's online high-level controller (B3 in the reference notes): random
+// The LLC paper's online high-level controller (its section B3): random
 // shooting, model-predictive. At every executed step N rollouts of a fixed horizon
 // branch from the current state. Rollout n <= N/2 follows the last best plan shifted
 // by one step, plus normal noise of sd 2n/(N-1) times the action range (rollout 0 is

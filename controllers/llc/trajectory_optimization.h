@@ -1,5 +1,5 @@
 #pragma once
-// The LLC paper's offline high-level controller (B3 in the reference notes): separable
+// The LLC paper's offline high-level controller (its section B3): separable
 // CMA-ES over a whole episode's actions from a fixed start, raw or through an LLC
 // (x0 = 0, sigma0 = 1, popsize 32, 200 iterations as the released code). Raw: a step's
 // variables are its action. Through an LLC: a step's variables are one target state

@@ -1,6 +1,6 @@
 #pragma once
 // FDI-MCTS as released with the self-imitation locomotion paper (OdeSimpleWalker /
-// SCAController, section A2 of ../shared/reference/locomotion-and-llc.md): an online
+// SCAController): an online
 // sampling-based trajectory optimizer. Every control step it grows N trajectories
 // depth by depth from the current state over a horizon; at each depth every
 // trajectory draws its next control by its slot's role (the shifted previous best,

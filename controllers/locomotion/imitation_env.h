@@ -154,4 +154,9 @@ class ImitationEnv : public Env {
   bool fallen_ = false;
 };
 
+// An imitation env from the lab's env options (character, reference, termination,
+// pushes...): what makeEnv("imitate") and the walking test build. Throws
+// std::invalid_argument naming the option at fault.
+std::unique_ptr<ImitationEnv> makeImitationEnv(const std::string& assetsDir, const EnvOptions& options);
+
 }  // namespace sparring

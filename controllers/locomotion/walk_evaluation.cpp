@@ -31,10 +31,10 @@ WalkEvaluation evaluateWalking(const PolicyFile& policy, const std::string& asse
   options.pushes = s.pushes;
   options.startFrame = -1;
   options.maxSteps = 0;
-  auto made = makeEnv("imitate", assets, options);
+  auto made = makeImitationEnv(assets, options);
   options.maxSteps = std::max(1, static_cast<int>(s.seconds / made->spec().stepSeconds + 1e-9));
-  made = makeEnv("imitate", assets, options);
-  auto& env = dynamic_cast<ImitationEnv&>(*made);
+  made = makeImitationEnv(assets, options);
+  ImitationEnv& env = *made;
   const EnvSpec& spec = env.spec();
   if (policy.policy.observations() != spec.observations || policy.policy.actions() != spec.actions)
     throw std::invalid_argument("the policy does not fit its imitate env (observation or action size)");

@@ -9,8 +9,8 @@
 #include <thread>
 
 #include "game/ai_commander.h"
-#include "game/apps/cli_main.h"
-#include "game/apps/content_options.h"
+#include "cli/cli_main.h"
+#include "game/content_options.h"
 #include "game/local_match.h"
 #include "game/net/net_player.h"
 #include "net/join_password.h"

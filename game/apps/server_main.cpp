@@ -7,9 +7,8 @@
 #include <cstdio>
 #include <thread>
 
-#include "game/apps/cli_main.h"
-#include "game/apps/content_options.h"
-#include "game/net/match_server.h"
+#include "cli/cli_main.h"
+#include "game/apps/server_options.h"
 #include "net/status_query.h"
 
 namespace {
@@ -21,48 +20,14 @@ void onHangUp(int) { g_reload = 1; }
 int main(int argc, char** argv) {
   using namespace sparring;
   CLI::App app{"sparring-server: hosts a Sparring match for two players and spectators on a UDP port"};
-  ServerOptions o;
-  ContentOptions content;
-  int rounds = 0;
-  double roundSeconds = 0;
-  bool quiet = false;
-  std::string statusOf;
-  double statusSeconds = 2;
-  app.add_option("--port", o.port, "UDP port")->capture_default_str();
-  app.add_option("--bind", o.bindAddress, "Local address to listen on (default: all)");
-  app.add_option("--name", o.name, "Server name shown to players")->capture_default_str();
-  app.add_option("--speed", o.gameSpeed, "Game speed: simulated seconds per wall second")->capture_default_str()->check(CLI::Range(0.05, 4.0));
-  addContentOptions(app, content);
-  app.add_option("--rounds", rounds, "Override the rules' number of rounds")->check(CLI::Range(1, 99));
-  app.add_option("--round-seconds", roundSeconds, "Override the rules' round length (simulated s)")->check(CLI::Range(5.0, 3600.0));
-  app.add_option("--spectators", o.maxSpectators, "Spectator seats")->capture_default_str()->check(CLI::Range(0, 256));
-  app.add_option("--matches", o.matches, "Exit after this many matches (0: serve forever)")->capture_default_str()->check(CLI::Range(0, 1000000));
-  app.add_option("--input-delay", o.inputDelayTicks, "Ticks clients keep their inputs ahead by")->capture_default_str()->check(CLI::Range(1, 30));
-  app.add_option("--handshake-timeout", o.handshakeTimeout, "Seconds a new connection has to say hello")->capture_default_str()->check(CLI::Range(0.2, 60.0));
-  app.add_option("--reconnect-grace", o.reconnectGrace, "Seconds a dropped player may take the slot back")->capture_default_str()->check(CLI::Range(0.0, 600.0));
-  std::string passwordFile;
-  app.add_option("--password-file", passwordFile,
-                 "Private match: joining needs the password on this file's first line (proven by challenge-response; "
-                 "it never crosses the wire)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--ban-file", o.banFile, "Refuse connections from the IPv4 addresses in this file (one per line, # comments); "
-                                          "re-read on SIGHUP")
-      ->check(CLI::ExistingFile);
-  app.add_option("--replays", o.replayDir, "Write each match's replay into this folder (check one with sparring-bench replay --verify FILE)");
-  app.add_option("--replay-keep", o.replayKeep, "Keep at most this many replays in --replays (the oldest go first)")->capture_default_str()->check(CLI::Range(1, 10000000));
-  uint64_t replayMiB = o.replayMaxBytes >> 20;
-  app.add_option("--replay-max-mib", replayMiB, "Keep at most this many MiB of replays in --replays")->capture_default_str()->check(CLI::Range(1, 100000000));
-  app.add_option("--max-per-address", o.maxPeersPerHost, "Connections one IP address may hold (players, spectators and joining)")->capture_default_str()->check(CLI::Range(1, 1000));
-  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error, not ignored
-  app.set_config("--config", "", "Read options from this file (KEY = VALUE lines, as deploy/sparring-server.conf); flags override it");
-  app.add_flag("--quiet", quiet, "Log only results and problems");
-  app.add_option("--status", statusOf,
-                 "Do not serve: ask the server at HOST[:PORT] for its status (name, version, players, spectators, match "
-                 "state), or every server on the local network with 'lan' (on --port); exit 1 if none answers");
-  app.add_option("--status-timeout", statusSeconds, "With --status: seconds to wait for answers")->capture_default_str()->check(CLI::Range(0.1, 30.0));
+  ServerCommand command;
+  declareServerOptions(app, command);
+  ServerOptions& o = command.server;
   return runCommandLine(app, "sparring-server", [&] {
     app.parse(argc, argv);
-    if (!statusOf.empty()) {
+    if (!command.statusOf.empty()) {
+      const std::string& statusOf = command.statusOf;
+      const double statusSeconds = command.statusSeconds;
       const bool lan = statusOf == "lan";
       const net::HostPort to = lan ? net::HostPort{net::kBroadcastHost, o.port} : net::parseHostPort(statusOf, o.port);
       const auto found = net::queryServers(to, statusSeconds);
@@ -73,13 +38,13 @@ int main(int argc, char** argv) {
         throw std::runtime_error("no server answered at " + (lan ? "port " + std::to_string(o.port) + " of the local network" : statusOf) + within);
       return;
     }
-    o.replayMaxBytes = replayMiB << 20;
-    if (!passwordFile.empty()) o.password = net::readPasswordFile(passwordFile);
-    Content c = content.load();
-    if (rounds) c.rules.rounds = rounds;
-    if (roundSeconds > 0) c.rules.roundSeconds = roundSeconds;
+    o.replayMaxBytes = command.replayMiB << 20;
+    if (!command.passwordFile.empty()) o.password = net::readPasswordFile(command.passwordFile);
+    Content c = command.content.load();
+    if (command.rounds) c.rules.rounds = command.rounds;
+    if (command.roundSeconds > 0) c.rules.roundSeconds = command.roundSeconds;
     LogSink log = stderrLog("sparring-server");
-    LogSink filtered = quiet ? LogSink([log](const std::string& l) {
+    LogSink filtered = command.quiet ? LogSink([log](const std::string& l) {
       if (l.find(" over after ") != std::string::npos || l.find("refused") != std::string::npos ||
           l.find("dropping") != std::string::npos || l.find("replay") != std::string::npos || l.find("listening") != std::string::npos ||
           l.find("ban list") != std::string::npos)

@@ -19,7 +19,7 @@
 
 #include "controllers/boxer_settings.h"
 #include "engine/asset_error.h"
-#include "game/apps/content_options.h"
+#include "game/content_options.h"
 #include "game/client/cycle_viewer.h"
 #include "game/replay.h"
 #include "game/client/policy_playback.h"

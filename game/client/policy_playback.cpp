@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "controllers/envs/env_registry.h"
+
 namespace sparring::client {
 
 namespace {

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/envs/env_registry.h"
 #include "controllers/learning/env.h"
 #include "controllers/learning/policy_file.h"
 #include "controllers/rollout_pool.h"
