@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/shared_options.h"
 #include "controllers/boxer_settings.h"
 #include "bench/common.h"
 #include "game/content_options.h"
@@ -102,7 +103,7 @@ void print(const ScenarioResult& r, const ScenarioConfig& c) {
 }
 
 void addCommon(CLI::App* cmd, const std::shared_ptr<ControlOptions>& o, bool trials = true) {
-  cmd->add_option("--threads", o->threads, "Rollout threads per controller")->capture_default_str()->check(CLI::Range(1, 64));
+  cli::addThreads(*cmd, o->threads, "Rollout threads per controller");
   cmd->add_option("--budget", o->budget, "Per tick: evaluations (60) or a deadline (12ms); default from the settings");
   cmd->add_option("--speed", o->speed, "Game speed: the deadline is the wall time a tick gets, shared by two controllers")
       ->check(CLI::Range(0.01, 10.0));
@@ -111,7 +112,7 @@ void addCommon(CLI::App* cmd, const std::shared_ptr<ControlOptions>& o, bool tri
   cmd->add_option("--population", o->population, "Population size")->check(CLI::Range(4, 4096));
   cmd->add_option("--planning-rate", o->planningRate, "Physics rate inside rollouts (Hz)")->check(CLI::Range(30.0, 2000.0));
   cmd->add_option("--planning-iterations", o->planningIterations, "Solver iterations inside rollouts")->check(CLI::Range(1, 500));
-  cmd->add_option("--seed", o->seed, "Seed")->capture_default_str();
+  cli::addSeed(*cmd, o->seed, "Seed");
   if (trials) cmd->add_option("--trials", o->trials, "Trials")->capture_default_str()->check(CLI::Range(1, 100000));
   addContentOptions(*cmd, o->content);
   cmd->add_option("--json", o->json, "Also write the results to this JSON file");

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <random>
 
+#include "cli/shared_options.h"
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/adam.h"
 #include "controllers/learning/dense_kernels.h"
@@ -238,7 +239,7 @@ void addLearningCommand(CLI::App& app) {
     cmd->add_option("--env", o.env, "Environment")->capture_default_str();
     cmd->add_option("--assets", o.assets, "Assets folder (default: SPARRING_ASSETS or the build's)");
     cmd->add_option("--envs", o.envs, "Envs stepped together")->capture_default_str()->check(CLI::Range(1, 4096));
-    cmd->add_option("--threads", o.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 256));
+    cli::addThreads(*cmd, o.threads, "Worker threads");
     cmd->add_option("--steps", o.steps, "Env steps per timed block")->capture_default_str()->check(CLI::Range(1, 100000000));
     cmd->add_option("--repeats", o.repeats, "Timed blocks (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
     cmd->add_option("--json", o.json, "Also write the result to this JSON file");

@@ -1,5 +1,6 @@
 #include "bench/net.h"
 
+#include "cli/shared_options.h"
 #include "game/content_options.h"
 #include "game/replay.h"
 
@@ -159,7 +160,7 @@ void addNetCommands(CLI::App& app) {
   auto* snap = app.add_subcommand("snapshot", "Snapshot size, codec cost and quantization (resync) error on a real match");
   snap->add_option("--ticks", so->ticks, "Ticks of AI-vs-AI play to sample")->capture_default_str()->check(CLI::Range(30, 100000));
   snap->add_option("--evaluations", so->evaluations, "Evaluations per tick per boxer")->capture_default_str()->check(CLI::Range(1, 10000));
-  snap->add_option("--seed", so->seed, "Seed")->capture_default_str();
+  cli::addSeed(*snap, so->seed, "Seed");
   snap->add_option("--json", so->json, "Also write the figures to this JSON file");
   snap->callback([so] { runSnapshotFigures(*so); });
 
@@ -167,7 +168,7 @@ void addNetCommands(CLI::App& app) {
   auto* cmd = app.add_subcommand("netmatch", "A server and two AI bots in one process over loopback UDP, through a simulated link");
   cmd->add_option("--link", o->links, "Link profiles (one-way delays): perfect, rtt100 (50 ms), wan (100+-20 ms, 1% loss), bad (250+-100 ms, 5% loss, 10% dup), stress (100+-20 ms, 25% loss, 25% dup)")
       ->capture_default_str();
-  cmd->add_option("--seed", o->setup.seed, "Seed (bots' controllers, AI and the link)")->capture_default_str();
+  cli::addSeed(*cmd, o->setup.seed, "Seed (bots' controllers, AI and the link)");
   cmd->add_option("--evaluations", o->setup.evaluations, "Evaluations per tick per bot")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--speed", o->setup.speed, "Game speed")->capture_default_str()->check(CLI::Range(0.05, 4.0));
   cmd->add_option("--population", o->setup.population, "Bots' CMA-ES population (a tick runs at least one generation)")->check(CLI::Range(4, 4096));

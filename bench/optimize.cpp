@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/shared_options.h"
 #include "controllers/minimize.h"
 #include "controllers/test_functions.h"
 #include "bench/common.h"
@@ -160,7 +161,7 @@ void addOptimizeCommand(CLI::App& app) {
   cmd->add_option("--optimizer", o->optimizer, "Optimizer")
       ->capture_default_str()
       ->check(CLI::IsMember({"cmaes", "sepcmaes", "lmmaes", "sampling"}));
-  cmd->add_option("--seed", o->seed, "First seed")->capture_default_str();
+  cli::addSeed(*cmd, o->seed, "First seed");
   cmd->add_option("--seeds", o->seeds, "Number of seeds (runs)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--target", o->target, "Target fitness")->capture_default_str();
   cmd->add_option("--sigma", o->sigma, "Initial step size")->capture_default_str()->check(CLI::PositiveNumber);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "cli/shared_options.h"
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/llc/exploration.h"
@@ -24,11 +25,11 @@ void addExploreCommand(CLI::App& app, const std::string& assets, Communicator& c
       ->capture_default_str()
       ->check(CLI::IsMember({"contact", "naive"}));
   cmd->add_option("--states", o.tuples, "(state, action, next state) tuples to collect")->capture_default_str()->check(CLI::Range(1L, 100000000L));
-  cmd->add_option("--seed", o.seed, "Seed")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 64));
+  cli::addSeed(*cmd, o.seed, "Seed");
+  cli::addThreads(*cmd, o.threads, "Worker threads");
   cmd->add_option("--action-repeat", actionRepeat, "Env steps per action (default: int(1 / dt / 10), about 10 Hz as the paper)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--out", out, "Output file, e.g. data/walker2d-contact.bin")->required();
+  cli::addOut(*cmd, out, "Output file, e.g. data/walker2d-contact.bin");
   cmd->callback([&assets, &comm] {
     EnvOptions options;
     const double dt = makeEnv(env, assets, options)->spec().stepSeconds;  // an unknown env fails here, before any work

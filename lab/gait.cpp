@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/shared_options.h"
 #include "controllers/learning/mpi_job.h"
 #include "controllers/learning/policy_file.h"
 #include "controllers/locomotion/gait_run.h"
@@ -212,8 +213,8 @@ void addGaitCommand(CLI::App& app, const std::string& assets, Communicator& comm
   cmd->add_option("--character", o.character, "A character with a gait scene (scenes/NAME.json): wolf, orc, mech")->required();
   cmd->add_option("--seconds", o.seconds, "Simulated seconds")->capture_default_str()->check(CLI::Range(1.0, 36000.0));
   cmd->add_option("--settle-seconds", o.settle, "Simulated seconds before the cycle is cut out")->capture_default_str()->check(CLI::Range(0.0, 36000.0));
-  cmd->add_option("--seed", o.seed, "Planner seed")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "Worker threads for the rollouts")->capture_default_str()->check(CLI::Range(1, 64));
+  cli::addSeed(*cmd, o.seed, "Planner seed");
+  cli::addThreads(*cmd, o.threads, "Worker threads for the rollouts");
   cmd->add_option("--trajectories", o.trajectories, "Trajectories per control step")->capture_default_str()->check(CLI::Range(2, 4096));
   cmd->add_option("--horizon", o.horizon, "Planning horizon in control steps")->capture_default_str()->check(CLI::Range(1, 600));
   cmd->add_option("--max-cycle-frames", o.maxCycleFrames, "A cycle recording this long without a repeat starts over")->capture_default_str()->check(CLI::Range(11, 100000));
@@ -231,7 +232,7 @@ void addGaitCommand(CLI::App& app, const std::string& assets, Communicator& comm
                   "window of the gait that closes best, over bone orientations, spins and end effectors)")
       ->capture_default_str()->check(CLI::IsMember({"released", "closure"}));
   cmd->add_flag("--quiet", o.quiet, "No progress lines");
-  cmd->add_option("--out", o.out, "Run directory")->required();
+  cli::addOut(*cmd, o.out, "Run directory");
   cmd->callback([&assets, cmd, &comm] {
     if (comm.size() == 1) return runGaitSearch(o, assets, cmd->count("--settle-seconds") > 0);
     runJob(o, assets, cmd->count("--settle-seconds") > 0, comm);

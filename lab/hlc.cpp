@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli/shared_options.h"
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/locomotion_env.h"
 #include "controllers/learning/policy_file.h"
@@ -47,10 +48,10 @@ void addHlcCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--horizon-seconds", horizonSeconds, "shooting: each rollout's length")->capture_default_str()->check(CLI::Range(0.01, 1000.0));
   cmd->add_option("--population", o.population, "cmaes: population")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--iterations", o.iterations, "cmaes: iterations")->capture_default_str()->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", episode.seed, "Optimizer seed (the start is the env's reset of --start-seed)")->capture_default_str();
+  cli::addSeed(*cmd, episode.seed, "Optimizer seed (the start is the env's reset of --start-seed)");
   cmd->add_option("--start-seed", episode.startSeed, "The fixed start: the env's reset with this seed")->capture_default_str();
-  cmd->add_option("--threads", episode.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 64));
-  cmd->add_option("--out", out, "Result directory")->required();
+  cli::addThreads(*cmd, episode.threads, "Worker threads");
+  cli::addOut(*cmd, out, "Result directory");
   cmd->callback([&assets] {
     EnvOptions options;
     options.task = task;

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/shared_options.h"
 #include "controllers/landscape/hessian.h"
 #include "controllers/landscape/objective.h"
 #include "controllers/landscape/slice.h"
@@ -230,15 +231,15 @@ void addLandscapeCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--policy", o.policy,
                   "Policy optimization: 'linear' (pendulum: torque = theta * angle, a 1D sweep) or a policy.json (its weights). "
                   "Without it: trajectory optimization (the whole action sequence)");
-  cmd->add_option("--out", o.out, "Output directory")->required();
+  cli::addOut(*cmd, o.out, "Output directory");
   cmd->add_option("--horizon", o.horizon, "Episode length in steps (0: the env's)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--episodes", o.episodes, "Episodes per point, with fixed seeds (default 1 for trajectories, 10 for policies, 20 for the pendulum gain)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--grid", o.grid, "Points per side of the slice (or of the 1D sweep)")->capture_default_str()->check(CLI::Range(3, 2000));
   cmd->add_option("--range", o.range, "Slice coordinates from -R to R (the pendulum sweep: theta from -R to R)")->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", o.seed, "Seed of the directions and the episodes")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "Worker threads (0: all cores)")->capture_default_str()->check(CLI::Range(0, 256));
+  cli::addSeed(*cmd, o.seed, "Seed of the directions and the episodes");
+  cli::addThreads(*cmd, o.threads, "Worker threads (0: all cores)", 0);
   cmd->add_option("--task", o.task, "pendulum: thesis (cost sum of angle^2 + torque^2, the default here) or default (Gymnasium's)");
   cmd->add_option("--actions", o.actions, "ODE envs: target (target angles) or torque (joint torques)")->capture_default_str()
       ->check(CLI::IsMember({"target", "torque"}));

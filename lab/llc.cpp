@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli/shared_options.h"
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/adam.h"
 #include "controllers/learning/locomotion_env.h"
@@ -74,12 +75,12 @@ void addLlcCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--rl-samples", rl.samples, "RL: simulated attempts per iteration (4 per start and targets)")->capture_default_str()->check(CLI::Range(4, 10000000));
   cmd->add_option("--rl-updates", rl.updates, "RL: Adam minibatches per iteration")->capture_default_str()->check(CLI::Range(0, 1000000));
   cmd->add_option("--kl", rl.klWeight, "RL: weight of the KL penalty to the collecting policy")->capture_default_str()->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--threads", rl.threads, "RL: simulation threads")->capture_default_str()->check(CLI::Range(1, 64));
-  cmd->add_option("--seed", o.seed, "Seed")->capture_default_str();
+  cli::addThreads(*cmd, rl.threads, "RL: simulation threads");
+  cli::addSeed(*cmd, o.seed, "Seed");
   cmd->add_option("--eval-pairs", pairs, "Data states the tracking error is measured from")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--eval-every", evalEvery, "Pre-training: Adam steps between tracking measurements (and checkpoints)")->capture_default_str()->check(CLI::Range(1, 100000000));
-  cmd->add_option("--out", out, "Run directory")->required();
-  cmd->add_flag("--resume", resume, "Continue the run in --out from its checkpoint");
+  cli::addOut(*cmd, out, "Run directory");
+  cli::addResume(*cmd, resume, "Continue the run in --out from its checkpoint");
   cmd->callback([&assets] {
     o.hidden = parseWidths(hidden);
     rl.batch = o.batch, rl.learningRate = o.learningRate, rl.seed = o.seed;

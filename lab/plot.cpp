@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "cli/shared_options.h"
 #include "lab/csv.h"
 #include "lab/tools.h"
 
@@ -105,7 +106,7 @@ void addPlotCommand(CLI::App& app) {
   static std::string out = "curves.png", column = "mean_return", title;
   static bool group = false;
   cmd->add_option("runs", runs, "Run directories (each with progress.csv)")->required();
-  cmd->add_option("--out", out, "PNG file")->capture_default_str();
+  cli::addOut(*cmd, out, "PNG file", false);
   cmd->add_option("--y", column, "Column: mean_return, eval_return, eval_reward_per_step, policy_std, value_loss, steps_per_s")->capture_default_str();
   cmd->add_option("--title", title, "Title");
   cmd->add_flag("--group", group, "One curve per configuration (runs in the same directory, as a grid writes them): median over seeds, band from min to max");

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cli/shared_options.h"
 #include "controllers/envs/env_registry.h"
 #include "controllers/locomotion/cycle_quality.h"
 #include "controllers/locomotion/gait_run.h"
@@ -259,7 +260,7 @@ void addWalkCommand(CLI::App& app, const std::string& assets) {
   cmd->add_option("--policy", policyFile, "An imitate policy (sparring-lab train writes DIR/policy.json)")->required();
   cmd->add_option("--episodes", s.episodes, "Episodes per condition")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--seconds", s.seconds, "Episode length")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
-  cmd->add_option("--seed", s.seed, "Episode e starts from the frame that seed + e draws")->capture_default_str();
+  cli::addSeed(*cmd, s.seed, "Episode e starts from the frame that seed + e draws");
   cmd->add_option("--json", json, "Also write the figures to this JSON file");
   cmd->callback([&assets] {
     const WalkTest walked = walkTest(loadPolicy(policyFile), assets, s);
@@ -317,17 +318,17 @@ void addSelfImitateCommand(CLI::App& app, const std::string& assets) {
                                  "DIR/gait/, DIR/train/, DIR/evaluation.json");
   static SelfImitateOptions o;
   cmd->add_option("--character", o.character, "wolf, orc or mech (a character with a gait scene)")->required();
-  cmd->add_option("--out", o.out, "Run directory")->required();
-  cmd->add_option("--seed", o.seed, "Seed of the gait search and the training")->capture_default_str();
+  cli::addOut(*cmd, o.out, "Run directory");
+  cli::addSeed(*cmd, o.seed, "Seed of the gait search and the training");
   cmd->add_option("--hours", o.hours, "Wall-time budget: training stops early to leave the evaluation its time")
       ->capture_default_str()->check(CLI::Range(0.01, 1000.0));
-  cmd->add_option("--threads", o.threads, "Threads for the gait's rollouts, the envs and the update")->capture_default_str()->check(CLI::Range(1, 64));
+  cli::addThreads(*cmd, o.threads, "Threads for the gait's rollouts, the envs and the update");
   cmd->add_option("--steps", o.steps, "Training steps (default: the recipe's)")->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--gait-seconds", o.gaitSeconds, "The gait search's budget in simulated seconds (default: the recipe's)")
       ->check(CLI::Range(1.0, 36000.0));
   cmd->add_option("--episodes", o.episodes, "Evaluation episodes (20 s each, from cycle frames drawn by seed)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--set", o.set, "NAME=VALUE: a training option instead of the recipe's (train's option names); repeatable");
-  cmd->add_flag("--resume", o.resume, "Continue the run in --out (a finished gait and checkpointed training are kept)");
+  cli::addResume(*cmd, o.resume, "Continue the run in --out (a finished gait and checkpointed training are kept)");
   cmd->callback([&assets] { run(o, assets); });
 }
 

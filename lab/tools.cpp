@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/shared_options.h"
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/mpi_job.h"
 #include "controllers/learning/policy_file.h"
@@ -73,7 +74,7 @@ void addGridCommand(CLI::App& app, const std::string& assets, Communicator& comm
   cmd->add_option("--vary", vary, "NAME=V1,V2,...: a grid axis (" + sweepableParameterNames() + "); repeatable");
   cmd->add_option("--seeds", seeds, "Seeds per configuration (1..K)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--jobs", jobs, "Runs in parallel")->capture_default_str()->check(CLI::Range(1, 64));
-  cmd->add_option("--out", out, "Grid directory (finished runs in it are reused)")->required();
+  cli::addOut(*cmd, out, "Grid directory (finished runs in it are reused)");
   cmd->callback([&assets, &comm] {
     std::vector<GridParameter> axes;
     for (const auto& v : vary) {
@@ -224,9 +225,9 @@ void addRolloutCommand(CLI::App& app, const std::string& assets) {
   auto* p = cmd->add_option("--policy", policyFile, "Policy file (sparring-lab train writes DIR/policy.json)");
   auto* a = cmd->add_option("--actions", actionsFile, "CSV of actions, one row per step (a header row is skipped)");
   p->excludes(a);
-  cmd->add_option("--seed", seed, "Episode seed")->capture_default_str();
+  cli::addSeed(*cmd, seed, "Episode seed");
   cmd->add_flag("--stochastic", stochastic, "Sample actions from the policy (default: its mean)");
-  cmd->add_option("--out", out, "CSV file to write (default: stdout)");
+  cli::addOut(*cmd, out, "CSV file to write (default: stdout)", false);
   cmd->add_option("--seconds", seconds, "Episode length in simulated seconds (default: the env's time limit)")
       ->check(CLI::Range(1e-3, 1e6));
   cmd->add_option("--start-frame", startFrame, "imitate: start at this cycle frame (default: a random one, from --seed)")

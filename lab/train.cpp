@@ -8,6 +8,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "cli/shared_options.h"
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/policy_file.h"
 #include "engine/json_fields.h"
@@ -263,8 +264,8 @@ void addTrainCommand(CLI::App& app, const std::string& assets, Communicator& com
   static std::string out;
   static bool resume = false;
   addTrainOptions(*cmd, o);
-  cmd->add_option("--out", out, "Run directory")->required();
-  cmd->add_flag("--resume", resume, "Continue the run in --out from its checkpoint (its config.json gives the settings; --steps may extend it)");
+  cli::addOut(*cmd, out, "Run directory");
+  cli::addResume(*cmd, resume, "Continue the run in --out from its checkpoint (its config.json gives the settings; --steps may extend it)");
   cmd->callback([&assets, &comm] {
     TrainOptions run = o;
     const std::string file = (fs::path(out) / "config.json").string();
