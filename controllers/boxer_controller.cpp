@@ -1,4 +1,5 @@
 #include "controllers/boxer_controller.h"
+#include "controllers/tick_clock.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -59,7 +60,7 @@ void BoxerController::buildOptimizer() {
   knotTicks_ = std::max(1, static_cast<int>(std::lround(settings_.horizon * settings_.tickHz / kSplineKnots)));
   ticks_ = kSplineKnots * knotTicks_;
   opponentPlanTicks_ = static_cast<int>(std::lround(settings_.opponentPlanSeconds * settings_.tickHz));
-  stepsPerTick_ = std::max(1, static_cast<int>(std::lround(settings_.planning.rateHz / settings_.tickHz)));
+  stepsPerTick_ = physicsStepsPerTick(settings_.tickHz, 1.0 / settings_.planning.rateHz);
   OptimizerOptions o;
   o.populationSize = settings_.population;
   o.seed = settings_.seed;

@@ -7,6 +7,7 @@
 #include "controllers/hits.h"
 #include "controllers/optimizer.h"
 #include "engine/character_def.h"
+#include "controllers/tick_clock.h"
 
 namespace sparring {
 
@@ -29,7 +30,7 @@ struct ControllerSettings {
   double horizon = 0.6;                // s
   // Not in the settings file: the match rules own these two, and whoever owns the
   // match (loadContent(), MatchCore, a client after Welcome) sets them.
-  double tickHz = 30;
+  double tickHz = kDefaultTickHz;
   DamageRule damage;
   OptimizerKind optimizer = OptimizerKind::CmaEs;
   int population = 15;

@@ -65,17 +65,9 @@ void CmaEs::sample(Eigen::MatrixXd& population) {
 }
 
 void CmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi& ranking) {
-  const double maxMahalanobis = std::sqrt(static_cast<double>(n_)) + 2.0 * n_ / (n_ + 2);
   // Steps of the candidates as evaluated, in rank order; injected or repaired ones clipped.
-  for (int r = 0; r < lambda_; ++r) {
-    const int k = ranking[r];
-    auto y = Yw_.col(r);
-    y = (population_.col(k) - mean_) / sigma_;
-    if (injected()[k]) {
-      const double norm = mahalanobisNorm(y);
-      if (norm > maxMahalanobis) y *= maxMahalanobis / norm;
-    }
-  }
+  for (int r = 0; r < lambda_; ++r)
+    candidateStep(ranking[r], mean_, sigma_, Yw_.col(r), [this](const auto& y) { return mahalanobisNorm(y); });
   yw_.noalias() = Yw_.leftCols(mu_) * weights_.head(mu_);
   oldMean_ = mean_;
   mean_ += sigma_ * yw_;

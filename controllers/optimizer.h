@@ -8,6 +8,7 @@
 // RNG is owned and seeded; the best-so-far is always available (anytime use).
 #include <Eigen/Core>
 #include <boost/random/normal_distribution.hpp>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -88,6 +89,18 @@ class Optimizer {
   virtual StopReason checkStop() const { return StopReason::None; }
   const std::vector<bool>& injected() const { return injected_; }
   double standardNormal() { return normal_(rng_); }
+  // Column k's step as an update reads it, (x_k - mean) / sigma, into y. An injected or
+  // repaired candidate's step is clipped to Mahalanobis norm sqrt(n) + 2n/(n+2) (Hansen's
+  // rule), as mahalanobisNorm(y) measures it for the optimizer's own distribution.
+  template <class MahalanobisNorm>
+  void candidateStep(int k, const Eigen::VectorXd& mean, double sigma, Eigen::Ref<Eigen::VectorXd> y,
+                     MahalanobisNorm mahalanobisNorm) const {
+    y = (population_.col(k) - mean) / sigma;
+    if (!injected_[k]) return;
+    const double limit = std::sqrt(static_cast<double>(n_)) + 2.0 * n_ / (n_ + 2);
+    const double norm = mahalanobisNorm(y);
+    if (norm > limit) y *= limit / norm;
+  }
 
   int n_, lambda_;
   OptimizerOptions options_;

@@ -37,16 +37,8 @@ void SepCmaEs::sample(Eigen::MatrixXd& population) {
 }
 
 void SepCmaEs::update(const Eigen::VectorXd& /*fitness*/, const Eigen::VectorXi& ranking) {
-  const double maxMahalanobis = std::sqrt(static_cast<double>(n_)) + 2.0 * n_ / (n_ + 2);
-  for (int r = 0; r < mu_; ++r) {
-    const int k = ranking[r];
-    auto y = Y_.col(r);
-    y = (population_.col(k) - mean_) / sigma_;
-    if (injected()[k]) {  // as CMA-ES: an injected or repaired step is clipped
-      const double norm = (y.array() / D_.array()).matrix().norm();
-      if (norm > maxMahalanobis) y *= maxMahalanobis / norm;
-    }
-  }
+  for (int r = 0; r < mu_; ++r)
+    candidateStep(ranking[r], mean_, sigma_, Y_.col(r), [this](const auto& y) { return (y.array() / D_.array()).matrix().norm(); });
   yw_.noalias() = Y_.leftCols(mu_) * weights_;
   mean_ += sigma_ * yw_;
   whitened_ = (yw_.array() / D_.array()).matrix();

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "net/state_codec.h"
+#include "controllers/tick_clock.h"
 
 namespace sparring {
 
@@ -28,7 +29,7 @@ MatchCore::MatchCore(const SceneDef& scene, const MatchRules& rules, Quantizatio
       hits_(*world_, rules.damage),
       match_(rules),
       quantization_(quantization),
-      stepsPerTick_(std::max(1, static_cast<int>(std::lround(1.0 / (rules.tickHz * scene.timestep))))),
+      stepsPerTick_(physicsStepsPerTick(rules.tickHz, scene.timestep)),
       shape_(shapeOf(*world_)) {
   settle();
 }
@@ -84,17 +85,19 @@ void MatchCore::restore(const WorldState& state, uint32_t tick, const net::Match
   match_.restore(health, landed, s.round, s.roundTimeLeft, static_cast<MatchOutcome>(s.outcome), s.winner);
 }
 
-net::MatchStatus MatchCore::status() const {
+net::MatchStatus scoreOf(const Match& match) {
   net::MatchStatus s;
   for (int i = 0; i < 2; ++i) {
-    s.health[i] = match_.health(i);
-    s.landed[i] = static_cast<uint16_t>(std::min(match_.punchesLanded(i), 65535));
+    s.health[i] = match.health(i);
+    s.landed[i] = static_cast<uint16_t>(std::min(match.punchesLanded(i), 65535));
   }
-  s.round = static_cast<uint8_t>(match_.round());
-  s.roundTimeLeft = match_.roundTimeLeft();
-  s.outcome = static_cast<uint8_t>(match_.outcome());
-  s.winner = match_.winner();
+  s.round = static_cast<uint8_t>(match.round());
+  s.roundTimeLeft = match.roundTimeLeft();
+  s.outcome = static_cast<uint8_t>(match.outcome());
+  s.winner = match.winner();
   return s;
 }
+
+net::MatchStatus MatchCore::status() const { return scoreOf(match_); }
 
 }  // namespace sparring

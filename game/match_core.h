@@ -22,6 +22,9 @@ namespace sparring {
 
 enum class Quantization { Off, On };
 
+// A match's score as the wire and the replays carry it.
+net::MatchStatus scoreOf(const Match& match);
+
 class MatchCore {
  public:
   // The tick rate is the rules' (tick_hz). Throws std::invalid_argument if the scene

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "controllers/hits.h"
+#include "controllers/tick_clock.h"
 
 namespace sparring {
 
@@ -17,7 +18,7 @@ struct MatchRules {
   double roundSeconds = 60;
   // Control ticks per simulated second: the match's one clock. Boxers plan once a
   // tick, the server sends a snapshot a tick, and Welcome tells clients this rate.
-  int tickHz = 30;
+  int tickHz = kDefaultTickHz;
 };
 
 // From assets/rules/match.json; throws AssetError naming the file and field.

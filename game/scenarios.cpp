@@ -10,6 +10,7 @@
 #include "game/ai_commander.h"
 #include "game/local_match.h"
 #include "game/stats.h"
+#include "controllers/tick_clock.h"
 
 namespace sparring {
 
@@ -284,7 +285,7 @@ ScenarioResult runThroughput(const ScenarioConfig& c) {
   planning.timestep = 1.0 / s.planning.rateHz;
   planning.solver.iterations = s.planning.solverIterations;
   World physics(planning);
-  const int stepsPerTick = std::max(1, static_cast<int>(std::lround(s.planning.rateHz / s.tickHz)));
+  const int stepsPerTick = physicsStepsPerTick(s.tickHz, 1.0 / s.planning.rateHz);
   std::vector<double> targets(physics.dofCount(0));
   std::vector<double> full, bare;
   for (int rep = 0; rep < 15; ++rep) {

@@ -64,7 +64,7 @@ struct Hello {
 struct Welcome {
   int32_t slot = -1;             // 0 red, 1 blue, -1 spectator
   uint64_t token = 0;            // for reconnecting to this slot
-  uint16_t tickHz = 30;
+  uint16_t tickHz = 0;           // the rules' tick rate (always sent; 0 is no rate)
   double gameSpeed = 1.0;
   uint16_t inputDelayTicks = 2;
   std::string serverName;

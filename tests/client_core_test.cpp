@@ -149,8 +149,8 @@ TEST_CASE("the practice session plays the human's command and scores by the rule
   session.setSpeed(1.0);
   const SessionView opening = session.sessionView();
   CHECK(opening.self == 0);
-  CHECK(opening.health[0] == content.rules.health);
-  CHECK(opening.round == 1);
+  CHECK(opening.score.health[0] == content.rules.health);
+  CHECK(opening.score.round == 1);
   session.setHumanCommand(BoxerCommand::guard());
   session.setHumanCommand(BoxerCommand::guard());  // the same command again is no change
   session.setHumanCommand(BoxerCommand::ready());
@@ -160,26 +160,26 @@ TEST_CASE("the practice session plays the human's command and scores by the rule
   for (int frame = 0; frame < 10; ++frame) ran += session.update(1.0 / 30);
   CHECK(ran == 10);
   const SessionView after = session.sessionView();
-  CHECK(after.roundTimeLeft == Approx(content.rules.roundSeconds - 10.0 / content.rules.tickHz));
+  CHECK(after.score.roundTimeLeft == Approx(content.rules.roundSeconds - 10.0 / content.rules.tickHz));
   CHECK(after.current.stepCount > opening.current.stepCount);
   // Punch the AI's head until punches land: health and counts follow the hits, each
   // taking the damage the rules give it.
   const int head = World(content.scene).character(1).boneIndex("head");
   session.setHumanCommand(BoxerCommand::punch(1, head));
   SessionView v = session.sessionView();
-  for (int frame = 0; frame < 240 && v.landed[0] < 1; ++frame) {
+  for (int frame = 0; frame < 240 && v.score.landed[0] < 1; ++frame) {
     session.update(1.0 / 30);
     v = session.sessionView();
   }
-  REQUIRE(v.landed[0] >= 1);
+  REQUIRE(v.score.landed[0] >= 1);
   double takenByBlue = 0;
   int marksOnBlue = 0;
   for (const HitMark& h : v.hits)
     if (h.defender == 1) takenByBlue += h.damage, ++marksOnBlue;
-  CHECK(marksOnBlue == v.landed[0]);
+  CHECK(marksOnBlue == v.score.landed[0]);
   CHECK(takenByBlue > 0);
-  CHECK(v.health[1] == Approx(content.rules.health - takenByBlue));
-  CHECK(v.health[0] == content.rules.health - [&] {
+  CHECK(v.score.health[1] == Approx(content.rules.health - takenByBlue));
+  CHECK(v.score.health[0] == content.rules.health - [&] {
     double t = 0;
     for (const HitMark& h : v.hits) if (h.defender == 0) t += h.damage;
     return t;

@@ -8,11 +8,11 @@
 #include "engine/asset_error.h"
 #include "engine/scene_def.h"
 #include "controllers/learning/target_actions.h"
+#include "controllers/tick_clock.h"
 
 namespace sparring {
 
 namespace {
-constexpr double kTickHz = 30;  // the match's control rate
 constexpr int kSettleTicks = 15;
 constexpr double kControlWeight = 1e-3;
 }  // namespace
@@ -35,7 +35,7 @@ BoxerReachEnv::BoxerReachEnv(const std::string& sceneFile, int maxSteps) {
   targets_ = ready_;
   angles_.assign(dofs_, 0.0);
   rates_.assign(dofs_, 0.0);
-  stepsPerTick_ = std::max(1, static_cast<int>(std::lround(1.0 / (kTickHz * world_->timestep()))));
+  stepsPerTick_ = physicsStepsPerTick(kDefaultTickHz, world_->timestep());  // the match's control rate
   // Both boxers settle into their ready stance, holding the targets they start with.
   for (int i = 0; i < kSettleTicks * stepsPerTick_; ++i) world_->step();
   settled_ = world_->capture();
@@ -59,12 +59,7 @@ void BoxerReachEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation
 }
 
 StepResult BoxerReachEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
-  double control = 0;
-  for (int d = 0; d < dofs_; ++d) {
-    const double a = unitAction(action[d]);
-    control += a * a;
-    targets_[d] = targetAngle(a, ready_[d], lo_[d], hi_[d]);
-  }
+  const double control = actionTargets(action, ready_, lo_, hi_, targets_);
   world_->setTargets(0, targets_);
   for (int s = 0; s < stepsPerTick_; ++s) world_->step();
   ++steps_;

@@ -181,16 +181,11 @@ void LocomotionEnv::reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation
 }
 
 StepResult LocomotionEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<Eigen::VectorXd> observation) {
-  double control = 0;
-  for (int d = 0; d < dofs_; ++d) {
-    const double a = unitAction(action[d]);
-    control += a * a;
-    targets_[d] = targetAngle(a, ready_[d], lo_[d], hi_[d]);
-    torques_[d] = a * maxTorque_[d];
-  }
-  if (loco_.torqueActions)
+  const double control = actionTargets(action, ready_, lo_, hi_, targets_);
+  if (loco_.torqueActions) {
+    for (int d = 0; d < dofs_; ++d) torques_[d] = unitAction(action[d]) * maxTorque_[d];
     world_->setTorques(0, torques_);
-  else
+  } else
     world_->setTargets(0, targets_);
   const double x0 = world_->bonePosition(0, root_).x();
   if (!queuedPush_.isZero()) {

@@ -255,14 +255,14 @@ int main(int argc, char** argv) {
       p.host = host;
       p.port = o.port;
       p.address = where;
-      p.name = o.name;
       p.speed = session.speed();
-      p.threads = o.threads;
-      p.autoReady = o.ready;
       p.spectate = spectate;
-      p.opponentPrediction = o.opponentModel;
       p.smoothingSeconds = o.smoothing;
-      p.password = password;
+      p.player.name = o.name;
+      p.player.threads = o.threads;
+      p.player.autoReady = o.ready;
+      p.player.opponentPrediction = o.opponentModel;
+      p.player.password = password;
       try {
         net.reset();
         session.setPaused(true);  // the practice match waits (and leaves the CPU to the planner)
@@ -406,21 +406,21 @@ int main(int argc, char** argv) {
         if (command.type == CommandType::Guard) tutorial.guarded = true;
         active.setHumanCommand(command);
         if (!net && lockstep) session.update(o.frameTime);
-        if (shown.landed[self] > 0) tutorial.punched = true;
+        if (shown.score.landed[self] > 0) tutorial.punched = true;
       }
 
       // Practice draws the practice match even from the menu; a networked view waits for its first state.
       const SessionView& drawn = net && !shown.haveState ? session.sessionView() : shown;
       const long hitsBefore = hitFeedback.lastSerial();
-      hitFeedback.update(drawn.hits, drawn.health, effectsNow);
+      hitFeedback.update(drawn.hits, drawn.score.health, effectsNow);
       if (hitFeedback.lastSerial() > hitsBefore) {
         hitFrames.push_back(frame);
         for (const HitMark& h : drawn.hits)
           if (h.serial > hitsBefore) sound.punch(std::clamp(4 * h.damage / content.rules.health, 0.0, 1.0));
       }
       // The bell at each round's start and at the end of the match.
-      if (drawn.haveState && ((drawn.round != bellRound && drawn.round > 0 && !drawn.over) || (drawn.over && !bellOver))) sound.bell();
-      bellRound = drawn.round, bellOver = drawn.over;
+      if (drawn.haveState && ((drawn.score.round != bellRound && drawn.score.round > 0 && !drawn.over) || (drawn.over && !bellOver))) sound.bell();
+      bellRound = drawn.score.round, bellOver = drawn.over;
       const Eigen::Vector3d shake = hitFeedback.shake(effectsNow);
       const glm::mat4 shakenView = glm::translate(view, glm::vec3(float(shake.x()), float(shake.y()), float(shake.z())));
       renderer.beginFrame(fbw, fbh, shakenView, proj);

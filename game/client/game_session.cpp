@@ -105,11 +105,8 @@ SessionView GameSession::sessionView() const {
   s.alpha = v.alpha;
   s.haveState = true;
   s.self = kHuman;
-  for (int c = 0; c < 2; ++c) s.health[c] = v.match.health(c), s.landed[c] = v.match.punchesLanded(c);
-  s.round = v.match.round();
-  s.roundTimeLeft = v.match.roundTimeLeft();
+  s.score = scoreOf(v.match);
   s.over = v.match.over();
-  s.winner = v.match.winner();
   s.path = v.path;
   s.hits = v.hits;
   return s;

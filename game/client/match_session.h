@@ -9,6 +9,7 @@
 #include "controllers/boxer_command.h"
 #include "engine/world_state.h"
 #include "game/client/hit_feedback.h"
+#include "net/messages.h"
 
 namespace sparring::client {
 
@@ -31,12 +32,8 @@ struct SessionView {
   double alpha = 1;                // ... and how far between them to draw
   bool haveState = false;
   int self = 0;                    // the boxer the human drives
-  double health[2] = {0, 0};
-  int landed[2] = {0, 0};
-  int round = 1;
-  double roundTimeLeft = 0;
+  net::MatchStatus score;          // health, punches landed, round, clock, outcome, winner (-1: none)
   bool over = false;
-  int winner = -1;                 // -1: none (running or draw)
   std::vector<Eigen::Vector3d> path;  // the commanded hand's predicted path, where known
   std::vector<HitMark> hits;       // the last few punches that landed (HitFeedback takes the new ones)
 };

@@ -10,9 +10,9 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
   if (params.host) {
     ServerOptions o;
     o.port = params.port;
-    o.name = params.name + "'s ring";
+    o.name = params.player.name + "'s ring";
     o.gameSpeed = params.speed;
-    o.password = params.password;
+    o.password = params.player.password;
     server_ = std::make_unique<MatchServer>(content, o, [this](const std::string& l) { addLog("server: " + l); });
     port_ = server_->port();
     address = "127.0.0.1:" + std::to_string(port_);
@@ -21,17 +21,10 @@ NetSession::NetSession(const Content& content, const NetParams& params) {
     address = server.text();
     port_ = server.port;
   }
-  NetPlayerOptions po;
-  po.name = params.name;
-  po.threads = params.threads;
-  po.connectSeconds = params.connectSeconds;
-  po.autoReady = params.autoReady;
-  po.opponentPrediction = params.opponentPrediction;
-  po.password = params.password;
+  NetPlayerOptions po = params.player;
   if (params.smoothingSeconds > 0) smoother_.emplace(params.smoothingSeconds);
   hitWorld_ = std::make_unique<World>(content.scene);
   if (params.spectate && !params.host) po.role = net::Role::Spectator;
-  po.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing
   player_ = std::make_unique<NetPlayer>(content, po, [this](const std::string& l) { addLog(l); });
   player_->setCommandSource([this](const World&, int, double) { return humanCommand(); });
   player_->connect(address, 0);
@@ -69,11 +62,8 @@ SessionView NetSession::sessionView() const {
   s.alpha = v.alpha;
   s.haveState = v.haveState;
   s.self = v.slot == 1 ? 1 : 0;
-  for (int c = 0; c < 2; ++c) s.health[c] = v.match.health[c], s.landed[c] = v.match.landed[c];
-  s.round = v.match.round;
-  s.roundTimeLeft = v.match.roundTimeLeft;
+  s.score = v.match;
   s.over = v.over;
-  s.winner = v.match.winner;
   s.hits = v.hits;
   return s;
 }

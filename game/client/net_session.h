@@ -20,19 +20,25 @@
 
 namespace sparring::client {
 
+// The player as the client starts it: its name, rollout threads, auto-ready, opponent
+// model and password (Host: the match is private with it) are the player's own options.
+inline NetPlayerOptions clientPlayerOptions() {
+  NetPlayerOptions o;
+  o.name = "player";
+  o.threads = 2;
+  o.connectSeconds = 10;  // Join: keep trying to reach the server this long
+  o.deadlineFraction = 0.6;  // the rest of the tick: prediction, the network, drawing
+  return o;
+}
+
 struct NetParams {
   bool host = false;              // run the server here and join it
   uint16_t port = net::kDefaultPort;
   std::string address;            // Join: host[:port]
-  std::string name = "player";
   double speed = 0.5;             // Host: the game speed
-  int threads = 2;                // rollout threads
-  bool autoReady = false;
   bool spectate = false;          // Join: watch the match from a spectator seat
-  double connectSeconds = 10;     // Join: keep trying to reach the server this long
-  OpponentPrediction opponentPrediction = NetPlayerOptions{}.opponentPrediction;
-  std::string password;           // Host: the match is private with it; Join: the answer to a private server's challenge
   double smoothingSeconds = 0.1;  // time constant of the drawn corrections' fade (0: draw the prediction as is)
+  NetPlayerOptions player = clientPlayerOptions();
 };
 
 class NetSession : public MatchSession {
