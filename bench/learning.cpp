@@ -227,7 +227,7 @@ void addLearningCommand(CLI::App& app) {
     cmd->add_option("--env", o.env, "Environment")->capture_default_str();
     cmd->add_option("--character", o.character, "imitate: the character")->capture_default_str();
     cmd->add_option("--reference", o.reference, "imitate: its cycle (default: the mech's test fixture)");
-    cmd->add_option("--assets", o.assets, "Assets folder (default: SPARRING_ASSETS or the build's)");
+    cli::addAssets(*cmd, o.assets);
     cmd->add_option("--envs", o.envs, "Envs")->capture_default_str()->check(CLI::Range(1, 256));
     cmd->add_option("--iterations", o.iterations, "Timed iterations per variant")->capture_default_str()->check(CLI::Range(1, 1000));
     cmd->add_option("--json", o.json, "Also write the results to this JSON file");
@@ -237,7 +237,7 @@ void addLearningCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("envsteps", "Env steps/s of a lab env with random actions (the Python envs' baseline)");
     static EnvStepsOptions o;
     cmd->add_option("--env", o.env, "Environment")->capture_default_str();
-    cmd->add_option("--assets", o.assets, "Assets folder (default: SPARRING_ASSETS or the build's)");
+    cli::addAssets(*cmd, o.assets);
     cmd->add_option("--envs", o.envs, "Envs stepped together")->capture_default_str()->check(CLI::Range(1, 4096));
     cli::addThreads(*cmd, o.threads, "Worker threads");
     cmd->add_option("--steps", o.steps, "Env steps per timed block")->capture_default_str()->check(CLI::Range(1, 100000000));

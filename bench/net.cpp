@@ -193,7 +193,7 @@ void addNetCommands(CLI::App& app) {
       ->transform(CLI::CheckedTransformer(std::map<std::string, NetMatchSetup::Transport>{
           {"udp", NetMatchSetup::Transport::Udp}, {"simulated", NetMatchSetup::Transport::Simulated}}))
       ->capture_default_str();
-  cmd->add_option("--assets", o->setup.assets, "Assets folder")->capture_default_str();
+  cli::addAssets(*cmd, o->setup.assets);
   cmd->add_flag("--verbose", o->verbose, "Print the server's and bots' logs");
   cmd->add_option("--json", o->json, "Also write the figures to this JSON file");
   cmd->callback([o] {

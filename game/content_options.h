@@ -3,6 +3,7 @@
 // and controller settings to play with (paths relative to the assets folder).
 #include <CLI/CLI.hpp>
 
+#include "cli/shared_options.h"
 #include "game/content.h"
 
 namespace sparring {
@@ -14,8 +15,7 @@ struct ContentOptions {
 };
 
 inline void addContentOptions(CLI::App& app, ContentOptions& o) {
-  app.add_option("--assets", o.assets, "Assets folder (default: $SPARRING_ASSETS, else the source tree's)")
-      ->capture_default_str();
+  cli::addAssets(app, o.assets);
   app.add_option("--scene", o.files.scene, "Scene, relative to the assets folder")->capture_default_str();
   app.add_option("--rules", o.files.rules, "Match rules (tick rate, damage, rounds)")->capture_default_str();
   app.add_option("--settings", o.files.controller, "Controller settings")->capture_default_str();

@@ -9,6 +9,7 @@
 #include "lab/self_imitate.h"
 #include "lab/tools.h"
 #include "lab/train.h"
+#include "cli/shared_options.h"
 
 int main(int argc, char** argv) {
   // Started by mpirun: this process is one rank of a job (train and grid share the work).
@@ -24,8 +25,7 @@ int main(int argc, char** argv) {
   app.footer("Under mpirun -np K: train is data-parallel (PPO; --envs a multiple of K), grid spreads its runs over the ranks, gait runs K searches (seeds seed..seed+K-1), explore shares its episodes; the other commands run as one process.");
   app.require_subcommand(1);
   static std::string assets = sparring::assetDir();
-  app.add_option("--assets", assets, "Assets folder (default: $SPARRING_ASSETS, else the source tree's)")
-      ->capture_default_str();
+  sparring::cli::addAssets(app, assets);
   sparring::lab::addTrainCommand(app, assets, comm);
   sparring::lab::addGridCommand(app, assets, comm);
   sparring::lab::addRolloutCommand(app, assets);

@@ -21,7 +21,7 @@ LEARNING = CONTROLLERS + ["controllers/learning"]
 METHODS = LEARNING + ["controllers/locomotion", "controllers/llc"]
 ENVS = METHODS + ["controllers/envs"]
 ALL_CONTROLLERS = ENVS + ["controllers/landscape"]
-GAME = ["engine", "net", "game"] + ALL_CONTROLLERS
+GAME = ["engine", "net", "cli", "game"] + ALL_CONTROLLERS
 
 # layer -> the layers it may include, besides itself
 ALLOWED = {
@@ -34,7 +34,7 @@ ALLOWED = {
     "controllers/landscape": ["engine"] + ENVS,
     "net": ["engine"],
     "cli": ["engine"],
-    "game": ["engine", "net"] + ALL_CONTROLLERS,
+    "game": ["engine", "net", "cli"] + ALL_CONTROLLERS,
     "game/client": GAME + ["cli"],
     "game/apps": GAME + ["cli", "game/client"],
     "lab": GAME + ["cli"],
