@@ -704,25 +704,17 @@ TEST_CASE("a private server's status names no players", "[netsim][password]") {
 
 namespace {
 
-// A client's link that still says it is connected but hears nothing after `deafAt`: a
-// server that dropped the player without a word (ENet on a lossy link times a peer out
-// on the server's side; the client, sending only unreliable inputs, has nothing to
-// time out on).
-class DeafLink : public net::ClientTransport {
+// A client's link that passes everything to the one inside it; the links below change
+// what they must.
+class ForwardingLink : public net::ClientTransport {
  public:
-  DeafLink(std::unique_ptr<net::ClientTransport> inner, double deafAt) : inner_(std::move(inner)), deafAt_(deafAt) {}
-  void open(double now) override { inner_->open(now); reopened_ = now >= deafAt_; }
+  explicit ForwardingLink(std::unique_ptr<net::ClientTransport> inner) : inner_(std::move(inner)) {}
+  void open(double now) override { inner_->open(now); }
   void close() override { inner_->close(); }
   bool isOpen() const override { return inner_->isOpen(); }
   net::PeerId server() const override { return inner_->server(); }
   std::string serverAddress() const override { return inner_->serverAddress(); }
-  bool poll(double now, net::TransportEvent& e) override {
-    while (inner_->poll(now, e)) {
-      if (now >= deafAt_ && !reopened_ && e.type == net::TransportEvent::Type::Receive) continue;
-      return true;
-    }
-    return false;
-  }
+  bool poll(double now, net::TransportEvent& e) override { return inner_->poll(now, e); }
   void send(net::PeerId p, net::Channel c, std::span<const uint8_t> b) override { inner_->send(p, c, b); }
   void disconnect(net::PeerId p, uint32_t r, Close w) override { inner_->disconnect(p, r, w); }
   void flush() override { inner_->flush(); }
@@ -732,8 +724,27 @@ class DeafLink : public net::ClientTransport {
   uint64_t bytesSent() const override { return inner_->bytesSent(); }
   uint64_t bytesReceived() const override { return inner_->bytesReceived(); }
 
- private:
+ protected:
   std::unique_ptr<net::ClientTransport> inner_;
+};
+
+// A client's link that still says it is connected but hears nothing after `deafAt`: a
+// server that dropped the player without a word (ENet on a lossy link times a peer out
+// on the server's side; the client, sending only unreliable inputs, has nothing to
+// time out on).
+class DeafLink : public ForwardingLink {
+ public:
+  DeafLink(std::unique_ptr<net::ClientTransport> inner, double deafAt) : ForwardingLink(std::move(inner)), deafAt_(deafAt) {}
+  void open(double now) override { inner_->open(now), reopened_ = now >= deafAt_; }
+  bool poll(double now, net::TransportEvent& e) override {
+    while (inner_->poll(now, e)) {
+      if (now >= deafAt_ && !reopened_ && e.type == net::TransportEvent::Type::Receive) continue;
+      return true;
+    }
+    return false;
+  }
+
+ private:
   double deafAt_;
   bool reopened_ = false;  // a fresh connection after the silence hears again
 };
@@ -742,9 +753,9 @@ class DeafLink : public net::ClientTransport {
 // reports the connection made, but nothing sent arrives and nothing comes back. That is
 // ENet's view when the server's end never completed (its acknowledgement lost), so the
 // server neither answers nor times the attempt out.
-class StallingLink : public net::ClientTransport {
+class StallingLink : public ForwardingLink {
  public:
-  StallingLink(std::unique_ptr<net::ClientTransport> inner, int stalled) : inner_(std::move(inner)), stalled_(stalled) {}
+  StallingLink(std::unique_ptr<net::ClientTransport> inner, int stalled) : ForwardingLink(std::move(inner)), stalled_(stalled) {}
   void open(double now) override {
     stalling_ = ++attempts_ == stalled_;
     if (stalling_) inner_->close(), connectPending_ = true;
@@ -752,8 +763,6 @@ class StallingLink : public net::ClientTransport {
   }
   void close() override { inner_->close(), stalling_ = false; }
   bool isOpen() const override { return stalling_ || inner_->isOpen(); }
-  net::PeerId server() const override { return inner_->server(); }
-  std::string serverAddress() const override { return inner_->serverAddress(); }
   bool poll(double now, net::TransportEvent& e) override {
     if (!stalling_) return inner_->poll(now, e);
     if (!connectPending_) return false;
@@ -767,16 +776,9 @@ class StallingLink : public net::ClientTransport {
     if (!stalling_) inner_->send(p, c, b);
   }
   void disconnect(net::PeerId p, uint32_t r, Close w) override { stalling_ ? close() : inner_->disconnect(p, r, w); }
-  void flush() override { inner_->flush(); }
-  std::string address(net::PeerId p) const override { return inner_->address(p); }
-  double roundTripMs(net::PeerId p) const override { return inner_->roundTripMs(p); }
-  bool deliveredAll(net::PeerId p) const override { return inner_->deliveredAll(p); }
-  uint64_t bytesSent() const override { return inner_->bytesSent(); }
-  uint64_t bytesReceived() const override { return inner_->bytesReceived(); }
   int attempts() const { return attempts_; }
 
  private:
-  std::unique_ptr<net::ClientTransport> inner_;
   int stalled_, attempts_ = 0;
   bool stalling_ = false, connectPending_ = false;
 };
