@@ -115,7 +115,7 @@ if(SPARRING_CLIENT)
 endif()
 
 # Every parser of outside bytes has a fuzz target (fuzz/*_fuzzer.cpp): a libFuzzer
-# binary in a clang build with -DSPARRING_FUZZ=ON (see README, "Fuzzing"); in every
+# binary in a clang build with -DSPARRING_FUZZ=ON (docs/hosting.md); in every
 # other build the same code replays its seed corpus (data/fuzz/NAME) under CTest.
 set(SPARRING_FUZZ_TARGETS decode status replay ban_list files server server_config)
 foreach(name ${SPARRING_FUZZ_TARGETS})
