@@ -63,7 +63,7 @@ if(SPARRING_CLIENT)
   # scripts): no GL, so the tests link it.
   add_library(sparring_client_core STATIC
     client/match_session.cpp
-    client/game_session.cpp
+    client/practice_session.cpp
     client/net_session.cpp
     client/pointer_commands.cpp
     client/picking.cpp

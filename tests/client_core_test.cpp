@@ -13,7 +13,7 @@
 #include "game/client/lan_browser.h"
 #include "game/client/sound_synth.h"
 #include "game/client/policy_playback.h"
-#include "game/client/game_session.h"
+#include "game/client/practice_session.h"
 #include "game/client/input_script.h"
 #include "game/client/picking.h"
 #include "game/client/pointer_commands.h"
@@ -145,7 +145,7 @@ TEST_CASE("input scripts parse, and a malformed line names the file and line", "
 
 TEST_CASE("the practice session plays the human's command and scores by the rules", "[client]") {
   Content content = loadContent();
-  GameSession session(content, 0.5, 1);
+  PracticeSession session(content, 0.5, 1);
   session.setSpeed(1.0);
   const SessionView opening = session.sessionView();
   CHECK(opening.self == 0);

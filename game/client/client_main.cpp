@@ -23,7 +23,7 @@
 #include "game/client/cycle_viewer.h"
 #include "game/replay.h"
 #include "game/client/policy_playback.h"
-#include "game/client/game_session.h"
+#include "game/client/practice_session.h"
 #include "game/client/hud.h"
 #include "game/client/gl.h"
 #include "game/client/input_script.h"
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
     const SceneDef& scene = content.scene;
     const MatchRules& rules = content.rules;
     Renderer renderer(scene, Renderer::Stage::Ring, !o.noShadows);
-    GameSession session(content, o.difficulty, o.threads);
+    PracticeSession session(content, o.difficulty, o.threads);
     session.setSpeed(o.speed);
     if (!o.noSave) session.setAutosave(replayFolder().string(), 5);
     if (reenter) session.restartFrom(reenter->state, reenter->score);

@@ -89,8 +89,8 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
   }
 }
 
-void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd, const HitFeedback& hits) {
-  const GameSession::View view = session.view();
+void drawPracticeHud(const PracticeSession& session, double difficulty, const BoxerCommand& cmd, const HitFeedback& hits) {
+  const PracticeSession::View view = session.view();
   const Match& match = view.match;
   const MatchRules& rules = match.rules();
   ImGui::SetNextWindowPos(ImVec2(10, 10));
@@ -119,7 +119,7 @@ void drawTutorial(Tutorial& tutorial, int fbw) {
   ImGui::End();
 }
 
-void drawControllerPanel(GameSession& session) {
+void drawControllerPanel(PracticeSession& session) {
   ImGui::Begin("Controller (F1)");
   const auto h = session.history();
   std::vector<float> evals, cost, ms;

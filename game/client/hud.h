@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "game/client/game_session.h"
+#include "game/client/practice_session.h"
 #include "game/client/hit_feedback.h"
 #include "game/client/lan_browser.h"
 #include "game/client/net_session.h"
@@ -21,13 +21,13 @@ struct Tutorial {
 
 // Health bars show, behind the health left, the damage just taken (HitFeedback's trail).
 void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& rules, int fbw, const HitFeedback& hits);
-void drawPracticeHud(const GameSession& session, double difficulty, const BoxerCommand& cmd, const HitFeedback& hits);
+void drawPracticeHud(const PracticeSession& session, double difficulty, const BoxerCommand& cmd, const HitFeedback& hits);
 void drawTutorial(Tutorial& tutorial, int fbw);
 // The start menu's list of servers on the local network (port `port`), a Join and a
 // Watch button per server, and Refresh.
 void drawLanList(LanBrowser& lan, uint16_t port, const std::function<void(const std::string& address, bool spectate)>& join);
 // Plots of the human's controller and sliders that tune it live.
-void drawControllerPanel(GameSession& session);
+void drawControllerPanel(PracticeSession& session);
 
 // The end of every frame (after ImGui::NewFrame and the overlays): ImGui's draw data
 // onto the picture, the frame counted, on the last of `frames` the screenshot written,

@@ -1,6 +1,6 @@
 #pragma once
 // What the client's frame loop needs of a match, whether practice against the AI
-// (GameSession) or networked play (NetSession): the human's command in, what to draw
+// (PracticeSession) or networked play (NetSession): the human's command in, what to draw
 // out. Both run the simulation on a thread of their own; these calls are thread-safe.
 #include <Eigen/Core>
 #include <mutex>

@@ -28,15 +28,15 @@ namespace sparring::client {
 
 constexpr double kSpeeds[] = {0.12, 0.16, 0.2, 0.5, 1.0};
 
-class GameSession : public MatchSession {
+class PracticeSession : public MatchSession {
  public:
-  GameSession(const Content& content, double difficulty, int threads);
+  PracticeSession(const Content& content, double difficulty, int threads);
 
   // Advance by wall seconds; runs the ticks that are due (at most 2, so a slow
   // machine slows the game instead of spiralling). Returns the ticks run.
   int update(double wallSeconds);
   void start();  // simulate on a thread of its own from now on
-  ~GameSession() override;
+  ~PracticeSession() override;
   void setSpeed(double speed) { speed_ = speed; }
   double speed() const { return speed_; }
   void setPaused(bool p) { paused_ = p; }

@@ -1,4 +1,4 @@
-#include "game/client/game_session.h"
+#include "game/client/practice_session.h"
 
 #include <algorithm>
 #include <ctime>
@@ -6,7 +6,7 @@
 
 namespace sparring::client {
 
-GameSession::GameSession(const Content& content, double difficulty, int threads)
+PracticeSession::PracticeSession(const Content& content, double difficulty, int threads)
     : scene_(content.scene),
       local_(content.scene, content.rules, content.controller, content.controller, threads),
       ai_(kAi, content.controller.seed + 17, difficulty),
@@ -27,16 +27,16 @@ GameSession::GameSession(const Content& content, double difficulty, int threads)
   applyPending();
 }
 
-GameSession::~GameSession() {
+PracticeSession::~PracticeSession() {
   quit_ = true;
   if (thread_.joinable()) thread_.join();
   std::lock_guard lock(replayMutex_);
   autosave();  // the match in progress
 }
 
-void GameSession::restart() { restartPending_ = true; }
+void PracticeSession::restart() { restartPending_ = true; }
 
-void GameSession::restartFrom(const WorldState& state, const net::MatchStatus& score) {
+void PracticeSession::restartFrom(const WorldState& state, const net::MatchStatus& score) {
   {
     std::lock_guard lock(mutex_);
     restartFrom_ = state;
@@ -45,12 +45,12 @@ void GameSession::restartFrom(const WorldState& state, const net::MatchStatus& s
   restartPending_ = true;
 }
 
-Replay GameSession::replay() const {
+Replay PracticeSession::replay() const {
   std::lock_guard lock(replayMutex_);
   return recorder_.replay();
 }
 
-void GameSession::autosave() {
+void PracticeSession::autosave() {
   namespace fs = std::filesystem;
   const Replay& r = recorder_.replay();
   if (autosaveDir_.empty() || r.ticks.size() < 30) return;  // under a second: nothing worth keeping
@@ -70,23 +70,23 @@ void GameSession::autosave() {
   }
 }
 
-std::deque<GameSession::TickRecord> GameSession::history() const {
+std::deque<PracticeSession::TickRecord> PracticeSession::history() const {
   std::lock_guard lock(mutex_);
   return history_;
 }
 
-ControllerSettings GameSession::humanSettings() const {
+ControllerSettings PracticeSession::humanSettings() const {
   std::lock_guard lock(mutex_);
   return pendingSettings_;
 }
 
-void GameSession::setHumanSettings(const ControllerSettings& s) {
+void PracticeSession::setHumanSettings(const ControllerSettings& s) {
   std::lock_guard lock(mutex_);
   pendingSettings_ = s;
   settingsPending_ = true;
 }
 
-GameSession::View GameSession::view() const {
+PracticeSession::View PracticeSession::view() const {
   std::lock_guard lock(mutex_);
   View v{previous_, current_, alpha_, published_, path_, !history_.empty() && history_.back().starved, hits_};
   if (thread_.joinable()) {
@@ -97,7 +97,7 @@ GameSession::View GameSession::view() const {
   return v;
 }
 
-SessionView GameSession::sessionView() const {
+SessionView PracticeSession::sessionView() const {
   const View v = view();
   SessionView s;
   s.previous = v.previous;
@@ -113,7 +113,7 @@ SessionView GameSession::sessionView() const {
 }
 
 // Simulation side: take what the render side asked for since the last tick.
-void GameSession::applyPending() {
+void PracticeSession::applyPending() {
   if (restartPending_.exchange(false)) {
     WorldState from = opening_;
     std::optional<net::MatchStatus> score;
@@ -146,12 +146,12 @@ void GameSession::applyPending() {
   }
 }
 
-void GameSession::start() {
+void PracticeSession::start() {
   lastTick_ = std::chrono::steady_clock::now();
   thread_ = std::thread([this] { loop(); });
 }
 
-void GameSession::loop() {
+void PracticeSession::loop() {
   using Clock = std::chrono::steady_clock;
   while (!quit_) {
     const double due = tickSeconds_ / speed_;
@@ -173,7 +173,7 @@ void GameSession::loop() {
   }
 }
 
-void GameSession::tick() {
+void PracticeSession::tick() {
   applyPending();
   // The wall time one tick gets at this speed, shared by the two controllers.
   const double tickWall = local_.tickSeconds() / speed_;
@@ -208,7 +208,7 @@ void GameSession::tick() {
   if (history_.size() > 300) history_.pop_front();
 }
 
-int GameSession::update(double wallSeconds) {
+int PracticeSession::update(double wallSeconds) {
   if (paused_) return 0;
   const double dt = local_.tickSeconds();
   accumulator_ += wallSeconds * speed_;
