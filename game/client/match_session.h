@@ -3,6 +3,8 @@
 // (PracticeSession) or networked play (NetSession): the human's command in, what to draw
 // out. Both run the simulation on a thread of their own; these calls are thread-safe.
 #include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
 #include <mutex>
 #include <vector>
 
@@ -47,6 +49,13 @@ class MatchSession {
   virtual SessionView sessionView() const = 0;
 
  protected:
+  // How far to draw between the last tick's state and the next: the wall time since the
+  // last tick at this game speed, in ticks, at most 1.
+  static double tickFraction(std::chrono::steady_clock::time_point lastTick, double speed, double tickSeconds) {
+    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastTick).count();
+    return std::clamp(since * speed / tickSeconds, 0.0, 1.0);
+  }
+
   CommandInbox commands_;
 };
 

@@ -49,8 +49,7 @@ void NetSession::setReady(bool ready) { readyRequest_ = ready ? 1 : 0; }
 NetSession::View NetSession::view() const {
   std::lock_guard lock(mutex_);
   View v = published_;
-  const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPublish_).count();
-  v.alpha = std::clamp(since * speed_ / tickSeconds_, 0.0, 1.0);
+  v.alpha = tickFraction(lastPublish_, speed_, tickSeconds_);
   return v;
 }
 

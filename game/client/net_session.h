@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "controllers/tick_clock.h"
 #include "game/client/correction_smoother.h"
 #include "game/client/match_session.h"
 #include "game/net/match_server.h"
@@ -81,7 +82,7 @@ class NetSession : public MatchSession {
   std::unique_ptr<MatchServer> server_;
   std::unique_ptr<NetPlayer> player_;
   uint16_t port_ = 0;
-  double tickSeconds_ = 1.0 / 30, speed_ = 1;
+  double tickSeconds_ = 1.0 / kDefaultTickHz, speed_ = 1;
   std::optional<CorrectionSmoother> smoother_;  // the loop thread's; none: smoothing off
   std::unique_ptr<World> hitWorld_;              // the loop thread's: where a landed punch's glove was
   int lastLanded_[2] = {0, 0};

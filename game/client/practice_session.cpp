@@ -89,11 +89,7 @@ void PracticeSession::setHumanSettings(const ControllerSettings& s) {
 PracticeSession::View PracticeSession::view() const {
   std::lock_guard lock(mutex_);
   View v{previous_, current_, alpha_, published_, path_, !history_.empty() && history_.back().starved, hits_};
-  if (thread_.joinable()) {
-    // Threaded: how far the next tick is, from the wall clock.
-    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - lastTick_).count();
-    v.alpha = std::clamp(since * speed_ / tickSeconds_, 0.0, 1.0);
-  }
+  if (thread_.joinable()) v.alpha = tickFraction(lastTick_, speed_, tickSeconds_);  // threaded: from the wall clock
   return v;
 }
 

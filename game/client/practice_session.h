@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "controllers/tick_clock.h"
 #include "game/ai_commander.h"
 #include "game/client/match_session.h"
 #include "game/content.h"
@@ -97,7 +98,7 @@ class PracticeSession : public MatchSession {
   std::atomic<long> ticks_{0};
   double accumulator_ = 0;
   int ticksPerHorizon_ = 18;
-  double tickSeconds_ = 1.0 / 30;  // fixed at construction: read by both threads
+  double tickSeconds_ = 1.0 / kDefaultTickHz;  // fixed at construction: read by both threads
   std::thread thread_;
   mutable std::mutex mutex_;  // guards what follows
   std::chrono::steady_clock::time_point lastTick_;
