@@ -123,6 +123,15 @@ std::string NetPlayer::noAnswerText(double now) const {
   return text;
 }
 
+void NetPlayer::startOver(const std::string& why, double secondsLeft) {
+  closeLink();
+  ++stats_.reconnects;
+  char left[48];
+  std::snprintf(left, sizeof left, "; trying again (%.0f s left)", secondsLeft);
+  log_(why + left);
+  openConnection();
+}
+
 void NetPlayer::giveUp(const std::string& why) {
   closeLink();
   reconnectAt_ = -1;
@@ -186,28 +195,15 @@ void NetPlayer::update(double now) {
   // fresh attempt starts over at the short retransmission timeout.
   const double deadline = status_ == Status::Reconnecting ? reconnectUntil_ : connectUntil_;
   const bool connecting = status_ == Status::Connecting || status_ == Status::Reconnecting;
-  if (linkOpen() && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline && connecting) {
-    closeLink();
-    ++stats_.reconnects;
-    char text[160];
-    std::snprintf(text, sizeof text, "no answer from %s yet; trying again (%.0f s left)", link_->serverAddress().c_str(),
-                  deadline - now);
-    log_(text);
-    openConnection();
-  }
+  if (linkOpen() && !connected_ && now - attemptStartedAt_ > 3.0 && now < deadline && connecting)
+    startOver("no answer from " + link_->serverAddress() + " yet", deadline - now);
   // A connection can also stall after it is made: ENet may report it while the server
   // never completed it (its last acknowledgement lost on a bad link), and such a server
   // neither answers the Hello nor times us out. An attempt not welcomed by then starts over.
   const bool handshaking = status_ == Status::Handshake || status_ == Status::Reconnecting;
-  if (linkOpen() && connected_ && handshaking && now - attemptStartedAt_ > kAttemptSeconds && now < deadline) {
-    closeLink();
-    ++stats_.reconnects;
-    char text[160];
-    std::snprintf(text, sizeof text, "no welcome from %s within %.0f s; trying again (%.0f s left)",
-                  link_->serverAddress().c_str(), kAttemptSeconds, deadline - now);
-    log_(text);
-    openConnection();
-  }
+  if (linkOpen() && connected_ && handshaking && now - attemptStartedAt_ > kAttemptSeconds && now < deadline)
+    startOver("no welcome from " + link_->serverAddress() + " within " + std::to_string(static_cast<int>(kAttemptSeconds)) + " s",
+              deadline - now);
   // Not in by the deadline: say so now rather than wait out ENet's own timeout.
   if (!welcome_ && now >= connectUntil_ && (status_ == Status::Connecting || status_ == Status::Handshake)) {
     return giveUp(status_ == Status::Handshake ? "the server at " + link_->serverAddress() +

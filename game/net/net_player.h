@@ -130,6 +130,7 @@ class NetPlayer {
   void closeLink();
   bool linkOpen() const;
   void connectionLost(uint32_t reasonData, double now);
+  void startOver(const std::string& why, double secondsLeft);  // a fresh attempt, logged with why
   void giveUp(const std::string& why);
   std::string noAnswerText(double now) const;
 
