@@ -99,9 +99,7 @@ def check(root):
             if not (root / target).is_file():
                 continue  # a file beside it, or a system header in quotes
             theirs = layer_of(target)
-            if theirs is None or theirs == own:
-                pass
-            elif theirs not in ALLOWED[own]:
+            if theirs is not None and theirs != own and theirs not in ALLOWED[own]:
                 problems.append(f"{where}: {own}/ includes {name} from {theirs}/, a layer it may not use")
                 continue
             if draws(target) and not draws(rel):

@@ -1,8 +1,8 @@
+#include "controllers/envs/env_registry.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
-
-#include "controllers/envs/env_registry.h"
 
 #include "controllers/learning/boxer_reach_env.h"
 #include "controllers/learning/locomotion_env.h"
