@@ -59,9 +59,12 @@ if(SPARRING_CLIENT)
   if(NOT TARGET sparring_render)
     message(FATAL_ERROR "the client needs GLM, stb, GLFW and OpenGL (apt-get install libglm-dev libstb-dev libglfw3-dev libgl-dev)")
   endif()
-  # What the client does without a window (sessions, pointer mapping, picking, input
-  # scripts): no GL, so the tests link it.
+  # What the client does without a window (sessions, pointer mapping, picking, keys,
+  # input scripts, options, the report): no GL, so the tests link it.
   add_library(sparring_client_core STATIC
+    client/client_options.cpp
+    client/client_report.cpp
+    client/key_map.cpp
     client/match_session.cpp
     client/practice_session.cpp
     client/net_session.cpp
@@ -77,14 +80,21 @@ if(SPARRING_CLIENT)
     client/sound_synth.cpp
   )
   target_include_directories(sparring_client_core PUBLIC ${GLM_INCLUDE_DIR})
-  target_link_libraries(sparring_client_core PUBLIC sparring_game sparring_envs)
+  target_link_libraries(sparring_client_core PUBLIC sparring_game sparring_envs sparring_cli nlohmann_json::nlohmann_json)
   sparring_precompile(sparring_client_core)
+  # The window, the screens and what they draw.
   add_executable(sparring
     client/client_main.cpp
+    client/client_app.cpp
+    client/window_input.cpp
+    client/match_context.cpp
+    client/menu_screen.cpp
+    client/practice_screen.cpp
+    client/network_screen.cpp
+    client/replay_screen.cpp
+    client/cycle_screen.cpp
+    client/policy_screen.cpp
     client/hud.cpp
-    client/cycle_viewer.cpp
-    client/policy_viewer.cpp
-    client/replay_viewer.cpp
     client/sound.cpp
   )
   target_link_libraries(sparring PRIVATE sparring_client_core sparring_render PkgConfig::CLIENT_LIBS PkgConfig::OPENAL sparring_cli nlohmann_json::nlohmann_json)

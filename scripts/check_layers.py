@@ -46,7 +46,8 @@ ALLOWED = {
 # The files that draw (the client binary and the renderer); nothing else may see GL.
 DRAWING = [
     "game/client/renderer.*", "game/client/follow_view.*", "game/client/offscreen.*",
-    "game/client/gl.h", "game/client/hud.*", "game/client/*_viewer.*", "game/client/client_main.cpp",
+    "game/client/gl.h", "game/client/hud.*", "game/client/*_screen.cpp", "game/client/screens.h",
+    "game/client/match_context.*", "game/client/client_app.*", "game/client/window_input.*", "game/client/client_main.cpp",
     "game/client/stb_image_write.cpp", "python/src/render_module.cpp",
 ]
 GL_HEADER = re.compile(r"^(GL/|GLES\d*/|GLFW/|EGL/|KHR/|imgui|backends/imgui|glad/)")

@@ -35,7 +35,7 @@ set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 # The source tree's path in one file only, so the others hit the compiler cache from any clone.
 set_source_files_properties(test_data.cpp PROPERTIES COMPILE_DEFINITIONS SPARRING_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 if(SPARRING_CLIENT)
-  target_sources(sparring-tests PRIVATE client_core_test.cpp)
+  target_sources(sparring-tests PRIVATE client_core_test.cpp client_screens_test.cpp)
   target_link_libraries(sparring-tests PRIVATE sparring_client_core)
 endif()
 # The few networked tests over real UDP run in wall time: alone, so that a CPU-heavy

@@ -25,7 +25,7 @@ using namespace sparring::client;
 
 namespace {
 
-// The client's camera looking at the ring from behind red (as client_main sets it).
+// The client's camera looking at the ring from behind red (as MatchCamera sets it).
 PointerFrame cameraFrame() {
   PointerFrame f;
   f.width = 1280;

@@ -1,22 +1,16 @@
 #include "game/client/follow_view.h"
 
-#include <GLFW/glfw3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "game/client/cycle_playback.h"
-#include "game/client/policy_playback.h"
-#include "game/client/replay_playback.h"
-
 namespace sparring::client {
 
-void FollowCamera::handleKeys(GLFWwindow* window) {
-  if (glfwGetKey(window, GLFW_KEY_LEFT) == GLFW_PRESS) yaw += 0.02;
-  if (glfwGetKey(window, GLFW_KEY_RIGHT) == GLFW_PRESS) yaw -= 0.02;
-  if (glfwGetKey(window, GLFW_KEY_EQUAL) == GLFW_PRESS) distance = std::max(1.5, distance - 0.03);
-  if (glfwGetKey(window, GLFW_KEY_MINUS) == GLFW_PRESS) distance = std::min(12.0, distance + 0.03);
+void FollowCamera::steer(const HeldKeys& held) {
+  if (held.orbitLeft) yaw += 0.02;
+  if (held.orbitRight) yaw -= 0.02;
+  if (held.zoomIn) distance = std::max(1.5, distance - 0.03);
+  if (held.zoomOut) distance = std::min(12.0, distance + 0.03);
 }
 
 void FollowCamera::begin(Renderer& renderer, const Eigen::Vector3d& root, int width, int height) const {
@@ -35,22 +29,5 @@ double FrameClock::next() {
   last_ = now;
   return fixed_ > 0 ? fixed_ : std::min(wall, 0.1);
 }
-
-bool KeyEdges::pressed(GLFWwindow* window, int key) {
-  const bool down = glfwGetKey(window, key) == GLFW_PRESS;
-  const bool edge = down && !was_[key];
-  was_[key] = down;
-  return edge;
-}
-
-template <class Playback>
-void handlePlaybackKeys(GLFWwindow* window, KeyEdges& keys, Playback& playback) {
-  if (keys.pressed(window, GLFW_KEY_P) || keys.pressed(window, GLFW_KEY_SPACE)) playback.setPaused(!playback.paused());
-  for (int i = 0; i < 5; ++i)
-    if (keys.pressed(window, GLFW_KEY_1 + i)) playback.setSpeed(kViewSpeeds[i]);
-}
-template void handlePlaybackKeys<CyclePlayback>(GLFWwindow*, KeyEdges&, CyclePlayback&);
-template void handlePlaybackKeys<PolicyPlayback>(GLFWwindow*, KeyEdges&, PolicyPlayback&);
-template void handlePlaybackKeys<ReplayPlayback>(GLFWwindow*, KeyEdges&, ReplayPlayback&);
 
 }  // namespace sparring::client

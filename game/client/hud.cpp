@@ -59,22 +59,22 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
         ImGui::TextColored(c == 0 ? ImVec4(1, 0.4f, 0.4f, 1) : ImVec4(0.5f, 0.6f, 1, 1), "%s  %s%s%s", colour[c], who.c_str(),
                            v.lobby.occupied[c] && !v.lobby.connected[c] ? "  (reconnecting)" : "",
                            v.lobby.phase == net::Phase::Lobby && v.lobby.ready[c] ? "  ready" : "");
-        if (v.lobby.phase != net::Phase::Lobby || v.over)
-          healthBar(v.match.health[c], hits.trail(c), rules.health, c == 0 ? kRedBar : kBlueBar);
+        if (v.lobby.phase != net::Phase::Lobby || v.shown.over)
+          healthBar(v.shown.score.health[c], hits.trail(c), rules.health, c == 0 ? kRedBar : kBlueBar);
       }
       if (v.lobby.phase == net::Phase::Running) {
-        ImGui::Text("Round %d/%d  %.0f s   RTT %.0f ms, input lead %d ticks", v.match.round, rules.rounds,
-                    v.match.roundTimeLeft, v.roundTripMs, v.lead);
+        ImGui::Text("Round %d/%d  %.0f s   RTT %.0f ms, input lead %d ticks", v.shown.score.round, rules.rounds,
+                    v.shown.score.roundTimeLeft, v.roundTripMs, v.lead);
         if (v.correctionMm >= 0)
           ImGui::Text("snapshots lost %.1f%%, corrections %.0f mm (median, last second), smoothed %.0f mm now", 100 * v.snapshotLoss,
                       v.correctionMm, v.smoothingMm);
         else
           ImGui::Text("snapshots lost %.1f%%", 100 * v.snapshotLoss);
       }
-      if (v.over) ImGui::Text("%s", v.overText.c_str());
+      if (v.shown.over) ImGui::Text("%s", v.overText.c_str());
       if (v.slot >= 0 && v.lobby.phase == net::Phase::Lobby) {
         bool ready = v.lobby.ready[v.slot];
-        if (ImGui::Checkbox(v.over ? "Ready for a rematch" : "Ready", &ready)) net.setReady(ready);
+        if (ImGui::Checkbox(v.shown.over ? "Ready for a rematch" : "Ready", &ready)) net.setReady(ready);
       }
       break;
     }

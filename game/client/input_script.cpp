@@ -31,6 +31,7 @@ std::vector<ScriptEvent> loadInputScript(const std::string& path) {
       point();
     } else if (e.type == "key") {
       if (!(words >> e.arg)) fail("expected a key name");
+      if (!isKeyName(e.arg)) fail("unknown key '" + e.arg + "' (keys are named as in game/client/key_map.h)");
     } else if (e.type == "wheel") {
       if (!(words >> e.x)) fail("expected a scroll amount");
     } else if (e.type == "wait") {
@@ -43,6 +44,37 @@ std::vector<ScriptEvent> loadInputScript(const std::string& path) {
     events.push_back(e);
   }
   return events;
+}
+
+void ScriptedInput::play(FrameInput& in, uint32_t ticksPlayed) {
+  for (; next_ < events_.size() && events_[next_].frame <= frame_; ++next_) {
+    const ScriptEvent& e = events_[next_];
+    if (e.type == "wait") {
+      if (ticksPlayed < static_cast<uint32_t>(e.x)) {
+        if (!waiting_) waitStarted_ = std::chrono::steady_clock::now();
+        waiting_ = true;
+        break;
+      }
+      waiting_ = false;
+      continue;
+    }
+    const int b = e.arg == "right" ? 1 : 0;
+    if (e.type == "down") down_[b] = true, x_ = e.x, y_ = e.y;
+    if (e.type == "move") x_ = e.x, y_ = e.y;
+    if (e.type == "up") down_[b] = false;
+    if (e.type == "key") {
+      if (e.arg == "g") guard_ = !guard_;
+      in.keys.push_back(e.arg);
+    }
+    if (e.type == "wheel") in.wheel += e.x;
+  }
+  in.x = x_ * in.view.width, in.y = y_ * in.view.height;
+  in.down[0] = down_[0], in.down[1] = down_[1];
+  in.held.guard = guard_;
+}
+
+bool ScriptedInput::waitedTooLong() const {
+  return waiting_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - waitStarted_).count() > kWaitSeconds;
 }
 
 }  // namespace sparring::client

@@ -49,23 +49,11 @@ void NetSession::setReady(bool ready) { readyRequest_ = ready ? 1 : 0; }
 NetSession::View NetSession::view() const {
   std::lock_guard lock(mutex_);
   View v = published_;
-  v.alpha = tickFraction(lastPublish_, speed_, tickSeconds_);
+  v.shown.alpha = tickFraction(lastPublish_, speed_, tickSeconds_);
   return v;
 }
 
-SessionView NetSession::sessionView() const {
-  const View v = view();
-  SessionView s;
-  s.previous = v.previous;
-  s.current = v.current;
-  s.alpha = v.alpha;
-  s.haveState = v.haveState;
-  s.self = v.slot == 1 ? 1 : 0;
-  s.score = v.match;
-  s.over = v.over;
-  s.hits = v.hits;
-  return s;
-}
+SessionView NetSession::sessionView() const { return view().shown; }
 
 // The server sends scores, not contacts: a punch that landed is drawn at the
 // attacker's glove nearest the defender in the snapshot that counted it.
@@ -88,8 +76,8 @@ void NetSession::noticeHits(const net::Snapshot& s, View& v) {
           if (dist < nearest) nearest = dist, best = glove;
         }
       }
-      v.hits.push_back({++hitSerial_, best, d, std::max(0.0, lastHealth_[d] - s.status.health[d])});
-      if (v.hits.size() > 8) v.hits.erase(v.hits.begin());
+      v.shown.hits.push_back({++hitSerial_, best, d, std::max(0.0, lastHealth_[d] - s.status.health[d])});
+      if (v.shown.hits.size() > 8) v.shown.hits.erase(v.shown.hits.begin());
     }
     lastLanded_[a] = landed;
   }
@@ -120,18 +108,19 @@ void NetSession::loop() {
           next = smoother_->smooth(next, tickSeconds_);
           v.smoothingMm = 1000 * smoother_->offsetMeters();
         }
-        v.previous = v.haveState ? v.current : next;
-        v.current = std::move(next);
-        v.haveState = true;
+        v.shown.previous = v.shown.haveState ? v.shown.current : next;
+        v.shown.current = std::move(next);
+        v.shown.haveState = true;
         lastPublish_ = std::chrono::steady_clock::now();
       }
       v.status = player_->status();
       v.slot = player_->slot();
+      v.shown.self = v.slot == 1 ? 1 : 0;
       v.lobby = player_->lobby();
-      if (snap) v.match = snap->status;
+      if (snap) v.shown.score = snap->status;
       if (snap && freshSnapshot) noticeHits(*snap, v);
-      v.over = player_->matchOver().has_value();
-      if (v.over) v.match = player_->matchOver()->status, v.overText = player_->matchOver()->text;
+      v.shown.over = player_->matchOver().has_value();
+      if (v.shown.over) v.shown.score = player_->matchOver()->status, v.overText = player_->matchOver()->text;
       if (player_->welcome()) {
         v.serverName = player_->welcome()->serverName;
         speed_ = player_->welcome()->gameSpeed;

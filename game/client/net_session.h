@@ -48,15 +48,13 @@ class NetSession : public MatchSession {
   NetSession(const Content& content, const NetParams& params);
   ~NetSession() override;
 
+  // What every session shows (its score: the newest snapshot's, or the match's end),
+  // and the network's own.
   struct View {
-    WorldState previous, current;
-    double alpha = 1;
-    bool haveState = false;
+    SessionView shown;
     NetPlayer::Status status = NetPlayer::Status::Idle;
     int slot = -1;
     net::LobbyStatus lobby;
-    net::MatchStatus match;
-    bool over = false;
     std::string overText, serverName, refusal;
     std::string failure;        // why the connection ended (e.g. no server answers at ...)
     double roundTripMs = 0;
@@ -64,7 +62,6 @@ class NetSession : public MatchSession {
     double snapshotLoss = 0;    // share of the server's ticks whose snapshot never arrived
     double correctionMm = -1;   // median over the last 30 planned ticks: prediction vs the server (-1: none yet)
     double smoothingMm = 0;     // largest offset the drawing adds to hide corrections, this tick
-    std::vector<HitMark> hits;  // the last few punches that landed
     uint32_t tick = 0;          // of the newest snapshot
     long missedBySelf = 0;      // Host only: ticks the server held our action
     std::deque<std::string> log;

@@ -23,6 +23,8 @@ PracticeSession::PracticeSession(const Content& content, double difficulty, int 
   opening_ = local_.world().capture();
   ticksPerHorizon_ = local_.controller(kHuman).ticksPerHorizon();
   tickSeconds_ = local_.tickSeconds();
+  shown_.haveState = true;
+  shown_.self = kHuman;
   restartPending_ = true;
   applyPending();
 }
@@ -88,25 +90,14 @@ void PracticeSession::setHumanSettings(const ControllerSettings& s) {
 
 PracticeSession::View PracticeSession::view() const {
   std::lock_guard lock(mutex_);
-  View v{previous_, current_, alpha_, published_, path_, !history_.empty() && history_.back().starved, hits_};
-  if (thread_.joinable()) v.alpha = tickFraction(lastTick_, speed_, tickSeconds_);  // threaded: from the wall clock
+  View v{shown_, published_, !history_.empty() && history_.back().starved};
+  v.shown.score = scoreOf(published_);
+  v.shown.over = published_.over();
+  if (thread_.joinable()) v.shown.alpha = tickFraction(lastTick_, speed_, tickSeconds_);  // threaded: from the wall clock
   return v;
 }
 
-SessionView PracticeSession::sessionView() const {
-  const View v = view();
-  SessionView s;
-  s.previous = v.previous;
-  s.current = v.current;
-  s.alpha = v.alpha;
-  s.haveState = true;
-  s.self = kHuman;
-  s.score = scoreOf(v.match);
-  s.over = v.match.over();
-  s.path = v.path;
-  s.hits = v.hits;
-  return s;
-}
+SessionView PracticeSession::sessionView() const { return view().shown; }
 
 // Simulation side: take what the render side asked for since the last tick.
 void PracticeSession::applyPending() {
@@ -126,11 +117,11 @@ void PracticeSession::applyPending() {
       recorder_.begin(local_.core(), contentHash_);
     }
     std::lock_guard lock(mutex_);
-    previous_ = current_ = from;
+    shown_.previous = shown_.current = from;
     published_ = local_.match();
     accumulator_ = 0;
-    alpha_ = 1;
-    path_.clear();
+    shown_.alpha = 1;
+    shown_.path.clear();
     history_.clear();
   }
   local_.setCommand(kHuman, humanCommand());
@@ -190,15 +181,15 @@ void PracticeSession::tick() {
   ++ticks_;
 
   std::lock_guard lock(mutex_);
-  previous_ = std::move(current_);
-  current_ = std::move(state);
+  shown_.previous = std::move(shown_.current);
+  shown_.current = std::move(state);
   published_ = local_.match();
   for (const Hit& h : landed) {
     const int d = std::clamp(h.defender, 0, 1);
-    hits_.push_back({++hitSerial_, h.position, d, std::max(0.0, before[d] - published_.health(d))});
+    shown_.hits.push_back({++hitSerial_, h.position, d, std::max(0.0, before[d] - published_.health(d))});
   }
-  if (hits_.size() > 8) hits_.erase(hits_.begin(), hits_.end() - 8);
-  path_ = std::move(path);
+  if (shown_.hits.size() > 8) shown_.hits.erase(shown_.hits.begin(), shown_.hits.end() - 8);
+  shown_.path = std::move(path);
   history_.push_back({st.evaluations, st.bestCost, st.wallSeconds * 1e3, st.bestTerms,
                       st.deadlineReached && st.generations <= 1});
   if (history_.size() > 300) history_.pop_front();
@@ -216,7 +207,7 @@ int PracticeSession::update(double wallSeconds) {
   }
   if (accumulator_ >= dt) accumulator_ = 0;  // behind: slow down rather than spiral
   std::lock_guard lock(mutex_);
-  alpha_ = std::clamp(accumulator_ / dt, 0.0, 1.0);
+  shown_.alpha = std::clamp(accumulator_ / dt, 0.0, 1.0);
   return ran;
 }
 

@@ -53,14 +53,11 @@ class PracticeSession : public MatchSession {
     autosaveDir_ = folder, autosaveKeep_ = keep;
   }
 
-  // Published for rendering: the last two tick states and how far between them.
+  // Published for rendering: what every session shows, and the practice match's own.
   struct View {
-    WorldState previous, current;
-    double alpha = 1;
+    SessionView shown;
     Match match{MatchRules{}};
-    std::vector<Eigen::Vector3d> path;
     bool starved = false;
-    std::vector<HitMark> hits;
   };
   View view() const;
   SessionView sessionView() const override;
@@ -92,7 +89,7 @@ class PracticeSession : public MatchSession {
   LocalMatch local_;
   AiCommander ai_;
   ControllerSettings settings_;
-  WorldState opening_, previous_, current_;
+  WorldState opening_;
   std::atomic<double> speed_{0.5};
   std::atomic<bool> paused_{false}, quit_{false}, restartPending_{false};
   std::atomic<long> ticks_{0};
@@ -102,12 +99,10 @@ class PracticeSession : public MatchSession {
   std::thread thread_;
   mutable std::mutex mutex_;  // guards what follows
   std::chrono::steady_clock::time_point lastTick_;
-  double alpha_ = 1;
   bool settingsPending_ = false;
   ControllerSettings pendingSettings_;
-  std::vector<Eigen::Vector3d> path_;
   std::deque<TickRecord> history_;
-  std::vector<HitMark> hits_;  // the last few landed punches
+  SessionView shown_;  // its score and outcome are filled from published_ on reading
   long hitSerial_ = 0;
   Match published_{MatchRules{}};
   std::optional<WorldState> restartFrom_;  // a re-entered replay's state and score, taken by the next restart

@@ -13,6 +13,12 @@
 
 namespace sparring::client {
 
+// A replay's moment, to continue as a practice match from.
+struct ReplayReentry {
+  WorldState state;
+  net::MatchStatus score;
+};
+
 class ReplayPlayback {
  public:
   // Throws ReplayError when the file cannot be read or was recorded with other content
@@ -39,6 +45,7 @@ class ReplayPlayback {
   const WorldState& current() const { return core_->state(); }
   net::MatchStatus score() const { return core_->status(); }
   double alpha() const { return alpha_; }
+  ReplayReentry reentry() const { return {current(), score()}; }
 
  private:
   void step();
