@@ -29,27 +29,28 @@ SelfImitationRecipe selfImitationRecipe(const std::string& character) {
   SelfImitationRecipe r;
   TrainOptions& t = r.train;
   t.env = "imitate";
-  t.character = character;
+  EnvOptions& e = t.envOptions;
+  e.character = character;
   // Publication II's PPO (64 x 64, N 4096, 25 epochs of 256, lr 1e-4), with what made
   // it walk (docs/self-imitation.md has each lever's measurements):
   t.preset = "sil";
-  t.actions = "residual";       // corrections to the reference's own controls
-  t.residualScale = 0.5;
-  t.observation = "heading";    // DeepMimic's frame, with the root's velocity
-  t.normalizeObservations = "on";
-  t.initStd = 0.1;              // a small fixed noise: the action is what the mean learned
-  t.policyStd = "fixed";
-  t.gamma = 0.95, t.lambda = 0.95;
-  t.taskSpeed = "reference";    // walk at the cycle's own speed
-  t.maxSteps = 600;             // 20-s training episodes, as long as the test
-  t.pushes = "on";              // the released pushes while training
-  t.pushGrace = 30;             // a push is not an imitation failure: TC waits a second
-  t.termination = "curriculum:0.75:0.3";
-  t.terminationIterations = 300;
+  e.actions = "residual";       // corrections to the reference's own controls
+  e.residualScale = 0.5;
+  e.observation = "heading";    // DeepMimic's frame, with the root's velocity
+  t.set("normalize-observations", "on");
+  t.set("init-std", "0.1");     // a small fixed noise: the action is what the mean learned
+  t.set("policy-std", "fixed");
+  t.set("gamma", "0.95"), t.set("lambda", "0.95");
+  e.taskSpeed = "reference";    // walk at the cycle's own speed
+  e.maxSteps = 600;             // 20-s training episodes, as long as the test
+  e.pushes = "on";              // the released pushes while training
+  e.pushGrace = 30;             // a push is not an imitation failure: TC waits a second
+  e.termination = "curriculum:0.75:0.3";
+  e.terminationIterations = 300;
   t.evalEvery = 20;
   t.evalEpisodes = 4;
   t.snapshotEvery = 10;
-  t.envs = 2;
+  t.set("envs", "2");
   t.threads = 2;
   if (character == "wolf") {
     // The released 64 x 36 exact-solver planning runs the wolf at 0.05x real time; 32 x 24
@@ -171,7 +172,7 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
 
   // 2. Imitation training.
   TrainOptions t = recipe.train;
-  t.reference = cycleFile.string();
+  t.envOptions.reference = cycleFile.string();
   t.seed = o.seed;
   t.threads = o.threads;
   if (o.steps > 0) t.steps = o.steps;

@@ -21,7 +21,7 @@ void addLlcCommand(CLI::App& app, const std::string& assets);                   
 void addHlcCommand(CLI::App& app, const std::string& assets);                          // lab_hlc.cpp
 
 // "64,64": hidden layer widths (--hidden of train and llc); std::invalid_argument otherwise.
-std::vector<int> parseWidths(const std::string& text);  // lab_train.cpp
+std::vector<int> parseWidths(const std::string& text);  // train.cpp
 
 // Whole env steps in `seconds`, at least 1: int(T / dt) as the LLC paper, so an episode
 // never runs past T. rollout --seconds and hlc's episode and horizon share it, so a PPO

@@ -80,6 +80,8 @@ double meanOfLastFifth(std::vector<double> values) {
   return sum / tail;
 }
 
+void TrainOptions::set(const std::string& name, const std::string& value) { trainParameter(name).parse(*this, value); }
+
 TrainerConfig TrainOptions::trainerConfig() const {
   Algorithm a;
   if (!parseAlgorithm(algo, a)) throw std::invalid_argument("--algo: unknown algorithm '" + algo + "' (ppo, ppo-cma, ppo-cma-m)");
@@ -92,73 +94,47 @@ TrainerConfig TrainOptions::trainerConfig() const {
   }
   c.seed = seed;
   c.totalSteps = steps;
-  if (envs > 0) c.envs = envs;
   c.threads = threads;
-  if (iterationSteps > 0) c.iterationSteps = iterationSteps;
-  if (history > 0) c.history = history;
-  if (clip > 0) c.clip = clip;
-  if (learningRate > 0) c.learningRate = learningRate;
-  if (gamma > 0) c.gamma = gamma;
-  if (lambda > 0) c.lambda = lambda;
-  if (returnLambda >= 0) c.returnLambda = returnLambda;
-  if (criticLoss == "l1") c.criticLoss = CriticLoss::Absolute;
-  else if (criticLoss == "l2") c.criticLoss = CriticLoss::Squared;
-  else if (!criticLoss.empty()) throw std::invalid_argument("--critic-loss: '" + criticLoss + "' is not l1 or l2");
-  if (observationScaling == "shrinking") c.observationScaling = ObservationScaling::Shrinking;
-  else if (observationScaling == "running") c.observationScaling = ObservationScaling::Running;
-  else if (!observationScaling.empty())
-    throw std::invalid_argument("--observation-scaling: '" + observationScaling + "' is not running or shrinking");
-  if (epochs > 0) c.epochs = epochs;
-  if (minibatch > 0) c.minibatch = c.cmaMinibatch = minibatch;
-  if (updateSteps > 0) c.updateSteps = updateSteps;
-  if (initStd > 0) c.policy.initStd = initStd;
-  if (!hidden.empty()) c.policy.hidden = c.valueHidden = parseWidths(hidden);
-  if (precision != "single" && precision != "double") throw std::invalid_argument("--precision: '" + precision + "' is not single or double");
-  c.precision = precision == "double" ? Precision::Double : Precision::Single;
-  c.annealIterations = annealIterations;
-  if (policyStd != "learned" && policyStd != "fixed") throw std::invalid_argument("--policy-std: '" + policyStd + "' is not learned or fixed");
-  c.learnStd = policyStd == "learned";
-  if (normalizeObservations == "on") c.normalizeObservations = true;
-  else if (normalizeObservations == "off") c.normalizeObservations = false;
-  else if (!normalizeObservations.empty())
-    throw std::invalid_argument("--normalize-observations: '" + normalizeObservations + "' is not on or off");
+  for (const auto& [name, value] : trainer) trainParameter(name).apply(c, value);
   return c;
 }
 
-EnvOptions TrainOptions::envOptions(bool evaluation) const {
-  EnvOptions e;
-  e.character = character;
-  e.reference = reference;
-  e.termination = termination;
-  e.terminationIterations = terminationIterations;
-  e.evaluation = evaluation;
-  e.actionRepeat = actionRepeat;
-  e.task = task;
-  e.llc = llc;
-  if (!evaluation) e.pushes = pushes;
-  e.pushGrace = pushGrace;
-  if (!evaluation) e.maxSteps = maxSteps;
-  e.maxStepsStart = maxStepsStart;
-  e.maxStepsIterations = maxStepsIterations;
-  e.observation = observation;
-  e.actions = actions;
-  e.residualScale = residualScale;
-  e.taskSpeed = taskSpeed;
+EnvOptions TrainOptions::evaluationEnvOptions() const {
+  EnvOptions e = envOptions;
+  e.evaluation = true;
+  e.pushes = EnvOptions{}.pushes;
+  e.maxSteps = EnvOptions{}.maxSteps;
   return e;
 }
 
+// Version 2 writes each trainer parameter as the run uses it; version 1 wrote 0 or ""
+// for "the algorithm's default", which reads back as not given.
 nlohmann::json TrainOptions::toJson() const {
-  nlohmann::json j = {{"format", "sparring-train"}, {"version", 1}};
-  for (const auto& p : trainParameters()) j[p.json] = p.toJson(*this);
+  const TrainerConfig config = trainerConfig();
+  nlohmann::json j = {{"format", "sparring-train"}, {"version", 2}};
+  for (const auto& p : trainParameters()) j[p.json] = p.toJson(*this, config);
   return j;
 }
 
 TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& file) {
   JsonField f(j, file, "");
-  f.requireFormat("sparring-train");
+  f.requireObject();
+  if (f["format"].string() != "sparring-train") f["format"].fail("expected \"sparring-train\"");
+  const int version = f["version"].integer();
+  if (version != 1 && version != 2) f["version"].fail("unsupported version (this build reads versions 1 and 2)");
   TrainOptions o;
-  for (const auto& p : trainParameters())
-    if (p.inJsonSinceV1 || f.has(p.json.c_str())) p.fromJson(o, f[p.json.c_str()]);  // older runs: the default
+  for (const auto& p : trainParameters()) {
+    if (!f.has(p.json.c_str())) {
+      if (p.inJsonSinceV1) f[p.json.c_str()];  // required: names the missing key
+      continue;                                 // older runs: the default
+    }
+    const JsonField v = f[p.json.c_str()];
+    const nlohmann::json& raw = v.raw();
+    const bool unset = raw.is_string() ? raw.get<std::string>().empty()
+                                       : raw.is_number() && raw.get<double>() < (p.name == "return-lambda" ? 0.0 : 1e-300);
+    if (version == 1 && p.ofTrainer && unset) continue;
+    p.fromJson(o, v);
+  }
   return o;
 }
 
@@ -172,10 +148,10 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
   progress = progress && root;
   TrainOptions o = options;
   // The run's files name the reference wherever the run is later resumed or rolled out from.
-  if (!o.reference.empty()) o.reference = fs::absolute(o.reference).lexically_normal().string();
-  if (!o.llc.empty()) o.llc = fs::absolute(o.llc).lexically_normal().string();
+  for (std::string* file : {&o.envOptions.reference, &o.envOptions.llc})
+    if (!file->empty()) *file = fs::absolute(*file).lexically_normal().string();
   const TrainerConfig config = o.trainerConfig();
-  const EnvOptions envOptions = o.envOptions(false);
+  const EnvOptions& envOptions = o.envOptions;
   makeEnv(o.env, assets, envOptions);  // an unknown env or a bad reference fails here, before anything is written
   const fs::path runDir(dir), checkpoint = runDir / "checkpoint.json", csv = runDir / "progress.csv";
   if (!resume && fs::exists(checkpoint))
@@ -197,7 +173,7 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
     if (!log) throw std::runtime_error("cannot write " + csv.string());
     if (fresh) log << kProgressHeader << "\n";
   }
-  auto evalEnv = makeEnv(o.env, assets, o.envOptions(true));
+  auto evalEnv = makeEnv(o.env, assets, o.evaluationEnvOptions());
   // Without normalization the policy reads raw observations: evaluate and save it so.
   const RunningNormalizer* normalizer = config.normalizeObservations ? &trainer.observationNormalizer() : nullptr;
   TrainSummary s;

@@ -5,6 +5,7 @@
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/env.h"
 #include "controllers/locomotion/imitation_env.h"
+#include "lab/tools.h"
 #include "lab/train.h"
 
 namespace sparring::lab {
@@ -47,180 +48,282 @@ CLI::Validator parsedBy(Parser parse, const std::string& description) {
           parse(text);
           return std::string();
         } catch (const std::exception& e) {
-          return std::string(e.what());
+          const std::string what = e.what();  // CLI11 names the option itself
+          const size_t named = what.rfind("--", 0) == 0 ? what.find(": ") : std::string::npos;
+          return named == std::string::npos ? what : what.substr(named + 2);
         }
       },
       description);
 }
 
+std::string checked(const std::string& name, const CLI::Validator& check, const std::string& text) {
+  std::string copy = text;
+  if (const std::string error = check(copy); !error.empty()) throw std::invalid_argument("--" + name + ": " + error);
+  return text;
+}
+
+// Where a run or env value lives in TrainOptions.
+template <class T>
+struct Field {
+  T TrainOptions::*own = nullptr;
+  T EnvOptions::*env = nullptr;  // a member of TrainOptions::envOptions instead
+  T& operator()(TrainOptions& o) const { return env ? o.envOptions.*env : o.*own; }
+  const T& operator()(const TrainOptions& o) const { return env ? o.envOptions.*env : o.*own; }
+};
+
+// A trainer setting: how a given value changes the config, and what the config holds.
+template <class T>
+struct Setting {
+  std::function<void(TrainerConfig&, const T&)> set;
+  std::function<T(const TrainerConfig&)> get;
+};
+
+template <class T>
+Setting<T> member(T TrainerConfig::*m) {
+  return {[m](TrainerConfig& c, const T& v) { c.*m = v; }, [m](const TrainerConfig& c) { return c.*m; }};
+}
+
+// A setting named by words: "l1" or "l2" for an enum, "on" or "off" for a flag.
+template <class E>
+Setting<std::string> words(E TrainerConfig::*m, std::vector<std::pair<std::string, E>> names) {
+  return {[m, names](TrainerConfig& c, const std::string& v) {
+            for (const auto& [word, value] : names)
+              if (word == v) c.*m = value;
+          },
+          [m, names](const TrainerConfig& c) {
+            for (const auto& [word, value] : names)
+              if (value == c.*m) return word;
+            return std::string();
+          }};
+}
+
+std::string joinWidths(const std::vector<int>& widths) {
+  std::string s;
+  for (int w : widths) s += (s.empty() ? "" : ",") + std::to_string(w);
+  return s;
+}
+
+// A config.json value as the CLI text that gives it.
+std::string textOf(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
 struct Declare {
   std::vector<TrainParameter>& table;
 
-  // showDefault: the CLI help shows the member's default (otherwise it means "the algorithm's").
-  template <class T>
-  TrainParameter& operator()(const char* name, T TrainOptions::*member, const char* help, CLI::Validator check,
-                             bool showDefault = false) {
+  TrainParameter& row(const char* name, const char* help) {
     TrainParameter p;
     p.name = name;
     p.json = name;
     for (char& c : p.json)
       if (c == '-') c = '_';
     p.help = help;
-    p.addOption = [name = std::string(name), member, help = std::string(help), check, showDefault](CLI::App& app,
-                                                                                                    TrainOptions& o) {
-      auto* opt = app.add_option("--" + name, o.*member, help)->check(check);
-      if (showDefault) opt->capture_default_str();
-    };
-    p.parse = [name = std::string(name), member, check](TrainOptions& o, const std::string& text) {
-      std::string checked = text;
-      if (const std::string error = check(checked); !error.empty())
-        throw std::invalid_argument("--" + name + ": " + error);
-      o.*member = parseValue<T>(name, text);
-    };
-    p.toJson = [member](const TrainOptions& o) { return nlohmann::json(o.*member); };
-    p.fromJson = [member](TrainOptions& o, const JsonField& f) { o.*member = readJson<T>(f); };
     table.push_back(std::move(p));
     return table.back();
   }
+
+  // A run's or env's value. showDefault: the CLI help shows the member's default.
+  template <class T>
+  TrainParameter& operator()(const char* name, Field<T> field, const char* help, CLI::Validator check, bool showDefault = false) {
+    TrainParameter& p = row(name, help);
+    p.addOption = [name = std::string(name), field, help = std::string(help), check, showDefault](CLI::App& app, TrainOptions& o) {
+      auto* opt = app.add_option("--" + name, field(o), help)->check(check);
+      if (showDefault) opt->capture_default_str();
+    };
+    p.parse = [name = std::string(name), field, check](TrainOptions& o, const std::string& text) {
+      field(o) = parseValue<T>(name, checked(name, check, text));
+    };
+    p.toJson = [field](const TrainOptions& o, const TrainerConfig&) { return nlohmann::json(field(o)); };
+    p.fromJson = [field](TrainOptions& o, const JsonField& f) { field(o) = readJson<T>(f); };
+    return p;
+  }
+
+  // A trainer setting: the CLI records a given value; the config's default stands otherwise.
+  template <class T>
+  TrainParameter& trainer(const char* name, Setting<T> setting, const char* help, CLI::Validator check) {
+    TrainParameter& p = row(name, help);
+    p.ofTrainer = true;
+    p.addOption = [name = std::string(name), help = std::string(help), check](CLI::App& app, TrainOptions& o) {
+      app.add_option_function<std::string>("--" + name, [&o, name](const std::string& v) { o.trainer[name] = v; }, help)->check(check);
+    };
+    p.parse = [name = std::string(name), check](TrainOptions& o, const std::string& text) {
+      parseValue<T>(name, checked(name, check, text));
+      o.trainer[name] = text;
+    };
+    p.apply = [name = std::string(name), setting](TrainerConfig& c, const std::string& text) { setting.set(c, parseValue<T>(name, text)); };
+    p.toJson = [setting](const TrainOptions&, const TrainerConfig& c) { return nlohmann::json(setting.get(c)); };
+    p.fromJson = [name = std::string(name), check](TrainOptions& o, const JsonField& f) {
+      const std::string text = textOf(f.raw());
+      try {
+        parseValue<T>(name, checked(name, check, text));
+      } catch (const std::invalid_argument& e) {
+        f.fail(e.what());
+      }
+      o.trainer[name] = text;
+    };
+    return p;
+  }
 };
+
+template <class T>
+Field<T> run(T TrainOptions::*m) {
+  return {m, nullptr};
+}
+template <class T>
+Field<T> env(T EnvOptions::*m) {
+  return {nullptr, m};
+}
 
 std::vector<TrainParameter> declare() {
   using S = TrainParameter::Scope;
+  using C = TrainerConfig;
   std::vector<TrainParameter> t;
-  t.reserve(32);
+  t.reserve(48);
   Declare d{t};
   std::string envs;
   for (const auto& n : envNames()) envs += (envs.empty() ? "" : ", ") + n;
   static const std::string envHelp = "Environment (" + envs + ")";
-  d("env", &TrainOptions::env, envHelp.c_str(), CLI::Validator(), true);  // checked by makeEnv, with the list
-  d("algo", &TrainOptions::algo, "ppo, ppo-cma or ppo-cma-m", CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}), true);
-  d("preset", &TrainOptions::preset,
+  // The run.
+  d("env", run(&TrainOptions::env), envHelp.c_str(), CLI::Validator(), true);  // checked by makeEnv, with the list
+  d("algo", run(&TrainOptions::algo), "ppo, ppo-cma or ppo-cma-m", CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}), true);
+  d("preset", run(&TrainOptions::preset),
     "Named settings in place of the algorithm's defaults: sil (Publication II's PPO: 64x64 tanh, N 4096, lr 1e-4, "
     "25 epochs of 256, value weight 1, no normalization); other options still override it",
     CLI::IsMember({"sil"}))
       .inJsonSinceV1 = false;
-  d("steps", &TrainOptions::steps, "Environment steps to train for", CLI::Range(1L, 1000000000L), true);
-  d("seed", &TrainOptions::seed, "Seed", CLI::Validator(), true);
-  d("envs", &TrainOptions::envs, "Parallel environments (default: 1)", CLI::Range(1, 256)).sweepable = true;
-  d("threads", &TrainOptions::threads, "Worker threads stepping the environments", CLI::Range(1, 64), true);
-  d("iteration-steps", &TrainOptions::iterationSteps, "N: steps per iteration (default: PPO 2048, PPO-CMA 4000)",
-    CLI::Range(1, 10000000)).sweepable = true;
-  auto& history = d("history", &TrainOptions::history, "H: PPO-CMA's variance history in iterations (default 9)",
-                    CLI::Range(1, 1000));
+  d("steps", run(&TrainOptions::steps), "Environment steps to train for", CLI::Range(1L, 1000000000L), true);
+  d("seed", run(&TrainOptions::seed), "Seed", CLI::Validator(), true);
+  d("threads", run(&TrainOptions::threads), "Worker threads stepping the environments", CLI::Range(1, 64), true);
+  d("eval-every", run(&TrainOptions::evalEvery), "Deterministic evaluation every K iterations", CLI::Range(1, 100000), true);
+  d("eval-episodes", run(&TrainOptions::evalEpisodes), "Episodes per evaluation", CLI::Range(1, 10000), true);
+  d("snapshot-every", run(&TrainOptions::snapshotEvery), "Policy snapshot every K iterations", CLI::Range(1, 100000), true);
+
+  // The trainer: each algorithm's defaults are TrainerConfig::defaults' (and the preset's).
+  d.trainer("envs", member(&C::envs), "Parallel environments (default: 1)", CLI::Range(1, 256)).sweepable = true;
+  d.trainer("iteration-steps", member(&C::iterationSteps), "N: steps per iteration (default: PPO 2048, PPO-CMA 4000)",
+            CLI::Range(1, 10000000))
+      .sweepable = true;
+  auto& history = d.trainer("history", member(&C::history), "H: PPO-CMA's variance history in iterations (default 9)",
+                            CLI::Range(1, 1000));
   history.sweepable = true, history.scope = S::PpoCma;
-  auto& clip = d("clip", &TrainOptions::clip, "PPO's clip epsilon (default 0.2)", CLI::Range(1e-6, 10.0));
+  auto& clip = d.trainer("clip", member(&C::clip), "PPO's clip epsilon (default 0.2)", CLI::Range(1e-6, 10.0));
   clip.sweepable = true, clip.scope = S::Ppo;
-  auto& lr = d("lr", &TrainOptions::learningRate, "Adam learning rate (default: PPO 3e-4, PPO-CMA 5e-4)",
-               CLI::Range(1e-8, 1.0));
+  auto& lr = d.trainer("lr", member(&C::learningRate), "Adam learning rate (default: PPO 3e-4, PPO-CMA 5e-4)",
+                       CLI::Range(1e-8, 1.0));
   lr.sweepable = true, lr.json = "learning_rate";
-  d("gamma", &TrainOptions::gamma, "Discount (default 0.99)", CLI::Range(1e-6, 1.0)).sweepable = true;
-  d("lambda", &TrainOptions::lambda, "GAE lambda (default 0.95)", CLI::Range(1e-6, 1.0)).sweepable = true;
-  auto& loss = d("critic-loss", &TrainOptions::criticLoss, "Critic loss: l1 (PPO-CMA's code) or l2 (default)",
-                 CLI::IsMember({"l1", "l2"}));
+  d.trainer("gamma", member(&C::gamma), "Discount (default 0.99)", CLI::Range(1e-6, 1.0)).sweepable = true;
+  d.trainer("lambda", member(&C::lambda), "GAE lambda (default 0.95)", CLI::Range(1e-6, 1.0)).sweepable = true;
+  auto& loss = d.trainer("critic-loss", words(&C::criticLoss, {{"l1", CriticLoss::Absolute}, {"l2", CriticLoss::Squared}}),
+                         "Critic loss: l1 (PPO-CMA's code) or l2 (default)", CLI::IsMember({"l1", "l2"}));
   loss.sweepable = true, loss.inJsonSinceV1 = false;
-  auto& returnLambda = d("return-lambda", &TrainOptions::returnLambda,
-                         "Lambda of the critic's targets, 1 = Monte Carlo (default: the GAE lambda)", CLI::Range(0.0, 1.0));
+  // Written as the lambda in use, so that config.json says what the critic learned from.
+  const Setting<double> returnLambdaSetting{[](C& c, const double& v) { c.returnLambda = v; },
+                                            [](const C& c) { return c.returnLambda < 0 ? c.lambda : c.returnLambda; }};
+  auto& returnLambda = d.trainer("return-lambda", returnLambdaSetting,
+                                 "Lambda of the critic's targets, 1 = Monte Carlo (default: the GAE lambda)", CLI::Range(0.0, 1.0));
   returnLambda.sweepable = true, returnLambda.inJsonSinceV1 = false;
-  auto& scaling = d("observation-scaling", &TrainOptions::observationScaling,
-                    "running (mean and sd, updated every step; default) or shrinking (PPO-CMA's code: no centring, a "
-                    "scale that only shrinks, updated once per iteration)",
-                    CLI::IsMember({"running", "shrinking"}));
+  auto& scaling = d.trainer("observation-scaling",
+                            words(&C::observationScaling, {{"running", ObservationScaling::Running}, {"shrinking", ObservationScaling::Shrinking}}),
+                            "running (mean and sd, updated every step; default) or shrinking (PPO-CMA's code: no centring, a "
+                            "scale that only shrinks, updated once per iteration)",
+                            CLI::IsMember({"running", "shrinking"}));
   scaling.sweepable = true, scaling.inJsonSinceV1 = false;
-  auto& epochs = d("epochs", &TrainOptions::epochs, "PPO epochs per iteration (default 10)", CLI::Range(1, 1000));
+  auto& epochs = d.trainer("epochs", member(&C::epochs), "PPO epochs per iteration (default 10)", CLI::Range(1, 1000));
   epochs.sweepable = true, epochs.scope = S::Ppo;
-  d("minibatch", &TrainOptions::minibatch, "Minibatch size (default: PPO 64, PPO-CMA 512)", CLI::Range(1, 1000000))
-      .sweepable = true;
-  auto& updates = d("update-steps", &TrainOptions::updateSteps,
-                    "PPO-CMA Adam steps per network and iteration (default 100)", CLI::Range(1, 100000));
+  const Setting<int> minibatch{[](C& c, const int& v) { c.minibatch = c.cmaMinibatch = v; },
+                               [](const C& c) { return c.algorithm == Algorithm::Ppo ? c.minibatch : c.cmaMinibatch; }};
+  d.trainer("minibatch", minibatch, "Minibatch size (default: PPO 64, PPO-CMA 512)", CLI::Range(1, 1000000)).sweepable = true;
+  auto& updates = d.trainer("update-steps", member(&C::updateSteps), "PPO-CMA Adam steps per network and iteration (default 100)",
+                            CLI::Range(1, 100000));
   updates.sweepable = true, updates.scope = S::PpoCma;
-  d("hidden", &TrainOptions::hidden, "Hidden layer widths, e.g. 64,64 (default: PPO 64,64; PPO-CMA 128,128)",
-    CLI::Validator());
-  d("init-std", &TrainOptions::initStd, "Initial policy std in half action ranges (default 0.5)", CLI::Range(1e-4, 10.0))
+  static const CLI::Validator widths = parsedBy(parseWidths, "W1,W2,...");
+  const Setting<std::string> hidden{[](C& c, const std::string& v) { c.policy.hidden = c.valueHidden = parseWidths(v); },
+                                    [](const C& c) { return joinWidths(c.policy.hidden); }};
+  d.trainer("hidden", hidden, "Hidden layer widths, e.g. 64,64 (default: PPO 64,64; PPO-CMA 128,128)", widths);
+  const Setting<double> initStd{[](C& c, const double& v) { c.policy.initStd = v; }, [](const C& c) { return c.policy.initStd; }};
+  d.trainer("init-std", initStd, "Initial policy std in half action ranges (default: PPO 0.5, PPO-CMA and sil 1)",
+            CLI::Range(1e-4, 10.0))
       .sweepable = true;
-  d("eval-every", &TrainOptions::evalEvery, "Deterministic evaluation every K iterations", CLI::Range(1, 100000), true);
-  d("eval-episodes", &TrainOptions::evalEpisodes, "Episodes per evaluation", CLI::Range(1, 10000), true);
-  d("snapshot-every", &TrainOptions::snapshotEvery, "Policy snapshot every K iterations", CLI::Range(1, 100000), true);
-  // env imitate (self-imitation locomotion, part 2).
-  d("character", &TrainOptions::character, "imitate: the character whose gait to imitate (wolf, orc, mech)", CLI::Validator())
+  auto& precision = d.trainer("precision", words(&C::precision, {{"single", Precision::Single}, {"double", Precision::Double}}),
+                              "The update's arithmetic: single (float kernels, AVX2 where the CPU has it; default) or double",
+                              CLI::IsMember({"single", "double"}));
+  precision.sweepable = true, precision.inJsonSinceV1 = false;
+  auto& anneal = d.trainer("anneal-iterations", member(&C::annealIterations),
+                           "K > 0: the learning rate and PPO's clip fall by max(1 - iteration / K, 1e-3), as Publication II's code "
+                           "(5000); 0 (default): the learning rate falls linearly to 0 at --steps",
+                           CLI::Range(0L, 1000000000L));
+  anneal.sweepable = true, anneal.inJsonSinceV1 = false;
+  auto& policyStd = d.trainer("policy-std", words(&C::learnStd, {{"learned", true}, {"fixed", false}}),
+                              "The policy's std: learned (default), or fixed at --init-std", CLI::IsMember({"learned", "fixed"}));
+  policyStd.sweepable = true, policyStd.inJsonSinceV1 = false;
+  auto& normalize = d.trainer("normalize-observations", words(&C::normalizeObservations, {{"on", true}, {"off", false}}),
+                              "on or off: scale observations by a running mean and std (default: the algorithm's, off under --preset sil)",
+                              CLI::IsMember({"on", "off"}));
+  normalize.sweepable = true, normalize.inJsonSinceV1 = false;
+
+  // The env (imitate: self-imitation locomotion; ODE locomotion envs; pendulum's task).
+  d("character", env(&EnvOptions::character), "imitate: the character whose gait to imitate (wolf, orc, mech)", CLI::Validator())
       .inJsonSinceV1 = false;
-  d("reference", &TrainOptions::reference, "imitate: the cycle file (sparring-lab gait writes DIR/cycle.json)", CLI::Validator())
+  d("reference", env(&EnvOptions::reference), "imitate: the cycle file (sparring-lab gait writes DIR/cycle.json)", CLI::Validator())
       .inJsonSinceV1 = false;
   static const CLI::Validator termination = parsedBy(parseTermination, "curriculum|curriculum:FROM:TO|none|constant:X");
-  auto& term = d("termination", &TrainOptions::termination,
+  auto& term = d("termination", env(&EnvOptions::termination),
                  "imitate: end an episode on a low step reward: curriculum (0.75 falling to 0.5), curriculum:FROM:TO, none or constant:X",
                  termination, true);
   term.sweepable = true, term.inJsonSinceV1 = false;
-  auto& termIterations = d("termination-iterations", &TrainOptions::terminationIterations,
+  auto& termIterations = d("termination-iterations", env(&EnvOptions::terminationIterations),
                            "imitate: training iterations over which the curriculum falls (the paper's 5000)",
                            CLI::Range(1L, 1000000000L), true);
   termIterations.sweepable = true, termIterations.inJsonSinceV1 = false;
   static const CLI::Validator pushes = parsedBy(parsePushes, "off|on|FMIN:FMAX:IMIN:IMAX");
-  auto& push = d("pushes", &TrainOptions::pushes,
+  auto& push = d("pushes", env(&EnvOptions::pushes),
                  "imitate: random pushes while training: off, on (200-500 N every 60-150 steps, as released) or "
                  "FMIN:FMAX:IMIN:IMAX (newtons, steps); evaluations are not pushed",
                  pushes, true);
   push.sweepable = true, push.inJsonSinceV1 = false;
-  auto& grace = d("push-grace", &TrainOptions::pushGrace,
+  auto& grace = d("push-grace", env(&EnvOptions::pushGrace),
                   "imitate: for this many steps after a push a low step reward ends no episode (a fall still does)",
                   CLI::Range(0, 100000), true);
   grace.sweepable = true, grace.inJsonSinceV1 = false;
-  auto& repeat = d("action-repeat", &TrainOptions::actionRepeat,
+  auto& repeat = d("action-repeat", env(&EnvOptions::actionRepeat),
                    "ODE locomotion envs: hold each action for K env steps, the episode as long in seconds (the LLC paper's "
                    "10 Hz: 12)",
                    CLI::Range(1, 1000));
   repeat.sweepable = true, repeat.inJsonSinceV1 = false;
-  auto& task = d("task", &TrainOptions::task,
+  auto& task = d("task", env(&EnvOptions::task),
                  "The env's task instead of its reward: pendulum thesis; ODE locomotion envs walk, run, walkbwd, balance, "
                  "standup (the LLC paper's)",
                  CLI::Validator());
   task.sweepable = true, task.inJsonSinceV1 = false;
-  auto& llc = d("llc", &TrainOptions::llc,
+  auto& llc = d("llc", env(&EnvOptions::llc),
                 "ODE locomotion envs: act through this LLC (sparring-lab llc writes DIR/llc.json): actions become its H "
                 "target states; the action repeat is the LLC's",
                 CLI::Validator());
   llc.sweepable = true, llc.inJsonSinceV1 = false;
-  // The update and the policy's noise.
-  auto& precision = d("precision", &TrainOptions::precision,
-                      "The update's arithmetic: single (float kernels, AVX2 where the CPU has it) or double", CLI::IsMember({"single", "double"}), true);
-  precision.sweepable = true, precision.inJsonSinceV1 = false;
-  auto& anneal = d("anneal-iterations", &TrainOptions::annealIterations,
-                   "K > 0: the learning rate and PPO's clip fall by max(1 - iteration / K, 1e-3), as Publication II's code (5000); "
-                   "0: the learning rate falls linearly to 0 at --steps", CLI::Range(0L, 1000000000L), true);
-  anneal.sweepable = true, anneal.inJsonSinceV1 = false;
-  auto& policyStd = d("policy-std", &TrainOptions::policyStd, "The policy's std: learned, or fixed at --init-std",
-                      CLI::IsMember({"learned", "fixed"}), true);
-  policyStd.sweepable = true, policyStd.inJsonSinceV1 = false;
-  auto& normalize = d("normalize-observations", &TrainOptions::normalizeObservations,
-                      "on or off: scale observations by a running mean and std (default: the algorithm's, off under --preset sil)",
-                      CLI::IsMember({"on", "off"}));
-  normalize.sweepable = true, normalize.inJsonSinceV1 = false;
-  // imitate: episodes, observations, actions and the task term.
-  auto& maxSteps = d("max-steps", &TrainOptions::maxSteps,
+  auto& maxSteps = d("max-steps", env(&EnvOptions::maxSteps),
                      "imitate: the training episodes' time limit in steps (default: the env's, 100 = 3.3 s; evaluations last 20 s)",
                      CLI::Range(1, 100000000));
   maxSteps.sweepable = true, maxSteps.inJsonSinceV1 = false;
-  auto& maxStart = d("max-steps-start", &TrainOptions::maxStepsStart,
+  auto& maxStart = d("max-steps-start", env(&EnvOptions::maxStepsStart),
                      "imitate: anneal the time limit from this many steps up to --max-steps over --max-steps-iterations",
                      CLI::Range(1, 100000000));
   maxStart.sweepable = true, maxStart.inJsonSinceV1 = false;
-  auto& maxIterations = d("max-steps-iterations", &TrainOptions::maxStepsIterations,
+  auto& maxIterations = d("max-steps-iterations", env(&EnvOptions::maxStepsIterations),
                           "imitate: training iterations over which the time limit grows", CLI::Range(1L, 1000000000L));
   maxIterations.sweepable = true, maxIterations.inJsonSinceV1 = false;
-  auto& observation = d("observation", &TrainOptions::observation,
+  auto& observation = d("observation", env(&EnvOptions::observation),
                         "imitate: released (section A1's state and the phase) or heading (DeepMimic's: in the heading frame, with the "
                         "root's velocity, the walking direction and the phase as cos, sin)",
                         CLI::IsMember({"released", "heading"}), true);
   observation.sweepable = true, observation.inJsonSinceV1 = false;
-  auto& actions = d("actions", &TrainOptions::actions,
+  auto& actions = d("actions", env(&EnvOptions::actions),
                     "imitate: target (target angles over the joint ranges, as released) or residual (corrections to the "
                     "reference's own targets)",
                     CLI::IsMember({"target", "residual"}), true);
   actions.sweepable = true, actions.inJsonSinceV1 = false;
-  auto& scale = d("residual-scale", &TrainOptions::residualScale,
+  auto& scale = d("residual-scale", env(&EnvOptions::residualScale),
                   "imitate, residual actions: an action of 1 moves the target this share of the joint's half range",
                   CLI::Range(1e-3, 2.0), true);
   scale.sweepable = true, scale.inJsonSinceV1 = false;
-  auto& speed = d("task-speed", &TrainOptions::taskSpeed,
+  auto& speed = d("task-speed", env(&EnvOptions::taskSpeed),
                   "imitate: the task term's speed: m/s, or reference (the cycle's own); default 1 m/s as released", CLI::Validator());
   speed.sweepable = true, speed.inJsonSinceV1 = false;
   return t;

@@ -1,15 +1,18 @@
 #pragma once
-// The hyperparameters of `sparring-lab train`, declared once each: the CLI option
-// (--NAME), the config.json key (NAME with '_' for '-'), the help text, the check a
-// value must pass, which algorithms read it, and whether `grid --vary NAME=...` may
-// sweep it. The CLI, config.json (written and read back) and grid all iterate this
-// table, so they cannot drift apart.
+// The options of `sparring-lab train`, declared once each: the CLI option (--NAME), the
+// config.json key (NAME with '_' for '-'), the help text, the check a value must pass,
+// which algorithms read it, and whether `grid --vary NAME=...` may sweep it. The CLI,
+// config.json (written and read back) and grid all iterate this table, so they cannot
+// drift apart. A default is written once, in the struct the value belongs to: the
+// run's in TrainOptions, the env's in EnvOptions, the trainer's in TrainerConfig's
+// defaults for the algorithm (a trainer parameter given is applied over them).
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "controllers/learning/trainer.h"
 #include "engine/json_fields.h"
 
 namespace sparring::lab {
@@ -23,13 +26,16 @@ struct TrainParameter {
   Scope scope = Scope::All;
   bool sweepable = false;
   bool inJsonSinceV1 = true;  // false: runs made before it lack the key and get the default
+  bool ofTrainer = false;     // a TrainerConfig setting: given values go to TrainOptions::trainer
 
   bool appliesTo(const std::string& algo) const;
-  // Bound to TrainOptions' member by trainParameters().
   std::function<void(CLI::App&, TrainOptions&)> addOption;
   std::function<void(TrainOptions&, const std::string&)> parse;  // throws std::invalid_argument naming --NAME
-  std::function<nlohmann::json(const TrainOptions&)> toJson;
+  // The value the run uses (the trainer's from its resolved config).
+  std::function<nlohmann::json(const TrainOptions&, const TrainerConfig&)> toJson;
+  // From config.json; `given` false (a version-1 file's 0 or "") leaves the default.
   std::function<void(TrainOptions&, const JsonField&)> fromJson;
+  std::function<void(TrainerConfig&, const std::string&)> apply;  // trainer parameters: a checked value onto the config
 };
 
 const std::vector<TrainParameter>& trainParameters();

@@ -40,6 +40,19 @@ try:
         config = json.load(f)
         assert config["critic_loss"] == "l1", "the resumed run lost its critic loss"
         assert config["observation_scaling"] == "shrinking", "the resumed run lost its observation scaling"
+        # Every parameter as the run used it: given, or the algorithm's default.
+        assert config["version"] == 2 and config["iteration_steps"] == 500, config
+        assert config["learning_rate"] == 3e-4 and config["hidden"] == "64,64" and config["minibatch"] == 64, config
+    # A run of an older build (config.json version 1: 0 or "" for "the default") resumes
+    # with the defaults, not with a learning rate of 0.
+    old = dict(config, version=1, learning_rate=0, hidden="", minibatch=0, envs=0, return_lambda=-1)
+    with open(os.path.join(run, "config.json"), "w") as f:
+        json.dump(old, f)
+    call("train", "--resume", "--steps", "5500", "--out", run)
+    with open(os.path.join(run, "config.json")) as f:
+        config = json.load(f)
+        assert config["version"] == 2 and config["learning_rate"] == 3e-4 and config["minibatch"] == 64, config
+        assert config["critic_loss"] == "l1" and config["return_lambda"] == 0.95, config
     # Rollout: one episode as CSV.
     out = os.path.join(tmp, "episode.csv")
     call("rollout", "--policy", os.path.join(run, "policy.json"), "--out", out)
@@ -63,7 +76,7 @@ try:
     assert bad in p.stderr and "not valid JSON" in p.stderr, p.stderr
     p = call("train", "--env", "nosuch", "--steps", "10", "--out", os.path.join(tmp, "x"), expect=1)
     assert "unknown environment 'nosuch'" in p.stderr, p.stderr
-    p = call("train", "--env", "quadratic2d", "--hidden", "64,x", "--out", os.path.join(tmp, "y"), expect=1)
+    p = call("train", "--env", "quadratic2d", "--hidden", "64,x", "--out", os.path.join(tmp, "y"), expect=105)  # CLI11's ValidationError
     assert "--hidden" in p.stderr, p.stderr
     p = call("grid", "--vary", "history", "--out", os.path.join(tmp, "g"), expect=1)
     assert "NAME=V1,V2" in p.stderr, p.stderr
