@@ -139,7 +139,7 @@ TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& 
 }
 
 void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
-  for (const auto& p : trainParameters()) p.addOption(cmd, o);
+  for (const auto& p : trainParameters()) p.addOption(cmd, o, p.help);
 }
 
 TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bool resume, bool progress, const std::string& assets,

@@ -1,5 +1,6 @@
 #include "lab/train_parameters.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "controllers/envs/env_registry.h"
@@ -124,7 +125,7 @@ struct Declare {
   template <class T>
   TrainParameter& operator()(const char* name, Field<T> field, const char* help, CLI::Validator check, bool showDefault = false) {
     TrainParameter& p = row(name, help);
-    p.addOption = [name = std::string(name), field, help = std::string(help), check, showDefault](CLI::App& app, TrainOptions& o) {
+    p.addOption = [name = std::string(name), field, check, showDefault](CLI::App& app, TrainOptions& o, const std::string& help) {
       auto* opt = app.add_option("--" + name, field(o), help)->check(check);
       if (showDefault) opt->capture_default_str();
     };
@@ -141,8 +142,11 @@ struct Declare {
   TrainParameter& trainer(const char* name, Setting<T> setting, const char* help, CLI::Validator check) {
     TrainParameter& p = row(name, help);
     p.ofTrainer = true;
-    p.addOption = [name = std::string(name), help = std::string(help), check](CLI::App& app, TrainOptions& o) {
-      app.add_option_function<std::string>("--" + name, [&o, name](const std::string& v) { o.trainer[name] = v; }, help)->check(check);
+    p.addOption = [name = std::string(name), check](CLI::App& app, TrainOptions& o, const std::string& help) {
+      const char* type = std::is_integral_v<T> ? "INT" : std::is_floating_point_v<T> ? "FLOAT" : "TEXT";
+      app.add_option_function<std::string>("--" + name, [&o, name](const std::string& v) { o.trainer[name] = v; }, help)
+          ->type_name(type)
+          ->check(check);
     };
     p.parse = [name = std::string(name), check](TrainOptions& o, const std::string& text) {
       parseValue<T>(name, checked(name, check, text));
@@ -162,6 +166,26 @@ struct Declare {
     return p;
   }
 };
+
+// " 0.2", or ": PPO 64, PPO-CMA 512": what each algorithm (and the sil preset) the
+// parameter applies to starts from, read from TrainerConfig's defaults themselves.
+std::string trainerDefaults(const TrainParameter& p) {
+  const std::pair<const char*, TrainerConfig> starts[] = {{"PPO", TrainerConfig::defaults(Algorithm::Ppo)},
+                                                          {"PPO-CMA", TrainerConfig::defaults(Algorithm::PpoCma)},
+                                                          {"sil", TrainerConfig::selfImitation()}};
+  std::vector<std::pair<std::string, std::string>> groups;  // value, who starts from it
+  for (const auto& [who, config] : starts) {
+    if (!p.appliesTo(std::string(who) == "PPO-CMA" ? "ppo-cma" : "ppo")) continue;
+    const std::string value = textOf(p.toJson(TrainOptions{}, config));
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == value; });
+    if (g == groups.end()) groups.push_back({value, who});
+    else g->second += std::string(" and ") + who;
+  }
+  if (groups.size() == 1) return " " + groups[0].first;
+  std::string text;
+  for (const auto& [value, who] : groups) text += (text.empty() ? ": " : ", ") + who + " " + value;
+  return text;
+}
 
 template <class T>
 Field<T> run(T TrainOptions::*m) {
@@ -197,22 +221,22 @@ std::vector<TrainParameter> declare() {
   d("snapshot-every", run(&TrainOptions::snapshotEvery), "Policy snapshot every K iterations", CLI::Range(1, 100000), true);
 
   // The trainer: each algorithm's defaults are TrainerConfig::defaults' (and the preset's).
-  d.trainer("envs", member(&C::envs), "Parallel environments (default: 1)", CLI::Range(1, 256)).sweepable = true;
-  d.trainer("iteration-steps", member(&C::iterationSteps), "N: steps per iteration (default: PPO 2048, PPO-CMA 4000)",
+  d.trainer("envs", member(&C::envs), "Parallel environments", CLI::Range(1, 256)).sweepable = true;
+  d.trainer("iteration-steps", member(&C::iterationSteps), "N: steps per iteration",
             CLI::Range(1, 10000000))
       .sweepable = true;
-  auto& history = d.trainer("history", member(&C::history), "H: PPO-CMA's variance history in iterations (default 9)",
+  auto& history = d.trainer("history", member(&C::history), "H: PPO-CMA's variance history in iterations",
                             CLI::Range(1, 1000));
   history.sweepable = true, history.scope = S::PpoCma;
-  auto& clip = d.trainer("clip", member(&C::clip), "PPO's clip epsilon (default 0.2)", CLI::Range(1e-6, 10.0));
+  auto& clip = d.trainer("clip", member(&C::clip), "PPO's clip epsilon", CLI::Range(1e-6, 10.0));
   clip.sweepable = true, clip.scope = S::Ppo;
-  auto& lr = d.trainer("lr", member(&C::learningRate), "Adam learning rate (default: PPO 3e-4, PPO-CMA 5e-4)",
+  auto& lr = d.trainer("lr", member(&C::learningRate), "Adam learning rate",
                        CLI::Range(1e-8, 1.0));
   lr.sweepable = true, lr.json = "learning_rate";
-  d.trainer("gamma", member(&C::gamma), "Discount (default 0.99)", CLI::Range(1e-6, 1.0)).sweepable = true;
-  d.trainer("lambda", member(&C::lambda), "GAE lambda (default 0.95)", CLI::Range(1e-6, 1.0)).sweepable = true;
+  d.trainer("gamma", member(&C::gamma), "Discount", CLI::Range(1e-6, 1.0)).sweepable = true;
+  d.trainer("lambda", member(&C::lambda), "GAE lambda", CLI::Range(1e-6, 1.0)).sweepable = true;
   auto& loss = d.trainer("critic-loss", words(&C::criticLoss, {{"l1", CriticLoss::Absolute}, {"l2", CriticLoss::Squared}}),
-                         "Critic loss: l1 (PPO-CMA's code) or l2 (default)", CLI::IsMember({"l1", "l2"}));
+                         "Critic loss: l1 (PPO-CMA's code) or l2", CLI::IsMember({"l1", "l2"}));
   loss.sweepable = true, loss.inJsonSinceV1 = false;
   // Written as the lambda in use, so that config.json says what the critic learned from.
   const Setting<double> returnLambdaSetting{[](C& c, const double& v) { c.returnLambda = v; },
@@ -222,40 +246,40 @@ std::vector<TrainParameter> declare() {
   returnLambda.sweepable = true, returnLambda.inJsonSinceV1 = false;
   auto& scaling = d.trainer("observation-scaling",
                             words(&C::observationScaling, {{"running", ObservationScaling::Running}, {"shrinking", ObservationScaling::Shrinking}}),
-                            "running (mean and sd, updated every step; default) or shrinking (PPO-CMA's code: no centring, a "
+                            "running (mean and sd, updated every step) or shrinking (PPO-CMA's code: no centring, a "
                             "scale that only shrinks, updated once per iteration)",
                             CLI::IsMember({"running", "shrinking"}));
   scaling.sweepable = true, scaling.inJsonSinceV1 = false;
-  auto& epochs = d.trainer("epochs", member(&C::epochs), "PPO epochs per iteration (default 10)", CLI::Range(1, 1000));
+  auto& epochs = d.trainer("epochs", member(&C::epochs), "PPO epochs per iteration", CLI::Range(1, 1000));
   epochs.sweepable = true, epochs.scope = S::Ppo;
   const Setting<int> minibatch{[](C& c, const int& v) { c.minibatch = c.cmaMinibatch = v; },
                                [](const C& c) { return c.algorithm == Algorithm::Ppo ? c.minibatch : c.cmaMinibatch; }};
-  d.trainer("minibatch", minibatch, "Minibatch size (default: PPO 64, PPO-CMA 512)", CLI::Range(1, 1000000)).sweepable = true;
-  auto& updates = d.trainer("update-steps", member(&C::updateSteps), "PPO-CMA Adam steps per network and iteration (default 100)",
+  d.trainer("minibatch", minibatch, "Minibatch size", CLI::Range(1, 1000000)).sweepable = true;
+  auto& updates = d.trainer("update-steps", member(&C::updateSteps), "PPO-CMA Adam steps per network and iteration",
                             CLI::Range(1, 100000));
   updates.sweepable = true, updates.scope = S::PpoCma;
   static const CLI::Validator widths = parsedBy(parseWidths, "W1,W2,...");
   const Setting<std::string> hidden{[](C& c, const std::string& v) { c.policy.hidden = c.valueHidden = parseWidths(v); },
                                     [](const C& c) { return joinWidths(c.policy.hidden); }};
-  d.trainer("hidden", hidden, "Hidden layer widths, e.g. 64,64 (default: PPO 64,64; PPO-CMA 128,128)", widths);
+  d.trainer("hidden", hidden, "Hidden layer widths, e.g. 64,64", widths);
   const Setting<double> initStd{[](C& c, const double& v) { c.policy.initStd = v; }, [](const C& c) { return c.policy.initStd; }};
-  d.trainer("init-std", initStd, "Initial policy std in half action ranges (default: PPO 0.5, PPO-CMA and sil 1)",
+  d.trainer("init-std", initStd, "Initial policy std in half action ranges",
             CLI::Range(1e-4, 10.0))
       .sweepable = true;
   auto& precision = d.trainer("precision", words(&C::precision, {{"single", Precision::Single}, {"double", Precision::Double}}),
-                              "The update's arithmetic: single (float kernels, AVX2 where the CPU has it; default) or double",
+                              "The update's arithmetic: single (float kernels, AVX2 where the CPU has it) or double",
                               CLI::IsMember({"single", "double"}));
   precision.sweepable = true, precision.inJsonSinceV1 = false;
   auto& anneal = d.trainer("anneal-iterations", member(&C::annealIterations),
                            "K > 0: the learning rate and PPO's clip fall by max(1 - iteration / K, 1e-3), as Publication II's code "
-                           "(5000); 0 (default): the learning rate falls linearly to 0 at --steps",
+                           "(5000); 0: the learning rate falls linearly to 0 at --steps",
                            CLI::Range(0L, 1000000000L));
   anneal.sweepable = true, anneal.inJsonSinceV1 = false;
   auto& policyStd = d.trainer("policy-std", words(&C::learnStd, {{"learned", true}, {"fixed", false}}),
-                              "The policy's std: learned (default), or fixed at --init-std", CLI::IsMember({"learned", "fixed"}));
+                              "The policy's std: learned, or fixed at --init-std", CLI::IsMember({"learned", "fixed"}));
   policyStd.sweepable = true, policyStd.inJsonSinceV1 = false;
   auto& normalize = d.trainer("normalize-observations", words(&C::normalizeObservations, {{"on", true}, {"off", false}}),
-                              "on or off: scale observations by a running mean and std (default: the algorithm's, off under --preset sil)",
+                              "on or off: scale observations by a running mean and std",
                               CLI::IsMember({"on", "off"}));
   normalize.sweepable = true, normalize.inJsonSinceV1 = false;
 
@@ -326,6 +350,8 @@ std::vector<TrainParameter> declare() {
   auto& speed = d("task-speed", env(&EnvOptions::taskSpeed),
                   "imitate: the task term's speed: m/s, or reference (the cycle's own); default 1 m/s as released", CLI::Validator());
   speed.sweepable = true, speed.inJsonSinceV1 = false;
+  for (TrainParameter& p : t)
+    if (p.ofTrainer && p.help.find("(default") == std::string::npos) p.help += " (default" + trainerDefaults(p) + ")";
   return t;
 }
 

@@ -29,7 +29,7 @@ struct TrainParameter {
   bool ofTrainer = false;     // a TrainerConfig setting: given values go to TrainOptions::trainer
 
   bool appliesTo(const std::string& algo) const;
-  std::function<void(CLI::App&, TrainOptions&)> addOption;
+  std::function<void(CLI::App&, TrainOptions&, const std::string& help)> addOption;
   std::function<void(TrainOptions&, const std::string&)> parse;  // throws std::invalid_argument naming --NAME
   // The value the run uses (the trainer's from its resolved config).
   std::function<nlohmann::json(const TrainOptions&, const TrainerConfig&)> toJson;
