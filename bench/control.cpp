@@ -23,7 +23,7 @@ struct ControlOptions {
 };
 
 // "--budget 60" is evaluations per tick, "--budget 12ms" a wall-clock deadline.
-void applyBudget(ControllerSettings& s, const std::string& budget) {
+void applyBudget(ControllerOptions& s, const std::string& budget) {
   if (budget.empty()) return;
   try {
     if (budget.size() > 2 && budget.substr(budget.size() - 2) == "ms") {
@@ -41,8 +41,8 @@ void applyBudget(ControllerSettings& s, const std::string& budget) {
   }
 }
 
-ScenarioConfig makeConfig(const ControlOptions& o) {
-  ScenarioConfig c = scenarioConfig(o.content.load());
+ScenarioOptions makeConfig(const ControlOptions& o) {
+  ScenarioOptions c = scenarioConfig(o.content.load());
   applyBudget(c.settings, o.budget);
   if (!o.optimizer.empty()) c.settings.optimizer = parseOptimizerKind(o.optimizer);
   if (o.population > 0) c.settings.population = o.population;
@@ -57,9 +57,9 @@ ScenarioConfig makeConfig(const ControlOptions& o) {
   return c;
 }
 
-std::string describe(const ScenarioConfig& c) {
+std::string describe(const ScenarioOptions& c) {
   char buf[256];
-  const ControllerSettings& s = c.settings;
+  const ControllerOptions& s = c.settings;
   std::string budget = c.speed > 0 ? "speed " + std::to_string(c.speed).substr(0, 4) + "x (deadline)"
                        : s.deadlineSeconds > 0 ? std::to_string(int(s.deadlineSeconds * 1000)) + " ms/tick"
                                                : std::to_string(s.evaluationsPerTick) + " evals/tick";
@@ -69,7 +69,7 @@ std::string describe(const ScenarioConfig& c) {
   return buf;
 }
 
-nlohmann::json toJson(const ScenarioResult& r, const ScenarioConfig& c) {
+nlohmann::json toJson(const ScenarioResult& r, const ScenarioOptions& c) {
   nlohmann::json j = {{"scenario", r.name}, {"trials", r.trials}, {"successes", r.successes},
                       {"success_rate", r.successRate()}, {"median_time_s", r.medianTime},
                       {"evaluations_per_tick", r.evaluationsPerTick}, {"tick_ms_p50", r.tickMsP50},
@@ -78,7 +78,7 @@ nlohmann::json toJson(const ScenarioResult& r, const ScenarioConfig& c) {
   return j;
 }
 
-void print(const ScenarioResult& r, const ScenarioConfig& c) {
+void print(const ScenarioResult& r, const ScenarioOptions& c) {
   std::printf("%s: %s\n", r.name.c_str(), describe(c).c_str());
   if (r.name == "duel") {
     std::printf("  %.0f s simulated: red landed %.0f damaging punches, blue %.0f\n", r.extra.at("seconds"),
@@ -124,7 +124,7 @@ void addControlCommands(CLI::App& app) {
   struct Entry {
     const char* name;
     const char* help;
-    ScenarioResult (*run)(const ScenarioConfig&);
+    ScenarioResult (*run)(const ScenarioOptions&);
   };
   static const Entry entries[] = {
       {"reach", "Random reachable hand targets: success = within 5 cm within 1 s", runReach},
@@ -141,7 +141,7 @@ void addControlCommands(CLI::App& app) {
       cmd->add_option("--seconds", o->duelSeconds, "Simulated seconds")->capture_default_str()->check(CLI::Range(1.0, 36000.0));
     auto run = e.run;
     cmd->callback([o, run] {
-      const ScenarioConfig c = makeConfig(*o);
+      const ScenarioOptions c = makeConfig(*o);
       const ScenarioResult r = run(c);
       print(r, c);
       writeJson(o->json, toJson(r, c));
@@ -158,7 +158,7 @@ void addControlCommands(CLI::App& app) {
     for (int budget : o->sweep) {
       ControlOptions at = *o;
       at.budget = std::to_string(budget);
-      const ScenarioConfig c = makeConfig(at);
+      const ScenarioOptions c = makeConfig(at);
       const ScenarioResult reach = runReach(c), punch = runPunch(c);
       std::printf("%10d %12.0f %12.2f %12.0f %12.2f %14.1f\n", budget, 100 * reach.successRate(), reach.medianTime,
                   100 * punch.successRate(), punch.medianTime, 0.5 * (reach.tickMsP50 + punch.tickMsP50));

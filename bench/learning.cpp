@@ -39,7 +39,7 @@ double medianSeconds(int repeats, int calls, F&& fn) {
 void runNn(const NnOptions& o) {
   Activation act;
   if (!parseActivation(o.activation, act)) throw std::invalid_argument("--activation: unknown '" + o.activation + "'");
-  PolicyConfig c;
+  PolicyOptions c;
   c.hidden.assign(o.layers, o.hidden);
   c.activation = act;
   std::mt19937_64 rng(1);
@@ -188,7 +188,7 @@ void runTrainBench(const TrainBenchOptions& o) {
   // moments fall on all of them alike.
   std::vector<std::unique_ptr<Trainer>> trainers;
   for (const Variant& v : variants) {
-    TrainerConfig c = TrainerConfig::selfImitation();
+    TrainerOptions c = TrainerOptions::selfImitation();
     c.envs = o.envs;
     c.threads = v.threads;
     c.precision = v.precision;

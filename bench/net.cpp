@@ -11,7 +11,7 @@
 #include "controllers/boxer_settings.h"
 #include "game/ai_commander.h"
 #include "bench/common.h"
-#include "game/local_match.h"
+#include "game/offline_match.h"
 #include "net/state_codec.h"
 #include "game/net/net_match_runner.h"
 
@@ -20,7 +20,7 @@ namespace {
 
 struct NetOptions {
   std::vector<std::string> links{"perfect", "wan", "bad", "stress"};
-  NetMatchSetup setup;
+  NetMatchOptions setup;
   bool verbose = false;
   std::string json;
 };
@@ -33,7 +33,7 @@ void runNetMatches(const NetOptions& o) {
   std::printf("%-8s %5s %-22s %6s %8s %9s %9s %8s %8s %8s %8s %5s %6s %8s\n", "link", "done", "result", "ticks",
               "missing", "down kb/s", "up kb/s", "snap B", "srv us", "lat ms", "pred mm", "hits", "lead", "diverge");
   for (const std::string& name : o.links) {
-    NetMatchSetup s = o.setup;
+    NetMatchOptions s = o.setup;
     s.link = net::linkProfile(name);
     LogSink log = o.verbose ? stderrLog("netmatch") : LogSink([](const std::string&) {});
     const NetMatchReport r = runNetMatch(s, log);
@@ -84,9 +84,9 @@ struct SnapshotOptions {
 // What quantized snapshots cost and change, on the states of a real AI-vs-AI match.
 void runSnapshotFigures(const SnapshotOptions& o) {
   const Content content = loadContent();
-  const ControllerSettings cs = withEvaluationBudget(content.controller, o.evaluations, o.seed);
-  const ControllerSettings blue = withEvaluationBudget(cs, o.evaluations, o.seed + 1);
-  LocalMatch local(content.scene, content.rules, cs, blue, 1);
+  const ControllerOptions cs = withEvaluationBudget(content.controller, o.evaluations, o.seed);
+  const ControllerOptions blue = withEvaluationBudget(cs, o.evaluations, o.seed + 1);
+  OfflineMatch local(content.scene, content.rules, cs, blue, 1);
   AiCommander ai[2] = {AiCommander(0, o.seed, 0.8), AiCommander(1, o.seed + 1, 0.8)};
   const net::Shape shape = MatchCore::shapeOf(local.world());
   std::vector<double> bytes, pos, ori, vel, angvel, encodeUs, decodeUs, drift;
@@ -190,8 +190,8 @@ void addNetCommands(CLI::App& app) {
   cmd->add_option("--transport", o->setup.transport,
                   "udp: real ENet on loopback in wall time; simulated: the in-process link in virtual time "
                   "(deterministic; bandwidth and latency figures are then of virtual time)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, NetMatchSetup::Transport>{
-          {"udp", NetMatchSetup::Transport::Udp}, {"simulated", NetMatchSetup::Transport::Simulated}}))
+      ->transform(CLI::CheckedTransformer(std::map<std::string, NetMatchOptions::Transport>{
+          {"udp", NetMatchOptions::Transport::Udp}, {"simulated", NetMatchOptions::Transport::Simulated}}))
       ->capture_default_str();
   cli::addAssets(*cmd, o->setup.assets);
   cmd->add_flag("--verbose", o->verbose, "Print the server's and bots' logs");

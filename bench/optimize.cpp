@@ -25,7 +25,7 @@ struct OptimizeOptions {
 
 void runOptimize(const OptimizeOptions& o) {
   const TestFunction fn = parseTestFunction(o.function);
-  MinimizeSettings s;
+  MinimizeOptions s;
   s.kind = parseOptimizerKind(o.optimizer);
   s.options.targetFitness = o.target;
   s.options.maxEvaluations = o.maxEvals > 0 ? o.maxEvals : 2000L * o.dim * o.dim + 200000L;

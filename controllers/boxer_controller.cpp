@@ -14,7 +14,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kWarmSigmaFloor = 0.6;  // see tick()
 }  // namespace
 
-BoxerController::BoxerController(const SceneDef& scene, int self, ControllerSettings settings, int threads)
+BoxerController::BoxerController(const SceneDef& scene, int self, ControllerOptions settings, int threads)
     : planningScene_(scene), self_(self), settings_(std::move(settings)), rng_(settings_.seed) {
   if (scene.characters.size() != 2) throw std::invalid_argument("the boxer controller needs a two-character scene");
   if (self < 0 || self > 1) throw std::invalid_argument("self must be 0 or 1");
@@ -43,7 +43,7 @@ BoxerController::BoxerController(const SceneDef& scene, int self, ControllerSett
   buildOptimizer();
 }
 
-void BoxerController::setSettings(const ControllerSettings& s) {
+void BoxerController::setSettings(const ControllerOptions& s) {
   const bool modelChanged = s.planning.rateHz != settings_.planning.rateHz ||
                             s.planning.solverIterations != settings_.planning.solverIterations;
   settings_ = s;

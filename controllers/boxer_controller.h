@@ -55,7 +55,7 @@ struct TickStats {
 
 class BoxerController {
  public:
-  BoxerController(const SceneDef& scene, int self, ControllerSettings settings, int threads = 1);
+  BoxerController(const SceneDef& scene, int self, ControllerOptions settings, int threads = 1);
 
   int self() const { return self_; }
   int opponent() const { return opponent_; }
@@ -70,8 +70,8 @@ class BoxerController {
 
   const TargetPlan& plan() const { return plan_; }
   const TickStats& stats() const { return stats_; }
-  const ControllerSettings& settings() const { return settings_; }
-  void setSettings(const ControllerSettings& s);  // live tuning; rebuilds the optimizer
+  const ControllerOptions& settings() const { return settings_; }
+  void setSettings(const ControllerOptions& s);  // live tuning; rebuilds the optimizer
   // The per-tick budget only (keeps the optimizer's state): the game sets the deadline
   // from the wall time a tick gets.
   void setBudget(int evaluationsPerTick, double deadlineSeconds) {
@@ -97,7 +97,7 @@ class BoxerController {
 
   SceneDef planningScene_;
   int self_, opponent_;
-  ControllerSettings settings_;
+  ControllerOptions settings_;
   int dofs_, ticks_, stepsPerTick_, knotTicks_, opponentPlanTicks_;
   std::vector<double> lo_, hi_, ready_;
   std::vector<double> oppLo_, oppHi_;  // the opponent's joint limits, for its plan

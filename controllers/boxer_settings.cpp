@@ -31,8 +31,8 @@ const char* commandName(CommandType t) {
   return "?";
 }
 
-ControllerSettings defaultControllerSettings(const CharacterDef& character) {
-  ControllerSettings s;
+ControllerOptions defaultControllerSettings(const CharacterDef& character) {
+  ControllerOptions s;
   s.costs.poseDof.assign(character.dofCount(), 1.0);
   return s;
 }
@@ -57,7 +57,7 @@ DamageRule loadDamageRule(const std::string& path) {
   return r;
 }
 
-ControllerSettings loadControllerSettings(const std::string& path, const CharacterDef& character) {
+ControllerOptions loadControllerSettings(const std::string& path, const CharacterDef& character) {
   nlohmann::json json = JsonField::parseDocument(JsonField::readFile(path), path);
   JsonField doc(json, path, "");
   doc.requireFormat("sparring-controller");
@@ -69,7 +69,7 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   doc.allowOnlyKeys({"format", "version", "description", "horizon_s", "optimizer", "population",
                      "sigma_deg", "punch_sigma_deg", "eigen_gap", "seeding", "budget", "opponent_plan_s", "planning_model", "costs",
                      "guard_offset", "hands", "seed", "punch_margin", "punch_radius_m", "keep_distribution"});
-  ControllerSettings s = defaultControllerSettings(character);
+  ControllerOptions s = defaultControllerSettings(character);
   s.horizon = doc.positiveNumber("horizon_s", s.horizon);
   if (s.horizon < 0.1 || s.horizon > 5) doc["horizon_s"].fail("must be between 0.1 and 5 seconds");
   if (auto o = doc.optional("optimizer")) {
@@ -149,7 +149,7 @@ ControllerSettings loadControllerSettings(const std::string& path, const Charact
   return s;
 }
 
-ControllerSettings withEvaluationBudget(ControllerSettings s, int evaluations, uint64_t seed) {
+ControllerOptions withEvaluationBudget(ControllerOptions s, int evaluations, uint64_t seed) {
   s.evaluationsPerTick = evaluations;
   s.deadlineSeconds = 0;
   s.seed = seed;

@@ -26,7 +26,7 @@ struct PlanningModel {
   int solverIterations = 20;
 };
 
-struct ControllerSettings {
+struct ControllerOptions {
   double horizon = 0.6;                // s
   // Not in the settings file: the match rules own these two, and whoever owns the
   // match (loadContent(), MatchCore, a client after Welcome) sets them.
@@ -63,11 +63,11 @@ struct ControllerSettings {
 };
 
 // Throws AssetError naming the file and field on any problem.
-ControllerSettings loadControllerSettings(const std::string& path, const CharacterDef& character);
+ControllerOptions loadControllerSettings(const std::string& path, const CharacterDef& character);
 DamageRule loadDamageRule(const std::string& matchRulesPath);
-ControllerSettings defaultControllerSettings(const CharacterDef& character);
+ControllerOptions defaultControllerSettings(const CharacterDef& character);
 // The settings with a fixed number of evaluations per tick (no wall-clock deadline) and
 // this seed: headless matches and benches, whose results must not depend on the machine.
-ControllerSettings withEvaluationBudget(ControllerSettings s, int evaluations, uint64_t seed);
+ControllerOptions withEvaluationBudget(ControllerOptions s, int evaluations, uint64_t seed);
 
 }  // namespace sparring

@@ -5,7 +5,7 @@
 
 namespace sparring {
 
-MinimizeResult minimize(const Objective& f, const MinimizeSettings& s) {
+MinimizeResult minimize(const Objective& f, const MinimizeOptions& s) {
   using Clock = std::chrono::steady_clock;
   MinimizeResult result;
   result.bestFitness = std::numeric_limits<double>::infinity();

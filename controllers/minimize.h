@@ -8,7 +8,7 @@
 
 namespace sparring {
 
-struct MinimizeSettings {
+struct MinimizeOptions {
   OptimizerKind kind = OptimizerKind::CmaEs;
   OptimizerOptions options;        // termination, seed, bounds, initial population
   Eigen::VectorXd x0;
@@ -30,6 +30,6 @@ struct MinimizeResult {
 
 using Objective = std::function<double(const Eigen::Ref<const Eigen::VectorXd>&)>;
 
-MinimizeResult minimize(const Objective& f, const MinimizeSettings& settings);
+MinimizeResult minimize(const Objective& f, const MinimizeOptions& settings);
 
 }  // namespace sparring

@@ -33,8 +33,8 @@ SceneDef parseScene(const std::string& text, const std::string& source, const st
     f->allowOnlyKeys({"method", "iterations", "sor", "erp", "cfm"});
     if (auto m = f->optional("method")) {
       const std::string name = m->string();
-      if (name == "quick") s.solver.method = SolverParams::Method::Quick;
-      else if (name == "exact") s.solver.method = SolverParams::Method::Exact;
+      if (name == "quick") s.solver.method = SolverOptions::Method::Quick;
+      else if (name == "exact") s.solver.method = SolverOptions::Method::Exact;
       else m->fail("unknown solver method '" + name + "' (expected quick or exact)");
     }
     s.solver.iterations = f->integer("iterations", s.solver.iterations);

@@ -9,7 +9,7 @@
 
 namespace sparring {
 
-struct ContactParams {
+struct ContactOptions {
   double friction = 0.8;    // Coulomb mu (friction pyramid approximation)
   double bounce = 0.0;      // restitution
   double erp = 0.2;         // contact error reduction
@@ -17,7 +17,7 @@ struct ContactParams {
   int maxPerPair = 4;       // contact points generated per touching geom pair
 };
 
-struct SolverParams {
+struct SolverOptions {
   // quick: ODE's iterative QuickStep (cheap, the default); exact: dWorldStep, the
   // direct LCP solver (what the locomotion paper's code used at 30 Hz).
   enum class Method { Quick, Exact } method = Method::Quick;
@@ -38,9 +38,9 @@ struct SceneDef {
   std::string sourceFile;
   Eigen::Vector3d gravity{0, 0, -9.81};
   double timestep = 1.0 / 60.0;  // seconds per physics step
-  SolverParams solver;
+  SolverOptions solver;
   bool ground = true;            // the plane z = 0
-  ContactParams contact;
+  ContactOptions contact;
   std::vector<CharacterPlacement> characters;
 
   int characterIndex(const std::string& name) const;  // -1 if absent

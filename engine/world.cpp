@@ -419,7 +419,7 @@ void World::step() {
   droppedContacts_ = 0;
   collideAll();
   setSolverSeed(solverSeed_);
-  if (def_.solver.method == SolverParams::Method::Exact)
+  if (def_.solver.method == SolverOptions::Method::Exact)
     dWorldStep(world_, def_.timestep);
   else
     dWorldQuickStep(world_, def_.timestep);

@@ -83,8 +83,8 @@ class World {
   // iterative solver where the match runs the exact one.
   void setSolverIterations(int iterations);
   int solverIterations() const { return solverIterations_; }
-  void setSolverMethod(SolverParams::Method method) { def_.solver.method = method; }
-  SolverParams::Method solverMethod() const { return def_.solver.method; }
+  void setSolverMethod(SolverOptions::Method method) { def_.solver.method = method; }
+  SolverOptions::Method solverMethod() const { return def_.solver.method; }
 
   // Raw ODE handles, for renderers and the raw-ODE baseline benchmark.
   dWorldID odeWorld() const { return world_; }

@@ -2,7 +2,7 @@
 add_library(sparring_game STATIC
   hit_tracker.cpp
   ai_commander.cpp
-  local_match.cpp
+  offline_match.cpp
   match_rules.cpp
   match_core.cpp
   replay.cpp
@@ -65,7 +65,7 @@ if(SPARRING_CLIENT)
     client/client_options.cpp
     client/client_report.cpp
     client/key_map.cpp
-    client/match_session.cpp
+    client/client_session.cpp
     client/practice_session.cpp
     client/net_session.cpp
     client/pointer_commands.cpp

@@ -24,7 +24,7 @@ struct Content {
   ContentFiles files;
   SceneDef scene;
   MatchRules rules;
-  ControllerSettings controller;  // for the scene's first boxer; tick rate and damage rule from the rules
+  ControllerOptions controller;  // for the scene's first boxer; tick rate and damage rule from the rules
   // FNV-1a of the scene file, its characters' files and the rules file (which holds
   // the tick rate): peers that would simulate differently are refused at the handshake.
   uint64_t hash = 0;

@@ -27,7 +27,7 @@ MatchCore::MatchCore(const SceneDef& scene, const MatchRules& rules, Quantizatio
       world_(std::make_unique<World>(scene)),
       opening_(world_->capture()),
       hits_(*world_, rules.damage),
-      match_(rules),
+      referee_(rules),
       quantization_(quantization),
       stepsPerTick_(physicsStepsPerTick(rules.tickHz, scene.timestep)),
       shape_(shapeOf(*world_)) {
@@ -50,11 +50,11 @@ const std::vector<Hit>& MatchCore::tick(std::span<const double> red, std::span<c
   for (int s = 0; s < stepsPerTick_; ++s) {
     world_->step();
     for (const Hit& h : hits_.update(*world_)) {
-      match_.onHit(h);
+      referee_.onHit(h);
       landed_.push_back(h);
     }
   }
-  match_.advance(tickSeconds());
+  referee_.advance(tickSeconds());
   ++ticks_;
   settle();
   return landed_;
@@ -66,7 +66,7 @@ void MatchCore::restart(const WorldState& opening) {
   opening_ = opening;
   world_->restore(opening_);
   hits_.reset();
-  match_.rematch();
+  referee_.rematch();
   ticks_ = 0;
   settle();
 }
@@ -82,10 +82,10 @@ void MatchCore::restore(const WorldState& state, uint32_t tick, const net::Match
   restore(state, tick);
   const double health[2] = {s.health[0], s.health[1]};
   const int landed[2] = {s.landed[0], s.landed[1]};
-  match_.restore(health, landed, s.round, s.roundTimeLeft, static_cast<MatchOutcome>(s.outcome), s.winner);
+  referee_.restore(health, landed, s.round, s.roundTimeLeft, static_cast<MatchOutcome>(s.outcome), s.winner);
 }
 
-net::MatchStatus scoreOf(const Match& match) {
+net::MatchStatus scoreOf(const Referee& match) {
   net::MatchStatus s;
   for (int i = 0; i < 2; ++i) {
     s.health[i] = match.health(i);
@@ -98,6 +98,6 @@ net::MatchStatus scoreOf(const Match& match) {
   return s;
 }
 
-net::MatchStatus MatchCore::status() const { return scoreOf(match_); }
+net::MatchStatus MatchCore::status() const { return scoreOf(referee_); }
 
 }  // namespace sparring

@@ -23,7 +23,7 @@ namespace sparring {
 enum class Quantization { Off, On };
 
 // A match's score as the wire and the replays carry it.
-net::MatchStatus scoreOf(const Match& match);
+net::MatchStatus scoreOf(const Referee& match);
 
 class MatchCore {
  public:
@@ -54,7 +54,7 @@ class MatchCore {
   World& world() { return *world_; }
   const World& world() const { return *world_; }
   const MatchRules& rules() const { return rules_; }
-  const Match& match() const { return match_; }
+  const Referee& referee() const { return referee_; }
   const HitTracker& hits() const { return hits_; }
   const WorldState& state() const { return state_; }  // after the last tick (quantized: as sent)
   uint64_t checksum() const { return checksum_; }
@@ -68,7 +68,7 @@ class MatchCore {
   std::unique_ptr<World> world_;
   WorldState opening_;
   HitTracker hits_;
-  Match match_;
+  Referee referee_;
   Quantization quantization_;
   int stepsPerTick_;
   net::Shape shape_;

@@ -39,9 +39,9 @@ const char* outcomeName(MatchOutcome o) {
   return "?";
 }
 
-Match::Match(const MatchRules& rules) : rules_(rules) { rematch(); }
+Referee::Referee(const MatchRules& rules) : rules_(rules) { rematch(); }
 
-void Match::rematch() {
+void Referee::rematch() {
   health_[0] = health_[1] = rules_.health;
   landed_[0] = landed_[1] = 0;
   round_ = 1;
@@ -50,12 +50,12 @@ void Match::rematch() {
   winner_ = -1;
 }
 
-void Match::restore(const double health[2], const int landed[2], int round, double roundTimeLeft, MatchOutcome outcome, int winner) {
+void Referee::restore(const double health[2], const int landed[2], int round, double roundTimeLeft, MatchOutcome outcome, int winner) {
   for (int i = 0; i < 2; ++i) health_[i] = health[i], landed_[i] = landed[i];
   round_ = round, roundLeft_ = roundTimeLeft, outcome_ = outcome, winner_ = winner;
 }
 
-double Match::onHit(const Hit& hit) {
+double Referee::onHit(const Hit& hit) {
   if (over() || hit.attacker < 0 || hit.attacker > 1 || hit.defender != 1 - hit.attacker) return 0;
   if (hit.momentum < rules_.damage.minMomentum) return 0;
   const double damage =
@@ -69,7 +69,7 @@ double Match::onHit(const Hit& hit) {
   return damage;
 }
 
-void Match::advance(double dt) {
+void Referee::advance(double dt) {
   if (over() || dt <= 0) return;
   roundLeft_ -= dt;
   if (roundLeft_ > 1e-9) return;  // n ticks of 1/30 s leave rounding dust on the clock
@@ -82,7 +82,7 @@ void Match::advance(double dt) {
   }
 }
 
-void Match::finishOnPoints() {
+void Referee::finishOnPoints() {
   if (health_[0] == health_[1]) {
     outcome_ = MatchOutcome::Draw;
     winner_ = -1;

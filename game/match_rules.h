@@ -26,9 +26,9 @@ MatchRules loadMatchRules(const std::string& path);
 
 enum class MatchOutcome { Running, KnockOut, Points, Draw };
 
-class Match {
+class Referee {
  public:
-  explicit Match(const MatchRules& rules);
+  explicit Referee(const MatchRules& rules);
 
   // A landed punch; returns the damage it did (0 once the match is over).
   double onHit(const Hit& hit);

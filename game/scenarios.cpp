@@ -8,7 +8,7 @@
 
 #include "controllers/boxer_tasks.h"
 #include "game/ai_commander.h"
-#include "game/local_match.h"
+#include "game/offline_match.h"
 #include "game/stats.h"
 #include "controllers/tick_clock.h"
 
@@ -33,21 +33,21 @@ struct TickLog {
   }
 };
 
-ControllerSettings effective(const ScenarioConfig& c) {
-  ControllerSettings s = underRules(c.settings, c.rules);
+ControllerOptions effective(const ScenarioOptions& c) {
+  ControllerOptions s = underRules(c.settings, c.rules);
   if (c.speed > 0) applyGameSpeed(s, c.speed);
   return s;
 }
 
 // The ring after half a second in the ready stance: guards up, at rest.
-WorldState settledState(LocalMatch& m) {
+WorldState settledState(OfflineMatch& m) {
   m.setPassive(0, true);
   m.setPassive(1, true);
   for (int i = 0; i < 15; ++i) m.tick();
   return m.world().capture();
 }
 
-void startTrial(LocalMatch& m, const WorldState& start) { m.restore(start); }
+void startTrial(OfflineMatch& m, const WorldState& start) { m.restore(start); }
 
 int handBone(const World& w, int c, int hand) {
   return w.character(c).effectors[w.character(c).effectorIndex(hand == 0 ? "hand_l" : "hand_r")].bone;
@@ -55,7 +55,7 @@ int handBone(const World& w, int c, int hand) {
 
 // Red's controller against a passive blue, trial after trial from the settled ring.
 struct SoloTrials {
-  LocalMatch match;
+  OfflineMatch match;
   WorldState start;
   std::mt19937_64 rng;
   std::uniform_real_distribution<double> uniform{0, 1};
@@ -63,7 +63,7 @@ struct SoloTrials {
   TickLog log;
   std::vector<double> times;
 
-  SoloTrials(const ScenarioConfig& c, const char* name)
+  SoloTrials(const ScenarioOptions& c, const char* name)
       : match(c.scene, c.rules, effective(c), effective(c), c.threads), rng(c.seed) {
     start = settledState(match);
     match.setPassive(0, false);
@@ -89,21 +89,21 @@ struct SoloTrials {
 
 }  // namespace
 
-ScenarioConfig scenarioConfig(const Content& content) {
-  ScenarioConfig c;
+ScenarioOptions scenarioConfig(const Content& content) {
+  ScenarioOptions c;
   c.scene = content.scene;
   c.rules = content.rules;
   c.settings = content.controller;
   return c;
 }
 
-void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProcess) {
+void applyGameSpeed(ControllerOptions& s, double speed, int controllersInProcess) {
   s.deadlineSeconds = (1.0 / s.tickHz) / speed / std::max(1, controllersInProcess);
   s.evaluationsPerTick = 0;
 }
 
 // A point 0.3-0.55 m from the shoulder, in front, not inside the own body or the opponent.
-ScenarioResult runReach(const ScenarioConfig& c) {
+ScenarioResult runReach(const ScenarioOptions& c) {
   SoloTrials t(c, "reach");
   const CharacterDef& red = t.match.world().character(0);
   auto u = [&] { return t.uniform(t.rng); };
@@ -139,7 +139,7 @@ Eigen::Vector3d frontSurfacePoint(const BoneDef& bone, double u1, double u2) {
   return Eigen::Vector3d(bone.shape.radius * std::cos(azimuth), bone.shape.radius * std::sin(azimuth), z);
 }
 
-ScenarioResult runPunch(const ScenarioConfig& c) {
+ScenarioResult runPunch(const ScenarioOptions& c) {
   SoloTrials t(c, "punch");
   const World& world = t.match.world();
   const CharacterDef& blue = world.character(1);
@@ -183,11 +183,11 @@ ScenarioResult runPunch(const ScenarioConfig& c) {
   return t.finish();
 }
 
-ScenarioResult runGuard(const ScenarioConfig& c) {
+ScenarioResult runGuard(const ScenarioOptions& c) {
   // Blue follows a script of commands: punch red's head, alternating hands. Red either
   // guards (its controller, commanded to guard) or holds the ready stance (baseline).
-  const ControllerSettings s = effective(c);
-  LocalMatch m(c.scene, c.rules, s, s, c.threads);
+  const ControllerOptions s = effective(c);
+  OfflineMatch m(c.scene, c.rules, s, s, c.threads);
   const WorldState start = settledState(m);
   const int redHead = m.world().character(0).boneIndex("head");
   ScenarioResult r;
@@ -218,11 +218,11 @@ ScenarioResult runGuard(const ScenarioConfig& c) {
   return r;
 }
 
-ScenarioResult runDuel(const ScenarioConfig& c) {
-  const ControllerSettings s = effective(c);
-  ControllerSettings blueSettings = s;
+ScenarioResult runDuel(const ScenarioOptions& c) {
+  const ControllerOptions s = effective(c);
+  ControllerOptions blueSettings = s;
   blueSettings.seed = s.seed + 7;
-  LocalMatch m(c.scene, c.rules, s, blueSettings, c.threads);
+  OfflineMatch m(c.scene, c.rules, s, blueSettings, c.threads);
   settledState(m);
   m.setPassive(0, false);
   m.setPassive(1, false);
@@ -251,9 +251,9 @@ ScenarioResult runDuel(const ScenarioConfig& c) {
   return r;
 }
 
-ScenarioResult runThroughput(const ScenarioConfig& c) {
-  const ControllerSettings s = effective(c);
-  LocalMatch m(c.scene, c.rules, s, s, c.threads);
+ScenarioResult runThroughput(const ScenarioOptions& c) {
+  const ControllerOptions s = effective(c);
+  OfflineMatch m(c.scene, c.rules, s, s, c.threads);
   settledState(m);
   m.setPassive(0, false);
   m.setPassive(1, true);
@@ -316,7 +316,7 @@ namespace {
 
 class ReachObjective : public Objective {
  public:
-  ReachObjective(const ScenarioConfig& c, const WorldState& start, const BoxerCommand& command, const TargetPlan& hold)
+  ReachObjective(const ScenarioOptions& c, const WorldState& start, const BoxerCommand& command, const TargetPlan& hold)
       : controller_(c.scene, 0, effective(c), 1), start_(start), plan_(hold) {
     controller_.setCommand(command);
   }
@@ -333,10 +333,10 @@ class ReachObjective : public Objective {
 
 }  // namespace
 
-ReachSetup reachSetup(const ScenarioConfig& c) {
+ReachOptions reachSetup(const ScenarioOptions& c) {
   SoloTrials t(c, "reach");
   auto u = [&] { return t.uniform(t.rng); };
-  ReachSetup r;
+  ReachOptions r;
   r.command = BoxerCommand::moveHand(0, drawReachTarget(t.match.world().character(0), 0, u));
   r.settings = effective(c);
   const int knotTicks = std::max(1, static_cast<int>(std::lround(r.settings.horizon * r.settings.tickHz / kSplineKnots)));  // as the MPC
@@ -347,8 +347,8 @@ ReachSetup reachSetup(const ScenarioConfig& c) {
   return r;
 }
 
-LandscapeProblem reachLandscape(const ScenarioConfig& c) {
-  const ReachSetup r = reachSetup(c);
+LandscapeProblem reachLandscape(const ScenarioOptions& c) {
+  const ReachOptions r = reachSetup(c);
   LandscapeProblem p;
   p.kind = "boxer-reach";
   p.env = "boxer-reach";

@@ -15,10 +15,10 @@
 
 namespace sparring {
 
-struct ScenarioConfig {
+struct ScenarioOptions {
   SceneDef scene;                 // two boxers (the ring)
   MatchRules rules;               // the tick rate and the damage rule
-  ControllerSettings settings;    // budget, optimizer, planning model...
+  ControllerOptions settings;    // budget, optimizer, planning model...
   int threads = 2;
   int trials = 20;
   uint64_t seed = 1;
@@ -27,11 +27,11 @@ struct ScenarioConfig {
 };
 
 // The scene, rules and controller settings of the content, the rest at its defaults.
-ScenarioConfig scenarioConfig(const Content& content);
+ScenarioOptions scenarioConfig(const Content& content);
 
 // At game speed s a control tick gets (1 / tick_hz) / s of wall time; with both
 // boxers' controllers in one process each gets half of it.
-void applyGameSpeed(ControllerSettings& s, double speed, int controllersInProcess = 2);
+void applyGameSpeed(ControllerOptions& s, double speed, int controllersInProcess = 2);
 
 struct ScenarioResult {
   std::string name;
@@ -43,26 +43,26 @@ struct ScenarioResult {
   double successRate() const { return trials ? double(successes) / trials : 0; }
 };
 
-ScenarioResult runReach(const ScenarioConfig& c);      // hand within 5 cm within 1 s
-ScenarioResult runPunch(const ScenarioConfig& c);      // damaging hit on a passive opponent within 1.5 s
-ScenarioResult runGuard(const ScenarioConfig& c);      // scripted punches blocked (vs. a ready stance)
-ScenarioResult runDuel(const ScenarioConfig& c);       // AI commander vs AI commander
-ScenarioResult runThroughput(const ScenarioConfig& c); // rollouts/s, ticks/s, raw steps/s
+ScenarioResult runReach(const ScenarioOptions& c);      // hand within 5 cm within 1 s
+ScenarioResult runPunch(const ScenarioOptions& c);      // damaging hit on a passive opponent within 1.5 s
+ScenarioResult runGuard(const ScenarioOptions& c);      // scripted punches blocked (vs. a ready stance)
+ScenarioResult runDuel(const ScenarioOptions& c);       // AI commander vs AI commander
+ScenarioResult runThroughput(const ScenarioOptions& c); // rollouts/s, ticks/s, raw steps/s
 
 // The reach task as a landscape (`sparring-lab landscape --env boxer-reach`): the
 // parameters are the MPC's spline knots for red's first reach trial (its left hand to a
 // point drawn from c.seed as runReach does) from the settled ready stance, the cost the
 // MPC's own rollout cost. Centre: holding the current targets; a unit slice coordinate
 // moves the knots by the tick's sigma per element (RMS), the MPC's own scale.
-LandscapeProblem reachLandscape(const ScenarioConfig& c);
+LandscapeProblem reachLandscape(const ScenarioOptions& c);
 // What that landscape is made of: the MPC (self 0, these settings) at this start with
 // this command, planning around holding still (`hold`). Tests compare the two.
-struct ReachSetup {
+struct ReachOptions {
   WorldState start;
   BoxerCommand command;
-  ControllerSettings settings;
+  ControllerOptions settings;
   TargetPlan hold;
 };
-ReachSetup reachSetup(const ScenarioConfig& c);
+ReachOptions reachSetup(const ScenarioOptions& c);
 
 }  // namespace sparring

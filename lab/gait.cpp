@@ -46,8 +46,8 @@ void recordStrip(const std::string& cycle, const std::string& png, const fs::pat
     std::fprintf(stderr, "sparring-lab: --record: the client could not draw the strip (command: %s)\n", cmd.c_str());
 }
 
-std::string solverName(const SolverParams& s) {
-  return s.method == SolverParams::Method::Exact ? "exact" : "quick, " + std::to_string(s.iterations) + " iterations";
+std::string solverName(const SolverOptions& s) {
+  return s.method == SolverOptions::Method::Exact ? "exact" : "quick, " + std::to_string(s.iterations) + " iterations";
 }
 
 void writeCsv(const fs::path& file, const std::vector<GaitRow>& rows) {
@@ -69,8 +69,8 @@ void runGaitSearch(GaitOptions o, const fs::path& assets, bool settleGiven) {
   if (o.settle >= o.seconds)
     throw std::invalid_argument("--settle-seconds (" + std::to_string(o.settle) + ") must be less than --seconds (" +
                                 std::to_string(o.seconds) + ")");
-  if (o.solver == "exact") scene.solver.method = SolverParams::Method::Exact;
-  if (o.solver == "quick") scene.solver.method = SolverParams::Method::Quick;
+  if (o.solver == "exact") scene.solver.method = SolverOptions::Method::Exact;
+  if (o.solver == "quick") scene.solver.method = SolverOptions::Method::Quick;
   if (o.iterations > 0) scene.solver.iterations = o.iterations;
   fs::create_directories(o.out);
   GaitRunOptions r;

@@ -44,10 +44,10 @@ std::string number(double v) {
   return b;
 }
 
-LandscapeProblem buildProblem(const LandscapeOptions& o, const EpisodeSettings& s) {
+LandscapeProblem buildProblem(const LandscapeOptions& o, const EpisodeOptions& s) {
   if (s.env == "boxer-reach") {
     if (!o.policy.empty()) throw std::invalid_argument("boxer-reach is a trajectory (the MPC's spline): no --policy");
-    ScenarioConfig c = scenarioConfig(loadContent({}, s.assets));
+    ScenarioOptions c = scenarioConfig(loadContent({}, s.assets));
     c.seed = s.seed;
     c.threads = 1;
     return reachLandscape(c);
@@ -129,7 +129,7 @@ void run(const LandscapeOptions& o, const std::string& assets) {
     throw std::invalid_argument("--early-termination is on or off, not '" + o.earlyTermination + "'");
   if (o.noSlice && !o.hessian) throw std::invalid_argument("--no-slice without --hessian leaves nothing to do");
   if (!o.noPlot) requireGnuplot("landscape (or pass --no-plot)");
-  EpisodeSettings s;
+  EpisodeOptions s;
   s.env = o.env;
   s.assets = assets;
   s.options.task = o.task.empty() && o.env == "pendulum" ? "thesis" : o.task;  // the thesis' cost is the pendulum's default here
@@ -196,7 +196,7 @@ void run(const LandscapeOptions& o, const std::string& assets) {
   }
 
   if (o.hessian) {
-    HessianSettings hs;
+    HessianOptions hs;
     hs.coordinates = o.hessianCoords;
     hs.step = o.hessianStep;
     hs.seed = mixSeed(o.seed, 0x4E55);

@@ -27,7 +27,7 @@ using Clock = std::chrono::steady_clock;
 
 SelfImitationRecipe selfImitationRecipe(const std::string& character) {
   SelfImitationRecipe r;
-  TrainOptions& t = r.train;
+  TrainRunOptions& t = r.train;
   t.env = "imitate";
   EnvOptions& e = t.envOptions;
   e.character = character;
@@ -95,7 +95,7 @@ struct WalkTest {
   double seconds = 0;  // the episodes' length (a fallen episode's own is shorter)
   WalkEvaluation plain, pushed;
 };
-WalkTest walkTest(const PolicyFile& policy, const std::string& assets, WalkEvaluationSettings s) {
+WalkTest walkTest(const PolicyFile& policy, const std::string& assets, WalkEvaluationOptions s) {
   WalkTest w;
   w.seconds = s.seconds;
   s.pushes = "off";
@@ -171,7 +171,7 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
   }
 
   // 2. Imitation training.
-  TrainOptions t = recipe.train;
+  TrainRunOptions t = recipe.train;
   t.envOptions.reference = cycleFile.string();
   t.seed = o.seed;
   t.threads = o.threads;
@@ -220,7 +220,7 @@ void run(const SelfImitateOptions& o, const std::string& assets) {
   std::fflush(stdout);
   const auto t0 = Clock::now();
   const PolicyFile policy = loadPolicy((trainDir / "policy.json").string());
-  WalkEvaluationSettings ws;
+  WalkEvaluationOptions ws;
   ws.episodes = o.episodes;
   ws.seconds = kImitationEvaluationSeconds;
   ws.seed = 1000 + o.seed;
@@ -257,7 +257,7 @@ void addWalkCommand(CLI::App& app, const std::string& assets) {
   auto* cmd = app.add_subcommand("walk", "Does an imitate policy walk? Its mean action over 20-s episodes from cycle frames drawn by "
                                          "seed, with and without the released pushes: falls and speeds");
   static std::string policyFile, json;
-  static WalkEvaluationSettings s;
+  static WalkEvaluationOptions s;
   cmd->add_option("--policy", policyFile, "An imitate policy (sparring-lab train writes DIR/policy.json)")->required();
   cmd->add_option("--episodes", s.episodes, "Episodes per condition")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--seconds", s.seconds, "Episode length")->capture_default_str()->check(CLI::Range(0.1, 3600.0));

@@ -12,7 +12,7 @@ namespace sparring::lab {
 struct SelfImitationRecipe {
   double gaitSeconds = 120, settleSeconds = 30;  // simulated
   int trajectories = 64, horizon = 36;           // FDI-MCTS (the released 64 x 36)
-  TrainOptions train;
+  TrainRunOptions train;
 };
 SelfImitationRecipe selfImitationRecipe(const std::string& character);
 

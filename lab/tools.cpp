@@ -39,7 +39,7 @@ struct GridParameter {
 };
 
 // One grid axis's value, checked as the CLI option would check it.
-void setParameter(TrainOptions& o, const std::string& name, const std::string& value) {
+void setParameter(TrainRunOptions& o, const std::string& name, const std::string& value) {
   const TrainParameter* p = nullptr;
   try {
     p = &trainParameter(name);
@@ -53,7 +53,7 @@ void setParameter(TrainOptions& o, const std::string& name, const std::string& v
 
 struct GridRun {
   std::string env, config;  // config: "ppo-cma-m iteration-steps=2000 history=9"
-  TrainOptions options;
+  TrainRunOptions options;
   fs::path dir;
   double score = std::nan("");
 };
@@ -62,7 +62,7 @@ struct GridRun {
 
 void addGridCommand(CLI::App& app, const std::string& assets, Communicator& comm) {
   auto* cmd = app.add_subcommand("grid", "Configurations x seeds: normalized scores (1 = best observed per env), as the PPO-CMA paper's figure 3.8");
-  static TrainOptions base;
+  static TrainRunOptions base;
   static std::string envList = "pendulum", algoList = "ppo,ppo-cma-m", out;
   static std::vector<std::string> vary;
   static int seeds = 3, jobs = 2;
@@ -81,7 +81,7 @@ void addGridCommand(CLI::App& app, const std::string& assets, Communicator& comm
       const auto eq = v.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == v.size()) throw std::invalid_argument("--vary: expected NAME=V1,V2 (got '" + v + "')");
       axes.push_back({v.substr(0, eq), splitFields(v.substr(eq + 1), ',')});
-      TrainOptions probe;
+      TrainRunOptions probe;
       for (const auto& value : axes.back().values) setParameter(probe, axes.back().name, value);  // validate early
     }
     std::vector<GridRun> runs;
@@ -94,7 +94,7 @@ void addGridCommand(CLI::App& app, const std::string& assets, Communicator& comm
           if (trainParameter(ax.name).appliesTo(algo)) used.push_back(&ax);
         std::vector<size_t> pick(used.size(), 0);
         for (;;) {
-          TrainOptions o = base;
+          TrainRunOptions o = base;
           o.env = env;
           o.algo = algo;
           o.threads = 1;

@@ -80,15 +80,15 @@ double meanOfLastFifth(std::vector<double> values) {
   return sum / tail;
 }
 
-void TrainOptions::set(const std::string& name, const std::string& value) { trainParameter(name).parse(*this, value); }
+void TrainRunOptions::set(const std::string& name, const std::string& value) { trainParameter(name).parse(*this, value); }
 
-TrainerConfig TrainOptions::trainerConfig() const {
+TrainerOptions TrainRunOptions::trainerConfig() const {
   Algorithm a;
   if (!parseAlgorithm(algo, a)) throw std::invalid_argument("--algo: unknown algorithm '" + algo + "' (ppo, ppo-cma, ppo-cma-m)");
-  TrainerConfig c = TrainerConfig::defaults(a);
+  TrainerOptions c = TrainerOptions::defaults(a);
   if (preset == "sil") {
     if (a != Algorithm::Ppo) throw std::invalid_argument("--preset sil is PPO's settings: use it with --algo ppo");
-    c = TrainerConfig::selfImitation();
+    c = TrainerOptions::selfImitation();
   } else if (!preset.empty()) {
     throw std::invalid_argument("--preset: unknown preset '" + preset + "' (sil)");
   }
@@ -99,7 +99,7 @@ TrainerConfig TrainOptions::trainerConfig() const {
   return c;
 }
 
-EnvOptions TrainOptions::evaluationEnvOptions() const {
+EnvOptions TrainRunOptions::evaluationEnvOptions() const {
   EnvOptions e = envOptions;
   e.evaluation = true;
   e.pushes = EnvOptions{}.pushes;
@@ -109,20 +109,20 @@ EnvOptions TrainOptions::evaluationEnvOptions() const {
 
 // Version 2 writes each trainer parameter as the run uses it; version 1 wrote 0 or ""
 // for "the algorithm's default", which reads back as not given.
-nlohmann::json TrainOptions::toJson() const {
-  const TrainerConfig config = trainerConfig();
+nlohmann::json TrainRunOptions::toJson() const {
+  const TrainerOptions config = trainerConfig();
   nlohmann::json j = {{"format", "sparring-train"}, {"version", 2}};
   for (const auto& p : trainParameters()) j[p.json] = p.toJson(*this, config);
   return j;
 }
 
-TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& file) {
+TrainRunOptions TrainRunOptions::fromJson(const nlohmann::json& j, const std::string& file) {
   JsonField f(j, file, "");
   f.requireObject();
   if (f["format"].string() != "sparring-train") f["format"].fail("expected \"sparring-train\"");
   const int version = f["version"].integer();
   if (version != 1 && version != 2) f["version"].fail("unsupported version (this build reads versions 1 and 2)");
-  TrainOptions o;
+  TrainRunOptions o;
   for (const auto& p : trainParameters()) {
     if (!f.has(p.json.c_str())) {
       if (p.inJsonSinceV1) f[p.json.c_str()];  // required: names the missing key
@@ -138,19 +138,19 @@ TrainOptions TrainOptions::fromJson(const nlohmann::json& j, const std::string& 
   return o;
 }
 
-void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
+void addTrainOptions(CLI::App& cmd, TrainRunOptions& o) {
   for (const auto& p : trainParameters()) p.addOption(cmd, o, p.help);
 }
 
-TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bool resume, bool progress, const std::string& assets,
+TrainSummary runTraining(const TrainRunOptions& options, const std::string& dir, bool resume, bool progress, const std::string& assets,
                          Communicator& comm, const std::function<bool()>& stop) {
   const bool root = comm.root();  // writes the run directory and prints
   progress = progress && root;
-  TrainOptions o = options;
+  TrainRunOptions o = options;
   // The run's files name the reference wherever the run is later resumed or rolled out from.
   for (std::string* file : {&o.envOptions.reference, &o.envOptions.llc})
     if (!file->empty()) *file = fs::absolute(*file).lexically_normal().string();
-  const TrainerConfig config = o.trainerConfig();
+  const TrainerOptions config = o.trainerConfig();
   const EnvOptions& envOptions = o.envOptions;
   makeEnv(o.env, assets, envOptions);  // an unknown env or a bad reference fails here, before anything is written
   const fs::path runDir(dir), checkpoint = runDir / "checkpoint.json", csv = runDir / "progress.csv";
@@ -236,20 +236,20 @@ TrainSummary runTraining(const TrainOptions& options, const std::string& dir, bo
 
 void addTrainCommand(CLI::App& app, const std::string& assets, Communicator& comm) {
   auto* cmd = app.add_subcommand("train", "Train a policy: progress line, CSV learning curve, snapshots, resumable");
-  static TrainOptions o;
+  static TrainRunOptions o;
   static std::string out;
   static bool resume = false;
   addTrainOptions(*cmd, o);
   cli::addOut(*cmd, out, "Run directory");
   cli::addResume(*cmd, resume, "Continue the run in --out from its checkpoint (its config.json gives the settings; --steps may extend it)");
   cmd->callback([&assets, &comm] {
-    TrainOptions run = o;
+    TrainRunOptions run = o;
     const std::string file = (fs::path(out) / "config.json").string();
     std::string config;  // rank 0's, so every rank of a job runs the same settings
     if (resume && comm.root() && fs::exists(file)) config = JsonField::readFile(file);
     comm.broadcast(config);
     if (!config.empty()) {
-      run = TrainOptions::fromJson(JsonField::parseDocument(config, file), file);
+      run = TrainRunOptions::fromJson(JsonField::parseDocument(config, file), file);
       run.steps = std::max(run.steps, o.steps);
     }
     if (comm.size() > 1 && comm.root())

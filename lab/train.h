@@ -18,7 +18,7 @@ namespace sparring::lab {
 // the algorithm (and preset) whose defaults it starts from, and keeps the values it was
 // given (trainer, by train_parameters.h's names); trainerConfig() applies them. The env's
 // options are EnvOptions itself, its defaults written there.
-struct TrainOptions {
+struct TrainRunOptions {
   std::string env = "pendulum";
   std::string algo = "ppo";
   std::string preset;               // "sil": Publication II's PPO settings instead of the algorithm's defaults
@@ -32,10 +32,10 @@ struct TrainOptions {
 
   // A parameter by its CLI name, checked as the option is; throws std::invalid_argument naming it.
   void set(const std::string& name, const std::string& value);
-  TrainerConfig trainerConfig() const;  // the algorithm's (or preset's) defaults with the given values
+  TrainerOptions trainerConfig() const;  // the algorithm's (or preset's) defaults with the given values
   EnvOptions evaluationEnvOptions() const;  // unpushed, no curriculum, the env's own time limit
   nlohmann::json toJson() const;    // config.json: every parameter as the run uses it
-  static TrainOptions fromJson(const nlohmann::json& j, const std::string& file);
+  static TrainRunOptions fromJson(const nlohmann::json& j, const std::string& file);
 };
 
 struct TrainSummary {
@@ -50,11 +50,11 @@ struct TrainSummary {
 // (at least one value); NaN if there are none.
 double meanOfLastFifth(std::vector<double> values);
 
-void addTrainOptions(CLI::App& cmd, TrainOptions& o);
+void addTrainOptions(CLI::App& cmd, TrainRunOptions& o);
 // Runs (or resumes) into dir. progress: print a progress line per iteration. With
 // several ranks (comm) the run is data-parallel and rank 0 alone writes and prints.
 // stop: asked before each iteration; true ends the run there (its files saved).
-TrainSummary runTraining(const TrainOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets,
+TrainSummary runTraining(const TrainRunOptions& o, const std::string& dir, bool resume, bool progress, const std::string& assets,
                          Communicator& comm = singleProcess(), const std::function<bool()>& stop = {});
 
 void addTrainCommand(CLI::App& app, const std::string& assets, Communicator& comm);

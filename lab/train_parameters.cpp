@@ -63,35 +63,35 @@ std::string checked(const std::string& name, const CLI::Validator& check, const 
   return text;
 }
 
-// Where a run or env value lives in TrainOptions.
+// Where a run or env value lives in TrainRunOptions.
 template <class T>
 struct Field {
-  T TrainOptions::*own = nullptr;
-  T EnvOptions::*env = nullptr;  // a member of TrainOptions::envOptions instead
-  T& operator()(TrainOptions& o) const { return env ? o.envOptions.*env : o.*own; }
-  const T& operator()(const TrainOptions& o) const { return env ? o.envOptions.*env : o.*own; }
+  T TrainRunOptions::*own = nullptr;
+  T EnvOptions::*env = nullptr;  // a member of TrainRunOptions::envOptions instead
+  T& operator()(TrainRunOptions& o) const { return env ? o.envOptions.*env : o.*own; }
+  const T& operator()(const TrainRunOptions& o) const { return env ? o.envOptions.*env : o.*own; }
 };
 
 // A trainer setting: how a given value changes the config, and what the config holds.
 template <class T>
 struct Setting {
-  std::function<void(TrainerConfig&, const T&)> set;
-  std::function<T(const TrainerConfig&)> get;
+  std::function<void(TrainerOptions&, const T&)> set;
+  std::function<T(const TrainerOptions&)> get;
 };
 
 template <class T>
-Setting<T> member(T TrainerConfig::*m) {
-  return {[m](TrainerConfig& c, const T& v) { c.*m = v; }, [m](const TrainerConfig& c) { return c.*m; }};
+Setting<T> member(T TrainerOptions::*m) {
+  return {[m](TrainerOptions& c, const T& v) { c.*m = v; }, [m](const TrainerOptions& c) { return c.*m; }};
 }
 
 // A setting named by words: "l1" or "l2" for an enum, "on" or "off" for a flag.
 template <class E>
-Setting<std::string> words(E TrainerConfig::*m, std::vector<std::pair<std::string, E>> names) {
-  return {[m, names](TrainerConfig& c, const std::string& v) {
+Setting<std::string> words(E TrainerOptions::*m, std::vector<std::pair<std::string, E>> names) {
+  return {[m, names](TrainerOptions& c, const std::string& v) {
             for (const auto& [word, value] : names)
               if (word == v) c.*m = value;
           },
-          [m, names](const TrainerConfig& c) {
+          [m, names](const TrainerOptions& c) {
             for (const auto& [word, value] : names)
               if (value == c.*m) return word;
             return std::string();
@@ -125,15 +125,15 @@ struct Declare {
   template <class T>
   TrainParameter& operator()(const char* name, Field<T> field, const char* help, CLI::Validator check, bool showDefault = false) {
     TrainParameter& p = row(name, help);
-    p.addOption = [name = std::string(name), field, check, showDefault](CLI::App& app, TrainOptions& o, const std::string& help) {
+    p.addOption = [name = std::string(name), field, check, showDefault](CLI::App& app, TrainRunOptions& o, const std::string& help) {
       auto* opt = app.add_option("--" + name, field(o), help)->check(check);
       if (showDefault) opt->capture_default_str();
     };
-    p.parse = [name = std::string(name), field, check](TrainOptions& o, const std::string& text) {
+    p.parse = [name = std::string(name), field, check](TrainRunOptions& o, const std::string& text) {
       field(o) = parseValue<T>(name, checked(name, check, text));
     };
-    p.toJson = [field](const TrainOptions& o, const TrainerConfig&) { return nlohmann::json(field(o)); };
-    p.fromJson = [field](TrainOptions& o, const JsonField& f) { field(o) = readJson<T>(f); };
+    p.toJson = [field](const TrainRunOptions& o, const TrainerOptions&) { return nlohmann::json(field(o)); };
+    p.fromJson = [field](TrainRunOptions& o, const JsonField& f) { field(o) = readJson<T>(f); };
     return p;
   }
 
@@ -142,19 +142,19 @@ struct Declare {
   TrainParameter& trainer(const char* name, Setting<T> setting, const char* help, CLI::Validator check) {
     TrainParameter& p = row(name, help);
     p.ofTrainer = true;
-    p.addOption = [name = std::string(name), check](CLI::App& app, TrainOptions& o, const std::string& help) {
+    p.addOption = [name = std::string(name), check](CLI::App& app, TrainRunOptions& o, const std::string& help) {
       const char* type = std::is_integral_v<T> ? "INT" : std::is_floating_point_v<T> ? "FLOAT" : "TEXT";
       app.add_option_function<std::string>("--" + name, [&o, name](const std::string& v) { o.trainer[name] = v; }, help)
           ->type_name(type)
           ->check(check);
     };
-    p.parse = [name = std::string(name), check](TrainOptions& o, const std::string& text) {
+    p.parse = [name = std::string(name), check](TrainRunOptions& o, const std::string& text) {
       parseValue<T>(name, checked(name, check, text));
       o.trainer[name] = text;
     };
-    p.apply = [name = std::string(name), setting](TrainerConfig& c, const std::string& text) { setting.set(c, parseValue<T>(name, text)); };
-    p.toJson = [setting](const TrainOptions&, const TrainerConfig& c) { return nlohmann::json(setting.get(c)); };
-    p.fromJson = [name = std::string(name), check](TrainOptions& o, const JsonField& f) {
+    p.apply = [name = std::string(name), setting](TrainerOptions& c, const std::string& text) { setting.set(c, parseValue<T>(name, text)); };
+    p.toJson = [setting](const TrainRunOptions&, const TrainerOptions& c) { return nlohmann::json(setting.get(c)); };
+    p.fromJson = [name = std::string(name), check](TrainRunOptions& o, const JsonField& f) {
       const std::string text = textOf(f.raw());
       try {
         parseValue<T>(name, checked(name, check, text));
@@ -168,15 +168,15 @@ struct Declare {
 };
 
 // " 0.2", or ": PPO 64, PPO-CMA 512": what each algorithm (and the sil preset) the
-// parameter applies to starts from, read from TrainerConfig's defaults themselves.
+// parameter applies to starts from, read from TrainerOptions's defaults themselves.
 std::string trainerDefaults(const TrainParameter& p) {
-  const std::pair<const char*, TrainerConfig> starts[] = {{"PPO", TrainerConfig::defaults(Algorithm::Ppo)},
-                                                          {"PPO-CMA", TrainerConfig::defaults(Algorithm::PpoCma)},
-                                                          {"sil", TrainerConfig::selfImitation()}};
+  const std::pair<const char*, TrainerOptions> starts[] = {{"PPO", TrainerOptions::defaults(Algorithm::Ppo)},
+                                                          {"PPO-CMA", TrainerOptions::defaults(Algorithm::PpoCma)},
+                                                          {"sil", TrainerOptions::selfImitation()}};
   std::vector<std::pair<std::string, std::string>> groups;  // value, who starts from it
   for (const auto& [who, config] : starts) {
     if (!p.appliesTo(std::string(who) == "PPO-CMA" ? "ppo-cma" : "ppo")) continue;
-    const std::string value = textOf(p.toJson(TrainOptions{}, config));
+    const std::string value = textOf(p.toJson(TrainRunOptions{}, config));
     auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& x) { return x.first == value; });
     if (g == groups.end()) groups.push_back({value, who});
     else g->second += std::string(" and ") + who;
@@ -188,7 +188,7 @@ std::string trainerDefaults(const TrainParameter& p) {
 }
 
 template <class T>
-Field<T> run(T TrainOptions::*m) {
+Field<T> run(T TrainRunOptions::*m) {
   return {m, nullptr};
 }
 template <class T>
@@ -198,7 +198,7 @@ Field<T> env(T EnvOptions::*m) {
 
 std::vector<TrainParameter> declare() {
   using S = TrainParameter::Scope;
-  using C = TrainerConfig;
+  using C = TrainerOptions;
   std::vector<TrainParameter> t;
   t.reserve(48);
   Declare d{t};
@@ -206,21 +206,21 @@ std::vector<TrainParameter> declare() {
   for (const auto& n : envNames()) envs += (envs.empty() ? "" : ", ") + n;
   static const std::string envHelp = "Environment (" + envs + ")";
   // The run.
-  d("env", run(&TrainOptions::env), envHelp.c_str(), CLI::Validator(), true);  // checked by makeEnv, with the list
-  d("algo", run(&TrainOptions::algo), "ppo, ppo-cma or ppo-cma-m", CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}), true);
-  d("preset", run(&TrainOptions::preset),
+  d("env", run(&TrainRunOptions::env), envHelp.c_str(), CLI::Validator(), true);  // checked by makeEnv, with the list
+  d("algo", run(&TrainRunOptions::algo), "ppo, ppo-cma or ppo-cma-m", CLI::IsMember({"ppo", "ppo-cma", "ppo-cma-m"}), true);
+  d("preset", run(&TrainRunOptions::preset),
     "Named settings in place of the algorithm's defaults: sil (Publication II's PPO: 64x64 tanh, N 4096, lr 1e-4, "
     "25 epochs of 256, value weight 1, no normalization); other options still override it",
     CLI::IsMember({"sil"}))
       .inJsonSinceV1 = false;
-  d("steps", run(&TrainOptions::steps), "Environment steps to train for", CLI::Range(1L, 1000000000L), true);
-  d("seed", run(&TrainOptions::seed), "Seed", CLI::Validator(), true);
-  d("threads", run(&TrainOptions::threads), "Worker threads stepping the environments", CLI::Range(1, 64), true);
-  d("eval-every", run(&TrainOptions::evalEvery), "Deterministic evaluation every K iterations", CLI::Range(1, 100000), true);
-  d("eval-episodes", run(&TrainOptions::evalEpisodes), "Episodes per evaluation", CLI::Range(1, 10000), true);
-  d("snapshot-every", run(&TrainOptions::snapshotEvery), "Policy snapshot every K iterations", CLI::Range(1, 100000), true);
+  d("steps", run(&TrainRunOptions::steps), "Environment steps to train for", CLI::Range(1L, 1000000000L), true);
+  d("seed", run(&TrainRunOptions::seed), "Seed", CLI::Validator(), true);
+  d("threads", run(&TrainRunOptions::threads), "Worker threads stepping the environments", CLI::Range(1, 64), true);
+  d("eval-every", run(&TrainRunOptions::evalEvery), "Deterministic evaluation every K iterations", CLI::Range(1, 100000), true);
+  d("eval-episodes", run(&TrainRunOptions::evalEpisodes), "Episodes per evaluation", CLI::Range(1, 10000), true);
+  d("snapshot-every", run(&TrainRunOptions::snapshotEvery), "Policy snapshot every K iterations", CLI::Range(1, 100000), true);
 
-  // The trainer: each algorithm's defaults are TrainerConfig::defaults' (and the preset's).
+  // The trainer: each algorithm's defaults are TrainerOptions::defaults' (and the preset's).
   d.trainer("envs", member(&C::envs), "Parallel environments", CLI::Range(1, 256)).sweepable = true;
   d.trainer("iteration-steps", member(&C::iterationSteps), "N: steps per iteration",
             CLI::Range(1, 10000000))

@@ -4,7 +4,7 @@
 // which algorithms read it, and whether `grid --vary NAME=...` may sweep it. The CLI,
 // config.json (written and read back) and grid all iterate this table, so they cannot
 // drift apart. A default is written once, in the struct the value belongs to: the
-// run's in TrainOptions, the env's in EnvOptions, the trainer's in TrainerConfig's
+// run's in TrainRunOptions, the env's in EnvOptions, the trainer's in TrainerOptions's
 // defaults for the algorithm (a trainer parameter given is applied over them).
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -17,7 +17,7 @@
 
 namespace sparring::lab {
 
-struct TrainOptions;
+struct TrainRunOptions;
 
 struct TrainParameter {
   enum class Scope { All, Ppo, PpoCma };  // PpoCma: both ppo-cma variants
@@ -26,16 +26,16 @@ struct TrainParameter {
   Scope scope = Scope::All;
   bool sweepable = false;
   bool inJsonSinceV1 = true;  // false: runs made before it lack the key and get the default
-  bool ofTrainer = false;     // a TrainerConfig setting: given values go to TrainOptions::trainer
+  bool ofTrainer = false;     // a TrainerOptions setting: given values go to TrainRunOptions::trainer
 
   bool appliesTo(const std::string& algo) const;
-  std::function<void(CLI::App&, TrainOptions&, const std::string& help)> addOption;
-  std::function<void(TrainOptions&, const std::string&)> parse;  // throws std::invalid_argument naming --NAME
+  std::function<void(CLI::App&, TrainRunOptions&, const std::string& help)> addOption;
+  std::function<void(TrainRunOptions&, const std::string&)> parse;  // throws std::invalid_argument naming --NAME
   // The value the run uses (the trainer's from its resolved config).
-  std::function<nlohmann::json(const TrainOptions&, const TrainerConfig&)> toJson;
+  std::function<nlohmann::json(const TrainRunOptions&, const TrainerOptions&)> toJson;
   // From config.json; `given` false (a version-1 file's 0 or "") leaves the default.
-  std::function<void(TrainOptions&, const JsonField&)> fromJson;
-  std::function<void(TrainerConfig&, const std::string&)> apply;  // trainer parameters: a checked value onto the config
+  std::function<void(TrainRunOptions&, const JsonField&)> fromJson;
+  std::function<void(TrainerOptions&, const std::string&)> apply;  // trainer parameters: a checked value onto the config
 };
 
 const std::vector<TrainParameter>& trainParameters();

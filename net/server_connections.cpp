@@ -10,7 +10,7 @@ constexpr size_t kMaxGuessHosts = 4096;  // hosts with a wrong guess remembered;
 
 }  // namespace
 
-ServerConnections::ServerConnections(const Shape& shape, ConnectionSettings settings, LogLine log,
+ServerConnections::ServerConnections(const Shape& shape, ConnectionOptions settings, LogLine log,
                                      std::unique_ptr<ServerTransport> transport)
     : shape_(shape), settings_(std::move(settings)), log_(std::move(log)), transport_(std::move(transport)) {
   if (!settings_.banFile.empty()) bans_ = BanList::load(settings_.banFile);

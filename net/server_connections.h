@@ -26,7 +26,7 @@
 
 namespace sparring::net {
 
-struct ConnectionSettings {
+struct ConnectionOptions {
   std::string gameVersion;        // what a Hello must carry
   uint64_t contentHash = 0;
   std::string password;           // empty: an open server
@@ -54,7 +54,7 @@ struct ConnectionEvent {
 class ServerConnections {
  public:
   // Throws std::runtime_error for an unreadable ban list.
-  ServerConnections(const Shape& shape, ConnectionSettings settings, LogLine log,
+  ServerConnections(const Shape& shape, ConnectionOptions settings, LogLine log,
                     std::unique_ptr<ServerTransport> transport);
   ~ServerConnections();
 
@@ -109,7 +109,7 @@ class ServerConnections {
   std::string who(PeerId p) const;
 
   Shape shape_;
-  ConnectionSettings settings_;
+  ConnectionOptions settings_;
   LogLine log_;
   std::unique_ptr<ServerTransport> transport_;
   std::map<PeerId, Peer> peers_;  // ordered: broadcasts go out in one order

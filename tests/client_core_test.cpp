@@ -219,7 +219,7 @@ std::string mechPolicy(const test::TempDir& dir) {
   options.reference = test::testDataPath("mech-cycle.json");
   auto env = makeEnv("imitate", assetDir(), options);
   std::mt19937_64 rng(4);
-  PolicyConfig pc;
+  PolicyOptions pc;
   pc.hidden = {8};
   GaussianPolicy policy(env->spec().observations, env->spec().low, env->spec().high, pc, rng);
   const std::string path = dir.file("policy.json");
@@ -266,7 +266,7 @@ TEST_CASE("the policy viewer's playback steps the env in time and is pushed when
 TEST_CASE("the policy viewer refuses a policy without a world or of an unreadable env", "[client]") {
   test::TempDir dir;
   std::mt19937_64 rng(1);
-  PolicyConfig pc;
+  PolicyOptions pc;
   pc.hidden = {4};
   GaussianPolicy p(3, Eigen::VectorXd::Constant(1, -2), Eigen::VectorXd::Constant(1, 2), pc, rng);
   savePolicy(dir.file("pendulum.json"), "pendulum", p, nullptr);

@@ -9,7 +9,7 @@
 #include "engine/asset_error.h"
 #include "engine/json_fields.h"
 #include "game/ai_commander.h"
-#include "game/local_match.h"
+#include "game/offline_match.h"
 #include "game/scenarios.h"
 #include "test_scenes.h"
 #include "test_files.h"
@@ -18,7 +18,7 @@ using namespace sparring;
 
 namespace {
 // The shipped settings, with the shipped rules' tick rate and damage rule.
-ControllerSettings boxerSettings() { return loadContent().controller; }
+ControllerOptions boxerSettings() { return loadContent().controller; }
 
 TargetPlan randomPlan(int dofs, uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -71,7 +71,7 @@ TEST_CASE("shifting a plan by a tick keeps the curve bit for bit", "[controller]
 TEST_CASE("a tick never does worse than continuing the previous plan", "[controller]") {
   SceneDef scene = test::ringScene();
   World match(scene);
-  ControllerSettings s = boxerSettings();
+  ControllerOptions s = boxerSettings();
   s.evaluationsPerTick = 29;  // exactly two generations: 15 + 14
   BoxerController ctl(scene, 0, s, 1);
   ctl.setCommand(BoxerCommand::moveHand(0, {0.4, 0.2, 1.4}));
@@ -97,7 +97,7 @@ TEST_CASE("a tick never does worse than continuing the previous plan", "[control
 TEST_CASE("the chosen plan's prediction is what the match then does", "[controller]") {
   SceneDef scene = test::ringScene();
   World match(scene);
-  ControllerSettings s = boxerSettings();
+  ControllerOptions s = boxerSettings();
   s.evaluationsPerTick = 30;
   BoxerController ctl(scene, 0, s, 2);
   ctl.setCommand(BoxerCommand::punch(1, scene.characters[1].def.boneIndex("head")));
@@ -118,7 +118,7 @@ TEST_CASE("cost terms respond to the command on hand-made states", "[controller]
   World w(scene);
   for (int i = 0; i < 30; ++i) w.step();  // settle in the ready stance
   const WorldState now = w.capture();
-  ControllerSettings s = boxerSettings();
+  ControllerOptions s = boxerSettings();
   BoxerController ctl(scene, 0, s, 1);
   const TargetPlan hold = holdPlan(w.targets(0), 6);
   const Eigen::Vector3d hand = w.effectorPosition(0, 0);
@@ -150,7 +150,7 @@ TEST_CASE("chosen actions are identical at 1, 2 and 4 threads", "[controller][de
   // 40 ticks: past the first landed punches (the rollouts whose contacts once left their
   // mark on the worker's collision order: 6 ticks passed while 9 diverged).
   SceneDef scene = test::ringScene();
-  ControllerSettings s = boxerSettings();
+  ControllerOptions s = boxerSettings();
   s.evaluationsPerTick = 45;
   std::vector<std::vector<double>> reference;
   for (int threads : {1, 2, 4}) {
@@ -175,7 +175,7 @@ TEST_CASE("a rollout is a function of the state and the plan alone, whatever its
   // Before the fixed collision order, the first evaluation of the chosen plan after a
   // tick differed from the next in 5 of 30 ticks (a punch that landed, then did not).
   SceneDef scene = test::ringScene();
-  ControllerSettings s = boxerSettings();
+  ControllerOptions s = boxerSettings();
   s.evaluationsPerTick = 45;
   World match(scene);
   BoxerController ctl(scene, 0, s, 2);
@@ -200,7 +200,7 @@ TEST_CASE("a rollout is a function of the state and the plan alone, whatever its
 
 TEST_CASE("a wall-clock deadline returns the best so far", "[controller]") {
   SceneDef scene = test::ringScene();
-  ControllerSettings s = boxerSettings();
+  ControllerOptions s = boxerSettings();
   s.evaluationsPerTick = 0;
   s.deadlineSeconds = 0.002;
   BoxerController ctl(scene, 0, s, 1);
@@ -262,7 +262,7 @@ TEST_CASE("a punch explores with its own step size, the other commands with sigm
   doc["sigma_deg"] = 12;
   doc["punch_sigma_deg"] = 30;
   std::ofstream(path) << doc.dump();
-  const ControllerSettings both = loadControllerSettings(path, boxer);
+  const ControllerOptions both = loadControllerSettings(path, boxer);
   CHECK(both.sigma == Approx(12 * M_PI / 180));
   CHECK(both.punchSigma == Approx(30 * M_PI / 180));
   doc.erase("punch_sigma_deg");  // absent: a punch explores like every other command
@@ -315,12 +315,12 @@ TEST_CASE("the AI commander guards against an incoming punch", "[ai]") {
 
 TEST_CASE("commanded to guard, a boxer brings both hands up in front of its head", "[controller][scenarios]") {
   const Content content = loadContent();
-  ControllerSettings s = content.controller;
+  ControllerOptions s = content.controller;
   s.evaluationsPerTick = 30;
   // Mean distance of red's hands from their guard points (head + guard offset) over
   // the second half of 1 s, guarding or holding the ready stance.
   auto handsFromGuard = [&](bool guard) {
-    LocalMatch m(test::ringScene(), content.rules, s, s, 2);
+    OfflineMatch m(test::ringScene(), content.rules, s, s, 2);
     m.setPassive(0, !guard);
     m.setPassive(1, true);
     m.setCommand(0, BoxerCommand::guard());
@@ -349,7 +349,7 @@ TEST_CASE("commanded to guard, a boxer brings both hands up in front of its head
 }
 
 TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[scenarios]") {
-  ScenarioConfig c;
+  ScenarioOptions c;
   c = scenarioConfig(loadContent());
   c.settings.evaluationsPerTick = 30;
   c.threads = 2;
@@ -407,12 +407,12 @@ TEST_CASE("bench scenarios run at small budgets and report sane outcomes", "[sce
 
 TEST_CASE("after a rewind the same hand can score again", "[controller][scenarios]") {
   // Regression: punch tracking kept the previous trial's contact times across
-  // LocalMatch::restore, so a hand that had scored could not score again.
+  // OfflineMatch::restore, so a hand that had scored could not score again.
   SceneDef scene = test::ringScene();
   const Content content = loadContent();
-  ControllerSettings s = content.controller;
+  ControllerOptions s = content.controller;
   s.evaluationsPerTick = 30;
-  LocalMatch m(scene, content.rules, s, s, 2);
+  OfflineMatch m(scene, content.rules, s, s, 2);
   m.setPassive(1, true);
   const WorldState start = m.world().capture();
   const int head = scene.characters[1].def.boneIndex("head");
@@ -433,11 +433,11 @@ TEST_CASE("in a local match neither boxer sees the plan the other makes in the s
   // blue's plan of that tick must not change.
   SceneDef scene = test::ringScene();
   const Content content = loadContent();
-  ControllerSettings s = content.controller;
+  ControllerOptions s = content.controller;
   s.evaluationsPerTick = 15;
   const int head = scene.characters[1].def.boneIndex("head");
   auto blueAfterRedCommand = [&](const BoxerCommand& red) {
-    LocalMatch m(scene, content.rules, s, s, 1);
+    OfflineMatch m(scene, content.rules, s, s, 1);
     m.setCommand(1, BoxerCommand::punch(1, scene.characters[0].def.boneIndex("head")));  // red's motion matters to blue
     for (int t = 0; t < 3; ++t) m.tick();  // both boxers have plans
     m.setCommand(0, red);
@@ -457,7 +457,7 @@ TEST_CASE("the controller's rollouts follow the opponent's known plan", "[contro
   World w(scene);
   for (int i = 0; i < 30; ++i) w.step();
   const WorldState now = w.capture();
-  ControllerSettings s = boxerSettings();
+  ControllerOptions s = boxerSettings();
   BoxerController red(scene, 0, s, 1), blue(scene, 1, s, 1);
   red.setCommand(BoxerCommand::punch(0, scene.characters[1].def.boneIndex("head")));
   std::vector<double> lo(blue.lowerLimits().begin(), blue.lowerLimits().end());

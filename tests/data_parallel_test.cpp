@@ -67,8 +67,8 @@ class ThreadRanks {
   std::vector<Rank> ranks_;
 };
 
-TrainerConfig pendulumConfig(Precision precision = Precision::Single) {
-  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+TrainerOptions pendulumConfig(Precision precision = Precision::Single) {
+  TrainerOptions c = TrainerOptions::defaults(Algorithm::Ppo);
   c.precision = precision;
   c.envs = 4;
   c.iterationSteps = 1024;
@@ -148,11 +148,11 @@ TEST_CASE("two ranks train pendulum as one process with the same envs and seed d
 
 TEST_CASE("a data-parallel job refuses what it cannot split before any work", "[learning][parallel]") {
   ThreadRanks group(2);
-  TrainerConfig odd = pendulumConfig();
+  TrainerOptions odd = pendulumConfig();
   odd.envs = 3;
   CHECK_THROWS_WITH(Trainer(odd, pendulum, group.rank(0)), Catch::Contains("--envs 3 cannot be split over 2 ranks"));
-  const TrainerConfig cma = [] {
-    TrainerConfig c = TrainerConfig::defaults(Algorithm::PpoCmaMirror);
+  const TrainerOptions cma = [] {
+    TrainerOptions c = TrainerOptions::defaults(Algorithm::PpoCmaMirror);
     c.envs = 2;
     return c;
   }();

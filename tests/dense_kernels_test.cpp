@@ -102,8 +102,8 @@ TEST_CASE("a sampled kernel set that the CPU lacks is refused, and a known one r
 
 namespace {
 
-TrainerConfig pendulumConfig(Precision precision, int threads) {
-  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+TrainerOptions pendulumConfig(Precision precision, int threads) {
+  TrainerOptions c = TrainerOptions::defaults(Algorithm::Ppo);
   c.envs = 4;
   c.threads = threads;
   c.iterationSteps = 4096;

@@ -65,7 +65,7 @@ TEST_CASE("write the fuzz seed corpora", "[.corpus]") {
 
   test::TempDir dir;
   writeSeed("files", "cycle", fileBytes(test::testDataPath("mech-cycle.json"), 0));
-  PolicyConfig pc;
+  PolicyOptions pc;
   pc.hidden = {2};
   std::mt19937_64 rng(3);
   GaussianPolicy policy(3, Eigen::Vector2d(-1, -2), Eigen::Vector2d(1, 2), pc, rng);

@@ -17,10 +17,10 @@ const std::string kMechCycle = test::testDataPath("mech-cycle.json");
 
 SceneDef gaitScene(const std::string& name) { return loadScene(assetPath("scenes/" + name + ".json")); }
 
-ImitationEnv mechEnv(ImitationSettings s = {}) { return ImitationEnv(gaitScene("mech"), loadCycle(kMechCycle), kMechCycle, s); }
+ImitationEnv mechEnv(ImitationOptions s = {}) { return ImitationEnv(gaitScene("mech"), loadCycle(kMechCycle), kMechCycle, s); }
 
-ImitationSettings noTermination(int maxSteps = 100) {
-  ImitationSettings s;
+ImitationOptions noTermination(int maxSteps = 100) {
+  ImitationOptions s;
   s.termination = parseTermination("none");
   s.maxSteps = maxSteps;
   return s;
@@ -134,7 +134,7 @@ TEST_CASE("termination rules: the curriculum's schedule, constants, none, and ba
 TEST_CASE("a step reward below the threshold terminates, the time limit truncates, a fall ends with zero", "[imitate]") {
   Eigen::VectorXd obs, zero;
   {
-    ImitationSettings s;
+    ImitationOptions s;
     s.termination = parseTermination("constant:1");  // nothing reaches 1 after a step
     ImitationEnv env = mechEnv(s);
     obs.resize(env.spec().observations), zero = Eigen::VectorXd::Zero(env.spec().actions);
@@ -144,7 +144,7 @@ TEST_CASE("a step reward below the threshold terminates, the time limit truncate
     CHECK(r.reward > 0);  // the step's reward is kept; only the episode ends
   }
   {
-    ImitationSettings s = noTermination(7);
+    ImitationOptions s = noTermination(7);
     ImitationEnv env = mechEnv(s);
     env.reset(1, obs);
     StepResult r;
@@ -205,11 +205,11 @@ TEST_CASE("a cycle of another character, or at another rate, is refused before t
 
 TEST_CASE("pushes parse from text and refuse bad ranges by name", "[imitate]") {
   CHECK_FALSE(parsePushes("off").enabled);
-  const PushSettings on = parsePushes("on");
+  const PushOptions on = parsePushes("on");
   CHECK(on.enabled);
   CHECK(on.minForce == 200);
   CHECK(on.maxInterval == 150);
-  const PushSettings own = parsePushes("50:80:10:20");
+  const PushOptions own = parsePushes("50:80:10:20");
   CHECK(own.enabled);
   CHECK(own.minForce == 50);
   CHECK(own.maxForce == 80);
@@ -239,7 +239,7 @@ TEST_CASE("a push shoves the character during the next step only, and random pus
 
   // Released-style random pushes: the same seed and actions give another episode than without them.
   auto rewards = [](const std::string& pushes) {
-    ImitationSettings s = noTermination(60);
+    ImitationOptions s = noTermination(60);
     s.pushes = parsePushes(pushes);
     ImitationEnv e = mechEnv(s);
     Eigen::VectorXd o(e.spec().observations), a = Eigen::VectorXd::Zero(e.spec().actions);

@@ -45,8 +45,8 @@ LandscapeProblem quadraticProblem(const Eigen::MatrixXd& a, double ripple = 0) {
   return p;
 }
 
-EpisodeSettings pendulumSettings(int horizon) {
-  EpisodeSettings s;
+EpisodeOptions pendulumSettings(int horizon) {
+  EpisodeOptions s;
   s.env = "pendulum";
   s.assets = assetDir();
   s.options.task = "thesis";
@@ -92,7 +92,7 @@ TEST_CASE("finite differences recover a known Hessian the same at any thread cou
   Eigen::MatrixXd a(3, 3);
   a << 4, 1, 0, 1, 3, -1, 0, -1, 2;
   const LandscapeProblem p = quadraticProblem(a);
-  HessianSettings s;
+  HessianOptions s;
   s.step = 1e-3 * std::sqrt(3.0);  // h = 1e-3
   RolloutPool one(1), two(2);
   const HessianReport r1 = finiteDifferenceHessian(p, p.center, s, one);
@@ -144,7 +144,7 @@ TEST_CASE("the thesis pendulum cost is angle squared plus torque squared before 
 TEST_CASE("pendulum trajectory optimization gets less separable and worse conditioned with the horizon", "[landscape]") {
   // Publication IV's first finding on the cheapest case (tens of milliseconds).
   RolloutPool pool(2);
-  HessianSettings s;
+  HessianOptions s;
   const LandscapeProblem shortHorizon = trajectoryProblem(pendulumSettings(10));
   const LandscapeProblem longHorizon = trajectoryProblem(pendulumSettings(40));
   CHECK(shortHorizon.dimension == 10);
@@ -157,7 +157,7 @@ TEST_CASE("pendulum trajectory optimization gets less separable and worse condit
 
 TEST_CASE("the pendulum gain sweep is deterministic and more multimodal with a longer episode", "[landscape]") {
   RolloutPool one(1), two(2);
-  EpisodeSettings s = pendulumSettings(50);
+  EpisodeOptions s = pendulumSettings(50);
   s.episodes = 20;
   const LandscapeProblem shortEpisodes = pendulumGainProblem(s);
   const std::vector<double> a = evaluateLine(shortEpisodes, -1, 1, 101, one), b = evaluateLine(shortEpisodes, -1, 1, 101, two);
@@ -195,7 +195,7 @@ TEST_CASE("torque actions drive the joints directly and target actions stay the 
 }
 
 TEST_CASE("without early termination a falling hopper's actions play on", "[landscape]") {
-  EpisodeSettings s;
+  EpisodeOptions s;
   s.env = "hopper";
   s.assets = assetDir();
   s.horizon = 150;
@@ -210,7 +210,7 @@ TEST_CASE("without early termination a falling hopper's actions play on", "[land
 }
 
 TEST_CASE("the boxer reach landscape is the MPC's spline cost around holding still", "[landscape]") {
-  ScenarioConfig c = scenarioConfig(loadContent({}, assetDir()));
+  ScenarioOptions c = scenarioConfig(loadContent({}, assetDir()));
   c.threads = 1;
   const LandscapeProblem p = reachLandscape(c);
   const int dofs = static_cast<int>(scenarioConfig(loadContent({}, assetDir())).scene.characters[0].def.dofCount());
@@ -224,7 +224,7 @@ TEST_CASE("the boxer reach landscape is the MPC's spline cost around holding sti
   // The MPC itself, planning one tick from the same start with the same command: the
   // landscape prices its chosen plan exactly as the MPC did, and that plan lies below
   // holding still (the valley the MPC found is in the landscape).
-  const ReachSetup r = reachSetup(c);
+  const ReachOptions r = reachSetup(c);
   BoxerController mpc(c.scene, 0, r.settings, 1);
   mpc.setCommand(r.command);
   mpc.tick(r.start, OpponentModel{});

@@ -35,7 +35,7 @@ def main():
          "controllers/learning/ includes controllers/envs/env_registry.h"),
         ("net/server_connections.cpp", '#include "controllers/cmaes.h"', "net/ includes controllers/cmaes.h"),
         ("game/match_core.cpp", "#include <GL/gl.h>", "game/match_core.cpp:1: includes <GL/gl.h>"),
-        ("game/client/match_session.cpp", '#include "game/client/renderer.h"', "which draws"),
+        ("game/client/client_session.cpp", '#include "game/client/renderer.h"', "which draws"),
         ("engine/world.cpp", '#include "lab/train.h"', "engine/ includes lab/train.h"),
     ]
     for path, line, expected in cases:

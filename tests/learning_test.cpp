@@ -99,7 +99,7 @@ TEST_CASE("infer() gives forward()'s output for one state", "[learning]") {
 
 TEST_CASE("policy losses: gradients through the Gaussian policy match finite differences", "[learning]") {
   for (int variant = 0; variant < 3; ++variant) {
-    PolicyConfig c;
+    PolicyOptions c;
     c.hidden = {6};
     c.activation = Activation::Tanh;
     c.std = variant == 0 ? StdMode::Free : StdMode::Network;
@@ -186,7 +186,7 @@ TEST_CASE("Adam minimizes a quadratic, and gradient clipping bounds the joint no
 }
 
 TEST_CASE("a policy file round-trips bit for bit and bad files are refused by name", "[learning]") {
-  PolicyConfig c;
+  PolicyOptions c;
   c.std = StdMode::Network;
   c.softClip = true;
   c.activation = Activation::LeakyRelu;
@@ -300,7 +300,7 @@ TEST_CASE("GAE on a hand-made trajectory", "[learning]") {
 namespace {
 // PPO or PPO-CMA-m on the stateless 2D quadratic; the policy std per iteration.
 std::vector<double> quadraticStd(Algorithm a, double& finalReturn, long totalSteps = 16000) {
-  TrainerConfig c = TrainerConfig::defaults(a);
+  TrainerOptions c = TrainerOptions::defaults(a);
   c.iterationSteps = 500;
   c.totalSteps = totalSteps;
   c.policy.initStd = 0.05;  // sigma 0.5, about 14 sigma from the optimum
@@ -343,7 +343,7 @@ namespace {
 // A small PPO run on pendulum: the returns of its first `iterations` iterations (the
 // schedule is always that of 10) and its mean network then.
 std::pair<std::vector<double>, Eigen::VectorXd> smallPendulumRun(int iterations) {
-  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+  TrainerOptions c = TrainerOptions::defaults(Algorithm::Ppo);
   c.envs = 4;
   c.iterationSteps = 4096;
   c.gamma = 0.9;
@@ -370,7 +370,7 @@ TEST_CASE("PPO training is deterministic: the same seed gives the same networks 
 }
 
 TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", "[learning]") {
-  TrainerConfig c = TrainerConfig::defaults(Algorithm::PpoCmaMirror);
+  TrainerOptions c = TrainerOptions::defaults(Algorithm::PpoCmaMirror);
   c.iterationSteps = 300;
   // Enough critic steps for some advantages to be positive from the first iteration:
   // at 5 every sample was mirrored and the variance network never trained.
@@ -415,7 +415,7 @@ TEST_CASE("a checkpoint restores the trainer's networks, moments and counters", 
   CHECK(a.policy().meanParameters() != b.policy().meanParameters());
   CHECK(b.steps() == a.steps());
   CHECK_THROWS_WITH(loadCheckpoint(path, "pendulum", b), Catch::Contains("quadratic2d"));
-  TrainerConfig ppo = TrainerConfig::defaults(Algorithm::Ppo);
+  TrainerOptions ppo = TrainerOptions::defaults(Algorithm::Ppo);
   Trainer other(ppo, make);
   CHECK_THROWS_WITH(loadCheckpoint(path, "quadratic2d", other), Catch::Contains("ppo-cma-m"));
 }
@@ -445,7 +445,7 @@ TEST_CASE("the shrinking observation scaler scales by 1 / (2 rms), never grows a
 }
 
 TEST_CASE("PPO-CMA with the shrinking scaler trains on scaled states and resumes with its scaler", "[learning]") {
-  TrainerConfig c = TrainerConfig::defaults(Algorithm::PpoCmaMirror);
+  TrainerOptions c = TrainerOptions::defaults(Algorithm::PpoCmaMirror);
   c.observationScaling = ObservationScaling::Shrinking;
   c.iterationSteps = 400;
   c.updateSteps = 5;
@@ -468,7 +468,7 @@ TEST_CASE("PPO-CMA with the shrinking scaler trains on scaled states and resumes
   CHECK(b.observationScaler().updates() == 2);
   CHECK(b.observationNormalizer().variance() == a.observationNormalizer().variance());
   // A checkpoint of a run with the running normalizer has no scaler to resume from.
-  TrainerConfig running = c;
+  TrainerOptions running = c;
   running.observationScaling = ObservationScaling::Running;
   Trainer r(running, make);
   r.iterate();
@@ -569,7 +569,7 @@ class TimeLimitEnv : public Env {
 }  // namespace
 
 TEST_CASE("time limits are bootstrapped: the critic learns the value past the cut", "[learning][trains]") {
-  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+  TrainerOptions c = TrainerOptions::defaults(Algorithm::Ppo);
   c.gamma = 0.9;
   c.iterationSteps = 500;
   c.totalSteps = 500 * 40;
@@ -588,7 +588,7 @@ TEST_CASE("evaluatePolicy runs the mean action through the normalizer, episode a
   // Pendulum's return depends on the start, so compare with the same episodes by hand.
   PendulumEnv env;
   std::mt19937_64 rng(3);
-  PolicyConfig pc;
+  PolicyOptions pc;
   pc.hidden = {8};
   GaussianPolicy policy(3, env.spec().low, env.spec().high, pc, rng);
   RunningNormalizer norm(3);
@@ -705,7 +705,7 @@ TEST_CASE("the boxer reach env draws the benchmark's targets and pays the hand's
 }
 
 TEST_CASE("a trained boxer reach policy moves the hand closer than holding still", "[learning][trains]") {
-  TrainerConfig c = TrainerConfig::defaults(Algorithm::Ppo);
+  TrainerOptions c = TrainerOptions::defaults(Algorithm::Ppo);
   c.envs = 4;
   c.iterationSteps = 2048;
   c.totalSteps = 10240;

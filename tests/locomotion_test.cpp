@@ -23,8 +23,8 @@ nlohmann::json characterJson(const std::string& name) {
   return nlohmann::json::parse(JsonField::readFile(assetPath("characters/" + name + ".json")));
 }
 
-FdiMctsSettings smallPlanner(uint64_t seed) {
-  FdiMctsSettings s;
+FdiMctsOptions smallPlanner(uint64_t seed) {
+  FdiMctsOptions s;
   s.trajectories = 8;
   s.horizon = 6;
   s.oldBest = 1, s.actorExact = 1, s.actorInformed = 1, s.free = 2, s.neighbour = 1;
@@ -174,7 +174,7 @@ TEST_CASE("FDI-MCTS keeps a creature up better than holding the rest pose", "[lo
   auto meanCost = [&](bool plan) {
     World w(scene);
     GaitTask task(w, 0);
-    FdiMctsSettings s = smallPlanner(1);
+    FdiMctsOptions s = smallPlanner(1);
     s.trajectories = 16, s.horizon = 10, s.free = 6;
     s.actor.enabled = false;
     FdiMcts planner(w, task, s, 2);
@@ -195,7 +195,7 @@ TEST_CASE("FDI-MCTS keeps a creature up better than holding the rest pose", "[lo
 
 TEST_CASE("FDI-MCTS trains its actor off the control loop and starts using it", "[locomotion]") {
   World w(gaitScene("mech"));
-  FdiMctsSettings s = smallPlanner(2);
+  FdiMctsOptions s = smallPlanner(2);
   // Enough training in this short run to learn something (the released rate, 1e-4 over
   // 5 epochs a call, needs thousands of steps).
   s.actor.learningRate = 1e-3;
@@ -270,7 +270,7 @@ TEST_CASE("the cycle detector finds the period of a periodic motion", "[locomoti
 TEST_CASE("the closure search cuts a periodic motion at its period, closing as smoothly as a step", "[locomotion]") {
   World w(swingingMech());
   for (int s = 0; s < 90; ++s) swing(w, s);
-  CycleSearchSettings settings;
+  CycleSearchOptions settings;
   settings.windowFrames = 120;
   ClosedCycleSearch search(w, 0, settings);
   int s = 90;
@@ -290,7 +290,7 @@ TEST_CASE("the closure search cuts a periodic motion at its period, closing as s
 
 TEST_CASE("the closure search keeps the best cut so far and never accepts a motion that does not repeat", "[locomotion]") {
   World w(swingingMech());
-  CycleSearchSettings settings;
+  CycleSearchOptions settings;
   settings.windowFrames = 60;
   settings.maxFrames = 40;
   ClosedCycleSearch search(w, 0, settings);

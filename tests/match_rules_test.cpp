@@ -36,7 +36,7 @@ TEST_CASE("the shipped rules load", "[match]") {
 
 TEST_CASE("punches above the threshold do damage, the head counts more", "[match]") {
   MatchRules r;
-  Match m(r);
+  Referee m(r);
   CHECK(m.onHit(punch(0, 1.0, HitRegion::Head)) == 0);  // below the threshold
   CHECK(m.onHit(punch(0, 2.0, HitRegion::Torso)) == Approx(8.0));
   CHECK(m.onHit(punch(0, 2.0, HitRegion::Head)) == Approx(16.0));
@@ -49,7 +49,7 @@ TEST_CASE("punches above the threshold do damage, the head counts more", "[match
 }
 
 TEST_CASE("a knock-out ends the match with a winner", "[match]") {
-  Match m(MatchRules{});
+  Referee m(MatchRules{});
   while (!m.over()) m.onHit(punch(1, 3.0, HitRegion::Head));
   CHECK(m.outcome() == MatchOutcome::KnockOut);
   CHECK(m.winner() == 1);
@@ -65,7 +65,7 @@ TEST_CASE("rounds run on the clock and the match ends on points", "[match]") {
   MatchRules r;
   r.rounds = 2;
   r.roundSeconds = 10;
-  Match m(r);
+  Referee m(r);
   m.onHit(punch(0, 2.0, HitRegion::Torso));
   for (int i = 0; i < 299; ++i) m.advance(1.0 / 30);
   CHECK(m.round() == 1);
@@ -76,7 +76,7 @@ TEST_CASE("rounds run on the clock and the match ends on points", "[match]") {
   CHECK(m.over());
   CHECK(m.outcome() == MatchOutcome::Points);
   CHECK(m.winner() == 0);
-  Match even(r);
+  Referee even(r);
   for (int i = 0; i < 700; ++i) even.advance(1.0 / 30);
   CHECK(even.outcome() == MatchOutcome::Draw);
 }

@@ -23,8 +23,8 @@ using test::kQuiet;
 using test::now;
 
 // Small budgets and half speed, so that the bots keep up even in a sanitizer build.
-NetMatchSetup shortMatch(const std::string& link) {
-  NetMatchSetup s;
+NetMatchOptions shortMatch(const std::string& link) {
+  NetMatchOptions s;
   s.link = net::linkProfile(link);
   s.evaluations = 4;
   s.population = 4;  // the least CMA-ES takes: these tests are about the network, not the planning
@@ -39,8 +39,8 @@ NetMatchSetup shortMatch(const std::string& link) {
 // a player's own action is a property of the link alone only in virtual time: on the
 // wall clock it also measures how fast this machine plans (a loaded sanitizer build
 // on CI planned 60 of 150 in time), so there the test asks only that actions arrive.
-void checkMatch(const NetMatchSetup& setup, const NetMatchReport& r) {
-  const bool virtualTime = setup.transport == NetMatchSetup::Transport::Simulated;
+void checkMatch(const NetMatchOptions& setup, const NetMatchReport& r) {
+  const bool virtualTime = setup.transport == NetMatchOptions::Transport::Simulated;
   INFO("link " << setup.link.name << ": " << r.failure);
   REQUIRE(r.completed);
   // The round runs its 150 ticks unless a knock-out ends it sooner (or on its last tick).
@@ -120,7 +120,7 @@ std::unique_ptr<NetPlayer> makePlayer(NetPlayerOptions po = {}, uint64_t content
 }  // namespace
 
 TEST_CASE("a networked match on loopback plays to the end like the same match played locally", "[net][udp][match]") {
-  const NetMatchSetup setup = shortMatch("perfect");
+  const NetMatchOptions setup = shortMatch("perfect");
   const NetMatchReport r = runNetMatch(setup, kQuiet);
   checkMatch(setup, r);
   // That actions arrive in time on a clean link is pinned in virtual time (below), where
@@ -128,7 +128,7 @@ TEST_CASE("a networked match on loopback plays to the end like the same match pl
 }
 
 TEST_CASE("over real UDP through a lossy proxy a match completes and converges", "[net][udp][match][link]") {
-  const NetMatchSetup setup = shortMatch("bad");
+  const NetMatchOptions setup = shortMatch("bad");
   const NetMatchReport r = runNetMatch(setup, kQuiet);
   checkMatch(setup, r);
   CHECK(r.link.dropped > 0);
@@ -136,8 +136,8 @@ TEST_CASE("over real UDP through a lossy proxy a match completes and converges",
 }
 
 TEST_CASE("over the simulated network a match equals its local replay and is the same every run", "[netsim][match]") {
-  NetMatchSetup setup = shortMatch("perfect");
-  setup.transport = NetMatchSetup::Transport::Simulated;
+  NetMatchOptions setup = shortMatch("perfect");
+  setup.transport = NetMatchOptions::Transport::Simulated;
   setup.speed = 1;
   const NetMatchReport a = runNetMatch(setup, kQuiet), b = runNetMatch(setup, kQuiet);
   checkMatch(setup, a);
@@ -153,8 +153,8 @@ TEST_CASE("over the simulated network a match equals its local replay and is the
 
 TEST_CASE("matches complete and converge over impaired simulated links", "[netsim][match][link]") {
   for (const char* link : {"wan", "bad", "stress"}) {
-    NetMatchSetup setup = shortMatch(link);
-    setup.transport = NetMatchSetup::Transport::Simulated;
+    NetMatchOptions setup = shortMatch(link);
+    setup.transport = NetMatchOptions::Transport::Simulated;
     const NetMatchReport r = runNetMatch(setup, kQuiet);
     checkMatch(setup, r);
     CHECK(r.link.dropped > 0);
@@ -358,8 +358,8 @@ TEST_CASE("after a match the server returns to the lobby, plays a rematch and co
 
 TEST_CASE("the input lead grows with the round trip and inputs arrive in time", "[netsim]") {
   auto leadOver = [](const char* link) {
-    NetMatchSetup setup = shortMatch(link);
-    setup.transport = NetMatchSetup::Transport::Simulated;
+    NetMatchOptions setup = shortMatch(link);
+    setup.transport = NetMatchOptions::Transport::Simulated;
     setup.speed = 1;
     const NetMatchReport r = runNetMatch(setup, kQuiet);
     INFO(link << ": " << r.failure);
@@ -421,8 +421,8 @@ TEST_CASE("the opponent models differ where they should and plans predicts a per
   // wire's quantization), `plan` holds in the gap before the newest plan, and `hold`
   // ignores the plans altogether.
   auto predictionError = [](OpponentPrediction model) {
-    NetMatchSetup setup = shortMatch("perfect");
-    setup.transport = NetMatchSetup::Transport::Simulated;
+    NetMatchOptions setup = shortMatch("perfect");
+    setup.transport = NetMatchOptions::Transport::Simulated;
     setup.speed = 1;
     setup.opponentPrediction = model;
     const NetMatchReport r = runNetMatch(setup, kQuiet);

@@ -15,7 +15,7 @@ namespace {
 
 MinimizeResult run(TestFunction fn, int n, uint64_t seed, OptimizerKind kind = OptimizerKind::CmaEs,
                    long maxEvals = 1000000) {
-  MinimizeSettings s;
+  MinimizeOptions s;
   s.kind = kind;
   s.options.seed = seed;
   s.options.targetFitness = 1e-8;
@@ -85,7 +85,7 @@ TEST_CASE("IPOP-CMA-ES solves Rastrigin by restarting with larger populations", 
 }
 
 TEST_CASE("active CMA-ES is at least as fast on the ellipsoid", "[optimizer][cmaes]") {
-  MinimizeSettings s;
+  MinimizeOptions s;
   s.options.targetFitness = 1e-8;
   s.x0 = Eigen::VectorXd::Ones(10);
   auto f = [](const Eigen::Ref<const Eigen::VectorXd>& x) { return evaluate(TestFunction::Ellipsoid, x); };

@@ -160,8 +160,8 @@ TEST_CASE("saving a replay never follows a symlink, and old replays are pruned b
 
 TEST_CASE("a server writes each match's replay and it verifies against the match it played", "[replay][netsim]") {
   const test::TempDir dir;
-  NetMatchSetup setup;
-  setup.transport = NetMatchSetup::Transport::Simulated;
+  NetMatchOptions setup;
+  setup.transport = NetMatchOptions::Transport::Simulated;
   setup.evaluations = 4, setup.population = 4, setup.roundSeconds = 3, setup.seed = 7;
   setup.replayDir = dir.file("replays");
   const NetMatchReport r = runNetMatch(setup, test::kQuiet);

@@ -21,8 +21,8 @@ const std::string kMechCycle = test::testDataPath("mech-cycle.json");
 
 SceneDef mechScene() { return loadScene(assetPath("scenes/mech.json")); }
 
-ImitationSettings replaying(int maxSteps = 100) {
-  ImitationSettings s;
+ImitationOptions replaying(int maxSteps = 100) {
+  ImitationOptions s;
   s.termination = parseTermination("none");
   s.actions = ImitationActions::Residual;
   s.maxSteps = maxSteps;
@@ -67,7 +67,7 @@ TEST_CASE("the oracle: the mech's reference alone earns nearly full reward for a
 }
 
 TEST_CASE("the heading observation is the released state turned to the heading, with velocity, goal and phase", "[imitate][self-imitation]") {
-  ImitationSettings released = replaying(), heading = replaying();
+  ImitationOptions released = replaying(), heading = replaying();
   heading.observation = ImitationObservation::Heading;
   ImitationEnv a(mechScene(), loadCycle(kMechCycle), kMechCycle, released);
   ImitationEnv b(mechScene(), loadCycle(kMechCycle), kMechCycle, heading);
@@ -93,7 +93,7 @@ TEST_CASE("the heading observation is the released state turned to the heading, 
 }
 
 TEST_CASE("the training time limit anneals, and evaluation episodes last 20 s", "[imitate][self-imitation]") {
-  ImitationSettings s = replaying(600);
+  ImitationOptions s = replaying(600);
   s.maxStepsStart = 15;
   s.maxStepsIterations = 100;
   ImitationEnv env(mechScene(), loadCycle(kMechCycle), kMechCycle, s);
@@ -102,16 +102,16 @@ TEST_CASE("the training time limit anneals, and evaluation episodes last 20 s", 
   CHECK(env.spec().maxSteps == 308);
   env.setTrainingIteration(1000);
   CHECK(env.spec().maxSteps == 600);
-  ImitationSettings timed = replaying();
+  ImitationOptions timed = replaying();
   timed.maxSeconds = kImitationEvaluationSeconds;
   CHECK(ImitationEnv(mechScene(), loadCycle(kMechCycle), kMechCycle, timed).spec().maxSteps == 600);
-  ImitationSettings bad = replaying();
+  ImitationOptions bad = replaying();
   bad.maxStepsStart = 10;
   CHECK_THROWS_WITH(ImitationEnv(mechScene(), loadCycle(kMechCycle), kMechCycle, bad), Catch::Contains("annealed time limit"));
 }
 
 TEST_CASE("the task term can ask for the reference's own speed", "[imitate][self-imitation]") {
-  ImitationSettings s = replaying();
+  ImitationOptions s = replaying();
   s.referenceSpeed = true;
   ImitationEnv env(mechScene(), loadCycle(kMechCycle), kMechCycle, s);
   CHECK(env.referenceSpeed() > 0.5);
@@ -150,7 +150,7 @@ PolicyFile constantPolicy(double a, const std::string& actions) {
   p.envOptions.actions = actions;
   auto env = makeEnv("imitate", assetDir(), p.envOptions);
   const EnvSpec& spec = env->spec();
-  PolicyConfig c = TrainerConfig::selfImitation().policy;
+  PolicyOptions c = TrainerOptions::selfImitation().policy;
   std::mt19937_64 rng(1);
   p.policy = GaussianPolicy(spec.observations, spec.low, spec.high, c, rng);
   Mlp& mean = p.policy.meanNet();
@@ -164,7 +164,7 @@ PolicyFile constantPolicy(double a, const std::string& actions) {
 }  // namespace
 
 TEST_CASE("the walking evaluation counts a fall, and the reference replayed walks at its speed until it drifts", "[imitate][self-imitation]") {
-  WalkEvaluationSettings s;
+  WalkEvaluationOptions s;
   s.episodes = 3;
   // Every joint near its limit: the mech folds up and falls in every episode.
   const WalkEvaluation folded = evaluateWalking(constantPolicy(-0.98, "target"), assetDir(), s);
@@ -187,7 +187,7 @@ TEST_CASE("the walking evaluation counts a fall, and the reference replayed walk
 
 TEST_CASE("after a push a low step reward ends no episode for the grace steps, a fall still does", "[imitate][self-imitation]") {
   auto run = [](int grace) {
-    ImitationSettings s = replaying(300);
+    ImitationOptions s = replaying(300);
     s.termination = parseTermination("constant:0.9");  // the replay earns about 0.95 until pushed
     s.pushes = parsePushes("3000:3000:10:10");
     s.pushes.graceSteps = grace;

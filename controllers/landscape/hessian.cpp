@@ -25,7 +25,7 @@ void analyseHessian(HessianReport& r) {
   r.diagonalShare = total > 0 ? h.diagonal().squaredNorm() / total : 1.0;
 }
 
-HessianReport finiteDifferenceHessian(const LandscapeProblem& p, const Eigen::VectorXd& at, const HessianSettings& s,
+HessianReport finiteDifferenceHessian(const LandscapeProblem& p, const Eigen::VectorXd& at, const HessianOptions& s,
                                       RolloutPool& pool) {
   const int n = p.dimension;
   if (at.size() != n) throw std::invalid_argument("the Hessian's point has the wrong dimension");

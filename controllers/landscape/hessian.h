@@ -14,7 +14,7 @@
 
 namespace sparring {
 
-struct HessianSettings {
+struct HessianOptions {
   int coordinates = 0;   // k parameters (0: all)
   double step = 1e-2;    // h, in units of the problem's scale / sqrt(n) (one "typical element")
   uint64_t seed = 1;     // which k
@@ -34,7 +34,7 @@ struct HessianReport {
 };
 
 // Throws std::invalid_argument when the evaluations would exceed the limit (2 k^2 + 1).
-HessianReport finiteDifferenceHessian(const LandscapeProblem& p, const Eigen::VectorXd& at, const HessianSettings& s,
+HessianReport finiteDifferenceHessian(const LandscapeProblem& p, const Eigen::VectorXd& at, const HessianOptions& s,
                                       RolloutPool& pool);
 // The analysis part alone (tests pin it on known matrices).
 void analyseHessian(HessianReport& r);

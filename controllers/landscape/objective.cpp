@@ -25,7 +25,7 @@ bool stateFinite(const Env& env) {
 // only with early termination on, or when the state is no longer finite.
 class EpisodeObjective : public Objective {
  public:
-  EpisodeObjective(const EpisodeSettings& s, int horizon) : s_(s), horizon_(horizon) {
+  EpisodeObjective(const EpisodeOptions& s, int horizon) : s_(s), horizon_(horizon) {
     env_ = makeEnv(s.env, s.assets, s.options);
     obs_.resize(env_->spec().observations);
     action_.resize(env_->spec().actions);
@@ -46,7 +46,7 @@ class EpisodeObjective : public Objective {
   const EnvSpec& spec() const { return env_->spec(); }
 
  protected:
-  EpisodeSettings s_;
+  EpisodeOptions s_;
   int horizon_;
   std::unique_ptr<Env> env_;
   Eigen::VectorXd obs_, action_;
@@ -57,7 +57,7 @@ struct Probe {
   EnvSpec spec;
   int horizon = 0;
 };
-Probe probe(const EpisodeSettings& s) {
+Probe probe(const EpisodeOptions& s) {
   if (s.horizon < 0) throw std::invalid_argument("the horizon must be at least 1 step");
   if (s.episodes < 1) throw std::invalid_argument("episodes per point must be at least 1");
   const auto env = makeEnv(s.env, s.assets, s.options);
@@ -86,7 +86,7 @@ class LinearPolicyObjective : public EpisodeObjective {
 
 class PolicyFileObjective : public EpisodeObjective {
  public:
-  PolicyFileObjective(const EpisodeSettings& s, int horizon, const PolicyFile& file)
+  PolicyFileObjective(const EpisodeOptions& s, int horizon, const PolicyFile& file)
       : EpisodeObjective(s, horizon), file_(file) {
     x_.resize(spec().observations);
     mean_.resize(spec().actions);
@@ -125,7 +125,7 @@ double scaleFor(const Eigen::VectorXd& center, double unitElement) {
 }
 
 // What every env problem shares; the caller adds its objective's factory.
-LandscapeProblem episodeProblem(const char* kind, const EpisodeSettings& s, int horizon, Eigen::VectorXd center,
+LandscapeProblem episodeProblem(const char* kind, const EpisodeOptions& s, int horizon, Eigen::VectorXd center,
                                 double unitElement) {
   LandscapeProblem p;
   p.kind = kind;
@@ -138,13 +138,13 @@ LandscapeProblem episodeProblem(const char* kind, const EpisodeSettings& s, int 
 }
 
 template <class O>
-std::function<std::unique_ptr<Objective>()> factory(const EpisodeSettings& s, int horizon) {
+std::function<std::unique_ptr<Objective>()> factory(const EpisodeOptions& s, int horizon) {
   return [s, horizon] { return std::make_unique<O>(s, horizon); };
 }
 
 }  // namespace
 
-LandscapeProblem trajectoryProblem(const EpisodeSettings& s) {
+LandscapeProblem trajectoryProblem(const EpisodeOptions& s) {
   const Probe e = probe(s);
   LandscapeProblem p = episodeProblem("trajectory", s, e.horizon, Eigen::VectorXd::Zero(e.horizon * e.spec.actions),
                                       0.5 * (e.spec.high - e.spec.low).maxCoeff());
@@ -152,7 +152,7 @@ LandscapeProblem trajectoryProblem(const EpisodeSettings& s) {
   return p;
 }
 
-LandscapeProblem linearPolicyProblem(const EpisodeSettings& s) {
+LandscapeProblem linearPolicyProblem(const EpisodeOptions& s) {
   const Probe e = probe(s);
   LandscapeProblem p =
       episodeProblem("linear-policy", s, e.horizon, Eigen::VectorXd::Zero(e.spec.actions * (e.spec.observations + 1)), 1.0);
@@ -160,9 +160,9 @@ LandscapeProblem linearPolicyProblem(const EpisodeSettings& s) {
   return p;
 }
 
-LandscapeProblem policyFileProblem(const EpisodeSettings& given, const std::string& policyFile) {
+LandscapeProblem policyFileProblem(const EpisodeOptions& given, const std::string& policyFile) {
   const PolicyFile file = loadPolicy(policyFile);
-  EpisodeSettings s = given;
+  EpisodeOptions s = given;
   if (s.env.empty()) s.env = file.env;
   if (s.env != file.env)
     throw std::invalid_argument("the policy " + policyFile + " was trained on '" + file.env + "', not '" + s.env + "'");
@@ -177,7 +177,7 @@ LandscapeProblem policyFileProblem(const EpisodeSettings& given, const std::stri
   return p;
 }
 
-LandscapeProblem pendulumGainProblem(const EpisodeSettings& s) {
+LandscapeProblem pendulumGainProblem(const EpisodeOptions& s) {
   if (s.env != "pendulum") throw std::invalid_argument("the gain sweep is the pendulum's (--env pendulum)");
   const int horizon = probe(s).horizon;
   LandscapeProblem p = episodeProblem("pendulum-gain", s, horizon, Eigen::VectorXd::Zero(1), 1.0);

@@ -33,7 +33,7 @@ struct LandscapeProblem {
   std::function<std::unique_ptr<Objective>()> makeObjective;  // a fresh copy (own env) per worker
 };
 
-struct EpisodeSettings {
+struct EpisodeOptions {
   std::string env;
   std::string assets;
   EnvOptions options;
@@ -46,13 +46,13 @@ struct EpisodeSettings {
 // Open-loop actions, in the env's action units; center: all zeros (the ready pose of
 // a target-angle env, no torque for torques). Actions outside the bounds are clipped
 // by the env, as always.
-LandscapeProblem trajectoryProblem(const EpisodeSettings& s);
+LandscapeProblem trajectoryProblem(const EpisodeOptions& s);
 // a = W obs + b, clipped; center: zeros (a policy that always acts 0).
-LandscapeProblem linearPolicyProblem(const EpisodeSettings& s);
+LandscapeProblem linearPolicyProblem(const EpisodeOptions& s);
 // A trained policy's mean network (deterministic actions), center: its weights; the
 // env and its options come from the file unless settings name them.
-LandscapeProblem policyFileProblem(const EpisodeSettings& s, const std::string& policyFile);
+LandscapeProblem policyFileProblem(const EpisodeOptions& s, const std::string& policyFile);
 // The thesis' pendulum case: torque = theta * angle, one parameter.
-LandscapeProblem pendulumGainProblem(const EpisodeSettings& s);
+LandscapeProblem pendulumGainProblem(const EpisodeOptions& s);
 
 }  // namespace sparring

@@ -29,7 +29,7 @@ double GaussianLogProb::entropy(const Eigen::VectorXd& logStd) {
   return (logStd.array() + 0.5 + 0.5 * std::log(2 * std::numbers::pi)).sum();
 }
 
-GaussianPolicy::GaussianPolicy(int observations, Eigen::VectorXd low, Eigen::VectorXd high, const PolicyConfig& config,
+GaussianPolicy::GaussianPolicy(int observations, Eigen::VectorXd low, Eigen::VectorXd high, const PolicyOptions& config,
                                std::mt19937_64& rng)
     : config_(config), low_(std::move(low)), high_(std::move(high)) {
   if (low_.size() != high_.size() || low_.size() < 1 || ((high_ - low_).array() <= 0).any())

@@ -13,7 +13,7 @@ namespace sparring {
 
 enum class StdMode { Free, Network };
 
-struct PolicyConfig {
+struct PolicyOptions {
   std::vector<int> hidden{64, 64};
   Activation activation = Activation::Tanh;
   StdMode std = StdMode::Free;
@@ -33,11 +33,11 @@ struct GaussianLogProb {
 class GaussianPolicy {
  public:
   GaussianPolicy() = default;
-  GaussianPolicy(int observations, Eigen::VectorXd low, Eigen::VectorXd high, const PolicyConfig& config, std::mt19937_64& rng);
+  GaussianPolicy(int observations, Eigen::VectorXd low, Eigen::VectorXd high, const PolicyOptions& config, std::mt19937_64& rng);
 
   int observations() const { return mean_.inputs(); }
   int actions() const { return mean_.outputs(); }
-  const PolicyConfig& config() const { return config_; }
+  const PolicyOptions& config() const { return config_; }
   const Eigen::VectorXd& low() const { return low_; }
   const Eigen::VectorXd& high() const { return high_; }
 
@@ -70,7 +70,7 @@ class GaussianPolicy {
   double minLogVar() const;
   const Eigen::VectorXd& maxLogVar() const { return maxLogVar_; }
 
-  PolicyConfig config_;
+  PolicyOptions config_;
   Eigen::VectorXd low_, high_, maxLogVar_;
   Mlp mean_, std_;
   Eigen::VectorXd freeLogStd_;

@@ -71,7 +71,7 @@ void readNormalizer(const JsonField& f, RunningNormalizer& n, int size) {
 }
 
 json policyJson(const std::string& env, const GaussianPolicy& p, const RunningNormalizer* norm, const EnvOptions& envOptions = {}) {
-  const PolicyConfig& c = p.config();
+  const PolicyOptions& c = p.config();
   json j = {{"format", "sparring-policy"},
             {"version", 1},
             {"env", env},
@@ -131,7 +131,7 @@ PolicyFile readPolicy(const JsonField& f, std::initializer_list<const char*> ext
   if (obs < 1 || obs > 100000) f["observations"].fail("must be between 1 and 100000");
   Eigen::VectorXd low = readVector(f["low"], -1), high = readVector(f["high"], static_cast<long>(low.size()));
   if (low.size() < 1 || ((high - low).array() <= 0).any()) f["high"].fail("action bounds need low < high");
-  PolicyConfig c;
+  PolicyOptions c;
   c.hidden.clear();
   for (const auto& h : f["hidden"].elements()) c.hidden.push_back(h.integer());
   if (!parseActivation(f["activation"].string(), c.activation)) f["activation"].fail("unknown activation");

@@ -62,8 +62,8 @@ bool parseAlgorithm(const std::string& name, Algorithm& out) {
   return false;
 }
 
-TrainerConfig TrainerConfig::defaults(Algorithm a) {
-  TrainerConfig c;
+TrainerOptions TrainerOptions::defaults(Algorithm a) {
+  TrainerOptions c;
   c.algorithm = a;
   if (a == Algorithm::Ppo) return c;  // CleanRL's ppo_continuous_action
   // PPO-CMA (paper and code): 2 x 128 leaky ReLU, separate squashed mean and
@@ -85,13 +85,13 @@ TrainerConfig TrainerConfig::defaults(Algorithm a) {
   return c;
 }
 
-TrainerConfig TrainerConfig::selfImitation() {
+TrainerOptions TrainerOptions::selfImitation() {
   // It differs from the released code in three ways: its lr and clip fall by
   // max(1 - iteration / 5000, 1e-3) where here that takes annealIterations = 5000 (the
   // default anneals the lr over the run); it collects whole episodes until it has over
   // 4096 steps where here an iteration is 4096 steps; and it gives every episode end the
   // value 0 where here a time limit bootstraps.
-  TrainerConfig c;
+  TrainerOptions c;
   c.iterationSteps = 4096;
   c.learningRate = 1e-4;
   c.clip = 0.2;
@@ -111,7 +111,7 @@ TrainerConfig TrainerConfig::selfImitation() {
 
 namespace {
 // This rank's share of the job's envs; the checks a data-parallel job needs first.
-int rankEnvs(const TrainerConfig& c, const Communicator& comm) {
+int rankEnvs(const TrainerOptions& c, const Communicator& comm) {
   const int ranks = comm.size();
   if (ranks == 1) return c.envs;
   if (c.algorithm != Algorithm::Ppo)
@@ -125,7 +125,7 @@ int rankEnvs(const TrainerConfig& c, const Communicator& comm) {
 }
 }  // namespace
 
-Trainer::Trainer(const TrainerConfig& config, const VectorEnv::Factory& make, Communicator& comm)
+Trainer::Trainer(const TrainerOptions& config, const VectorEnv::Factory& make, Communicator& comm)
     : config_(config),
       comm_(comm),
       firstEnv_(comm.rank() * rankEnvs(config, comm)),

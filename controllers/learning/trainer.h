@@ -50,7 +50,7 @@ enum class ObservationScaling { Running, Shrinking };
 const char* algorithmName(Algorithm a);
 bool parseAlgorithm(const std::string& name, Algorithm& out);
 
-struct TrainerConfig {
+struct TrainerOptions {
   Algorithm algorithm = Algorithm::Ppo;
   uint64_t seed = 1;
   long totalSteps = 1000000;      // for learning-rate annealing
@@ -65,7 +65,7 @@ struct TrainerConfig {
   double maxGradNorm = 0.5;       // <= 0: none
   bool normalizeObservations = true, normalizeRewards = true;
   ObservationScaling observationScaling = ObservationScaling::Running;
-  PolicyConfig policy;
+  PolicyOptions policy;
   bool learnStd = true;           // false: the policy's std stays at its initial value
   std::vector<int> valueHidden{64, 64};
   // The update's arithmetic (the networks' parameters and rollouts stay double):
@@ -88,10 +88,10 @@ struct TrainerConfig {
   int cmaMinibatch = 512;
 
   // The published defaults of each algorithm (CleanRL's PPO; PPO-CMA's paper and code).
-  static TrainerConfig defaults(Algorithm a);
+  static TrainerOptions defaults(Algorithm a);
   // Publication II's PPO as released (baselines ppo1, section A4): 64x64 tanh, a squashed
   // mean, N 4096, lr 1e-4, 25 epochs of 256, value weight 1, no normalization, std 1.
-  static TrainerConfig selfImitation();
+  static TrainerOptions selfImitation();
 };
 
 struct IterationReport {
@@ -110,12 +110,12 @@ struct IterationReport {
 class Trainer {
  public:
   // comm: the ranks this trainer is one of (PPO only when there are several).
-  Trainer(const TrainerConfig& config, const VectorEnv::Factory& make, Communicator& comm = singleProcess());
+  Trainer(const TrainerOptions& config, const VectorEnv::Factory& make, Communicator& comm = singleProcess());
 
   IterationReport iterate();
   long steps() const { return steps_; }
   long iteration() const { return iteration_; }
-  const TrainerConfig& config() const { return config_; }
+  const TrainerOptions& config() const { return config_; }
 
   GaussianPolicy& policy() { return policy_; }
   Mlp& value() { return value_; }
@@ -176,7 +176,7 @@ class Trainer {
   void gatherAdvantages();
   bool ownsEnv(int env) const { return env >= firstEnv_ && env < firstEnv_ + envs_.count(); }
 
-  TrainerConfig config_;
+  TrainerOptions config_;
   Communicator& comm_;
   int firstEnv_ = 0;       // the index of this rank's first env among the job's
   VectorEnv envs_;

@@ -89,7 +89,7 @@ Llc makeLlc(const ExplorationData& data, int horizon, const std::vector<int>& hi
   l.observationNames = data.observationNames;
   l.stateMean = data.observations.rowwise().mean();
   l.stateSd = ((data.observations.colwise() - l.stateMean).array().square().rowwise().mean().sqrt()).max(1e-6).matrix();
-  PolicyConfig c;
+  PolicyOptions c;
   c.hidden = hidden;
   c.softClip = true;     // the mean squashed into the action bounds, as the paper's tanh output
   c.initStd = 1.0 / 3;   // a third of the half action range

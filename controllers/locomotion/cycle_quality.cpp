@@ -46,7 +46,7 @@ CycleClosure cycleClosure(const Cycle& cycle) {
 
 double OracleRun::secondsUp() const { return steps * stepSeconds; }
 
-OracleRun replayReference(const SceneDef& scene, const Cycle& cycle, int startFrame, int maxSteps, ImitationSettings settings) {
+OracleRun replayReference(const SceneDef& scene, const Cycle& cycle, int startFrame, int maxSteps, ImitationOptions settings) {
   settings.actions = ImitationActions::Residual;
   settings.termination = parseTermination("none");
   settings.pushes.enabled = false;

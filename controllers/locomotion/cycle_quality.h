@@ -35,6 +35,6 @@ struct OracleRun {
 // One open-loop replay of the reference's controls from startFrame for at most maxSteps
 // steps. settings: the env's (its actions are made residual here; no termination by
 // reward, no pushes).
-OracleRun replayReference(const SceneDef& scene, const Cycle& cycle, int startFrame, int maxSteps, ImitationSettings settings = {});
+OracleRun replayReference(const SceneDef& scene, const Cycle& cycle, int startFrame, int maxSteps, ImitationOptions settings = {});
 
 }  // namespace sparring

@@ -52,7 +52,7 @@ CycleCut bestClosure(const std::vector<CycleFrame>& frames, int minFrames, int m
   return best;
 }
 
-ClosedCycleSearch::ClosedCycleSearch(const World& world, int character, CycleSearchSettings settings)
+ClosedCycleSearch::ClosedCycleSearch(const World& world, int character, CycleSearchOptions settings)
     : framer_(world, character), settings_(settings) {
   best_ = framer_.cycle();  // the character's counts, no frames
 }

@@ -14,7 +14,7 @@
 
 namespace sparring {
 
-struct CycleSearchSettings {
+struct CycleSearchOptions {
   int minFrames = 10, maxFrames = 90;  // the cycle's length
   int windowFrames = 240;              // frames searched (the newest)
   int searchEvery = 15;                // frames between searches
@@ -32,7 +32,7 @@ CycleCut bestClosure(const std::vector<CycleFrame>& frames, int minFrames, int m
 
 class ClosedCycleSearch {
  public:
-  ClosedCycleSearch(const World& world, int character, CycleSearchSettings settings = {});
+  ClosedCycleSearch(const World& world, int character, CycleSearchOptions settings = {});
 
   // Records the world's current state; true once a cut closes within acceptRatio.
   bool add(const World& world);
@@ -46,7 +46,7 @@ class ClosedCycleSearch {
   void search();
 
   CycleRecorder framer_;
-  CycleSearchSettings settings_;
+  CycleSearchOptions settings_;
   std::deque<CycleFrame> frames_;
   Cycle best_;
   double bestRatio_ = std::numeric_limits<double>::infinity();

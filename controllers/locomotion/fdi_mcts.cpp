@@ -14,7 +14,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
 
-FdiMcts::FdiMcts(const World& world, GaitTask task, FdiMctsSettings settings, int threads)
+FdiMcts::FdiMcts(const World& world, GaitTask task, FdiMctsOptions settings, int threads)
     : task_(std::move(task)),
       settings_(settings),
       pool_(std::max(1, threads)),
@@ -25,7 +25,7 @@ FdiMcts::FdiMcts(const World& world, GaitTask task, FdiMctsSettings settings, in
     throw std::invalid_argument("FDI-MCTS needs at least 2 trajectories and a horizon of at least 1 step");
   for (int w = 0; w < pool_.threads(); ++w) {
     workers_.push_back(world.clone());
-    if (settings_.quickPlanning) workers_.back()->setSolverMethod(SolverParams::Method::Quick);
+    if (settings_.quickPlanning) workers_.back()->setSolverMethod(SolverOptions::Method::Quick);
     if (settings_.planningIterations > 0) workers_.back()->setSolverIterations(settings_.planningIterations);
   }
   const CharacterDef& def = world.character(task_.character());
@@ -37,7 +37,7 @@ FdiMcts::FdiMcts(const World& world, GaitTask task, FdiMctsSettings settings, in
 }
 
 FdiMcts::Role FdiMcts::roleOf(int slot) const {
-  const FdiMctsSettings& s = settings_;
+  const FdiMctsOptions& s = settings_;
   int edge = s.oldBest;
   if (slot < edge) return bestControls_.empty() ? Role::Previous : Role::OldBest;
   const bool actor = actor_.ready();

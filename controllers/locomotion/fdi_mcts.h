@@ -26,7 +26,7 @@
 
 namespace sparring {
 
-struct FdiMctsSettings {
+struct FdiMctsOptions {
   int trajectories = 64;
   int horizon = 36;                 // steps (1.2 s at 30 Hz)
   // Slots per role, in slot order; the rest use the previous-step prior.
@@ -39,7 +39,7 @@ struct FdiMctsSettings {
   int neighbourMemory = 3600;       // executed (state, control) pairs searched (brute force, L1)
   double pruneMultiplier = 2, pruneMargin = 0.01;
   double brokenCost = 1e6;
-  GaitActorSettings actor;
+  GaitActorOptions actor;
   uint64_t seed = 1;
   // The planning rollouts' solver: the world's own (exact for the gait scenes, as
   // released), or QuickStep with this many iterations (0: the world's), a cheaper model
@@ -55,7 +55,7 @@ struct FdiMctsTiming {
 
 class FdiMcts {
  public:
-  FdiMcts(const World& world, GaitTask task, FdiMctsSettings settings, int threads);
+  FdiMcts(const World& world, GaitTask task, FdiMctsOptions settings, int threads);
 
   // Plans from the world's current state and returns the controls (target angles, one
   // per DOF of the task's character) to execute for the next step. Call record() with
@@ -67,7 +67,7 @@ class FdiMcts {
   void forgetPlans();
 
   const GaitTask& task() const { return task_; }
-  const FdiMctsSettings& settings() const { return settings_; }
+  const FdiMctsOptions& settings() const { return settings_; }
   double bestCost() const { return bestCost_; }
   int broken() const { return broken_; }  // broken steps seen while planning, so far
   const FdiMctsTiming& timing() const { return timing_; }
@@ -95,7 +95,7 @@ class FdiMcts {
   const double* nearestPrevious(const std::vector<double>& state, int depth) const;
 
   GaitTask task_;
-  FdiMctsSettings settings_;
+  FdiMctsOptions settings_;
   RolloutPool pool_;
   std::vector<std::unique_ptr<World>> workers_;
   int dofs_;

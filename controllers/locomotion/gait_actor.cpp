@@ -6,7 +6,7 @@
 
 namespace sparring {
 
-GaitActor::GaitActor(int stateSize, int controlSize, GaitActorSettings settings, uint64_t seed)
+GaitActor::GaitActor(int stateSize, int controlSize, GaitActorOptions settings, uint64_t seed)
     : stateSize_(stateSize), controlSize_(controlSize), settings_(settings), seed_(seed) {
   std::vector<int> widths{stateSize};
   for (int l = 0; l < settings_.hiddenLayers; ++l) widths.push_back(settings_.hiddenWidth);
@@ -66,7 +66,7 @@ void GaitActor::tick() {
   worker_ = std::thread(&GaitActor::train, std::ref(*job_), settings_, seed_ + static_cast<uint64_t>(steps_));
 }
 
-void GaitActor::train(Job& job, const GaitActorSettings& s, uint64_t seed) {
+void GaitActor::train(Job& job, const GaitActorOptions& s, uint64_t seed) {
   const auto start = std::chrono::steady_clock::now();
   std::mt19937_64 rng(seed);
   const int n = static_cast<int>(job.states.cols());

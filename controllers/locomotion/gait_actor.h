@@ -20,7 +20,7 @@
 
 namespace sparring {
 
-struct GaitActorSettings {
+struct GaitActorOptions {
   bool enabled = true;
   int hiddenLayers = 5, hiddenWidth = 100;
   double learningRate = 1e-4;
@@ -35,7 +35,7 @@ struct GaitActorSettings {
 
 class GaitActor {
  public:
-  GaitActor(int stateSize, int controlSize, GaitActorSettings settings, uint64_t seed);
+  GaitActor(int stateSize, int controlSize, GaitActorOptions settings, uint64_t seed);
   ~GaitActor();
   GaitActor(const GaitActor&) = delete;
   GaitActor& operator=(const GaitActor&) = delete;
@@ -57,11 +57,11 @@ class GaitActor {
     Eigen::MatrixXd states, controls;  // columns are samples
     double validation = 0, seconds = 0;
   };
-  static void train(Job& job, const GaitActorSettings& s, uint64_t seed);
+  static void train(Job& job, const GaitActorOptions& s, uint64_t seed);
   void finishTraining();
 
   int stateSize_, controlSize_;
-  GaitActorSettings settings_;
+  GaitActorOptions settings_;
   uint64_t seed_;
   Mlp net_;
   Adam adam_;

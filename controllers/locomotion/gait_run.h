@@ -25,9 +25,9 @@ struct GaitRunOptions {
   // released end-effector rule; Closure, the window that closes best (cycle_search.h),
   // taken when it closes within the settings' ratio, or at the run's end within twice it.
   enum class Detector { Released, Closure } detector = Detector::Released;
-  CycleSearchSettings search;
+  CycleSearchOptions search;
   int threads = 2;
-  FdiMctsSettings planner;
+  FdiMctsOptions planner;
   GaitGoal goal;
 };
 

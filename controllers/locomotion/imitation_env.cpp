@@ -68,8 +68,8 @@ TerminationRule parseTermination(const std::string& text) {
   throw std::invalid_argument("unknown termination '" + text + "' (expected curriculum, curriculum:FROM:TO, none or constant:X)");
 }
 
-PushSettings parsePushes(const std::string& text) {
-  PushSettings p;
+PushOptions parsePushes(const std::string& text) {
+  PushOptions p;
   if (text == "off") return p;
   p.enabled = true;
   if (text == "on") return p;
@@ -127,7 +127,7 @@ ImitationTerms imitationTerms(const CycleFrame& now, const CycleFrame& ref, cons
   return t;
 }
 
-ImitationEnv::ImitationEnv(const SceneDef& scene, Cycle cycle, const std::string& cyclePath, ImitationSettings settings)
+ImitationEnv::ImitationEnv(const SceneDef& scene, Cycle cycle, const std::string& cyclePath, ImitationOptions settings)
     : settings_(settings), cycle_(std::move(cycle)) {
   if (scene.characters.size() != 1) throw std::invalid_argument("imitate: the scene must hold exactly one character");
   world_ = std::make_unique<World>(scene);
@@ -258,7 +258,7 @@ bool ImitationEnv::push(const Eigen::Vector3d& force) {
 }
 
 void ImitationEnv::randomPush() {
-  const PushSettings& p = settings_.pushes;
+  const PushOptions& p = settings_.pushes;
   std::uniform_real_distribution<double> force(p.minForce, p.maxForce), sign(-1, 1);
   const int bones = static_cast<int>(world_->character(0).bones.size());
   const int bone = std::uniform_int_distribution<int>(0, bones - 1)(rng_);

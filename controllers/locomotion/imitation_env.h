@@ -55,7 +55,7 @@ TerminationRule parseTermination(const std::string& text);
 
 // Random pushes (released, disabled there): every U(interval) steps a force of
 // U(force) N along each horizontal axis (a fifth of it upward) on a random bone, for one step.
-struct PushSettings {
+struct PushOptions {
   bool enabled = false;
   double minForce = 200, maxForce = 500;  // N
   int minInterval = 60, maxInterval = 150;  // steps
@@ -66,7 +66,7 @@ struct PushSettings {
 };
 // "off", "on" (the released ranges) or "FMIN:FMAX:IMIN:IMAX" (N, N, steps, steps);
 // throws std::invalid_argument naming the problem.
-PushSettings parsePushes(const std::string& text);
+PushOptions parsePushes(const std::string& text);
 
 enum class ImitationObservation { Released, Heading };
 enum class ImitationActions { Absolute, Residual };
@@ -77,7 +77,7 @@ ImitationActions parseImitationActions(const std::string& text);
 // Evaluation episodes of the imitation env: 20 s, the length a walker must last.
 constexpr double kImitationEvaluationSeconds = 20;
 
-struct ImitationSettings {
+struct ImitationOptions {
   TerminationRule termination;
   int maxSteps = 100;  // a training episode (section A4); evaluations pass their own
   double maxSeconds = 0;  // > 0: the time limit in seconds instead (whole steps)
@@ -90,7 +90,7 @@ struct ImitationSettings {
   double residualScale = 0.5;  // residual actions: a = 1 moves the target this share of the half range
   bool referenceSpeed = false;  // the task term asks for the cycle's own speed instead of goal.speed
   double taskWeight = 0.3, imitationWeight = 0.7;
-  PushSettings pushes;
+  PushOptions pushes;
   GaitGoal goal;       // the task reward's speed and direction
 };
 
@@ -107,7 +107,7 @@ class ImitationEnv : public Env {
  public:
   // Throws std::invalid_argument when the cycle does not belong to the scene's one
   // character (cyclePath names the file) or has too few frames.
-  ImitationEnv(const SceneDef& scene, Cycle cycle, const std::string& cyclePath, ImitationSettings settings = {});
+  ImitationEnv(const SceneDef& scene, Cycle cycle, const std::string& cyclePath, ImitationOptions settings = {});
 
   const EnvSpec& spec() const override { return spec_; }
   void reset(uint64_t seed, Eigen::Ref<Eigen::VectorXd> observation) override;
@@ -136,7 +136,7 @@ class ImitationEnv : public Env {
   void advanceReference();
   void randomPush();
 
-  ImitationSettings settings_;
+  ImitationOptions settings_;
   Cycle cycle_;
   EnvSpec spec_;
   std::unique_ptr<World> world_;

@@ -13,7 +13,7 @@ std::unique_ptr<ImitationEnv> makeImitationEnv(const std::string& assetsDir, con
   if (o.actionRepeat > 1) throw std::invalid_argument("action repeat is for the ODE locomotion envs, not 'imitate'");
   if (!o.task.empty() && o.task != "default")
     throw std::invalid_argument("env 'imitate' has no task '" + o.task + "' (pendulum and the ODE locomotion envs have tasks)");
-  ImitationSettings s;
+  ImitationOptions s;
   s.termination = o.evaluation ? parseTermination("none") : parseTermination(o.termination);
   if (o.terminationIterations < 1) throw std::invalid_argument("termination iterations must be at least 1");
   s.termination.iterations = o.terminationIterations;

@@ -24,7 +24,7 @@ double WalkEvaluation::meanRewardPerStep() const {
   return episodes.empty() ? 0 : sum / episodes.size();
 }
 
-WalkEvaluation evaluateWalking(const PolicyFile& policy, const std::string& assets, const WalkEvaluationSettings& s) {
+WalkEvaluation evaluateWalking(const PolicyFile& policy, const std::string& assets, const WalkEvaluationOptions& s) {
   if (policy.env != "imitate") throw std::invalid_argument("a walking evaluation needs an imitate policy, not one of '" + policy.env + "'");
   EnvOptions options = policy.envOptions;
   options.evaluation = true;

@@ -27,7 +27,7 @@ struct WalkEvaluation {
   double meanRewardPerStep() const;
 };
 
-struct WalkEvaluationSettings {
+struct WalkEvaluationOptions {
   int episodes = 10;
   double seconds = 20;
   uint64_t seed = 1;           // episode e starts from the frame drawn by seed + e
@@ -35,6 +35,6 @@ struct WalkEvaluationSettings {
 };
 
 // The policy must be an imitate policy (its file names character and reference).
-WalkEvaluation evaluateWalking(const PolicyFile& policy, const std::string& assets, const WalkEvaluationSettings& settings);
+WalkEvaluation evaluateWalking(const PolicyFile& policy, const std::string& assets, const WalkEvaluationOptions& settings);
 
 }  // namespace sparring

@@ -11,7 +11,7 @@
 #include "game/ai_commander.h"
 #include "cli/cli_main.h"
 #include "game/content_options.h"
-#include "game/local_match.h"
+#include "game/offline_match.h"
 #include "game/net/net_player.h"
 #include "net/join_password.h"
 #include "game/stats.h"
@@ -68,37 +68,37 @@ void playLocally(const BotOptions& o) {
   Content content = o.content.load();
   if (o.rounds) content.rules.rounds = o.rounds;
   if (o.roundSeconds > 0) content.rules.roundSeconds = o.roundSeconds;
-  const ControllerSettings red = withEvaluationBudget(content.controller, o.evaluations, o.seed);
-  const ControllerSettings blue = withEvaluationBudget(content.controller, o.evaluations, o.seed + 1);
+  const ControllerOptions red = withEvaluationBudget(content.controller, o.evaluations, o.seed);
+  const ControllerOptions blue = withEvaluationBudget(content.controller, o.evaluations, o.seed + 1);
   const MatchRules& rules = content.rules;
-  LocalMatch local(content.scene, rules, red, blue, o.threads);
+  OfflineMatch local(content.scene, rules, red, blue, o.threads);
   AiCommander ai[2] = {AiCommander(0, o.seed, o.difficulty), AiCommander(1, o.seed + 1, o.difficulty)};
   std::printf("AI vs AI: %s, %d evaluations per tick, %d threads, %d round(s) of %.0f s\n", optimizerName(red.optimizer),
               o.evaluations, o.threads, rules.rounds, rules.roundSeconds);
   std::printf("%6s %6s %8s %10s %10s %8s %8s %10s %12s\n", "sim s", "round", "left s", "red hp", "blue hp",
               "red hits", "blue hits", "evals/tick", "ms/tick p50");
   const double dt = local.tickSeconds();
-  const Match& match = local.match();
+  const Referee& referee = local.referee();
   std::vector<double> ms;
   long evaluations = 0;
-  for (long tick = 1; !match.over(); ++tick) {
+  for (long tick = 1; !referee.over(); ++tick) {
     for (int b = 0; b < 2; ++b) local.setCommand(b, ai[b].decide(local.world(), dt));
     local.tick();
     for (int b = 0; b < 2; ++b) {
       ms.push_back(local.controller(b).stats().wallSeconds * 1e3);
       evaluations += local.controller(b).stats().evaluations;
     }
-    if (tick % rules.tickHz == 0 || match.over()) {
-      std::printf("%6.1f %6d %8.1f %10.1f %10.1f %8d %8d %10.1f %12.1f\n", tick * dt, match.round(),
-                  match.roundTimeLeft(), match.health(0), match.health(1), match.punchesLanded(0),
-                  match.punchesLanded(1), double(evaluations) / ms.size(), median(ms));
+    if (tick % rules.tickHz == 0 || referee.over()) {
+      std::printf("%6.1f %6d %8.1f %10.1f %10.1f %8d %8d %10.1f %12.1f\n", tick * dt, referee.round(),
+                  referee.roundTimeLeft(), referee.health(0), referee.health(1), referee.punchesLanded(0),
+                  referee.punchesLanded(1), double(evaluations) / ms.size(), median(ms));
       std::fflush(stdout);
       ms.clear();
       evaluations = 0;
     }
   }
   const char* names[2] = {"red", "blue"};
-  if (match.winner() >= 0) std::printf("%s wins by %s\n", names[match.winner()], outcomeName(match.outcome()));
+  if (referee.winner() >= 0) std::printf("%s wins by %s\n", names[referee.winner()], outcomeName(referee.outcome()));
   else std::printf("draw\n");
 }
 

@@ -67,7 +67,7 @@ void ClientApp::playPractice(const std::optional<ReplayReentry>& from) {
   };
 }
 
-void ClientApp::playNetwork(const NetParams& params) {
+void ClientApp::playNetwork(const NetSessionOptions& params) {
   next_ = [this, params]() -> std::unique_ptr<Screen> {
     screen_.reset();  // one networked match at a time: the old one leaves first
     try {
@@ -94,7 +94,7 @@ int ClientApp::run() {
       screen_ = isPolicyFile(o.view) ? makePolicyScreen(o.view, o.content.assets, *this)
                                      : makeCycleScreen(o.view, o.content.assets, *this);
     } else if (o.host || !o.join.empty()) {
-      NetParams p = o.net;
+      NetSessionOptions p = o.net;
       p.host = o.host, p.address = o.join, p.spectate = o.spectate, p.speed = o.speed;
       playNetwork(p);
     } else if (o.practice || script_) {
@@ -159,7 +159,7 @@ void ClientApp::report() const {
   run.lanServers = match_->lan.servers();
   const NetSession* net = screen_ ? screen_->network() : nullptr;
   const std::optional<NetSession::View> view = net ? std::optional(net->view()) : std::nullopt;
-  const MatchSession& active = net ? static_cast<const MatchSession&>(*net) : match_->practice;
+  const ClientSession& active = net ? static_cast<const ClientSession&>(*net) : match_->practice;
   writeClientReport(options_.report, clientReport(run, match_->practice, active, view ? &*view : nullptr));
 }
 

@@ -39,7 +39,7 @@ class ClientApp : public Navigator {
 
   void showMenu(const std::string& problem = "") override;
   void playPractice(const std::optional<ReplayReentry>& from = std::nullopt) override;
-  void playNetwork(const NetParams& params) override;
+  void playNetwork(const NetSessionOptions& params) override;
   void quit(int exitCode = 0) override;
 
  private:

@@ -22,7 +22,7 @@ struct ClientOptions {
   bool practice = false, noSave = false, noShadows = false, mute = false;
   bool host = false, spectate = false;
   std::string join, passwordFile;
-  NetParams net;                  // the networked match's defaults: port, name, threads, model, smoothing
+  NetSessionOptions net;                  // the networked match's defaults: port, name, threads, model, smoothing
   ContentOptions content;
 };
 

@@ -5,7 +5,7 @@
 
 namespace sparring::client {
 
-nlohmann::json clientReport(const ClientRun& run, const PracticeSession& practice, const MatchSession& active,
+nlohmann::json clientReport(const ClientRun& run, const PracticeSession& practice, const ClientSession& active,
                             const NetSession::View* net) {
   nlohmann::json commands = nlohmann::json::array();
   for (const auto& c : active.commandsReceived()) commands.push_back(commandName(c.type));
@@ -13,10 +13,10 @@ nlohmann::json clientReport(const ClientRun& run, const PracticeSession& practic
   nlohmann::json r = {{"frames", run.frames},
                       {"ticks", practice.ticks()},
                       {"commands_received", commands},
-                      {"red_punches_landed", pv.match.punchesLanded(0)},
-                      {"blue_punches_landed", pv.match.punchesLanded(1)},
-                      {"red_health", pv.match.health(0)},
-                      {"blue_health", pv.match.health(1)},
+                      {"red_punches_landed", pv.referee.punchesLanded(0)},
+                      {"blue_punches_landed", pv.referee.punchesLanded(1)},
+                      {"red_health", pv.referee.health(0)},
+                      {"blue_health", pv.referee.health(1)},
                       {"median_frame_ms", run.medianFrameSeconds * 1e3},
                       {"wall_seconds", run.wallSeconds},
                       {"hit_frames", run.hitFrames},

@@ -21,7 +21,7 @@ struct ClientRun {
 
 // `active`: the session the human commanded last (the networked one, if any); `net`:
 // the networked match's view, if one is open.
-nlohmann::json clientReport(const ClientRun& run, const PracticeSession& practice, const MatchSession& active,
+nlohmann::json clientReport(const ClientRun& run, const PracticeSession& practice, const ClientSession& active,
                             const NetSession::View* net);
 
 // Writes it; false (and a message on stderr) if the file cannot be written.

@@ -91,7 +91,7 @@ void drawNetHud(const NetSession::View& v, NetSession& net, const MatchRules& ru
 
 void drawPracticeHud(const PracticeSession& session, double difficulty, const BoxerCommand& cmd, const HitFeedback& hits) {
   const PracticeSession::View view = session.view();
-  const Match& match = view.match;
+  const Referee& match = view.referee;
   const MatchRules& rules = match.rules();
   ImGui::SetNextWindowPos(ImVec2(10, 10));
   ImGui::Begin("HUD", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoBackground);
@@ -143,7 +143,7 @@ void drawControllerPanel(PracticeSession& session) {
                 session.ticksPerHorizon() * 2 / h.back().ms : 0.0);
     ImGui::PlotLines("ms/tick", ms.data(), int(ms.size()), 0, nullptr, 0, FLT_MAX, ImVec2(300, 50));
   }
-  ControllerSettings s = session.humanSettings();
+  ControllerOptions s = session.humanSettings();
   bool changed = false;
   float w[4] = {float(s.costs.pose), float(s.costs.move), float(s.costs.punchDistance), float(s.costs.effort)};
   changed |= ImGui::SliderFloat("pose weight", &w[0], 0, 10);

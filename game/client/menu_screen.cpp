@@ -46,7 +46,7 @@ class MenuScreen : public Screen {
 
  private:
   void play(bool host, const std::string& address, bool watch) {
-    NetParams p = m_.options.net;
+    NetSessionOptions p = m_.options.net;
     p.host = host, p.address = address, p.spectate = watch;
     p.speed = m_.practice.speed();
     p.player.password = m_.password;

@@ -4,7 +4,7 @@
 
 namespace sparring::client {
 
-NetSession::NetSession(const Content& content, const NetParams& params) {
+NetSession::NetSession(const Content& content, const NetSessionOptions& params) {
   tickSeconds_ = 1.0 / content.rules.tickHz;
   std::string address;
   if (params.host) {

@@ -15,7 +15,7 @@
 
 #include "controllers/tick_clock.h"
 #include "game/client/correction_smoother.h"
-#include "game/client/match_session.h"
+#include "game/client/client_session.h"
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
 
@@ -32,7 +32,7 @@ inline NetPlayerOptions clientPlayerOptions() {
   return o;
 }
 
-struct NetParams {
+struct NetSessionOptions {
   bool host = false;              // run the server here and join it
   uint16_t port = net::kDefaultPort;
   std::string address;            // Join: host[:port]
@@ -42,10 +42,10 @@ struct NetParams {
   NetPlayerOptions player = clientPlayerOptions();
 };
 
-class NetSession : public MatchSession {
+class NetSession : public ClientSession {
  public:
   // Throws std::exception with a readable message (port in use, bad address).
-  NetSession(const Content& content, const NetParams& params);
+  NetSession(const Content& content, const NetSessionOptions& params);
   ~NetSession() override;
 
   // What every session shows (its score: the newest snapshot's, or the match's end),

@@ -9,7 +9,7 @@ namespace {
 
 class NetworkScreen : public Screen {
  public:
-  NetworkScreen(MatchContext& m, Navigator& nav, const NetParams& params)
+  NetworkScreen(MatchContext& m, Navigator& nav, const NetSessionOptions& params)
       : m_(m), nav_(nav), watching_(params.spectate && !params.host) {
     m_.practice.setPaused(true);  // it waits, and leaves the CPU to the planner
     net_ = std::make_unique<NetSession>(m_.content, params);
@@ -48,7 +48,7 @@ class NetworkScreen : public Screen {
 
 }  // namespace
 
-std::unique_ptr<Screen> makeNetworkScreen(MatchContext& match, Navigator& nav, const NetParams& params) {
+std::unique_ptr<Screen> makeNetworkScreen(MatchContext& match, Navigator& nav, const NetSessionOptions& params) {
   return std::make_unique<NetworkScreen>(match, nav, params);
 }
 

@@ -77,12 +77,12 @@ std::deque<PracticeSession::TickRecord> PracticeSession::history() const {
   return history_;
 }
 
-ControllerSettings PracticeSession::humanSettings() const {
+ControllerOptions PracticeSession::humanSettings() const {
   std::lock_guard lock(mutex_);
   return pendingSettings_;
 }
 
-void PracticeSession::setHumanSettings(const ControllerSettings& s) {
+void PracticeSession::setHumanSettings(const ControllerOptions& s) {
   std::lock_guard lock(mutex_);
   pendingSettings_ = s;
   settingsPending_ = true;
@@ -118,7 +118,7 @@ void PracticeSession::applyPending() {
     }
     std::lock_guard lock(mutex_);
     shown_.previous = shown_.current = from;
-    published_ = local_.match();
+    published_ = local_.referee();
     accumulator_ = 0;
     shown_.alpha = 1;
     shown_.path.clear();
@@ -165,8 +165,8 @@ void PracticeSession::tick() {
   // The wall time one tick gets at this speed, shared by the two controllers.
   const double tickWall = local_.tickSeconds() / speed_;
   for (int c = 0; c < 2; ++c) local_.controller(c).setBudget(0, std::clamp(0.4 * tickWall, 0.002, 0.25));
-  local_.setCommand(kAi, local_.match().over() ? BoxerCommand::ready() : ai_.decide(local_.world(), local_.tickSeconds()));
-  const double before[2] = {local_.match().health(0), local_.match().health(1)};
+  local_.setCommand(kAi, local_.referee().over() ? BoxerCommand::ready() : ai_.decide(local_.world(), local_.tickSeconds()));
+  const double before[2] = {local_.referee().health(0), local_.referee().health(1)};
   const std::vector<Hit> landed = local_.tick();
   {
     std::lock_guard lock(replayMutex_);
@@ -183,7 +183,7 @@ void PracticeSession::tick() {
   std::lock_guard lock(mutex_);
   shown_.previous = std::move(shown_.current);
   shown_.current = std::move(state);
-  published_ = local_.match();
+  published_ = local_.referee();
   for (const Hit& h : landed) {
     const int d = std::clamp(h.defender, 0, 1);
     shown_.hits.push_back({++hitSerial_, h.position, d, std::max(0.0, before[d] - published_.health(d))});

@@ -19,9 +19,9 @@
 
 #include "controllers/tick_clock.h"
 #include "game/ai_commander.h"
-#include "game/client/match_session.h"
+#include "game/client/client_session.h"
 #include "game/content.h"
-#include "game/local_match.h"
+#include "game/offline_match.h"
 #include "game/match_rules.h"
 #include "game/replay.h"
 
@@ -29,7 +29,7 @@ namespace sparring::client {
 
 constexpr double kSpeeds[] = {0.12, 0.16, 0.2, 0.5, 1.0};
 
-class PracticeSession : public MatchSession {
+class PracticeSession : public ClientSession {
  public:
   PracticeSession(const Content& content, double difficulty, int threads);
 
@@ -56,15 +56,15 @@ class PracticeSession : public MatchSession {
   // Published for rendering: what every session shows, and the practice match's own.
   struct View {
     SessionView shown;
-    Match match{MatchRules{}};
+    Referee referee{MatchRules{}};
     bool starved = false;
   };
   View view() const;
   SessionView sessionView() const override;
   const SceneDef& scene() const { return scene_; }
   // Live tuning from the debug panel, applied before the next tick.
-  ControllerSettings humanSettings() const;
-  void setHumanSettings(const ControllerSettings& s);
+  ControllerOptions humanSettings() const;
+  void setHumanSettings(const ControllerOptions& s);
   int ticksPerHorizon() const { return ticksPerHorizon_; }
 
   // Debug history (one entry per tick).
@@ -86,9 +86,9 @@ class PracticeSession : public MatchSession {
   void autosave();  // replayMutex_ held
 
   SceneDef scene_;
-  LocalMatch local_;
+  OfflineMatch local_;
   AiCommander ai_;
-  ControllerSettings settings_;
+  ControllerOptions settings_;
   WorldState opening_;
   std::atomic<double> speed_{0.5};
   std::atomic<bool> paused_{false}, quit_{false}, restartPending_{false};
@@ -100,11 +100,11 @@ class PracticeSession : public MatchSession {
   mutable std::mutex mutex_;  // guards what follows
   std::chrono::steady_clock::time_point lastTick_;
   bool settingsPending_ = false;
-  ControllerSettings pendingSettings_;
+  ControllerOptions pendingSettings_;
   std::deque<TickRecord> history_;
   SessionView shown_;  // its score and outcome are filled from published_ on reading
   long hitSerial_ = 0;
-  Match published_{MatchRules{}};
+  Referee published_{MatchRules{}};
   std::optional<WorldState> restartFrom_;  // a re-entered replay's state and score, taken by the next restart
   net::MatchStatus restartScore_;
 

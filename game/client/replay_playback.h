@@ -40,7 +40,7 @@ class ReplayPlayback {
   // Whether every tick played so far reproduced its recorded checksum.
   bool faithful() const { return faithful_; }
   const Replay& replay() const { return replay_; }
-  const Match& match() const { return core_->match(); }
+  const Referee& referee() const { return core_->referee(); }
   const WorldState& previous() const { return previous_; }
   const WorldState& current() const { return core_->state(); }
   net::MatchStatus score() const { return core_->status(); }

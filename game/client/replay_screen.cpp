@@ -61,7 +61,7 @@ class ReplayScreen : public Screen {
 
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_Always);
     ImGui::Begin("replay", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoTitleBar);
-    const Match& m = p.match();
+    const Referee& m = p.referee();
     ImGui::Text("replay: %s, round %d, %.1f s left   %.2fx%s%s", p.replay().quantized ? "hosted match" : "practice", m.round(),
                 m.roundTimeLeft(), p.speed(), p.paused() ? "  PAUSED" : "", p.atEnd() ? "  END" : "");
     ImGui::Text("red %.0f  |  blue %.0f   punches %d : %d%s", m.health(0), m.health(1), m.punchesLanded(0), m.punchesLanded(1),

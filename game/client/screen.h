@@ -31,7 +31,7 @@ class Navigator {
   virtual void showMenu(const std::string& problem = "") = 0;
   // Practice against the AI: a rematch, or from a replay's moment.
   virtual void playPractice(const std::optional<ReplayReentry>& from = std::nullopt) = 0;
-  virtual void playNetwork(const NetParams& params) = 0;  // host, join or watch
+  virtual void playNetwork(const NetSessionOptions& params) = 0;  // host, join or watch
   virtual void quit(int exitCode = 0) = 0;
 };
 

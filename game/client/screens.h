@@ -18,7 +18,7 @@ struct ScreenError : std::runtime_error {
 std::unique_ptr<Screen> makeMenuScreen(MatchContext& match, Navigator& nav, const std::string& problem);
 std::unique_ptr<Screen> makePracticeScreen(MatchContext& match, Navigator& nav);
 // Host, join or (params.spectate) watch. Throws std::exception when the match cannot start.
-std::unique_ptr<Screen> makeNetworkScreen(MatchContext& match, Navigator& nav, const NetParams& params);
+std::unique_ptr<Screen> makeNetworkScreen(MatchContext& match, Navigator& nav, const NetSessionOptions& params);
 
 // The viewers, each on its own scene. `reenterAt` >= 0: at once from that tick to practice.
 std::unique_ptr<Screen> makeReplayScreen(const std::string& file, const Content& content, Navigator& nav, long reenterAt);

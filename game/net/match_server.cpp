@@ -50,7 +50,7 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
   // the last free one while we wait to time them out.
   const size_t peers = 2 + options_.maxSpectators + 64;
   if (!transport) transport = net::listenUdp(options_.bindAddress, options_.port, peers, options_.handshakeTimeout);
-  net::ConnectionSettings c;
+  net::ConnectionOptions c;
   c.gameVersion = gameVersion();
   c.contentHash = contentHash_;
   c.password = options_.password;
@@ -371,12 +371,12 @@ void MatchServer::simulateTick() {
   if (options_.recordTicks) applied_.push_back(std::move(record));
   broadcastSnapshot();
   stats_.addTickCpu(cpuSeconds() - cpu0);
-  if (core_.match().over()) endMatch(lastNow_, false, -1);
+  if (core_.referee().over()) endMatch(lastNow_, false, -1);
 }
 
 void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   MatchResult r;
-  const Match& m = core_.match();
+  const Referee& m = core_.referee();
   r.forfeit = forfeit;
   r.outcome = forfeit ? MatchOutcome::Points : m.outcome();
   r.winner = forfeit ? forfeitWinner : m.winner();

@@ -12,7 +12,7 @@ namespace sparring {
 namespace {
 
 // The setup's content with its rounds.
-Content contentFor(const NetMatchSetup& setup) {
+Content contentFor(const NetMatchOptions& setup) {
   Content content = loadContent(setup.files, setup.assets);
   content.rules.rounds = setup.rounds;
   content.rules.roundSeconds = setup.roundSeconds;
@@ -21,7 +21,7 @@ Content contentFor(const NetMatchSetup& setup) {
 
 // Everything of one networked match: the server, the link and the bots.
 struct Rig {
-  const NetMatchSetup& setup;
+  const NetMatchOptions& setup;
   const LogSink& log;
   Content content;
   std::unique_ptr<net::SimNetwork> network;  // Simulated only
@@ -31,7 +31,7 @@ struct Rig {
   std::unique_ptr<NetPlayer> bots[2];
   std::unique_ptr<AiCommander> ai[2];
 
-  Rig(const NetMatchSetup& s, const LogSink& l) : setup(s), log(l), content(contentFor(s)) {
+  Rig(const NetMatchOptions& s, const LogSink& l) : setup(s), log(l), content(contentFor(s)) {
     ServerOptions so;
     so.port = 0;
     so.gameSpeed = setup.speed;
@@ -53,7 +53,7 @@ struct Rig {
       }
     }
   }
-  bool simulated() const { return setup.transport == NetMatchSetup::Transport::Simulated; }
+  bool simulated() const { return setup.transport == NetMatchOptions::Transport::Simulated; }
 
   void pumpLink(double now) {
     if (proxy) proxy->pump(now * 1e3);
@@ -180,7 +180,7 @@ void playOverUdp(Rig& rig, const std::function<double()>& clock, std::string& fa
 
 }  // namespace
 
-NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
+NetMatchReport runNetMatch(const NetMatchOptions& setup, const LogSink& log) {
   NetMatchReport report;
   Rig rig(setup, log);
   report.rules = rig.content.rules;
@@ -237,7 +237,7 @@ NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log) {
   return report;
 }
 
-MatchResult replayLocally(const NetMatchSetup& setup, const NetMatchReport& report) {
+MatchResult replayLocally(const NetMatchOptions& setup, const NetMatchReport& report) {
   const Content content = contentFor(setup);
   MatchCore sim(content.scene, report.rules, Quantization::On);
   std::vector<double> held[2];
@@ -253,14 +253,14 @@ MatchResult replayLocally(const NetMatchSetup& setup, const NetMatchReport& repo
       if (it != report.sent[c].end()) held[c] = it->second;
     }
     sim.tick(held[0], held[1]);
-    if (sim.match().over()) break;
+    if (sim.referee().over()) break;
   }
   MatchResult r;
-  r.outcome = sim.match().outcome();
-  r.winner = sim.match().winner();
+  r.outcome = sim.referee().outcome();
+  r.winner = sim.referee().winner();
   for (int c = 0; c < 2; ++c) {
-    r.health[c] = sim.match().health(c);
-    r.landed[c] = sim.match().punchesLanded(c);
+    r.health[c] = sim.referee().health(c);
+    r.landed[c] = sim.referee().punchesLanded(c);
   }
   r.ticks = sim.tickCount();
   r.finalChecksum = sim.checksum();

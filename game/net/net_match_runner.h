@@ -17,7 +17,7 @@
 
 namespace sparring {
 
-struct NetMatchSetup {
+struct NetMatchOptions {
   ContentFiles files;
   std::string assets = assetDir();
   net::LinkProfile link;            // "perfect": the bots talk to the server directly
@@ -57,10 +57,10 @@ struct NetMatchReport {
   MatchRules rules;
 };
 
-NetMatchReport runNetMatch(const NetMatchSetup& setup, const LogSink& log);
+NetMatchReport runNetMatch(const NetMatchOptions& setup, const LogSink& log);
 
 // The match replayed without a network: the actions each bot sent (held targets where
 // the server had none in time) through a fresh MatchCore. Returns its result.
-MatchResult replayLocally(const NetMatchSetup& setup, const NetMatchReport& report);
+MatchResult replayLocally(const NetMatchOptions& setup, const NetMatchReport& report);
 
 }  // namespace sparring

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "game/local_match.h"
+#include "game/offline_match.h"
 #include "net/state_codec.h"
 
 namespace sparring {

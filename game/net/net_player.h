@@ -135,7 +135,7 @@ class NetPlayer {
   std::string noAnswerText(double now) const;
 
   Content content_;
-  ControllerSettings settings_;
+  ControllerOptions settings_;
   NetPlayerOptions options_;
   LogSink log_;
   CommandSource source_;
@@ -163,7 +163,7 @@ class NetPlayer {
   std::string refusalText_;
   bool ready_ = false;
   // One connection attempt, the connect and the handshake: a second more than the
-  // server gives a handshake (ConnectionSettings::handshakeTimeout).
+  // server gives a handshake (ConnectionOptions::handshakeTimeout).
   static constexpr double kAttemptSeconds = 6;
   static constexpr int kAdjustEvery = 5, kMaxLead = 60;
   int maxLead() const;  // late inputs from slow planning must not grow the lead forever

@@ -11,16 +11,16 @@
 
 namespace sparring {
 
-class LocalMatch {
+class OfflineMatch {
  public:
   // The controllers plan at the rules' tick rate and for the rules' damage rule,
   // whatever their settings say.
-  LocalMatch(const SceneDef& scene, const MatchRules& rules, const ControllerSettings& red,
-             const ControllerSettings& blue, int threads = 1, Quantization quantization = Quantization::Off);
+  OfflineMatch(const SceneDef& scene, const MatchRules& rules, const ControllerOptions& red,
+             const ControllerOptions& blue, int threads = 1, Quantization quantization = Quantization::Off);
 
   World& world() { return core_.world(); }
   const MatchCore& core() const { return core_; }
-  const Match& match() const { return core_.match(); }
+  const Referee& referee() const { return core_.referee(); }
   BoxerController& controller(int c) { return *controllers_[c]; }
   const BoxerController& controller(int c) const { return *controllers_[c]; }
   void setCommand(int c, const BoxerCommand& command) { controllers_[c]->setCommand(command); }
@@ -51,6 +51,6 @@ class LocalMatch {
 };
 
 // Settings planned with under these rules: their tick rate and damage rule.
-ControllerSettings underRules(ControllerSettings settings, const MatchRules& rules);
+ControllerOptions underRules(ControllerOptions settings, const MatchRules& rules);
 
 }  // namespace sparring

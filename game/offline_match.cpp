@@ -1,31 +1,31 @@
-#include "game/local_match.h"
+#include "game/offline_match.h"
 
 namespace sparring {
 
-ControllerSettings underRules(ControllerSettings settings, const MatchRules& rules) {
+ControllerOptions underRules(ControllerOptions settings, const MatchRules& rules) {
   settings.tickHz = rules.tickHz;
   settings.damage = rules.damage;
   return settings;
 }
 
-LocalMatch::LocalMatch(const SceneDef& scene, const MatchRules& rules, const ControllerSettings& red,
-                       const ControllerSettings& blue, int threads, Quantization quantization)
+OfflineMatch::OfflineMatch(const SceneDef& scene, const MatchRules& rules, const ControllerOptions& red,
+                       const ControllerOptions& blue, int threads, Quantization quantization)
     : core_(scene, rules, quantization) {
   controllers_[0] = std::make_unique<BoxerController>(scene, 0, underRules(red, rules), threads);
   controllers_[1] = std::make_unique<BoxerController>(scene, 1, underRules(blue, rules), threads);
 }
 
-void LocalMatch::restore(const WorldState& state) {
+void OfflineMatch::restore(const WorldState& state) {
   core_.restore(state, core_.tickCount());
   for (auto& c : controllers_) c->forgetPlan();
 }
 
-void LocalMatch::restart(const WorldState& opening) {
+void OfflineMatch::restart(const WorldState& opening) {
   core_.restart(opening);
   for (auto& c : controllers_) c->forgetPlan();
 }
 
-const std::vector<Hit>& LocalMatch::tick() {
+const std::vector<Hit>& OfflineMatch::tick() {
   const WorldState now = core_.world().capture();
   std::vector<double>* actions = actions_;
   actions[0].clear(), actions[1].clear();

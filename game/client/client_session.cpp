@@ -1,4 +1,4 @@
-#include "game/client/match_session.h"
+#include "game/client/client_session.h"
 
 namespace sparring::client {
 

@@ -40,9 +40,9 @@ struct SessionView {
   std::vector<HitMark> hits;       // the last few punches that landed (HitFeedback takes the new ones)
 };
 
-class MatchSession {
+class ClientSession {
  public:
-  virtual ~MatchSession() = default;
+  virtual ~ClientSession() = default;
   void setHumanCommand(const BoxerCommand& c) { commands_.set(c); }
   BoxerCommand humanCommand() const { return commands_.latest(); }
   std::vector<BoxerCommand> commandsReceived() const { return commands_.received(); }
