@@ -25,13 +25,16 @@ struct NetOptions {
   std::string json;
 };
 
+double medianMm(const std::vector<double>& meters) { return meters.empty() ? 0.0 : median(meters) * 1e3; }
+
 double kbits(uint64_t bytes, double seconds) { return seconds > 0 ? bytes * 8.0 / 1000.0 / seconds : 0; }
 
 void runNetMatches(const NetOptions& o) {
   nlohmann::json out = nlohmann::json::array();
-  std::printf("opponent model: %s\n", opponentPredictionName(o.setup.opponentPrediction));
-  std::printf("%-8s %5s %-22s %6s %8s %9s %9s %8s %8s %8s %8s %5s %6s %8s\n", "link", "done", "result", "ticks",
-              "missing", "down kb/s", "up kb/s", "snap B", "srv us", "lat ms", "pred mm", "hits", "lead", "diverge");
+  std::printf("opponent model: %s\n", opponentPredictionName(o.setup.bots.opponentPrediction));
+  std::printf("%-8s %5s %-22s %6s %8s %9s %9s %8s %8s %8s %8s %7s %7s %8s %5s %6s %8s\n", "link", "done", "result", "ticks",
+              "missing", "down kb/s", "up kb/s", "snap B", "srv us", "lat ms", "pred mm", "own mm", "opp mm", "pred ms", "hits",
+              "lead", "diverge");
   for (const std::string& name : o.links) {
     NetMatchOptions s = o.setup;
     s.link = net::linkProfile(name);
@@ -45,12 +48,13 @@ void runNetMatches(const NetOptions& o) {
       if (!r.completed) std::snprintf(result, sizeof result, "FAILED");
       else if (r.result.winner < 0) std::snprintf(result, sizeof result, "draw %.0f:%.0f", r.result.health[0], r.result.health[1]);
       else std::snprintf(result, sizeof result, "%s wins %.0f:%.0f", r.result.winner == 0 ? "red" : "blue", r.result.health[0], r.result.health[1]);
-      std::printf("%-8s %5s %-22s %6u %8ld %9.1f %9.1f %8.0f %8.0f %8.1f %8.2f %5d %6d %8ld\n", c == 0 ? name.c_str() : "",
+      std::printf("%-8s %5s %-22s %6u %8ld %9.1f %9.1f %8.0f %8.0f %8.1f %8.2f %7.1f %7.1f %8.2f %5d %6d %8ld\n", c == 0 ? name.c_str() : "",
                   r.completed ? "yes" : "no", c == 0 ? result : (c == 1 ? "(blue)" : ""), r.result.ticks,
                   r.server.missingInputs[c], kbits(r.bytesReceived[c], r.wallSeconds), kbits(r.bytesSent[c], r.wallSeconds),
                   r.server.snapshotsSent ? double(r.server.snapshotBytes) / r.server.snapshotsSent : 0.0,
                   cpu.empty() ? 0.0 : median(cpu) * 1e6, p.inputLatency.empty() ? 0.0 : median(p.inputLatency) * 1e3,
-                  p.predictionError.empty() ? 0.0 : median(p.predictionError) * 1e3, r.result.landed[c], r.lead[c], p.divergences);
+                  medianMm(p.predictionError), medianMm(p.ownError), medianMm(p.opponentError),
+                  p.predictSeconds.empty() ? 0.0 : median(p.predictSeconds) * 1e3, r.result.landed[c], r.lead[c], p.divergences);
       out.push_back({{"link", name}, {"player", c}, {"completed", r.completed}, {"failure", r.failure},
                      {"ticks", r.result.ticks}, {"winner", r.result.winner}, {"missing_inputs", r.server.missingInputs[c]},
                      {"down_kbit_s", kbits(r.bytesReceived[c], r.wallSeconds)}, {"up_kbit_s", kbits(r.bytesSent[c], r.wallSeconds)},
@@ -61,7 +65,12 @@ void runNetMatches(const NetOptions& o) {
                      {"input_latency_ms_p90", p.inputLatency.empty() ? 0.0 : percentile(p.inputLatency, 0.9) * 1e3},
                      {"prediction_error_mm_p50", p.predictionError.empty() ? 0.0 : median(p.predictionError) * 1e3},
                      {"prediction_error_mm_p90", p.predictionError.empty() ? 0.0 : percentile(p.predictionError, 0.9) * 1e3},
-                     {"opponent_model", opponentPredictionName(s.opponentPrediction)}, {"landed", r.result.landed[c]},
+                     {"own_error_mm_p50", medianMm(p.ownError)}, {"opponent_error_mm_p50", medianMm(p.opponentError)},
+                     {"opponent_error_mm_p90", p.opponentError.empty() ? 0.0 : percentile(p.opponentError, 0.9) * 1e3},
+                     {"predict_ms_p50", p.predictSeconds.empty() ? 0.0 : median(p.predictSeconds) * 1e3},
+                     {"predict_ms_p90", p.predictSeconds.empty() ? 0.0 : percentile(p.predictSeconds, 0.9) * 1e3},
+                     {"replica_ticks", p.replicaTicks}, {"replica_reused", p.replicaReused},
+                     {"opponent_model", opponentPredictionName(s.bots.opponentPrediction)}, {"landed", r.result.landed[c]},
                      {"rtt_ms", r.roundTripMs[c]}, {"lead", r.lead[c]}, {"divergences", p.divergences},
                      {"skipped_ticks", p.skippedTicks}, {"reconnects", p.reconnects},
                      {"plan_ms_p50", p.planSeconds.empty() ? 0.0 : median(p.planSeconds) * 1e3}, {"stale_snapshots", p.stale}, {"play_seconds", playSeconds}});
@@ -172,12 +181,21 @@ void addNetCommands(CLI::App& app) {
   cmd->add_option("--evaluations", o->setup.evaluations, "Evaluations per tick per bot")->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--speed", o->setup.speed, "Game speed")->capture_default_str()->check(CLI::Range(0.05, 4.0));
   cmd->add_option("--population", o->setup.population, "Bots' CMA-ES population (a tick runs at least one generation)")->check(CLI::Range(4, 4096));
-  cmd->add_option("--opponent-model", o->setup.opponentPrediction,
+  NetPlayerOptions& bots = o->setup.bots;
+  cmd->add_option("--opponent-model", bots.opponentPrediction,
                   "How the bots predict the opponent's targets up to the tick they plan: hold (its current targets), "
-                  "plan (hold until its newest plan starts, then follow it), plans (each tick the newest plan made by then)")
+                  "plan (hold until its newest plan starts, then follow it), plans (each tick the newest plan made by then), "
+                  "replica (plans, then a replica of the opponent's controller past the newest plan)")
       ->transform(CLI::CheckedTransformer(opponentPredictionsByName()))
-      ->default_str(opponentPredictionName(o->setup.opponentPrediction));
-  cmd->add_option("--opponent-plan-ticks", o->setup.opponentPlanTicks,
+      ->default_str(opponentPredictionName(bots.opponentPrediction));
+  cmd->add_option("--replica-evaluations", bots.replicaEvaluations, "With replica: rollouts per replicated opponent tick")
+      ->capture_default_str()->check(CLI::Range(1, 10000));
+  cmd->add_option("--replica-repredict", bots.replicaRepredict,
+                  "With replica: optimize the replicated ticks again after each snapshot (false: keep them until the opponent's plans cover them)")
+      ->capture_default_str();
+  cmd->add_option("--replica-mean", bots.replicaMean,
+                  "With replica: predict the search's mean plan (false: its best candidate)")->capture_default_str();
+  cmd->add_option("--opponent-plan-ticks", bots.opponentPlanTicks,
                   "With plan or plans: follow a plan this many ticks past its start, then hold (0: its whole horizon)")
       ->capture_default_str()->check(CLI::Range(0, 1000));
   cmd->add_option("--input-delay", o->setup.inputDelayTicks, "The server's input delay (ticks clients keep their inputs ahead by)")

@@ -275,4 +275,10 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
   return action_;
 }
 
+TargetPlan BoxerController::meanPlan() const {
+  TargetPlan p = plan_;
+  if (!p.empty() && optimizer_->mean().size() == p.knots.size()) p.knots = optimizer_->mean();
+  return p;
+}
+
 }  // namespace sparring

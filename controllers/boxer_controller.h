@@ -69,6 +69,9 @@ class BoxerController {
   std::span<const double> tick(const WorldState& now, const OpponentModel& opponent);
 
   const TargetPlan& plan() const { return plan_; }
+  // The plan at the search's mean after this tick (the best candidate is plan()): what a
+  // run of the same search with other random numbers picks on average.
+  TargetPlan meanPlan() const;
   const TickStats& stats() const { return stats_; }
   const ControllerOptions& settings() const { return settings_; }
   void setSettings(const ControllerOptions& s);  // live tuning; rebuilds the optimizer
@@ -79,6 +82,9 @@ class BoxerController {
     settings_.deadlineSeconds = deadlineSeconds;
   }
   void forgetPlan() { plan_ = TargetPlan{}; }
+  // Continue from this plan instead of its own (a replica of another player's controller
+  // starts from that player's received plan).
+  void setPlan(const TargetPlan& plan) { plan_ = plan; }
 
   // One rollout (used by tick(), tests and analysis tools). Also returns, when
   // wanted, the commanded hand's positions at each tick (the predicted path).

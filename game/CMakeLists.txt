@@ -10,6 +10,8 @@ add_library(sparring_game STATIC
   net/net_common.cpp
   net/match_server.cpp
   net/net_player.cpp
+  net/opponent_replica.cpp
+  net/wire_commands.cpp
   net/net_match_runner.cpp
 )
 target_include_directories(sparring_game PUBLIC ${PROJECT_SOURCE_DIR})

@@ -70,6 +70,13 @@ bool serializePlan(S& s, PlanWire& p, int dofs) {
          serializeAngles(s, p.origin, dofs) && serializeAngles(s, p.knots, 3 * static_cast<size_t>(dofs));
 }
 
+template <class S>
+bool serializeCommand(S& s, CommandWire& c) {
+  return serializeUint(s, c.type, 3) && serializeUint(s, c.hand, 1) && serializeInt32(s, c.targetBone, -1, 255) &&
+         serializeInt32(s, c.point[0], -kCommandRange, kCommandRange) && serializeInt32(s, c.point[1], -kCommandRange, kCommandRange) &&
+         serializeInt32(s, c.point[2], -kCommandRange, kCommandRange);
+}
+
 // An Input's actions are for the sender's boxer; both boxers of a scene have the
 // same DOF count in every scene we ship, and the server checks the sender's.
 template <class S>
@@ -80,7 +87,7 @@ bool serialize(S& s, Input& m, const Shape& shape) {
   if constexpr (S::kReading) m.actions.resize(count);
   for (auto& a : m.actions)
     if (!serializeAngles(s, a, dofs)) return false;
-  return serializePlan(s, m.plan, dofs);
+  return serializePlan(s, m.plan, dofs) && serializeCommand(s, m.command);
 }
 
 template <class S>
@@ -95,7 +102,7 @@ bool serialize(S& s, Snapshot& m, const Shape& shape) {
   if (!serializeUint(s, m.match) || !serializeUint(s, m.tick) || !serializeEnum(s, m.phase, 3) || !serializeStatus(s, m.status)) return false;
   for (int i = 0; i < 2; ++i)
     if (!serializeUint(s, m.newestInput[i]) || !serializeInt32(s, m.inputSlack[i], -1000000, 1000000) ||
-        !serializePlan(s, m.plans[i], shape.dofs[i]))
+        !serializePlan(s, m.plans[i], shape.dofs[i]) || !serializeCommand(s, m.commands[i]))
       return false;
   return serializeState(s, m.state, shape) && serializeUint(s, m.checksum);
 }

@@ -20,7 +20,9 @@
 namespace sparring::net {
 
 constexpr uint32_t kProtocolMagic = 0x47525053;  // "SPRG"
-constexpr uint16_t kProtocolVersion = 3;  // 2: Challenge and Answer; 3: every join answers a challenge, salted mutual password proofs
+// 2: Challenge and Answer; 3: every join answers a challenge, salted mutual password proofs;
+// 4: inputs and snapshots carry each player's command
+constexpr uint16_t kProtocolVersion = 4;
 constexpr int kMaxInputsPerPacket = 8;
 constexpr size_t kMaxNameLength = 32;
 constexpr size_t kMaxTextLength = 160;
@@ -114,11 +116,27 @@ struct PlanWire {
   std::vector<double> previous, origin, knots;  // dofs, dofs, 3 x dofs
 };
 
-// A player's targets for ticks firstTick .. firstTick + count - 1, and its newest plan.
+// A player's high-level command as its controller reads it (controllers/boxer_command.h):
+// the type, the hand, the opponent's bone a punch aims at, and the point (a world point,
+// or a punch's offset in that bone's frame) in steps of kCommandStep. The bone is only
+// bounded here: a reader checks it against its scene.
+constexpr double kCommandStep = 1e-4;      // m
+constexpr int32_t kCommandRange = 100000;  // steps: +-10 m
+struct CommandWire {
+  uint8_t type = 0;         // CommandType: 0 ready, 1 move hand, 2 punch, 3 guard
+  uint8_t hand = 0;         // 0 left, 1 right
+  int32_t targetBone = -1;  // -1: none
+  int32_t point[3] = {0, 0, 0};
+  bool operator==(const CommandWire&) const = default;
+};
+
+// A player's targets for ticks firstTick .. firstTick + count - 1, its newest plan, and
+// the command that plan was made for.
 struct Input {
   uint32_t firstTick = 0;
   std::vector<std::vector<double>> actions;     // 1..kMaxInputsPerPacket, dofs each
   PlanWire plan;
+  CommandWire command;
 };
 
 struct MatchStatus {
@@ -141,6 +159,7 @@ struct Snapshot {
   uint32_t newestInput[2] = {0, 0};   // newest input tick the server holds per player
   int32_t inputSlack[2] = {0, 0};     // ticks that input arrived ahead of its use (negative: late)
   PlanWire plans[2];
+  CommandWire commands[2];            // the command each plan was made for
   WorldState state;
   uint64_t checksum = 0;
 };

@@ -171,11 +171,12 @@ TEST_CASE("peers with another protocol, game version or content are refused with
     net::Reason reason;
     uint64_t contentHash = 0;
   };
-  NetPlayerOptions protocol, version, content;
+  NetPlayerOptions protocol, older, version, content;
   protocol.protocol = net::kProtocolVersion + 1;
+  older.protocol = 3;  // before commands rode on inputs and snapshots
   version.gameVersion = "0.0.1";
   
-  for (const Case& c : {Case{"protocol", protocol, net::Reason::ProtocolMismatch},
+  for (const Case& c : {Case{"protocol", protocol, net::Reason::ProtocolMismatch}, Case{"older protocol", older, net::Reason::ProtocolMismatch},
                         Case{"game version", version, net::Reason::GameMismatch},
                         Case{"content", content, net::Reason::ContentMismatch, 42}}) {
     INFO(c.what);
@@ -184,6 +185,7 @@ TEST_CASE("peers with another protocol, game version or content are refused with
     REQUIRE(s.runUntil({p.get()}, 5, [&] { return p->status() == NetPlayer::Status::Refused; }));
     CHECK(p->refusal() == c.reason);
     CHECK_FALSE(p->refusalText().empty());
+    if (c.options.protocol == 3) CHECK_THAT(p->refusalText(), Catch::Contains("protocol 4") && Catch::Contains("3"));
   }
   CHECK(s.server->playersConnected() == 0);
 }
@@ -424,7 +426,7 @@ TEST_CASE("the opponent models differ where they should and plans predicts a per
     NetMatchOptions setup = shortMatch("perfect");
     setup.transport = NetMatchOptions::Transport::Simulated;
     setup.speed = 1;
-    setup.opponentPrediction = model;
+    setup.bots.opponentPrediction = model;
     const NetMatchReport r = runNetMatch(setup, kQuiet);
     INFO(opponentPredictionName(model) << ": " << r.failure);
     REQUIRE(r.completed);
@@ -432,9 +434,10 @@ TEST_CASE("the opponent models differ where they should and plans predicts a per
     return std::max(median(r.players[0].predictionError), median(r.players[1].predictionError));
   };
   const double hold = predictionError(OpponentPrediction::Hold), plan = predictionError(OpponentPrediction::Plan),
-               plans = predictionError(OpponentPrediction::Plans);
-  INFO("median prediction error (m): hold " << hold << ", plan " << plan << ", plans " << plans);
+               plans = predictionError(OpponentPrediction::Plans), replica = predictionError(OpponentPrediction::Replica);
+  INFO("median prediction error (m): hold " << hold << ", plan " << plan << ", plans " << plans << ", replica " << replica);
   CHECK(plans < 1e-3);
+  CHECK(replica < 1e-3);  // every tick has a plan: the replica is never needed
   CHECK(plan > 10 * plans);
   CHECK(hold > plan);
 }

@@ -10,6 +10,7 @@
 #include "controllers/boxer_settings.h"
 #include "game/ai_commander.h"
 #include "game/match_core.h"
+#include "game/net/wire_commands.h"
 #include "net/join_password.h"
 #include "net/messages.h"
 #include "net/state_codec.h"
@@ -163,8 +164,10 @@ TEST_CASE("decoded messages keep their fields", "[protocol]") {
     m.firstTick = 4000000000u;
     for (int i = 0; i < 3; ++i) m.actions.push_back(std::vector<double>(shape.dofs[0], (i + 1) * 20 * net::kAngleStep));
     m.plan = distinctPlan(shape.dofs[0], 4000000002u);
+    m.command = {2, 1, 17, {-100000, 12345, 100000}};
     const auto got = roundTrip(m, shape);
     CHECK(got.firstTick == 4000000000u);
+    CHECK(got.command == net::CommandWire{2, 1, 17, {-100000, 12345, 100000}});
     REQUIRE(got.actions.size() == 3);
     for (int i = 0; i < 3; ++i)
       for (double a : got.actions[i]) CHECK(a == Approx((i + 1) * 20 * net::kAngleStep).margin(1e-12));
@@ -177,6 +180,8 @@ TEST_CASE("decoded messages keep their fields", "[protocol]") {
     m.match = 65000, m.tick = 123456, m.phase = net::Phase::Over, m.status = distinctStatus();
     m.newestInput[0] = 123460, m.newestInput[1] = 123458, m.inputSlack[0] = 4, m.inputSlack[1] = -9;
     m.plans[0] = distinctPlan(shape.dofs[0], 123455);
+    m.commands[0] = {1, 0, -1, {4500, -3000, 13500}};
+    m.commands[1] = {3, 1, -1, {0, 0, 0}};
     m.state = sim.state();
     m.checksum = 0x0badc0ffee0ddf00ull;
     const auto got = roundTrip(m, shape);
@@ -190,6 +195,8 @@ TEST_CASE("decoded messages keep their fields", "[protocol]") {
     CHECK(got.inputSlack[1] == -9);
     checkPlan(got.plans[0], m.plans[0]);
     CHECK_FALSE(got.plans[1].present);
+    CHECK(got.commands[0] == m.commands[0]);
+    CHECK(got.commands[1] == m.commands[1]);
     CHECK(hashState(got.state) == sim.checksum());  // the server's (quantized) state, bit for bit
     CHECK(got.checksum == 0x0badc0ffee0ddf00ull);
   }
@@ -203,6 +210,27 @@ TEST_CASE("decoded messages keep their fields", "[protocol]") {
     CHECK(got.forfeit);
     CHECK(got.text == "red wins by forfeit");
   }
+}
+
+TEST_CASE("a command crosses the wire as the controller reads it, and a hostile one is no command", "[protocol]") {
+  const BoxerCommand move = BoxerCommand::moveHand(1, Eigen::Vector3d(0.43219, -0.2, 1.35));
+  const BoxerCommand got = commandFromWire(commandToWire(move), 12);
+  CHECK(got.type == CommandType::MoveHand);
+  CHECK(got.hand == 1);
+  CHECK(got.targetBone == -1);
+  CHECK((got.point - move.point).norm() < net::kCommandStep);
+  const BoxerCommand punch = commandFromWire(commandToWire(BoxerCommand::punch(0, 7, Eigen::Vector3d(0.01, 0, -0.02))), 12);
+  CHECK(punch.type == CommandType::Punch);
+  CHECK(punch.targetBone == 7);
+  CHECK(punch.point.z() == Approx(-0.02).margin(net::kCommandStep));
+  CHECK(commandFromWire(commandToWire(BoxerCommand::guard()), 12).type == CommandType::Guard);
+  // A punch at a bone the punched boxer lacks, and a point beyond the wire's reach.
+  CHECK(commandFromWire(commandToWire(BoxerCommand::punch(0, 12)), 12).type == CommandType::Ready);
+  BoxerCommand far = BoxerCommand::moveHand(0, Eigen::Vector3d(50, std::nan(""), -50));
+  const net::CommandWire w = commandToWire(far);
+  CHECK(w.point[0] == net::kCommandRange);
+  CHECK(w.point[1] == 0);
+  CHECK(w.point[2] == -net::kCommandRange);
 }
 
 TEST_CASE("a snapshot with both plans fits under the MTU budget", "[protocol]") {
@@ -246,7 +274,25 @@ TEST_CASE("out-of-range fields are refused", "[protocol]") {
     bytes.erase(bytes.begin() + 6, bytes.begin() + 8);  // one angle fewer: a boxer with dofs - 1
     CHECK_FALSE(net::decode(bytes, shape));
   }
-  SECTION("a NaN in a float field") {
+  SECTION("a command of an unknown type or hand, or with a point out of range") {
+    net::Input in;
+    in.actions.assign(1, std::vector<double>(shape.dofs[0], 0.0));
+    in.command = {2, 1, 5, {0, 0, 0}};
+    const auto bytes = net::encode(in, shape);
+    REQUIRE(net::decode(bytes, shape));
+    const size_t at = bytes.size() - 18;  // type, hand, bone (4), point (3 x 4): the Input's last field
+    auto bad = bytes;
+    bad[at] = 4;
+    CHECK_FALSE(net::decode(bad, shape));
+    bad = bytes;
+    bad[at + 1] = 2;
+    CHECK_FALSE(net::decode(bad, shape));
+    bad = bytes;
+    const int32_t far = net::kCommandRange + 1;
+    std::memcpy(&bad[bytes.size() - 4], &far, 4);
+    CHECK_FALSE(net::decode(bad, shape));
+  }
+    SECTION("a NaN in a float field") {
     auto bytes = net::encode(net::Welcome{}, shape);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     std::memcpy(&bytes[15], &nan, 4);  // type, slot (4), token (8), tick rate (2), then the game speed

@@ -49,6 +49,7 @@ inline std::vector<net::Message> sampleMessages(const MatchCore& sim) {
   in.firstTick = 40;
   for (int i = 0; i < 4; ++i) in.actions.push_back(std::vector<double>(shape.dofs[0], 0.25 + 0.1 * i));
   in.plan = samplePlan(shape.dofs[0], 43);
+  in.command = {2, 1, 4, {120, -40, 300}};  // a punch with the right hand at bone 4
   m.push_back(in);
   net::Snapshot s;
   s.match = 2;
@@ -58,6 +59,8 @@ inline std::vector<net::Message> sampleMessages(const MatchCore& sim) {
   s.inputSlack[1] = -3;
   s.plans[0] = samplePlan(shape.dofs[0], 10);
   s.plans[1] = samplePlan(shape.dofs[1], 11);
+  s.commands[0] = {1, 0, -1, {4500, -3000, 13500}};  // moving the left hand to a point
+  s.commands[1] = {3, 0, -1, {0, 0, 0}};
   s.state = sim.state();
   s.checksum = sim.checksum();
   m.push_back(s);

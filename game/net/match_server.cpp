@@ -128,6 +128,7 @@ void MatchServer::update(double now) {
       s.ready = false;
       s.inputs.clear();
       s.plan = {};
+      s.command = {};
       s.newestInput = 0;
       s.held = readyTargets(core_.world(), c);
     }
@@ -292,7 +293,7 @@ void MatchServer::onInput(Slot& slot, const net::Input& input) {
     slot.newestInput = std::max(slot.newestInput, t);
   }
   if (input.plan.present && (!slot.plan.present || input.plan.tick > slot.plan.tick) && input.plan.tick <= last)
-    slot.plan = input.plan;
+    slot.plan = input.plan, slot.command = input.command;
 }
 
 void MatchServer::send(net::PeerId p, net::Channel ch, const net::Message& m) { connections_->send(p, ch, m); }
@@ -314,6 +315,7 @@ void MatchServer::startMatch(double now) {
   for (int c = 0; c < 2; ++c) {
     slots_[c].inputs.clear();
     slots_[c].plan = {};
+    slots_[c].command = {};
     slots_[c].newestInput = 0;
     slots_[c].held = readyTargets(core_.world(), c);
   }
@@ -475,6 +477,7 @@ void MatchServer::broadcastSnapshot() {
     s.newestInput[c] = slots_[c].newestInput;
     s.inputSlack[c] = slots_[c].slack;
     s.plans[c] = slots_[c].plan;
+    s.commands[c] = slots_[c].command;
   }
   s.state = core_.state();
   s.checksum = core_.checksum();

@@ -141,6 +141,7 @@ class MatchServer {
     std::map<uint32_t, std::vector<double>> inputs;  // received, not yet applied
     std::vector<double> held;            // the targets applied last
     net::PlanWire plan;
+    net::CommandWire command;  // the one its newest plan was made for
     uint32_t newestInput = 0;
     int32_t slack = 0;
   };

@@ -66,9 +66,7 @@ struct Rig {
       mine.controller = withEvaluationBudget(content.controller, setup.evaluations, setup.seed + b);
       if (setup.population > 0) mine.controller.population = setup.population;
       if (setup.opponentPlanSeconds >= 0) mine.controller.opponentPlanSeconds = setup.opponentPlanSeconds;
-      NetPlayerOptions po;
-      po.opponentPrediction = setup.opponentPrediction;
-      po.opponentPlanTicks = setup.opponentPlanTicks;
+      NetPlayerOptions po = setup.bots;
       po.name = b == 0 ? "bot-red" : "bot-blue";
       po.recordActions = true;
       bots[b] = std::make_unique<NetPlayer>(mine, po, [this, b](const std::string& l) {

@@ -29,8 +29,8 @@ struct NetMatchOptions {
   int rounds = 1;
   double roundSeconds = 5;
   double difficulty = 0.8;
-  OpponentPrediction opponentPrediction = NetPlayerOptions{}.opponentPrediction;
-  int opponentPlanTicks = NetPlayerOptions{}.opponentPlanTicks;
+  // The bots' player options: the opponent model and its settings (name and recording are the runner's).
+  NetPlayerOptions bots;
   int inputDelayTicks = ServerOptions{}.inputDelayTicks;  // the server's margin for inputs
   double opponentPlanSeconds = -1;  // how long the bots' rollouts follow the opponent's plan (< 0: the settings')
   double timeoutSeconds = 120;      // of the match's clock (wall or virtual)

@@ -10,35 +10,12 @@
 
 namespace sparring {
 
-net::PlanWire planToWire(const TargetPlan& plan, uint32_t tick) {
-  net::PlanWire w;
-  if (plan.empty()) return w;
-  w.present = true;
-  w.tick = tick;
-  w.knotTicks = static_cast<uint8_t>(plan.knotTicks);
-  w.phase = static_cast<uint8_t>(plan.phase);
-  w.previous = plan.previous;
-  w.origin = plan.origin;
-  w.knots.assign(plan.knots.data(), plan.knots.data() + plan.knots.size());
-  return w;
-}
-
-TargetPlan planFromWire(const net::PlanWire& w) {
-  TargetPlan p;
-  if (!w.present) return p;
-  p.previous = w.previous;
-  p.origin = w.origin;
-  p.knots = Eigen::Map<const Eigen::VectorXd>(w.knots.data(), static_cast<Eigen::Index>(w.knots.size()));
-  p.knotTicks = w.knotTicks;
-  p.phase = w.phase;
-  return p;
-}
-
 const char* opponentPredictionName(OpponentPrediction p) {
   switch (p) {
     case OpponentPrediction::Hold: return "hold";
     case OpponentPrediction::Plan: return "plan";
     case OpponentPrediction::Plans: return "plans";
+    case OpponentPrediction::Replica: return "replica";
   }
   return "?";
 }
@@ -46,7 +23,8 @@ const char* opponentPredictionName(OpponentPrediction p) {
 const std::map<std::string, OpponentPrediction>& opponentPredictionsByName() {
   static const std::map<std::string, OpponentPrediction> byName = [] {
     std::map<std::string, OpponentPrediction> m;
-    for (auto p : {OpponentPrediction::Hold, OpponentPrediction::Plan, OpponentPrediction::Plans}) m[opponentPredictionName(p)] = p;
+    for (auto p : {OpponentPrediction::Hold, OpponentPrediction::Plan, OpponentPrediction::Plans, OpponentPrediction::Replica})
+      m[opponentPredictionName(p)] = p;
     return m;
   }();
   return byName;
@@ -291,6 +269,8 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
       }
       controller_ = std::make_unique<BoxerController>(content_.scene, w->slot, settings_, options_.threads);
       const int opp = 1 - w->slot;
+      if (options_.opponentPrediction == OpponentPrediction::Replica)
+        replica_ = std::make_unique<OpponentReplica>(content_.scene, opp, settings_, options_.replicaEvaluations, options_.replicaMean);
       oppLo_.clear();
       oppHi_.clear();
       for (const auto& j : content_.scene.characters[opp].def.joints)
@@ -360,6 +340,9 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
       sentAt_.clear();
       predictedAt_.clear();
       opponentPlans_.clear();
+      ownPlans_.clear();
+      replicated_.clear();
+      replicaFrom_ = UINT32_MAX;
     }
   }
   ++stats_.snapshots;
@@ -379,8 +362,7 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
   if (predictor_.checksum() != s.checksum) {
     if (stats_.divergences++ == 0) log_("state diverged from the server at tick " + std::to_string(s.tick));
   }
-  if (auto it = predictedAt_.find(s.tick); it != predictedAt_.end())
-    stats_.predictionError.push_back(net::stateError(it->second, s.state).position);
+  if (auto it = predictedAt_.find(s.tick); it != predictedAt_.end()) recordPredictionError(it->second, s.state);
   predictedAt_.erase(predictedAt_.begin(), predictedAt_.upper_bound(s.tick));
   rememberOpponentPlan(s);
   for (auto it = sentAt_.begin(); it != sentAt_.end() && it->first < s.tick;) {
@@ -421,6 +403,8 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
 void NetPlayer::rememberOpponentPlan(const net::Snapshot& s) {
   if (slot() < 0) return;
   const net::PlanWire& wire = s.plans[1 - slot()];
+  if (wire.present && (opponentPlans_.empty() || wire.tick >= opponentPlans_.rbegin()->first))
+    opponentCommand_ = commandFromWire(s.commands[1 - slot()], static_cast<int>(content_.scene.characters[slot()].def.bones.size()));
   if (wire.present) opponentPlans_[wire.tick] = planFromWire(wire);
   // Only the plan in force at the snapshot's tick and later ones can still apply.
   auto inForce = opponentPlans_.upper_bound(s.tick);
@@ -438,15 +422,84 @@ const std::pair<const uint32_t, TargetPlan>* NetPlayer::opponentPlanAt(uint32_t 
   return it == opponentPlans_.begin() ? nullptr : &*std::prev(it);
 }
 
+void NetPlayer::recordPredictionError(const WorldState& predicted, const WorldState& truth) {
+  stats_.predictionError.push_back(net::stateError(predicted, truth).position);
+  // Bodies are red's bones, then blue's.
+  const size_t redBodies = content_.scene.characters[0].def.bones.size();
+  const size_t blueBodies = content_.scene.characters[1].def.bones.size();
+  const auto worst = [&](size_t first, size_t count) {
+    double e = 0;
+    for (size_t i = first; i < first + count && i < predicted.bodies.size() && i < truth.bodies.size(); ++i) {
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += std::pow(predicted.bodies[i].position[k] - truth.bodies[i].position[k], 2);
+      e = std::max(e, std::sqrt(d));
+    }
+    return e;
+  };
+  const double red = worst(0, redBodies), blue = worst(redBodies, blueBodies);
+  stats_.ownError.push_back(slot() == 1 ? blue : red);
+  stats_.opponentError.push_back(slot() == 1 ? red : blue);
+}
+
+// The replicated ticks continue the newest received plan from the newest snapshot's
+// state; a newer plan starts them over, and so does a newer snapshot unless they are
+// kept until the opponent's plans cover them.
+void NetPlayer::startReplicaPrediction(uint32_t snapshotTick) {
+  const uint32_t from = opponentPlans_.empty() ? UINT32_MAX : opponentPlans_.rbegin()->first;
+  if (options_.replicaRepredict ? from != replicaFrom_ || snapshotTick != replicaSnapshot_ : from == UINT32_MAX)
+    replicated_.clear();
+  else  // kept: only the ticks the opponent's own plans do not cover yet
+    replicated_.erase(replicated_.begin(), from == UINT32_MAX ? replicated_.begin() : replicated_.upper_bound(from));
+  replicaFrom_ = from, replicaSnapshot_ = snapshotTick;
+}
+
+std::span<const double> NetPlayer::replicatedTargets(uint32_t tick) {
+  if (auto it = replicated_.find(tick); it != replicated_.end()) {
+    ++stats_.replicaReused;
+    return it->second.targets;
+  }
+  // What the opponent had the tick before: the replica's plan of that tick, else its newest
+  // received plan carried forward tick by tick (exactly the same curve).
+  TargetPlan before;
+  if (auto it = replicated_.find(tick - 1); tick > 0 && it != replicated_.end()) {
+    before = it->second.plan;
+  } else if (!opponentPlans_.empty() && opponentPlans_.rbegin()->first < tick) {
+    const auto& [planTick, plan] = *opponentPlans_.rbegin();
+    before = plan;
+    for (uint32_t t = planTick + 1; t < tick; ++t) before = shiftPlan(before);
+  }
+  // What the opponent knew of this player then: the plan of ours the server had relayed,
+  // a lead's worth of ticks (less the server's input margin) before.
+  OpponentModel us;
+  const uint32_t lag = static_cast<uint32_t>(std::max(0, lead_ - (welcome_ ? welcome_->inputDelayTicks : 2)));
+  if (tick >= lag)
+    if (auto it = ownPlans_.upper_bound(tick - lag); it != ownPlans_.begin()) {
+      --it;
+      us.plan = it->second;
+      us.ageTicks = static_cast<int>(tick - it->first);
+    }
+  const std::span<const double> action = replica_->act(predictor_.state(), before, opponentCommand_, us);
+  ReplicaTick& r = replicated_[tick];
+  r.plan = replica_->plan();
+  r.targets.assign(action.begin(), action.end());
+  for (double& a : r.targets) a = std::round(a / net::kAngleStep) * net::kAngleStep;  // as the wire would carry them
+  ++stats_.replicaTicks;
+  return r.targets;
+}
+
 void NetPlayer::predictTo(uint32_t tick) {
   const net::Snapshot& s = *snapshot_;
   predictor_.restore(s.state, s.tick);
   const int self = slot(), opp = 1 - self;
   std::vector<double> oppTargets(oppLo_.size());
+  const bool replicate = replica_ != nullptr;
+  if (replicate) startReplicaPrediction(s.tick);
   for (uint32_t t = s.tick; t < tick; ++t) {
     std::span<const double> targets[2];  // empty: that boxer holds its targets
     if (auto it = sent_.find(t); it != sent_.end()) targets[self] = it->second;
-    if (const auto* plan = opponentPlanAt(t)) {
+    if (replicate && (opponentPlans_.empty() || t > opponentPlans_.rbegin()->first)) {
+      targets[opp] = replicatedTargets(t);
+    } else if (const auto* plan = opponentPlanAt(t)) {
       // The plan made for tick P gives the targets of tick P + k at k + 1 (as the boxer executes it).
       const int reach = options_.opponentPlanTicks > 0 ? std::min(options_.opponentPlanTicks, plan->second.horizonTicks())
                                                        : plan->second.horizonTicks();
@@ -499,7 +552,9 @@ void NetPlayer::planNextTick(double now) {
   if (nextTick_ > std::max<double>(k, std::floor(serverTick)) + lead_) return;
   const uint32_t t = nextTick_;
   const auto t0 = std::chrono::steady_clock::now();
+  const auto p0 = std::chrono::steady_clock::now();
   predictTo(t);
+  stats_.predictSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count());
   const WorldState predicted = predictor_.state();
   predictedAt_[t] = predicted;
   const int self = slot(), opp = 1 - self;
@@ -524,6 +579,9 @@ void NetPlayer::planNextTick(double now) {
   for (int i = 1; i < options_.redundancy && sent_.count(in.firstTick - 1) && in.firstTick > 0; ++i) --in.firstTick;
   for (uint32_t u = in.firstTick; u <= t; ++u) in.actions.push_back(sent_[u]);
   in.plan = planToWire(controller_->plan(), t);
+  in.command = commandToWire(controller_->command());
+  ownPlans_[t] = controller_->plan();
+  while (ownPlans_.size() > 64) ownPlans_.erase(ownPlans_.begin());
   send(net::kInputChannel, in);
   ++stats_.inputsSent;
   sent_.erase(sent_.begin(), sent_.lower_bound(k > 2 ? k - 2 : 0));

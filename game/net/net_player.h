@@ -19,13 +19,12 @@
 #include "game/content.h"
 #include "game/match_core.h"
 #include "game/net/net_common.h"
+#include "game/net/opponent_replica.h"
+#include "game/net/wire_commands.h"
 #include "net/client_handshake.h"
 #include "net/transport.h"
 
 namespace sparring {
-
-net::PlanWire planToWire(const TargetPlan& plan, uint32_t tick);
-TargetPlan planFromWire(const net::PlanWire& wire);
 
 // How the player predicts the opponent's targets between the newest snapshot and the
 // tick it plans for (the state itself is the server's, so these targets are the whole
@@ -35,6 +34,9 @@ enum class OpponentPrediction {
   Hold,   // the opponent keeps the snapshot's targets
   Plan,   // it keeps them until its newest plan starts, then follows that plan
   Plans,  // each tick follows the newest plan made at or before it: earlier snapshots' plans fill the gap
+  // As Plans up to the newest plan; past it, a replica of the opponent's controller
+  // (opponent_replica.h) decides each tick from the predicted state.
+  Replica,
 };
 const char* opponentPredictionName(OpponentPrediction p);
 // Every model by its name (hold, plan, plans): what command lines accept.
@@ -62,6 +64,11 @@ struct NetPlayerOptions {
   OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
   std::string password;                // for a private server's challenge (empty: none to give)
   int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
+  int replicaEvaluations = 8;          // Replica: rollouts per replicated opponent tick
+  // Replica: optimize every replicated tick again in each prediction (false: keep a
+  // tick's replicated targets until the opponent's own plan covers it).
+  bool replicaRepredict = true;
+  bool replicaMean = true;             // Replica: the search's mean plan, not its best candidate (opponent_replica.h)
 };
 
 // Decides the boxer's command for the tick being planned, from the predicted world.
@@ -71,8 +78,11 @@ struct NetPlayerStats {
   long snapshots = 0, stale = 0, malformed = 0, divergences = 0, skippedTicks = 0, inputsSent = 0, reconnects = 0;
   long snapshotsMissed = 0;             // ticks whose snapshot never arrived (gaps in the received ticks)
   std::vector<double> inputLatency;     // s: sending tick T's action -> the first snapshot past T
-  std::vector<double> predictionError;  // m: predicted vs authoritative body positions at the planned tick
+  std::vector<double> predictionError;  // m: predicted vs authoritative body positions at the planned tick (the worst body)
+  std::vector<double> ownError, opponentError;  // m: the same, over this player's and over the opponent's bodies
   std::vector<double> planSeconds;      // wall time of each controller tick
+  std::vector<double> predictSeconds;   // wall time of each prediction from the newest snapshot to the planned tick
+  long replicaTicks = 0, replicaReused = 0;  // Replica: opponent ticks optimized, and reused unchanged
 };
 
 class NetPlayer {
@@ -124,6 +134,10 @@ class NetPlayer {
   void predictTo(uint32_t tick);
   // The opponent's plan that applies at `tick` under the chosen model (nullptr: hold).
   const std::pair<const uint32_t, TargetPlan>* opponentPlanAt(uint32_t tick) const;
+  // Replica: the opponent's targets at `tick`, past its newest plan, from the predicted state now.
+  std::span<const double> replicatedTargets(uint32_t tick);
+  void startReplicaPrediction(uint32_t snapshotTick);
+  void recordPredictionError(const WorldState& predicted, const WorldState& truth);
   void rememberOpponentPlan(const net::Snapshot& s);
   void send(net::Channel ch, const net::Message& m);
   void openConnection();
@@ -181,6 +195,15 @@ class NetPlayer {
   std::map<uint32_t, double> sentAt_;
   std::map<uint32_t, WorldState> predictedAt_;    // the state predicted for a planned tick
   std::map<uint32_t, TargetPlan> opponentPlans_;  // received opponent plans by the tick each was made for
+  BoxerCommand opponentCommand_;                  // the command its newest plan was made for
+  std::map<uint32_t, TargetPlan> ownPlans_;       // this player's plans by the tick each was made for
+  std::unique_ptr<OpponentReplica> replica_;
+  struct ReplicaTick {
+    TargetPlan plan;
+    std::vector<double> targets;
+  };
+  std::map<uint32_t, ReplicaTick> replicated_;     // the replica's opponent ticks of the current prediction
+  uint32_t replicaSnapshot_ = UINT32_MAX, replicaFrom_ = UINT32_MAX;  // the snapshot and received plan they continue
   std::vector<std::map<uint32_t, std::vector<double>>> sentLog_;
   NetPlayerStats stats_;
 };
