@@ -13,6 +13,7 @@
 #include "bench/common.h"
 #include "game/offline_match.h"
 #include "net/state_codec.h"
+#include "game/net/correction_smoother.h"
 #include "game/net/net_match_runner.h"
 
 namespace sparring::bench {
@@ -23,18 +24,59 @@ struct NetOptions {
   NetMatchOptions setup;
   bool verbose = false;
   std::string json;
+  double smoothing = kDefaultSmoothingSeconds;  // of what the player sees
 };
 
 double medianMm(const std::vector<double>& meters) { return meters.empty() ? 0.0 : median(meters) * 1e3; }
+
+// What a player sees of the opponent: each planned tick's prediction drawn through the
+// client's correction smoothing, against the server's state of that tick.
+struct SeenFigures {
+  std::vector<double> errorMeters;  // the drawn opponent's worst body vs the server's, per drawn tick
+  double correctionMetersPerSecond = 0;  // its jumps: what the drawing moves beyond its own velocities
+};
+
+SeenFigures whatThePlayerSees(const NetPlayerStats& p, const std::vector<WorldState>& truth, const SceneDef& scene, int player,
+                              double tickSeconds, double smoothing) {
+  SeenFigures f;
+  const size_t redBodies = scene.characters[0].def.bones.size();
+  const size_t first = player == 0 ? redBodies : 0, count = player == 0 ? scene.characters[1].def.bones.size() : redBodies;
+  CorrectionSmoother smoother(std::max(smoothing, 1e-9));
+  WorldState previous;
+  uint32_t previousTick = 0;
+  double jumps = 0, seconds = 0;
+  for (const auto& [tick, predicted] : p.predictions) {
+    if (tick >= truth.size()) break;
+    const double dt = previous.bodies.empty() ? tickSeconds : (tick - previousTick) * tickSeconds;
+    const WorldState shown = smoothing > 0 ? smoother.smooth(predicted, dt) : predicted;
+    double error = 0, jump = 0;
+    for (size_t b = first; b < first + count && b < shown.bodies.size(); ++b) {
+      double e = 0, j = 0;
+      for (int k = 0; k < 3; ++k) {
+        e += std::pow(shown.bodies[b].position[k] - truth[tick].bodies[b].position[k], 2);
+        if (!previous.bodies.empty()) {
+          const double heading = previous.bodies[b].position[k] + previous.bodies[b].linearVelocity[k] * dt;
+          j += std::pow(shown.bodies[b].position[k] - heading, 2);
+        }
+      }
+      error = std::max(error, std::sqrt(e)), jump = std::max(jump, std::sqrt(j));
+    }
+    f.errorMeters.push_back(error);
+    if (!previous.bodies.empty()) jumps += jump, seconds += dt;
+    previous = shown, previousTick = tick;
+  }
+  f.correctionMetersPerSecond = seconds > 0 ? jumps / seconds : 0;
+  return f;
+}
 
 double kbits(uint64_t bytes, double seconds) { return seconds > 0 ? bytes * 8.0 / 1000.0 / seconds : 0; }
 
 void runNetMatches(const NetOptions& o) {
   nlohmann::json out = nlohmann::json::array();
   std::printf("opponent model: %s\n", opponentPredictionName(o.setup.bots.opponentPrediction));
-  std::printf("%-8s %5s %-22s %6s %8s %9s %9s %8s %8s %8s %8s %7s %7s %8s %5s %6s %8s\n", "link", "done", "result", "ticks",
-              "missing", "down kb/s", "up kb/s", "snap B", "srv us", "lat ms", "pred mm", "own mm", "opp mm", "pred ms", "hits",
-              "lead", "diverge");
+  std::printf("%-8s %5s %-22s %6s %8s %9s %9s %8s %8s %8s %8s %7s %7s %8s %8s %8s %5s %6s %8s\n", "link", "done", "result", "ticks",
+              "missing", "down kb/s", "up kb/s", "snap B", "srv us", "lat ms", "pred mm", "own mm", "opp mm", "pred ms", "seen mm",
+              "corr m/s", "hits", "lead", "diverge");
   for (const std::string& name : o.links) {
     NetMatchOptions s = o.setup;
     s.link = net::linkProfile(name);
@@ -42,19 +84,23 @@ void runNetMatches(const NetOptions& o) {
     const NetMatchReport r = runNetMatch(s, log);
     const double playSeconds = r.result.ticks / double(r.rules.tickHz) / s.speed;
     std::vector<double> cpu = r.server.tickCpuSeconds;
+    const std::vector<WorldState> truth = r.completed ? serverStates(s, r) : std::vector<WorldState>{};
+    const SceneDef scene = loadContent(s.files, s.assets).scene;
     for (int c = 0; c < 2; ++c) {
       const auto& p = r.players[c];
       char result[64];
       if (!r.completed) std::snprintf(result, sizeof result, "FAILED");
       else if (r.result.winner < 0) std::snprintf(result, sizeof result, "draw %.0f:%.0f", r.result.health[0], r.result.health[1]);
       else std::snprintf(result, sizeof result, "%s wins %.0f:%.0f", r.result.winner == 0 ? "red" : "blue", r.result.health[0], r.result.health[1]);
-      std::printf("%-8s %5s %-22s %6u %8ld %9.1f %9.1f %8.0f %8.0f %8.1f %8.2f %7.1f %7.1f %8.2f %5d %6d %8ld\n", c == 0 ? name.c_str() : "",
+      const SeenFigures seen = whatThePlayerSees(p, truth, scene, c, 1.0 / r.rules.tickHz, o.smoothing);
+      std::printf("%-8s %5s %-22s %6u %8ld %9.1f %9.1f %8.0f %8.0f %8.1f %8.2f %7.1f %7.1f %8.2f %8.1f %8.2f %5d %6d %8ld\n", c == 0 ? name.c_str() : "",
                   r.completed ? "yes" : "no", c == 0 ? result : (c == 1 ? "(blue)" : ""), r.result.ticks,
                   r.server.missingInputs[c], kbits(r.bytesReceived[c], r.wallSeconds), kbits(r.bytesSent[c], r.wallSeconds),
                   r.server.snapshotsSent ? double(r.server.snapshotBytes) / r.server.snapshotsSent : 0.0,
                   cpu.empty() ? 0.0 : median(cpu) * 1e6, p.inputLatency.empty() ? 0.0 : median(p.inputLatency) * 1e3,
                   medianMm(p.predictionError), medianMm(p.ownError), medianMm(p.opponentError),
-                  p.predictSeconds.empty() ? 0.0 : median(p.predictSeconds) * 1e3, r.result.landed[c], r.lead[c], p.divergences);
+                  p.predictSeconds.empty() ? 0.0 : median(p.predictSeconds) * 1e3, medianMm(seen.errorMeters),
+                  seen.correctionMetersPerSecond, r.result.landed[c], r.lead[c], p.divergences);
       out.push_back({{"link", name}, {"player", c}, {"completed", r.completed}, {"failure", r.failure},
                      {"ticks", r.result.ticks}, {"winner", r.result.winner}, {"missing_inputs", r.server.missingInputs[c]},
                      {"down_kbit_s", kbits(r.bytesReceived[c], r.wallSeconds)}, {"up_kbit_s", kbits(r.bytesSent[c], r.wallSeconds)},
@@ -70,6 +116,9 @@ void runNetMatches(const NetOptions& o) {
                      {"predict_ms_p50", p.predictSeconds.empty() ? 0.0 : median(p.predictSeconds) * 1e3},
                      {"predict_ms_p90", p.predictSeconds.empty() ? 0.0 : percentile(p.predictSeconds, 0.9) * 1e3},
                      {"replica_ticks", p.replicaTicks}, {"replica_reused", p.replicaReused},
+                     {"seen_error_mm_p50", medianMm(seen.errorMeters)},
+                     {"seen_error_mm_p90", seen.errorMeters.empty() ? 0.0 : percentile(seen.errorMeters, 0.9) * 1e3},
+                     {"seen_corrections_m_per_s", seen.correctionMetersPerSecond}, {"smoothing_s", o.smoothing},
                      {"opponent_model", opponentPredictionName(s.bots.opponentPrediction)}, {"landed", r.result.landed[c]},
                      {"rtt_ms", r.roundTripMs[c]}, {"lead", r.lead[c]}, {"divergences", p.divergences},
                      {"skipped_ticks", p.skippedTicks}, {"reconnects", p.reconnects},
@@ -182,6 +231,7 @@ void addNetCommands(CLI::App& app) {
   cmd->add_option("--speed", o->setup.speed, "Game speed")->capture_default_str()->check(CLI::Range(0.05, 4.0));
   cmd->add_option("--population", o->setup.population, "Bots' CMA-ES population (a tick runs at least one generation)")->check(CLI::Range(4, 4096));
   NetPlayerOptions& bots = o->setup.bots;
+  bots.recordPredictions = true;  // for what the player sees
   cmd->add_option("--opponent-model", bots.opponentPrediction,
                   "How the bots predict the opponent's targets up to the tick they plan: hold (its current targets), "
                   "plan (hold until its newest plan starts, then follow it), plans (each tick the newest plan made by then), "
@@ -192,6 +242,12 @@ void addNetCommands(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(1, 10000));
   cmd->add_option("--replica-repredict", bots.replicaRepredict,
                   "With replica: optimize the replicated ticks again after each snapshot (false: keep them until the opponent's plans cover them)")
+      ->capture_default_str();
+  cmd->add_option("--replica-ticks", bots.replicaTicks,
+                  "With replica: optimize at most this many opponent ticks past its newest plan, then follow the last replicated plan (0: all)")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
+  cmd->add_option("--seed-per-tick", bots.seedPerTick,
+                  "The bots' controllers draw their random numbers per tick and boxer, so a replica can repeat them")
       ->capture_default_str();
   cmd->add_option("--replica-mean", bots.replicaMean,
                   "With replica: predict the search's mean plan (false: its best candidate)")->capture_default_str();
@@ -212,6 +268,9 @@ void addNetCommands(CLI::App& app) {
           {"udp", NetMatchOptions::Transport::Udp}, {"simulated", NetMatchOptions::Transport::Simulated}}))
       ->capture_default_str();
   cli::addAssets(*cmd, o->setup.assets);
+  cmd->add_option("--smoothing", o->smoothing,
+                  "Seconds of the correction smoothing through which 'seen' draws each prediction, as the client does (0: none)")
+      ->capture_default_str()->check(CLI::Range(0.0, 2.0));
   cmd->add_flag("--verbose", o->verbose, "Print the server's and bots' logs");
   cmd->add_option("--json", o->json, "Also write the figures to this JSON file");
   cmd->callback([o] {

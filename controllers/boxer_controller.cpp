@@ -189,6 +189,16 @@ void BoxerController::seedFirstGeneration(const TargetPlan& shifted) {
 
 std::span<const double> BoxerController::tick(const WorldState& now, const OpponentModel& opponent) {
   const auto t0 = Clock::now();
+  if (settings_.seedPerTick) {
+    // SplitMix64 of (steps, boxer): a stream per tick and boxer that anyone can recompute.
+    uint64_t z = static_cast<uint64_t>(now.stepCount) * 2 + static_cast<uint64_t>(self_) + 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    rng_.seed(z);
+    normal_.reset();
+    optimizer_->reseed(z ^ 0x5851f42d4c957f2dull);
+  }
   // The plan executing now, seen from this tick (exactly the same curve).
   TargetPlan shifted;
   if (plan_.empty() || plan_.knotTicks != knotTicks_) {

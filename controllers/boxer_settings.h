@@ -60,6 +60,10 @@ struct ControllerOptions {
   Eigen::Vector3d guardOffset{0.17, 0.08, -0.05};  // from the head, character frame; y mirrored per hand
   std::vector<std::string> hands{"hand_l", "hand_r"};
   uint64_t seed = 1;
+  // Draw each tick's random numbers from the tick (the state's step count) and the boxer
+  // alone, not from the seed: anyone with the same inputs then repeats this boxer's search
+  // exactly (networked play: the opponent's replica, game/net/opponent_replica.h).
+  bool seedPerTick = false;
 };
 
 // Throws AssetError naming the file and field on any problem.

@@ -10,6 +10,7 @@ add_library(sparring_game STATIC
   net/net_common.cpp
   net/match_server.cpp
   net/net_player.cpp
+  net/correction_smoother.cpp
   net/opponent_replica.cpp
   net/wire_commands.cpp
   net/net_match_runner.cpp
@@ -77,7 +78,6 @@ if(SPARRING_CLIENT)
     client/policy_playback.cpp
     client/replay_playback.cpp
     client/lan_browser.cpp
-    client/correction_smoother.cpp
     client/hit_feedback.cpp
     client/sound_synth.cpp
   )

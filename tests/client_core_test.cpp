@@ -8,7 +8,7 @@
 
 #include "controllers/envs/env_registry.h"
 #include "controllers/learning/policy_file.h"
-#include "game/client/correction_smoother.h"
+#include "game/net/correction_smoother.h"
 #include "game/client/cycle_playback.h"
 #include "game/client/lan_browser.h"
 #include "game/client/sound_synth.h"

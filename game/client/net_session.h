@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "controllers/tick_clock.h"
-#include "game/client/correction_smoother.h"
+#include "game/net/correction_smoother.h"
 #include "game/client/client_session.h"
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
@@ -38,7 +38,7 @@ struct NetSessionOptions {
   std::string address;            // Join: host[:port]
   double speed = 0.5;             // Host: the game speed
   bool spectate = false;          // Join: watch the match from a spectator seat
-  double smoothingSeconds = 0.1;  // time constant of the drawn corrections' fade (0: draw the prediction as is)
+  double smoothingSeconds = kDefaultSmoothingSeconds;  // time constant of the drawn corrections' fade (0: draw the prediction as is)
   NetPlayerOptions player = clientPlayerOptions();
 };
 

@@ -265,4 +265,17 @@ MatchResult replayLocally(const NetMatchOptions& setup, const NetMatchReport& re
   return r;
 }
 
+std::vector<WorldState> serverStates(const NetMatchOptions& setup, const NetMatchReport& report) {
+  const Content content = contentFor(setup);
+  MatchCore sim(content.scene, report.rules, Quantization::On);
+  std::vector<WorldState> states{sim.state()};
+  for (const AppliedTick& a : report.applied) {
+    if (a.tick != sim.tickCount()) break;  // a second match: only the first is followed
+    sim.tick(a.targets[0], a.targets[1]);
+    if (sim.checksum() != a.checksum) throw std::runtime_error("the applied targets do not reproduce tick " + std::to_string(a.tick));
+    states.push_back(sim.state());
+  }
+  return states;
+}
+
 }  // namespace sparring

@@ -63,4 +63,8 @@ NetMatchReport runNetMatch(const NetMatchOptions& setup, const LogSink& log);
 // the server had none in time) through a fresh MatchCore. Returns its result.
 MatchResult replayLocally(const NetMatchOptions& setup, const NetMatchReport& report);
 
+// The server's state at every tick of the match (index: the tick, 0 the opening), from
+// the targets it applied; throws std::runtime_error if they do not reproduce its checksums.
+std::vector<WorldState> serverStates(const NetMatchOptions& setup, const NetMatchReport& report);
+
 }  // namespace sparring

@@ -267,6 +267,7 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
         settings_.evaluationsPerTick = 0;
         settings_.deadlineSeconds = options_.deadlineFraction / ticksPerSecond();
       }
+      settings_.seedPerTick = options_.seedPerTick;
       controller_ = std::make_unique<BoxerController>(content_.scene, w->slot, settings_, options_.threads);
       const int opp = 1 - w->slot;
       if (options_.opponentPrediction == OpponentPrediction::Replica)
@@ -497,8 +498,15 @@ void NetPlayer::predictTo(uint32_t tick) {
   for (uint32_t t = s.tick; t < tick; ++t) {
     std::span<const double> targets[2];  // empty: that boxer holds its targets
     if (auto it = sent_.find(t); it != sent_.end()) targets[self] = it->second;
-    if (replicate && (opponentPlans_.empty() || t > opponentPlans_.rbegin()->first)) {
+    const uint32_t newest = opponentPlans_.empty() ? 0 : opponentPlans_.rbegin()->first;
+    const bool uncovered = opponentPlans_.empty() || t > newest;
+    if (replicate && uncovered && (options_.replicaTicks <= 0 || opponentPlans_.empty() || t - newest <= uint32_t(options_.replicaTicks))) {
       targets[opp] = replicatedTargets(t);
+    } else if (replicate && uncovered && !replicated_.empty()) {
+      // Past the replicated ticks: the last replicated plan carried on.
+      const auto& [from, r] = *replicated_.rbegin();
+      evaluatePlan(r.plan, std::min<double>(t - from + 1, r.plan.horizonTicks()), oppLo_, oppHi_, oppTargets);
+      targets[opp] = oppTargets;
     } else if (const auto* plan = opponentPlanAt(t)) {
       // The plan made for tick P gives the targets of tick P + k at k + 1 (as the boxer executes it).
       const int reach = options_.opponentPlanTicks > 0 ? std::min(options_.opponentPlanTicks, plan->second.horizonTicks())
@@ -557,6 +565,7 @@ void NetPlayer::planNextTick(double now) {
   stats_.predictSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count());
   const WorldState predicted = predictor_.state();
   predictedAt_[t] = predicted;
+  if (options_.recordPredictions) stats_.predictions[t] = predicted;
   const int self = slot(), opp = 1 - self;
   if (source_) controller_->setCommand(source_(predictor_.world(), self, controller_->tickSeconds()));
   OpponentModel model;

@@ -68,7 +68,14 @@ struct NetPlayerOptions {
   // Replica: optimize every replicated tick again in each prediction (false: keep a
   // tick's replicated targets until the opponent's own plan covers it).
   bool replicaRepredict = true;
+  // Replica: optimize at most this many opponent ticks past its newest plan, then follow
+  // the last replicated plan (0: every tick up to the planned one).
+  int replicaTicks = 0;
   bool replicaMean = true;             // Replica: the search's mean plan, not its best candidate (opponent_replica.h)
+  // This player's controller draws its random numbers per tick (ControllerOptions::seedPerTick),
+  // and the replica assumes the opponent's does: then it repeats the opponent's search.
+  bool seedPerTick = false;
+  bool recordPredictions = false;      // keep the state predicted for every planned tick (benches: what a player sees)
 };
 
 // Decides the boxer's command for the tick being planned, from the predicted world.
@@ -83,6 +90,7 @@ struct NetPlayerStats {
   std::vector<double> planSeconds;      // wall time of each controller tick
   std::vector<double> predictSeconds;   // wall time of each prediction from the newest snapshot to the planned tick
   long replicaTicks = 0, replicaReused = 0;  // Replica: opponent ticks optimized, and reused unchanged
+  std::map<uint32_t, WorldState> predictions;  // recordPredictions: the state predicted for each planned tick
 };
 
 class NetPlayer {

@@ -7,7 +7,7 @@ namespace {
 ControllerOptions replicaSettings(ControllerOptions s, int evaluationsPerTick) {
   s.evaluationsPerTick = evaluationsPerTick;
   s.deadlineSeconds = 0;  // a budget of evaluations: the prediction is the same on every machine
-  s.seed += 7919;         // its own random stream, not a copy of this player's controller's
+  s.seed += 7919;         // its own random stream (unless both draw theirs per tick: seedPerTick)
   return s;
 }
 

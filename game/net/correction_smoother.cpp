@@ -1,8 +1,8 @@
-#include "game/client/correction_smoother.h"
+#include "game/net/correction_smoother.h"
 
 #include <cmath>
 
-namespace sparring::client {
+namespace sparring {
 namespace {
 
 Eigen::Quaterniond quat(const BodyState& b) { return {b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]}; }
@@ -45,4 +45,4 @@ WorldState CorrectionSmoother::smooth(const WorldState& predicted, double dt) {
   return out;
 }
 
-}  // namespace sparring::client
+}  // namespace sparring

@@ -12,7 +12,9 @@
 
 #include "engine/world_state.h"
 
-namespace sparring::client {
+namespace sparring {
+
+inline constexpr double kDefaultSmoothingSeconds = 0.1;  // the client's time constant unless told otherwise
 
 class CorrectionSmoother {
  public:
@@ -31,4 +33,4 @@ class CorrectionSmoother {
   double offset_ = 0;
 };
 
-}  // namespace sparring::client
+}  // namespace sparring
