@@ -69,6 +69,28 @@ SeenFigures whatThePlayerSees(const NetPlayerStats& p, const std::vector<WorldSt
   return f;
 }
 
+// How well the model guessed the opponent's first unplanned action: the share guessed
+// exactly (as the wire carries it), and the median worst joint's miss in degrees.
+struct GuessFigures {
+  double exactShare = 0, medianDegrees = 0;
+};
+
+GuessFigures guessFigures(const NetPlayerStats& p, const std::map<uint32_t, std::vector<double>>& sent) {
+  std::vector<double> misses;
+  int exact = 0;
+  for (const auto& [tick, guess] : p.opponentGuesses) {
+    auto it = sent.find(tick);
+    if (it == sent.end() || it->second.size() != guess.size()) continue;
+    double worst = 0;
+    for (size_t d = 0; d < guess.size(); ++d) worst = std::max(worst, std::abs(guess[d] - it->second[d]));
+    misses.push_back(worst * 180 / M_PI);
+    exact += worst < 1e-9;
+  }
+  GuessFigures g;
+  if (!misses.empty()) g.exactShare = double(exact) / misses.size(), g.medianDegrees = median(misses);
+  return g;
+}
+
 double kbits(uint64_t bytes, double seconds) { return seconds > 0 ? bytes * 8.0 / 1000.0 / seconds : 0; }
 
 void runNetMatches(const NetOptions& o) {
@@ -93,6 +115,7 @@ void runNetMatches(const NetOptions& o) {
       else if (r.result.winner < 0) std::snprintf(result, sizeof result, "draw %.0f:%.0f", r.result.health[0], r.result.health[1]);
       else std::snprintf(result, sizeof result, "%s wins %.0f:%.0f", r.result.winner == 0 ? "red" : "blue", r.result.health[0], r.result.health[1]);
       const SeenFigures seen = whatThePlayerSees(p, truth, scene, c, 1.0 / r.rules.tickHz, o.smoothing);
+      const GuessFigures guesses = guessFigures(p, r.sent[1 - c]);
       std::printf("%-8s %5s %-22s %6u %8ld %9.1f %9.1f %8.0f %8.0f %8.1f %8.2f %7.1f %7.1f %8.2f %8.1f %8.2f %5d %6d %8ld\n", c == 0 ? name.c_str() : "",
                   r.completed ? "yes" : "no", c == 0 ? result : (c == 1 ? "(blue)" : ""), r.result.ticks,
                   r.server.missingInputs[c], kbits(r.bytesReceived[c], r.wallSeconds), kbits(r.bytesSent[c], r.wallSeconds),
@@ -116,6 +139,7 @@ void runNetMatches(const NetOptions& o) {
                      {"predict_ms_p50", p.predictSeconds.empty() ? 0.0 : median(p.predictSeconds) * 1e3},
                      {"predict_ms_p90", p.predictSeconds.empty() ? 0.0 : percentile(p.predictSeconds, 0.9) * 1e3},
                      {"replica_ticks", p.replicaTicks}, {"replica_reused", p.replicaReused},
+                     {"guess_exact_share", guesses.exactShare}, {"guess_error_deg_p50", guesses.medianDegrees},
                      {"seen_error_mm_p50", medianMm(seen.errorMeters)},
                      {"seen_error_mm_p90", seen.errorMeters.empty() ? 0.0 : percentile(seen.errorMeters, 0.9) * 1e3},
                      {"seen_corrections_m_per_s", seen.correctionMetersPerSecond}, {"smoothing_s", o.smoothing},

@@ -26,6 +26,7 @@ add_executable(sparring-tests
   self_imitation_test.cpp
   fuzz_corpus_test.cpp
   server_options_test.cpp
+  opponent_replica_test.cpp
   test_data.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_scenarios sparring_envs sparring_server_options Catch2::Catch2 nlohmann_json::nlohmann_json)

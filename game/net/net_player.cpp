@@ -515,6 +515,8 @@ void NetPlayer::predictTo(uint32_t tick) {
       evaluatePlan(plan->second, ahead, oppLo_, oppHi_, oppTargets);
       targets[opp] = oppTargets;
     }
+    if (options_.recordPredictions && !opponentPlans_.empty() && t == newest + 1 && !targets[opp].empty())
+      stats_.opponentGuesses.emplace(t, std::vector<double>(targets[opp].begin(), targets[opp].end()));
     predictor_.tick(targets[0], targets[1]);
   }
 }

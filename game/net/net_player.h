@@ -91,6 +91,9 @@ struct NetPlayerStats {
   std::vector<double> predictSeconds;   // wall time of each prediction from the newest snapshot to the planned tick
   long replicaTicks = 0, replicaReused = 0;  // Replica: opponent ticks optimized, and reused unchanged
   std::map<uint32_t, WorldState> predictions;  // recordPredictions: the state predicted for each planned tick
+  // recordPredictions: the opponent's targets predicted for the tick just past its newest
+  // plan, the first a model must guess (Replica: from its exact received warm start).
+  std::map<uint32_t, std::vector<double>> opponentGuesses;
 };
 
 class NetPlayer {
