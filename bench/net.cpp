@@ -262,18 +262,18 @@ void addNetCommands(CLI::App& app) {
                   "replica (plans, then a replica of the opponent's controller past the newest plan)")
       ->transform(CLI::CheckedTransformer(opponentPredictionsByName()))
       ->default_str(opponentPredictionName(bots.opponentPrediction));
-  cmd->add_option("--replica-evaluations", bots.replicaEvaluations, "With replica: rollouts per replicated opponent tick")
+  cmd->add_option("--replica-evaluations", bots.replica.evaluations, "With replica: rollouts per replicated opponent tick")
       ->capture_default_str()->check(CLI::Range(1, 10000));
-  cmd->add_option("--replica-repredict", bots.replicaRepredict,
+  cmd->add_option("--replica-repredict", bots.replica.repredict,
                   "With replica: optimize the replicated ticks again after each snapshot (false: keep them until the opponent's plans cover them)")
       ->capture_default_str();
-  cmd->add_option("--replica-ticks", bots.replicaTicks,
+  cmd->add_option("--replica-ticks", bots.replica.ticks,
                   "With replica: optimize at most this many opponent ticks past its newest plan, then follow the last replicated plan (0: all)")
       ->capture_default_str()->check(CLI::Range(0, 1000));
   cmd->add_option("--seed-per-tick", bots.seedPerTick,
                   "The bots' controllers draw their random numbers per tick and boxer, so a replica can repeat them")
       ->capture_default_str();
-  cmd->add_option("--replica-mean", bots.replicaMean,
+  cmd->add_option("--replica-mean", bots.replica.mean,
                   "With replica: predict the search's mean plan (false: its best candidate)")->capture_default_str();
   cmd->add_option("--opponent-plan-ticks", bots.opponentPlanTicks,
                   "With plan or plans: follow a plan this many ticks past its start, then hold (0: its whole horizon)")

@@ -271,7 +271,7 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
       controller_ = std::make_unique<BoxerController>(content_.scene, w->slot, settings_, options_.threads);
       const int opp = 1 - w->slot;
       if (options_.opponentPrediction == OpponentPrediction::Replica)
-        replica_ = std::make_unique<OpponentReplica>(content_.scene, opp, settings_, options_.replicaEvaluations, options_.replicaMean);
+        replica_ = std::make_unique<OpponentReplica>(content_.scene, opp, settings_, options_.replica.evaluations, options_.replica.mean);
       oppLo_.clear();
       oppHi_.clear();
       for (const auto& j : content_.scene.characters[opp].def.joints)
@@ -447,7 +447,7 @@ void NetPlayer::recordPredictionError(const WorldState& predicted, const WorldSt
 // kept until the opponent's plans cover them.
 void NetPlayer::startReplicaPrediction(uint32_t snapshotTick) {
   const uint32_t from = opponentPlans_.empty() ? UINT32_MAX : opponentPlans_.rbegin()->first;
-  if (options_.replicaRepredict ? from != replicaFrom_ || snapshotTick != replicaSnapshot_ : from == UINT32_MAX)
+  if (options_.replica.repredict ? from != replicaFrom_ || snapshotTick != replicaSnapshot_ : from == UINT32_MAX)
     replicated_.clear();
   else  // kept: only the ticks the opponent's own plans do not cover yet
     replicated_.erase(replicated_.begin(), from == UINT32_MAX ? replicated_.begin() : replicated_.upper_bound(from));
@@ -500,7 +500,7 @@ void NetPlayer::predictTo(uint32_t tick) {
     if (auto it = sent_.find(t); it != sent_.end()) targets[self] = it->second;
     const uint32_t newest = opponentPlans_.empty() ? 0 : opponentPlans_.rbegin()->first;
     const bool uncovered = opponentPlans_.empty() || t > newest;
-    if (replicate && uncovered && (options_.replicaTicks <= 0 || opponentPlans_.empty() || t - newest <= uint32_t(options_.replicaTicks))) {
+    if (replicate && uncovered && (options_.replica.ticks <= 0 || opponentPlans_.empty() || t - newest <= uint32_t(options_.replica.ticks))) {
       targets[opp] = replicatedTargets(t);
     } else if (replicate && uncovered && !replicated_.empty()) {
       // Past the replicated ticks: the last replicated plan carried on.
@@ -591,8 +591,10 @@ void NetPlayer::planNextTick(double now) {
   for (uint32_t u = in.firstTick; u <= t; ++u) in.actions.push_back(sent_[u]);
   in.plan = planToWire(controller_->plan(), t);
   in.command = commandToWire(controller_->command());
-  ownPlans_[t] = controller_->plan();
-  while (ownPlans_.size() > 64) ownPlans_.erase(ownPlans_.begin());
+  if (replica_) {  // what the opponent will have known of us, for its replica
+    ownPlans_[t] = controller_->plan();
+    while (ownPlans_.size() > 64) ownPlans_.erase(ownPlans_.begin());
+  }
   send(net::kInputChannel, in);
   ++stats_.inputsSent;
   sent_.erase(sent_.begin(), sent_.lower_bound(k > 2 ? k - 2 : 0));

@@ -39,7 +39,7 @@ enum class OpponentPrediction {
   Replica,
 };
 const char* opponentPredictionName(OpponentPrediction p);
-// Every model by its name (hold, plan, plans): what command lines accept.
+// Every model by its name (hold, plan, plans, replica): what command lines accept.
 const std::map<std::string, OpponentPrediction>& opponentPredictionsByName();
 
 struct NetPlayerOptions {
@@ -64,14 +64,7 @@ struct NetPlayerOptions {
   OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
   std::string password;                // for a private server's challenge (empty: none to give)
   int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
-  int replicaEvaluations = 8;          // Replica: rollouts per replicated opponent tick
-  // Replica: optimize every replicated tick again in each prediction (false: keep a
-  // tick's replicated targets until the opponent's own plan covers it).
-  bool replicaRepredict = true;
-  // Replica: optimize at most this many opponent ticks past its newest plan, then follow
-  // the last replicated plan (0: every tick up to the planned one).
-  int replicaTicks = 0;
-  bool replicaMean = true;             // Replica: the search's mean plan, not its best candidate (opponent_replica.h)
+  ReplicaOptions replica;              // with OpponentPrediction::Replica
   // This player's controller draws its random numbers per tick (ControllerOptions::seedPerTick),
   // and the replica assumes the opponent's does: then it repeats the opponent's search.
   bool seedPerTick = false;

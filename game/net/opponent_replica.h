@@ -11,6 +11,18 @@
 
 namespace sparring {
 
+// How a player runs the replica (NetPlayerOptions::replica).
+struct ReplicaOptions {
+  int evaluations = 8;   // rollouts per replicated opponent tick
+  // Optimize every replicated tick again in each prediction (false: keep a tick's
+  // replicated targets until the opponent's own plan covers it).
+  bool repredict = true;
+  // Optimize at most this many opponent ticks past its newest plan, then follow the last
+  // replicated plan (0: every tick up to the planned one).
+  int ticks = 0;
+  bool mean = true;      // predict the search's mean plan, not its best candidate
+};
+
 class OpponentReplica {
  public:
   // settings: the opponent's controller settings (the content's, as this player's own).
