@@ -22,4 +22,9 @@ struct BoxerCommand {
 
 const char* commandName(CommandType t);
 
+// A jab (a quick upward flick of the mouse, or the drag commander's): a punch at the
+// opponent's head, held this long, so that a controller that reads its command once a
+// tick sees it through to the hit.
+inline constexpr double kJabSeconds = 0.5;
+
 }  // namespace sparring

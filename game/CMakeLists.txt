@@ -2,6 +2,8 @@
 add_library(sparring_game STATIC
   hit_tracker.cpp
   ai_commander.cpp
+  commander.cpp
+  drag_commander.cpp
   offline_match.cpp
   match_rules.cpp
   match_core.cpp

@@ -5,17 +5,15 @@
 // 1 (quick, accurate, guards reliably).
 #include <random>
 
-#include "controllers/boxer_command.h"
-#include "engine/world.h"
+#include "game/commander.h"
 
 namespace sparring {
 
-class AiCommander {
+class AiCommander : public Commander {
  public:
   AiCommander(int self, uint64_t seed, double difficulty);
 
-  // Called once per control tick with the current world.
-  BoxerCommand decide(const World& world, double tickSeconds);
+  BoxerCommand decide(const World& world, double tickSeconds) override;
   const BoxerCommand& current() const { return command_; }
   double difficulty() const { return difficulty_; }
 

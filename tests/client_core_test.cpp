@@ -82,6 +82,7 @@ TEST_CASE("a drag moves a hand, onto the opponent it punches, a flick jabs, G gu
   PointerFrame f = cameraFrame();
   auto at = [&](long frame, bool left, bool right, double x, double y) {
     f.frame = frame;
+    f.now = frame / 60.0;
     f.down[0] = left, f.down[1] = right;
     f.x = x, f.y = y;
     return commands.update(f, ring.content.scene, ring.state, 1);
@@ -112,11 +113,14 @@ TEST_CASE("a drag moves a hand, onto the opponent it punches, a flick jabs, G gu
   CHECK(c.type == CommandType::Punch);
   CHECK(c.hand == 0);
   CHECK(c.targetBone == ring.blueHead);
+  // The jab holds for kJabSeconds (the controller reads its command once a tick), then ends.
+  CHECK(at(105 + long(kJabSeconds * 60) - 2, false, false, 640, 400).type == CommandType::Punch);
+  CHECK(at(105 + long(kJabSeconds * 60) + 2, false, false, 640, 400).type == CommandType::Ready);
   // A quick flick down (or too short a one) is not.
-  at(120, true, false, 640, 400);
-  CHECK(at(125, false, false, 640, 500).type == CommandType::Ready);
-  at(130, true, false, 640, 400);
-  CHECK(at(131, false, false, 640, 390).type == CommandType::Ready);
+  at(160, true, false, 640, 400);
+  CHECK(at(165, false, false, 640, 500).type == CommandType::Ready);
+  at(170, true, false, 640, 400);
+  CHECK(at(171, false, false, 640, 390).type == CommandType::Ready);
 }
 
 TEST_CASE("input scripts parse, and a malformed line names the file and line", "[client]") {

@@ -59,6 +59,7 @@ void MatchContext::handleSharedInput(const FrameInput& in) {
 PointerFrame MatchContext::pointerFrame(const FrameInput& in, int self) const {
   PointerFrame f;
   f.frame = in.view.frame;
+  f.now = in.view.now;
   f.down[0] = in.down[0], f.down[1] = in.down[1];
   f.x = in.x, f.y = in.y;
   f.width = in.view.width, f.height = in.view.height;

@@ -2,7 +2,8 @@
 // From the mouse to the boxer's command, as the frame loop sees it each frame: a held
 // button drags that hand (left button, left hand) over the target plane `depth` in
 // front; over the opponent it punches the point it touches; releasing after a quick
-// upward flick jabs at the opponent's head; otherwise the boxer guards (G held) or
+// upward flick jabs at the opponent's head (held kJabSeconds, or until the next press,
+// so that the controller, which reads the command once a tick, sees it); otherwise the boxer guards (G held) or
 // stands ready. Plain data in, a command out, so it is tested without a window.
 #include <glm/glm.hpp>
 
@@ -14,6 +15,7 @@ namespace sparring::client {
 
 struct PointerFrame {
   long frame = 0;
+  double now = 0;                  // s, the frame's clock
   bool down[2] = {false, false};   // left, right button
   double x = 0, y = 0;             // framebuffer pixels, y down
   int width = 1, height = 1;       // framebuffer
@@ -37,6 +39,8 @@ class PointerCommands {
   bool wasDown_[2] = {false, false};
   double pressX_[2] = {0, 0}, pressY_[2] = {0, 0};
   long pressFrame_[2] = {0, 0};
+  double jabUntil_ = -1;
+  int jabHand_ = 0;
 };
 
 }  // namespace sparring::client
