@@ -14,6 +14,7 @@ add_library(sparring_controllers STATIC
   rollout_pool.cpp
   boxer_settings.cpp
   boxer_controller.cpp
+  arm_reach.cpp
 )
 target_include_directories(sparring_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sparring_controllers PUBLIC sparring_engine Eigen3::Eigen Boost::headers Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

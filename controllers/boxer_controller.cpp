@@ -12,7 +12,21 @@ namespace sparring {
 namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kWarmSigmaFloor = 0.6;  // see tick()
+// m past a punch's point the reach seeds aim (one seed each): the glove still moves when it gets there.
+constexpr double kPunchThrough[] = {0.1, 0.3};
 }  // namespace
+
+bool commandReleasesCommitment(const BoxerCommand& before, const BoxerCommand& now, double releaseMeters) {
+  if (before.type != now.type) return true;
+  switch (now.type) {
+    case CommandType::Ready:
+    case CommandType::Guard: return false;
+    case CommandType::MoveHand:
+    case CommandType::Punch:
+      return before.hand != now.hand || before.targetBone != now.targetBone || (now.point - before.point).norm() > releaseMeters;
+  }
+  return true;
+}
 
 BoxerController::BoxerController(const SceneDef& scene, int self, ControllerOptions settings, int threads)
     : planningScene_(scene), self_(self), settings_(std::move(settings)), rng_(settings_.seed) {
@@ -37,6 +51,7 @@ BoxerController::BoxerController(const SceneDef& scene, int self, ControllerOpti
     if (hand_[h] < 0) throw std::invalid_argument("character has no effector '" + settings_.hands[h] + "'");
   }
   head_ = me.boneIndex("head");
+  for (int h = 0; h < 2; ++h) reach_[h] = std::make_unique<ArmReach>(me, hand_[h]);
   if (static_cast<int>(settings_.costs.poseDof.size()) != dofs_) settings_.costs.poseDof.assign(dofs_, 1.0);
   hits_ = std::make_unique<HitClassifier>(*workers_[0], settings_.damage);
   action_.assign(ready_.begin(), ready_.end());
@@ -140,6 +155,12 @@ RolloutResult BoxerController::rollout(World& w, const WorldState& now, const Op
     }
     r.terms.pose += c.pose * pose / dofs_;
     r.terms.effort += c.effort * effort;
+    if (static_cast<size_t>(k * dofs_) <= committedTargets_.size()) {
+      const double* committed = committedTargets_.data() + (k - 1) * dofs_;
+      double deviation = 0;
+      for (int d = 0; d < dofs_; ++d) deviation += (own[d] - committed[d]) * (own[d] - committed[d]);
+      r.terms.commit += settings_.commitment.weight * deviation;
+    }
     const Eigen::Vector3d handPos = w.effectorPosition(self_, hand_[hand]);
     if (handPath) handPath->push_back(handPos);
     switch (command_.type) {
@@ -189,16 +210,6 @@ void BoxerController::seedFirstGeneration(const TargetPlan& shifted) {
 
 std::span<const double> BoxerController::tick(const WorldState& now, const OpponentModel& opponent) {
   const auto t0 = Clock::now();
-  if (settings_.seedPerTick) {
-    // SplitMix64 of (steps, boxer): a stream per tick and boxer that anyone can recompute.
-    uint64_t z = static_cast<uint64_t>(now.stepCount) * 2 + static_cast<uint64_t>(self_) + 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    rng_.seed(z);
-    normal_.reset();
-    optimizer_->reseed(z ^ 0x5851f42d4c957f2dull);
-  }
   // The plan executing now, seen from this tick (exactly the same curve).
   TargetPlan shifted;
   if (plan_.empty() || plan_.knotTicks != knotTicks_) {
@@ -209,16 +220,32 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
     shifted = shiftPlan(plan_);
   }
 
+  // A plan to continue, made for what is still asked: the commitment holds.
+  const CommitmentOptions& commitment = settings_.commitment;
+  const bool released = !planned_ || commandReleasesCommitment(lastCommand_, command_, commitment.releaseMeters);
+  sinceRelease_ = released ? 0 : sinceRelease_ + 1;
+  // A punch searches free for a landing plan for its first punchSearchTicks.
+  const bool searching = command_.type == CommandType::Punch && sinceRelease_ < commitment.punchSearchTicks && !stats_.predictsHit;
+  const bool committed = commitment.on() && !plan_.empty() && !released && !searching;
+  lastCommand_ = command_;
+  planned_ = true;
+  commitTo(shifted, committed);
+
   // Costs of other ticks do not compare: the best-so-far is always cleared. The learned
   // distribution carries over while its step size stays within [0.6, 1] of the
   // command's sigma; below that a punch explores too little (punch at 15 evaluations a
-  // tick: 92 % with a floor of 0.25, 97 % with 0.6).
+  // tick: 92 % with a floor of 0.25, 97 % with 0.6). Frozen knots collapse it, so a
+  // frozen plan's release starts afresh.
   const double sigma = command_.type == CommandType::Punch ? settings_.punchSigma : settings_.sigma;
   const bool warm = settings_.keepDistribution && !plan_.empty() && optimizer_->sigma() > kWarmSigmaFloor * sigma &&
-                    optimizer_->sigma() < sigma;
+                    optimizer_->sigma() < sigma && !(commitment.mode == CommitmentMode::Freeze && released);
   if (warm) optimizer_->recenter(shifted.knots);
   else optimizer_->reset(shifted.knots, sigma, /*clearBest=*/true);
   stats_ = TickStats{};
+  stats_.committed = committed;
+  Eigen::VectorXd reachKnots;
+  RolloutResult continued;  // column 0 of the first generation: the shifted plan itself
+  double continuedCost = std::numeric_limits<double>::infinity();
   const int lambda = optimizer_->populationSize();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.deadlineSeconds));
   const bool useDeadline = settings_.deadlineSeconds > 0;
@@ -234,6 +261,15 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
     const bool carryBest = stats_.generations > 0 && std::isfinite(bestCost);
     if (stats_.generations == 0) seedFirstGeneration(shifted);
     else if (carryBest) optimizer_->inject(0, bestKnots_);
+    // Column 0 is the continued plan (first generation) or the carried best: kept as it is.
+    const int firstSampled = stats_.generations == 0 || carryBest ? 1 : 0;
+    if (!knotScale_.empty()) shapeCandidates(pop, firstSampled);
+    if (frozenKnots_ > 0) freezeCandidates(pop, shifted.knots, firstSampled);
+    // A new command's search (and a punch's, while it is free) starts from reaching seeds
+    // too, in the first columns after the continued plan: a deadline never skips them.
+    if (stats_.generations == 0 && !committed && commitment.on() && commitment.reachSeed)
+      for (int i = 0; i < 2 && i + 2 < lambda; ++i)
+        if (reachSeedFor(now, shifted, kPunchThrough[i], reachKnots)) optimizer_->inject(1 + i, reachKnots);
     std::atomic<bool> late{false};
     pool_->run(lambda, [&](int k, int worker) {
       if (carryBest && k == 0) {
@@ -251,6 +287,7 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
       results_[k] = rollout(*workers_[worker], now, opponent, shifted, pop.col(k), nullptr);
       fitness_[k] = results_[k].cost();
     });
+    if (stats_.generations == 0) continued = results_[0], continuedCost = fitness_[0];
     int evaluated = 0;
     for (int k = carryBest ? 1 : 0; k < lambda; ++k) {
       if (!std::isfinite(fitness_[k])) continue;
@@ -274,6 +311,14 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
     const int nextCost = std::isfinite(bestCost) ? lambda - 1 : lambda;
     if (settings_.evaluationsPerTick > 0 && stats_.evaluations + nextCost > settings_.evaluationsPerTick) break;
   }
+  // Margin: a switch must save a share of the continued plan's own cost, whatever the
+  // command's scale.
+  if (committed && commitment.mode == CommitmentMode::Margin && std::isfinite(continuedCost) &&
+      !(bestCost < (1 - commitment.margin) * continuedCost)) {
+    bestKnots_ = shifted.knots, best = continued, bestCost = continuedCost;
+    stats_.keptPlan = true;
+  }
+  commitTo(shifted, false);
   plan_ = shifted;
   plan_.knots = bestKnots_;
   action_.resize(dofs_);
@@ -285,10 +330,88 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
   return action_;
 }
 
-TargetPlan BoxerController::meanPlan() const {
-  TargetPlan p = plan_;
-  if (!p.empty() && optimizer_->mean().size() == p.knots.size()) p.knots = optimizer_->mean();
-  return p;
+void BoxerController::commitTo(const TargetPlan& shifted, bool committed) {
+  committedTargets_.clear();
+  frozenKnots_ = 0;
+  knotScale_.clear();
+  if (!committed) return;
+  const int ticks = std::min(settings_.commitment.ticks, ticks_);
+  if (settings_.commitment.shapeSearch) {
+    // A knot's influence on the targets of each tick of the horizon (the curve is linear
+    // in the knots): the sum of squares within the committed ticks and past them.
+    TargetPlan unit = holdPlan(std::vector<double>(1, 0.0), shifted.knotTicks);
+    unit.phase = shifted.phase;
+    const std::vector<double> lo(1, -1e9), hi(1, 1e9);
+    double target = 0;
+    for (int j = 0; j < kSplineKnots; ++j) {
+      unit.knots.setZero();
+      unit.knots[j] = 1;
+      double inside = 0, outside = 0;
+      for (int k = 1; k <= ticks_; ++k) {
+        evaluatePlan(unit, k, lo, hi, std::span<double>(&target, 1));
+        (k <= ticks ? inside : outside) += target * target;
+      }
+      knotScale_.push_back(inside + outside > 0 ? std::sqrt(outside / (inside + outside)) : 1.0);
+    }
+  }
+  switch (settings_.commitment.mode) {
+    case CommitmentMode::Deviation:
+      committedTargets_.resize(static_cast<size_t>(ticks) * dofs_);
+      for (int k = 1; k <= ticks; ++k)
+        evaluatePlan(shifted, k, lo_, hi_, std::span<double>(committedTargets_.data() + (k - 1) * dofs_, dofs_));
+      break;
+    case CommitmentMode::Freeze: {
+      // Tick k lies in the segment floor((phase + k) / knotTicks), which the knots up to
+      // two past its start shape (Catmull-Rom tangents): see target_spline.h.
+      const int lastSegment = (shifted.phase + ticks) / shifted.knotTicks;
+      frozenKnots_ = std::min(kSplineKnots, lastSegment + 2);
+      break;
+    }
+    case CommitmentMode::Off:
+    case CommitmentMode::Margin: break;
+  }
+}
+
+void BoxerController::freezeCandidates(const Eigen::MatrixXd& pop, const Eigen::VectorXd& shiftedKnots, int firstColumn) {
+  const int held = frozenKnots_ * dofs_;
+  Eigen::VectorXd x;
+  for (int k = firstColumn; k < pop.cols(); ++k) {
+    x = pop.col(k);
+    x.head(held) = shiftedKnots.head(held);
+    optimizer_->inject(k, x);
+  }
+}
+
+bool BoxerController::reachSeedFor(const WorldState& now, const TargetPlan& shifted, double through, Eigen::VectorXd& knots) {
+  if (command_.type == CommandType::Ready) return false;
+  if (command_.type != CommandType::Punch && through != kPunchThrough[0]) return false;  // one seed is enough to reach a point
+  World& w = *workers_[0];
+  knots = shifted.knots;
+  for (int h = 0; h < 2; ++h) {
+    if (command_.type != CommandType::Guard && h != (command_.hand == 1 ? 1 : 0)) continue;
+    w.restore(now);
+    Eigen::Vector3d target = commandTarget(w, h);
+    if (command_.type == CommandType::Punch) {
+      // Aim through the point, so that the glove still moves when it gets there.
+      const Eigen::Vector3d from = w.effectorPosition(self_, hand_[h]);
+      if ((target - from).norm() > 1e-6) target += through * (target - from).normalized();
+    }
+    const std::vector<double> angles = reach_[h]->solve(w, now, self_, target);
+    for (int k = 0; k < kSplineKnots; ++k)
+      for (int d : reach_[h]->dofs()) knots[k * dofs_ + d] = std::clamp(angles[d], lo_[d], hi_[d]);
+  }
+  return true;
+}
+
+void BoxerController::shapeCandidates(const Eigen::MatrixXd& pop, int firstColumn) {
+  const Eigen::VectorXd& mean = optimizer_->mean();
+  Eigen::VectorXd x;
+  for (int k = firstColumn; k < pop.cols(); ++k) {
+    x = pop.col(k);
+    for (int j = 0; j < kSplineKnots; ++j)
+      x.segment(j * dofs_, dofs_) = mean.segment(j * dofs_, dofs_) + knotScale_[j] * (x.segment(j * dofs_, dofs_) - mean.segment(j * dofs_, dofs_));
+    optimizer_->inject(k, x);
+  }
 }
 
 }  // namespace sparring

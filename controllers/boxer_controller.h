@@ -10,12 +10,14 @@
 // the current state on a per-worker copy of the scene (the opponent follows its last
 // known plan for opponentPlanSeconds, then holds its pose); the budget is a number of
 // evaluations and/or a wall-clock deadline (anytime: the best so far is used).
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <random>
 #include <span>
 #include <vector>
 
+#include "controllers/arm_reach.h"
 #include "controllers/boxer_command.h"
 #include "controllers/boxer_settings.h"
 #include "controllers/hits.h"
@@ -28,7 +30,9 @@ namespace sparring {
 
 struct CostTerms {
   double pose = 0, move = 0, guard = 0, punch = 0, effort = 0;
-  double total() const { return pose + move + guard + punch + effort; }
+  double commit = 0;  // CommitmentMode::Deviation: the change against the continued plan
+  double task() const { return pose + move + guard + punch + effort; }  // what the command asks
+  double total() const { return task() + commit; }
 };
 
 struct RolloutResult {
@@ -51,7 +55,14 @@ struct TickStats {
   bool predictsHit = false;
   double wallSeconds = 0;     // time spent in tick()
   bool deadlineReached = false;
+  bool committed = false;     // the commitment held this tick (on, a plan to continue, no release)
+  bool keptPlan = false;      // CommitmentMode::Margin: no candidate was worth the switch
 };
+
+// Whether a new command asks the boxer for something else than its plan was made for, so
+// that a commitment to the plan must give way at once: another type, hand or target bone,
+// or a target moved further than `releaseMeters` since the last tick.
+bool commandReleasesCommitment(const BoxerCommand& before, const BoxerCommand& now, double releaseMeters);
 
 class BoxerController {
  public:
@@ -69,9 +80,6 @@ class BoxerController {
   std::span<const double> tick(const WorldState& now, const OpponentModel& opponent);
 
   const TargetPlan& plan() const { return plan_; }
-  // The plan at the search's mean after this tick (the best candidate is plan()): what a
-  // run of the same search with other random numbers picks on average.
-  TargetPlan meanPlan() const;
   const TickStats& stats() const { return stats_; }
   const ControllerOptions& settings() const { return settings_; }
   void setSettings(const ControllerOptions& s);  // live tuning; rebuilds the optimizer
@@ -81,10 +89,12 @@ class BoxerController {
     settings_.evaluationsPerTick = evaluationsPerTick;
     settings_.deadlineSeconds = deadlineSeconds;
   }
-  void forgetPlan() { plan_ = TargetPlan{}; }
-  // Continue from this plan instead of its own (a replica of another player's controller
-  // starts from that player's received plan).
-  void setPlan(const TargetPlan& plan) { plan_ = plan; }
+  // How many ticks ahead the plan commitment covers (a networked player follows its link).
+  void setCommitmentTicks(int ticks) { settings_.commitment.ticks = std::clamp(ticks, 1, 60); }
+  void forgetPlan() {
+    plan_ = TargetPlan{};
+    planned_ = false;
+  }
 
   // One rollout (used by tick(), tests and analysis tools). Also returns, when
   // wanted, the commanded hand's positions at each tick (the predicted path).
@@ -100,6 +110,12 @@ class BoxerController {
   Eigen::Vector3d commandTarget(const World& w, int hand) const;
   void buildOptimizer();
   void seedFirstGeneration(const TargetPlan& shifted);
+  // This tick's commitment to the continued plan (committedTargets_, frozenKnots_), or none.
+  void commitTo(const TargetPlan& shifted, bool committed);
+  // Freeze: every candidate of the generation `pop` from firstColumn on keeps the continued plan's frozen knots.
+  void freezeCandidates(const Eigen::MatrixXd& pop, const Eigen::VectorXd& shiftedKnots, int firstColumn);
+  // shapeSearch: every sampled candidate's step from the mean, scaled per knot by knotScale_.
+  void shapeCandidates(const Eigen::MatrixXd& pop, int firstColumn);
 
   SceneDef planningScene_;
   int self_, opponent_;
@@ -117,6 +133,19 @@ class BoxerController {
   std::vector<RolloutResult> results_;
   TargetPlan plan_;
   Eigen::VectorXd bestKnots_;  // best evaluated candidate of this tick
+  BoxerCommand lastCommand_;   // the command of the last tick, against which a release is judged
+  bool planned_ = false;       // a tick has run since the plan was last forgotten
+  int sinceRelease_ = 0;       // ticks since the commitment was last released
+  // Within a committed tick: the continued plan's targets of ticks 1..K (Deviation, K x
+  // dofs) and the number of knots held at the continued plan's (Freeze). Empty and 0
+  // otherwise, so that evaluate() outside a tick has no commitment term.
+  std::vector<double> committedTargets_;
+  int frozenKnots_ = 0;
+  std::vector<double> knotScale_;  // shapeSearch: per knot, the share of its influence past the committed ticks
+  std::unique_ptr<ArmReach> reach_[2];
+  // reachSeed: the continued plan with the arm(s) the command moves sent to their targets at
+  // once (a punch's: `through` m past its point). False when there is nothing to reach for.
+  bool reachSeedFor(const WorldState& now, const TargetPlan& shifted, double through, Eigen::VectorXd& knots);
   std::vector<double> action_;
   TickStats stats_;
   std::mt19937_64 rng_;

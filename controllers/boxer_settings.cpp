@@ -2,8 +2,10 @@
 
 #include "controllers/boxer_command.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <stdexcept>
 
 #include "engine/json_fields.h"
 
@@ -20,6 +22,33 @@ double fraction(const JsonField& f, const char* key, double fallback) {
   return x;
 }
 }  // namespace
+
+CommitmentMode parseCommitmentMode(const std::string& name) {
+  for (CommitmentMode m : {CommitmentMode::Off, CommitmentMode::Deviation, CommitmentMode::Margin, CommitmentMode::Freeze})
+    if (name == commitmentModeName(m)) return m;
+  throw std::invalid_argument("unknown commitment mode '" + name + "' (expected off, deviation, margin or freeze)");
+}
+
+const char* commitmentModeName(CommitmentMode m) {
+  switch (m) {
+    case CommitmentMode::Off: return "off";
+    case CommitmentMode::Deviation: return "deviation";
+    case CommitmentMode::Margin: return "margin";
+    case CommitmentMode::Freeze: return "freeze";
+  }
+  return "?";
+}
+
+std::string describeCommitment(const CommitmentOptions& c) {
+  if (!c.on()) return "off";
+  char buf[128];
+  switch (c.mode) {
+    case CommitmentMode::Deviation: std::snprintf(buf, sizeof buf, "deviation %d ticks weight %g", c.ticks, c.weight); break;
+    case CommitmentMode::Margin: std::snprintf(buf, sizeof buf, "margin %g", c.margin); break;
+    default: std::snprintf(buf, sizeof buf, "freeze %d ticks", c.ticks); break;
+  }
+  return std::string(buf) + (c.followLink ? " (ticks from the link)" : "") + (c.shapeSearch ? ", shaped search" : "") + (c.reachSeed ? ", reach seed" : "") + (c.punchSearchTicks ? ", punches searched " + std::to_string(c.punchSearchTicks) + " ticks" : "") + ", release " + std::to_string(c.releaseMeters).substr(0, 4) + " m";
+}
 
 const char* commandName(CommandType t) {
   switch (t) {
@@ -68,7 +97,7 @@ ControllerOptions loadControllerSettings(const std::string& path, const Characte
                       "and the damage rule, so that a match and its planners use one of each");
   doc.allowOnlyKeys({"format", "version", "description", "horizon_s", "optimizer", "population",
                      "sigma_deg", "punch_sigma_deg", "eigen_gap", "seeding", "budget", "opponent_plan_s", "planning_model", "costs",
-                     "guard_offset", "hands", "seed", "punch_margin", "punch_radius_m", "keep_distribution"});
+                     "guard_offset", "hands", "seed", "punch_margin", "punch_radius_m", "keep_distribution", "commitment"});
   ControllerOptions s = defaultControllerSettings(character);
   s.horizon = doc.positiveNumber("horizon_s", s.horizon);
   if (s.horizon < 0.1 || s.horizon > 5) doc["horizon_s"].fail("must be between 0.1 and 5 seconds");
@@ -137,6 +166,29 @@ ControllerOptions loadControllerSettings(const std::string& path, const Characte
   if (s.punchMargin < 1 || s.punchMargin > 5) doc["punch_margin"].fail("must be between 1 and 5");
   s.punchRadius = doc.positiveNumber("punch_radius_m", s.punchRadius);
   if (s.punchRadius < 0.02 || s.punchRadius > 0.5) doc["punch_radius_m"].fail("must be between 0.02 and 0.5 m");
+  if (auto f = doc.optional("commitment")) {
+    f->allowOnlyKeys({"mode", "ticks", "follow_link", "weight", "margin", "release_m", "shape_search", "reach_seed",
+                      "punch_search_ticks"});
+    CommitmentOptions& c = s.commitment;
+    if (auto m = f->optional("mode")) {
+      try {
+        c.mode = parseCommitmentMode(m->string());
+      } catch (const std::invalid_argument& e) {
+        m->fail(e.what());
+      }
+    }
+    c.ticks = f->integer("ticks", c.ticks);
+    if (c.ticks < 1 || c.ticks > 60) (*f)["ticks"].fail("must be between 1 and 60 ticks");
+    c.followLink = f->boolean("follow_link", c.followLink);
+    if (auto w = f->optional("weight")) c.weight = w->nonNegativeNumber();
+    c.margin = fraction(*f, "margin", c.margin);
+    c.releaseMeters = f->positiveNumber("release_m", c.releaseMeters);
+    if (c.releaseMeters > 2) (*f)["release_m"].fail("must be at most 2 m");
+    c.shapeSearch = f->boolean("shape_search", c.shapeSearch);
+    c.reachSeed = f->boolean("reach_seed", c.reachSeed);
+    c.punchSearchTicks = f->integer("punch_search_ticks", c.punchSearchTicks);
+    if (c.punchSearchTicks < 0 || c.punchSearchTicks > 60) (*f)["punch_search_ticks"].fail("must be between 0 and 60 ticks");
+  }
   if (auto g = doc.optional("guard_offset")) s.guardOffset = g->vec3();
   if (auto h = doc.optional("hands")) {
     auto e = h->elements();

@@ -26,6 +26,50 @@ struct PlanningModel {
   int solverIterations = 20;
 };
 
+// Plan commitment: a plan, once sent, is what the boxer goes on to do over the ticks a
+// peer predicts from it, unless a command change releases it. A sampling MPC otherwise
+// keeps whichever candidate is cheapest by any margin, so its plan random-walks from tick
+// to tick and a plan that reached a peer says little about what the boxer does next.
+enum class CommitmentMode {
+  Off,        // today's controller, bit for bit
+  Deviation,  // a cost on the candidate's target deviation from the continued plan over `ticks`
+  Margin,     // keep the continued plan unless the best is `margin` of its cost cheaper
+  Freeze,     // the knots that shape the next `ticks` ticks stay the continued plan's
+};
+CommitmentMode parseCommitmentMode(const std::string& name);  // "off", "deviation", "margin", "freeze"
+const char* commitmentModeName(CommitmentMode m);
+
+struct CommitmentOptions {
+  CommitmentMode mode = CommitmentMode::Off;
+  // The ticks a peer predicts from an older plan: about a round trip and a half (at the
+  // wan link, 100 ms each way, 9 ticks of 30 Hz).
+  int ticks = 9;
+  // A networked player sets `ticks` from the link instead: one more than the ticks it
+  // predicts the opponent past the opponent's newest plan (a peer on a like link
+  // predicts this player as far), so the commitment covers what the peer cannot see.
+  bool followLink = false;
+  double weight = 10;         // Deviation: cost per rad^2 of target change, summed over DOFs and ticks
+  double margin = 0.1;        // Margin: the share of the continued plan's cost a switch must save
+  // A command target that moves further than this from one tick to the next releases the
+  // commitment (a drag moves it a few cm a tick and does not; a new target does).
+  double releaseMeters = 0.1;
+  // While committed, each knot's sampled steps shrink by the share of its influence that
+  // lies past the committed ticks, so the search spends its candidates on what it is
+  // free to change.
+  bool shapeSearch = false;
+  // On a release a candidate of the first generation puts the commanded hand (a guard:
+  // both) at its target by inverse kinematics (controllers/arm_reach.h), so that the plan
+  // held from then on already heads there.
+  bool reachSeed = false;
+  // A punch's plan is held once it lands (its rollout predicts the damaging hit) or this
+  // many ticks after the command, whichever comes first: until then the search for a
+  // landing plan is free.
+  int punchSearchTicks = 0;
+  bool on() const { return mode != CommitmentMode::Off; }
+};
+// "off", or e.g. "deviation 9 ticks weight 10, release 0.1 m": for reports.
+std::string describeCommitment(const CommitmentOptions& c);
+
 struct ControllerOptions {
   double horizon = 0.6;                // s
   // Not in the settings file: the match rules own these two, and whoever owns the
@@ -59,11 +103,8 @@ struct ControllerOptions {
   CostWeights costs;
   Eigen::Vector3d guardOffset{0.17, 0.08, -0.05};  // from the head, character frame; y mirrored per hand
   std::vector<std::string> hands{"hand_l", "hand_r"};
+  CommitmentOptions commitment;
   uint64_t seed = 1;
-  // Draw each tick's random numbers from the tick (the state's step count) and the boxer
-  // alone, not from the seed: anyone with the same inputs then repeats this boxer's search
-  // exactly (networked play: the opponent's replica, game/net/opponent_replica.h).
-  bool seedPerTick = false;
 };
 
 // Throws AssetError naming the file and field on any problem.

@@ -63,11 +63,6 @@ class Optimizer {
   // step size, paths); forgets the best-so-far. Optimizers without such state reset
   // with their current sigma. For rolling-horizon use.
   void recenter(const Eigen::VectorXd& mean);
-  // Restart the random stream (a controller that draws the same samples as a replica of it).
-  void reseed(uint64_t seed) {
-    rng_.seed(seed);
-    normal_.reset();
-  }
 
   const Eigen::MatrixXd& ask();                       // n x lambda
   void inject(int column, const Eigen::VectorXd& x);  // replace a candidate of the current ask()

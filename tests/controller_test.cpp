@@ -82,9 +82,11 @@ TEST_CASE("a tick never does worse than continuing the previous plan", "[control
     const WorldState now = match.capture();
     const TargetPlan continued = ctl.plan().empty() ? TargetPlan{} : shiftPlan(ctl.plan());
     auto action = ctl.tick(now, {});
-    CHECK(ctl.evaluate(now, {}, ctl.plan()).cost() == ctl.stats().bestCost);
+    // evaluate() outside a tick has no commitment term: the task's cost is what compares.
+    const double chosen = ctl.stats().bestTerms.task();
+    CHECK(ctl.evaluate(now, {}, ctl.plan()).terms.task() == chosen);
     if (!continued.empty()) CHECK(ctl.stats().bestCost <= ctl.evaluate(now, {}, continued).cost());
-    if (t == 3) CHECK(ctl.stats().bestCost < ctl.evaluate(now, {}, continued).cost());
+    if (t == 3) CHECK(chosen < ctl.evaluate(now, {}, continued).cost());
     // 15 + 14 rollouts: the second generation's column 0 is the carried best, not re-simulated.
     CHECK(ctl.stats().evaluations == 29);
     CHECK(ctl.stats().generations == 2);
@@ -187,7 +189,7 @@ TEST_CASE("a rollout is a function of the state and the plan alone, whatever its
     INFO("tick " << t);
     for (int worker : {0, 1}) {
       const RolloutResult again = ctl.evaluate(now, {}, ctl.plan(), worker);
-      CHECK(again.cost() == ctl.stats().bestCost);
+      CHECK(again.terms.task() == ctl.stats().bestTerms.task());  // outside a tick there is no commitment term
       hits += again.hit;
     }
     std::vector<double> act(a.begin(), a.end());
