@@ -13,7 +13,6 @@ add_library(sparring_game STATIC
   net/match_server.cpp
   net/net_player.cpp
   net/correction_smoother.cpp
-  net/opponent_replica.cpp
   net/wire_commands.cpp
   net/net_match_runner.cpp
 )

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <random>
 
 #include "controllers/boxer_tasks.h"
@@ -21,10 +22,12 @@ using Clock = std::chrono::steady_clock;
 // Tick statistics of one controller across a scenario.
 struct TickLog {
   std::vector<double> ms;
-  long evaluations = 0;
+  long evaluations = 0, ticks = 0, committed = 0;
   void add(const TickStats& s) {
     ms.push_back(s.wallSeconds * 1e3);
     evaluations += s.evaluations;
+    ++ticks;
+    committed += s.committed;
   }
   void into(ScenarioResult& r) const {
     r.evaluationsPerTick = ms.empty() ? 0 : double(evaluations) / ms.size();
@@ -226,7 +229,7 @@ ScenarioResult runDuel(const ScenarioOptions& c) {
   settledState(m);
   m.setPassive(0, false);
   m.setPassive(1, false);
-  AiCommander ai[2] = {AiCommander(0, c.seed, 0.8), AiCommander(1, c.seed + 1, 0.8)};
+  std::unique_ptr<Commander> commanders[2] = {makeCommander(c.commander, 0, c.seed, 0.8), makeCommander(c.commander, 1, c.seed + 1, 0.8)};
   ScenarioResult r;
   r.name = "duel";
   TickLog log;
@@ -234,7 +237,7 @@ ScenarioResult runDuel(const ScenarioOptions& c) {
   std::map<std::string, double> commands;
   for (long t = 0; t < ticks; ++t) {
     for (int b = 0; b < 2; ++b) {
-      const BoxerCommand cmd = ai[b].decide(m.world(), m.tickSeconds());
+      const BoxerCommand cmd = commanders[b]->decide(m.world(), m.tickSeconds());
       m.setCommand(b, cmd);
       commands[std::string(b == 0 ? "red_" : "blue_") + commandName(cmd.type) + "_ticks"] += 1;
     }
@@ -245,6 +248,7 @@ ScenarioResult runDuel(const ScenarioOptions& c) {
   r.extra["red_hits"] = m.hits().count(0);
   r.extra["blue_hits"] = m.hits().count(1);
   r.extra["seconds"] = c.duelSeconds;
+  r.extra["committed_share"] = log.ticks ? double(log.committed) / log.ticks : 0;
   for (auto& [k, v] : commands) r.extra[k] = v;
   r.successes = (m.hits().count(0) + m.hits().count(1)) > 0;
   log.into(r);

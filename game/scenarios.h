@@ -11,6 +11,7 @@
 #include "engine/world_state.h"
 #include "controllers/landscape/objective.h"
 #include "engine/scene_def.h"
+#include "game/commander.h"
 #include "game/content.h"
 
 namespace sparring {
@@ -24,6 +25,7 @@ struct ScenarioOptions {
   uint64_t seed = 1;
   double speed = 0;               // > 0: per-tick deadline from the game speed (see applyGameSpeed)
   double duelSeconds = 60;
+  CommanderKind commander = CommanderKind::Ai;  // the duel's commanders
 };
 
 // The scene, rules and controller settings of the content, the rest at its defaults.

@@ -85,13 +85,13 @@ struct LinkProxy::Sockets {
   }
 };
 
-LinkProxy::LinkProxy(const HostPort& server, const LinkProfile& profile, uint64_t seed)
+LinkProxy::LinkProxy(const HostPort& server, const LinkProfile& profile, uint64_t seed, uint16_t listenPort)
     : s_(std::make_unique<Sockets>()) {
   ensureEnet();
   s_->server = parseAddress(server.text(), server.port);
   s_->profile = profile;
   s_->rng.seed(seed);
-  s_->listen = openSocket(0);
+  s_->listen = openSocket(listenPort);
   ENetAddress a;
   enet_socket_get_address(s_->listen, &a);
   s_->port = a.port;
@@ -104,6 +104,7 @@ LinkProxy::~LinkProxy() {
 
 uint16_t LinkProxy::port() const { return s_->port; }
 const LinkStats& LinkProxy::stats() const { return s_->stats; }
+size_t LinkProxy::clients() const { return s_->routes.size(); }
 
 void LinkProxy::pump(double nowMs) {
   s_->drain(s_->listen, nowMs, nullptr);

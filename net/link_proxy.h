@@ -16,9 +16,9 @@ namespace sparring::net {
 
 class LinkProxy {
  public:
-  // Throws std::invalid_argument for a bad server address, std::runtime_error when
-  // no socket can be bound.
-  LinkProxy(const HostPort& server, const LinkProfile& profile, uint64_t seed);
+  // Listens on listenPort (0: any free port). Throws std::invalid_argument for a bad
+  // server address, std::runtime_error when no socket can be bound.
+  LinkProxy(const HostPort& server, const LinkProfile& profile, uint64_t seed, uint16_t listenPort = 0);
   ~LinkProxy();
   LinkProxy(const LinkProxy&) = delete;
   LinkProxy& operator=(const LinkProxy&) = delete;
@@ -27,6 +27,7 @@ class LinkProxy {
   // Receive what arrived, deliver what is due at `nowMs`.
   void pump(double nowMs);
   const LinkStats& stats() const;
+  size_t clients() const;  // addresses that have sent through the proxy
 
  private:
   struct Sockets;  // ENet's sockets and addresses, which callers need not see

@@ -422,11 +422,13 @@ TEST_CASE("the opponent models differ where they should and plans predicts a per
   // a received plan whose first action the opponent sent, so `plans` is exact (up to the
   // wire's quantization), `plan` holds in the gap before the newest plan, and `hold`
   // ignores the plans altogether.
-  auto predictionError = [](OpponentPrediction model) {
+  auto predictionError = [](OpponentPrediction model, CommitmentMode commitment = CommitmentMode::Deviation) {
     NetMatchOptions setup = shortMatch("perfect");
     setup.transport = NetMatchOptions::Transport::Simulated;
     setup.speed = 1;
     setup.bots.opponentPrediction = model;
+    setup.commitment = loadContent().controller.commitment;
+    setup.commitment->mode = commitment;
     const NetMatchReport r = runNetMatch(setup, kQuiet);
     INFO(opponentPredictionName(model) << ": " << r.failure);
     REQUIRE(r.completed);
@@ -434,12 +436,32 @@ TEST_CASE("the opponent models differ where they should and plans predicts a per
     return std::max(median(r.players[0].predictionError), median(r.players[1].predictionError));
   };
   const double hold = predictionError(OpponentPrediction::Hold), plan = predictionError(OpponentPrediction::Plan),
-               plans = predictionError(OpponentPrediction::Plans), replica = predictionError(OpponentPrediction::Replica);
-  INFO("median prediction error (m): hold " << hold << ", plan " << plan << ", plans " << plans << ", replica " << replica);
+               plans = predictionError(OpponentPrediction::Plans);
+  INFO("median prediction error (m): hold " << hold << ", plan " << plan << ", plans " << plans);
   CHECK(plans < 1e-3);
-  CHECK(replica < 1e-3);  // every tick has a plan: the replica is never needed
+  CHECK(predictionError(OpponentPrediction::Plans, CommitmentMode::Off) < 1e-3);  // committed or not
   CHECK(plan > 10 * plans);
   CHECK(hold > plan);
+}
+
+TEST_CASE("over a wan link committed plans show the opponent where it will be", "[netsim][opponent][commitment]") {
+  // Without commitment the opponent's plan random-walks from tick to tick, so the plan that
+  // reached a player says little about the ~9 ticks it must predict; committed, it is what
+  // the opponent does (docs/netcode.md: 235 mm against about 50, medians of 10 runs).
+  auto predictionError = [](CommitmentMode mode) {
+    NetMatchOptions setup = shortMatch("wan");
+    setup.transport = NetMatchOptions::Transport::Simulated;
+    setup.speed = 1;
+    setup.evaluations = 8, setup.population = 8, setup.seed = 1;
+    setup.commitment = loadContent().controller.commitment;
+    setup.commitment->mode = mode;
+    const NetMatchReport r = runNetMatch(setup, kQuiet);
+    REQUIRE(r.completed);
+    return std::max(median(r.players[0].predictionError), median(r.players[1].predictionError));
+  };
+  const double off = predictionError(CommitmentMode::Off), committed = predictionError(CommitmentMode::Deviation);
+  INFO("median prediction error (m): off " << off << ", committed " << committed);
+  CHECK(committed < 0.5 * off);
 }
 
 TEST_CASE("a private server admits only players who prove its password", "[netsim][password]") {

@@ -74,8 +74,8 @@ void declareClientOptions(CLI::App& app, ClientOptions& o) {
   app.add_option("--name", player.name, "Your name in networked matches")->capture_default_str();
   app.add_flag("--ready", player.autoReady, "Networked: be ready as soon as you are in the lobby");
   app.add_option("--opponent-model", player.opponentPrediction,
-                 "Networked: how the opponent is predicted between the server's state and now (hold, plan, plans, "
-                 "replica: a replica of its controller past its newest plan, costly; docs/netcode.md has the figures)")
+                 "Networked: how the opponent is predicted between the server's state and now (hold, plan, plans; "
+                 "docs/netcode.md has the figures)")
       ->transform(CLI::CheckedTransformer(opponentPredictionsByName()))
       ->default_str(opponentPredictionName(player.opponentPrediction));
   app.add_option("--password-file", o.passwordFile,

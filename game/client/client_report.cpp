@@ -33,8 +33,11 @@ nlohmann::json clientReport(const ClientRun& run, const PracticeSession& practic
     r["net_round_time_left"] = s.roundTimeLeft;
     r["net_tick"] = net->tick;
     r["net_correction_mm"] = net->correctionMm;
+    r["net_seen_error_mm"] = net->seenErrorMm;
+    r["net_seen_samples"] = net->seenSamples;
     r["net_smoothing_mm"] = net->smoothingMm;
     r["net_lead"] = net->lead;
+    r["net_round_trip_ms"] = net->roundTripMs;
   }
   return r;
 }

@@ -1,6 +1,7 @@
 #include "game/client/net_session.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace sparring::client {
 
@@ -84,8 +85,30 @@ void NetSession::noticeHits(const net::Snapshot& s, View& v) {
   for (int c = 0; c < 2; ++c) lastHealth_[c] = s.status.health[c];
 }
 
+void NetSession::compareDrawn(const net::Snapshot& s, View& v) {
+  auto it = drawn_.find(s.tick);
+  if (it != drawn_.end() && v.slot >= 0) {
+    const auto& chars = hitWorld_->def().characters;
+    const size_t redBodies = chars[0].def.bones.size();
+    const size_t first = v.slot == 0 ? redBodies : 0, count = chars[v.slot == 0 ? 1 : 0].def.bones.size();
+    double worst = 0;
+    for (size_t b = first; b < first + count && b < it->second.bodies.size() && b < s.state.bodies.size(); ++b) {
+      double d = 0;
+      for (int k = 0; k < 3; ++k) d += std::pow(it->second.bodies[b].position[k] - s.state.bodies[b].position[k], 2);
+      worst = std::max(worst, std::sqrt(d));
+    }
+    seenErrors_.push_back(worst);
+    while (seenErrors_.size() > 300) seenErrors_.pop_front();
+    std::vector<double> sorted(seenErrors_.begin(), seenErrors_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    v.seenErrorMm = 1000 * sorted[sorted.size() / 2];
+    ++v.seenSamples;
+  }
+  drawn_.erase(drawn_.begin(), drawn_.upper_bound(s.tick));
+}
+
 void NetSession::loop() {
-  size_t plans = 0;
+  uint64_t plans = 0;
   uint32_t lastSnapshotTick = UINT32_MAX;
   while (!quit_) {
     const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -94,8 +117,8 @@ void NetSession::loop() {
     player_->update(now);
     // Publish the prediction when a tick was planned; a spectator (or a player
     // between matches) sees the snapshots themselves.
-    const bool planned = player_->stats().planSeconds.size() != plans;
-    plans = player_->stats().planSeconds.size();
+    const bool planned = player_->ticksPlanned() != plans;
+    plans = player_->ticksPlanned();
     const auto& snap = player_->snapshot();
     const bool freshSnapshot = snap && snap->tick != lastSnapshotTick;
     if (snap) lastSnapshotTick = snap->tick;
@@ -109,6 +132,10 @@ void NetSession::loop() {
           v.smoothingMm = 1000 * smoother_->offsetMeters();
         }
         v.shown.previous = v.shown.haveState ? v.shown.current : next;
+        if (planned) {
+          drawn_[player_->plannedTick()] = next;
+          while (drawn_.size() > 120) drawn_.erase(drawn_.begin());
+        }
         v.shown.current = std::move(next);
         v.shown.haveState = true;
         lastPublish_ = std::chrono::steady_clock::now();
@@ -118,7 +145,7 @@ void NetSession::loop() {
       v.shown.self = v.slot == 1 ? 1 : 0;
       v.lobby = player_->lobby();
       if (snap) v.shown.score = snap->status;
-      if (snap && freshSnapshot) noticeHits(*snap, v);
+      if (snap && freshSnapshot) noticeHits(*snap, v), compareDrawn(*snap, v);
       v.shown.over = player_->matchOver().has_value();
       if (v.shown.over) v.shown.score = player_->matchOver()->status, v.overText = player_->matchOver()->text;
       if (player_->welcome()) {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -62,6 +63,10 @@ class NetSession : public ClientSession {
     double snapshotLoss = 0;    // share of the server's ticks whose snapshot never arrived
     double correctionMm = -1;   // median over the last 30 planned ticks: prediction vs the server (-1: none yet)
     double smoothingMm = 0;     // largest offset the drawing adds to hide corrections, this tick
+    // The opponent as drawn for a tick against the server's state of that tick, its worst
+    // body: the median over the last 300 ticks whose snapshot arrived (-1: none yet).
+    double seenErrorMm = -1;
+    long seenSamples = 0;
     uint32_t tick = 0;          // of the newest snapshot
     long missedBySelf = 0;      // Host only: ticks the server held our action
     std::deque<std::string> log;
@@ -86,6 +91,10 @@ class NetSession : public ClientSession {
   double lastHealth_[2] = {0, 0};
   long hitSerial_ = 0;
   void noticeHits(const net::Snapshot& s, View& v);
+  // What the player saw: the drawn state of each planned tick, until its snapshot comes.
+  std::map<uint32_t, WorldState> drawn_;
+  std::deque<double> seenErrors_;
+  void compareDrawn(const net::Snapshot& s, View& v);
   std::atomic<bool> quit_{false};
   std::atomic<int> readyRequest_{-1};
   std::thread thread_;

@@ -29,7 +29,7 @@ struct Rig {
   std::unique_ptr<net::LinkProxy> proxy;
   net::HostPort serverAddress;
   std::unique_ptr<NetPlayer> bots[2];
-  std::unique_ptr<AiCommander> ai[2];
+  std::unique_ptr<Commander> commanders[2];
 
   Rig(const NetMatchOptions& s, const LogSink& l) : setup(s), log(l), content(contentFor(s)) {
     ServerOptions so;
@@ -66,6 +66,7 @@ struct Rig {
       mine.controller = withEvaluationBudget(content.controller, setup.evaluations, setup.seed + b);
       if (setup.population > 0) mine.controller.population = setup.population;
       if (setup.opponentPlanSeconds >= 0) mine.controller.opponentPlanSeconds = setup.opponentPlanSeconds;
+      if (setup.commitment) mine.controller.commitment = *setup.commitment;
       NetPlayerOptions po = setup.bots;
       po.name = b == 0 ? "bot-red" : "bot-blue";
       po.recordActions = true;
@@ -86,8 +87,8 @@ struct Rig {
       }
     }
     for (int b = 0; b < 2; ++b) {
-      ai[b] = std::make_unique<AiCommander>(bots[b]->slot(), setup.seed + 10 + b, setup.difficulty);
-      AiCommander* commander = ai[b].get();
+      commanders[b] = makeCommander(setup.commander, bots[b]->slot(), setup.seed + 10 + b, setup.difficulty);
+      Commander* commander = commanders[b].get();
       bots[b]->setCommandSource([commander](const World& w, int, double dt) { return commander->decide(w, dt); });
     }
     return true;

@@ -7,9 +7,11 @@
 // The tests and `sparring-bench netmatch` share it.
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "game/commander.h"
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
 #include "net/link_proxy.h"
@@ -29,6 +31,9 @@ struct NetMatchOptions {
   int rounds = 1;
   double roundSeconds = 5;
   double difficulty = 0.8;
+  CommanderKind commander = CommanderKind::Ai;  // what commands the bots' boxers
+  // The bots' plan commitment (empty: the controller settings').
+  std::optional<CommitmentOptions> commitment;
   // The bots' player options: the opponent model and its settings (name and recording are the runner's).
   NetPlayerOptions bots;
   int inputDelayTicks = ServerOptions{}.inputDelayTicks;  // the server's margin for inputs

@@ -15,7 +15,6 @@ const char* opponentPredictionName(OpponentPrediction p) {
     case OpponentPrediction::Hold: return "hold";
     case OpponentPrediction::Plan: return "plan";
     case OpponentPrediction::Plans: return "plans";
-    case OpponentPrediction::Replica: return "replica";
   }
   return "?";
 }
@@ -23,7 +22,7 @@ const char* opponentPredictionName(OpponentPrediction p) {
 const std::map<std::string, OpponentPrediction>& opponentPredictionsByName() {
   static const std::map<std::string, OpponentPrediction> byName = [] {
     std::map<std::string, OpponentPrediction> m;
-    for (auto p : {OpponentPrediction::Hold, OpponentPrediction::Plan, OpponentPrediction::Plans, OpponentPrediction::Replica})
+    for (auto p : {OpponentPrediction::Hold, OpponentPrediction::Plan, OpponentPrediction::Plans})
       m[opponentPredictionName(p)] = p;
     return m;
   }();
@@ -267,11 +266,8 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
         settings_.evaluationsPerTick = 0;
         settings_.deadlineSeconds = options_.deadlineFraction / ticksPerSecond();
       }
-      settings_.seedPerTick = options_.seedPerTick;
       controller_ = std::make_unique<BoxerController>(content_.scene, w->slot, settings_, options_.threads);
       const int opp = 1 - w->slot;
-      if (options_.opponentPrediction == OpponentPrediction::Replica)
-        replica_ = std::make_unique<OpponentReplica>(content_.scene, opp, settings_, options_.replica.evaluations, options_.replica.mean);
       oppLo_.clear();
       oppHi_.clear();
       for (const auto& j : content_.scene.characters[opp].def.joints)
@@ -341,9 +337,6 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
       sentAt_.clear();
       predictedAt_.clear();
       opponentPlans_.clear();
-      ownPlans_.clear();
-      replicated_.clear();
-      replicaFrom_ = UINT32_MAX;
     }
   }
   ++stats_.snapshots;
@@ -404,8 +397,6 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
 void NetPlayer::rememberOpponentPlan(const net::Snapshot& s) {
   if (slot() < 0) return;
   const net::PlanWire& wire = s.plans[1 - slot()];
-  if (wire.present && (opponentPlans_.empty() || wire.tick >= opponentPlans_.rbegin()->first))
-    opponentCommand_ = commandFromWire(s.commands[1 - slot()], static_cast<int>(content_.scene.characters[slot()].def.bones.size()));
   if (wire.present) opponentPlans_[wire.tick] = planFromWire(wire);
   // Only the plan in force at the snapshot's tick and later ones can still apply.
   auto inForce = opponentPlans_.upper_bound(s.tick);
@@ -442,72 +433,16 @@ void NetPlayer::recordPredictionError(const WorldState& predicted, const WorldSt
   stats_.opponentError.push_back(slot() == 1 ? red : blue);
 }
 
-// The replicated ticks continue the newest received plan from the newest snapshot's
-// state; a newer plan starts them over, and so does a newer snapshot unless they are
-// kept until the opponent's plans cover them.
-void NetPlayer::startReplicaPrediction(uint32_t snapshotTick) {
-  const uint32_t from = opponentPlans_.empty() ? UINT32_MAX : opponentPlans_.rbegin()->first;
-  if (options_.replica.repredict ? from != replicaFrom_ || snapshotTick != replicaSnapshot_ : from == UINT32_MAX)
-    replicated_.clear();
-  else  // kept: only the ticks the opponent's own plans do not cover yet
-    replicated_.erase(replicated_.begin(), from == UINT32_MAX ? replicated_.begin() : replicated_.upper_bound(from));
-  replicaFrom_ = from, replicaSnapshot_ = snapshotTick;
-}
-
-std::span<const double> NetPlayer::replicatedTargets(uint32_t tick) {
-  if (auto it = replicated_.find(tick); it != replicated_.end()) {
-    ++stats_.replicaReused;
-    return it->second.targets;
-  }
-  // What the opponent had the tick before: the replica's plan of that tick, else its newest
-  // received plan carried forward tick by tick (exactly the same curve).
-  TargetPlan before;
-  if (auto it = replicated_.find(tick - 1); tick > 0 && it != replicated_.end()) {
-    before = it->second.plan;
-  } else if (!opponentPlans_.empty() && opponentPlans_.rbegin()->first < tick) {
-    const auto& [planTick, plan] = *opponentPlans_.rbegin();
-    before = plan;
-    for (uint32_t t = planTick + 1; t < tick; ++t) before = shiftPlan(before);
-  }
-  // What the opponent knew of this player then: the plan of ours the server had relayed,
-  // a lead's worth of ticks (less the server's input margin) before.
-  OpponentModel us;
-  const uint32_t lag = static_cast<uint32_t>(std::max(0, lead_ - (welcome_ ? welcome_->inputDelayTicks : 2)));
-  if (tick >= lag)
-    if (auto it = ownPlans_.upper_bound(tick - lag); it != ownPlans_.begin()) {
-      --it;
-      us.plan = it->second;
-      us.ageTicks = static_cast<int>(tick - it->first);
-    }
-  const std::span<const double> action = replica_->act(predictor_.state(), before, opponentCommand_, us);
-  ReplicaTick& r = replicated_[tick];
-  r.plan = replica_->plan();
-  r.targets.assign(action.begin(), action.end());
-  for (double& a : r.targets) a = std::round(a / net::kAngleStep) * net::kAngleStep;  // as the wire would carry them
-  ++stats_.replicaTicks;
-  return r.targets;
-}
-
 void NetPlayer::predictTo(uint32_t tick) {
   const net::Snapshot& s = *snapshot_;
   predictor_.restore(s.state, s.tick);
   const int self = slot(), opp = 1 - self;
   std::vector<double> oppTargets(oppLo_.size());
-  const bool replicate = replica_ != nullptr;
-  if (replicate) startReplicaPrediction(s.tick);
   for (uint32_t t = s.tick; t < tick; ++t) {
     std::span<const double> targets[2];  // empty: that boxer holds its targets
     if (auto it = sent_.find(t); it != sent_.end()) targets[self] = it->second;
     const uint32_t newest = opponentPlans_.empty() ? 0 : opponentPlans_.rbegin()->first;
-    const bool uncovered = opponentPlans_.empty() || t > newest;
-    if (replicate && uncovered && (options_.replica.ticks <= 0 || opponentPlans_.empty() || t - newest <= uint32_t(options_.replica.ticks))) {
-      targets[opp] = replicatedTargets(t);
-    } else if (replicate && uncovered && !replicated_.empty()) {
-      // Past the replicated ticks: the last replicated plan carried on.
-      const auto& [from, r] = *replicated_.rbegin();
-      evaluatePlan(r.plan, std::min<double>(t - from + 1, r.plan.horizonTicks()), oppLo_, oppHi_, oppTargets);
-      targets[opp] = oppTargets;
-    } else if (const auto* plan = opponentPlanAt(t)) {
+    if (const auto* plan = opponentPlanAt(t)) {
       // The plan made for tick P gives the targets of tick P + k at k + 1 (as the boxer executes it).
       const int reach = options_.opponentPlanTicks > 0 ? std::min(options_.opponentPlanTicks, plan->second.horizonTicks())
                                                        : plan->second.horizonTicks();
@@ -519,6 +454,21 @@ void NetPlayer::predictTo(uint32_t tick) {
       stats_.opponentGuesses.emplace(t, std::vector<double>(targets[opp].begin(), targets[opp].end()));
     predictor_.tick(targets[0], targets[1]);
   }
+}
+
+// How far past the opponent's newest plan this player predicts, over the recent ticks (the
+// 90th percentile, so jitter and losses are covered): a peer on a like link predicts this
+// player's plans as far, so the commitment covers that and kFollowLinkMargin more (a
+// deviation cost lets the last committed ticks drift, and a knot past them moves them).
+void NetPlayer::followLinkWithCommitment(uint32_t tick) {
+  if (opponentPlans_.empty() || opponentPlans_.rbegin()->first > tick) return;
+  recentLags_.push_back(static_cast<int>(std::min<uint32_t>(tick - opponentPlans_.rbegin()->first, 60)));
+  while (recentLags_.size() > 60) recentLags_.pop_front();
+  std::vector<int> sorted(recentLags_.begin(), recentLags_.end());
+  const auto p90 = sorted.begin() + static_cast<long>(sorted.size() * 9 / 10);
+  std::nth_element(sorted.begin(), p90, sorted.end());
+  stats_.commitTicks = *p90 + kFollowLinkMargin;
+  controller_->setCommitmentTicks(stats_.commitTicks);
 }
 
 int NetPlayer::maxLead() const {
@@ -568,8 +518,9 @@ void NetPlayer::planNextTick(double now) {
   const WorldState predicted = predictor_.state();
   predictedAt_[t] = predicted;
   if (options_.recordPredictions) stats_.predictions[t] = predicted;
-  const int self = slot(), opp = 1 - self;
+  const int self = slot();
   if (source_) controller_->setCommand(source_(predictor_.world(), self, controller_->tickSeconds()));
+  if (settings_.commitment.followLink) followLinkWithCommitment(t);
   OpponentModel model;
   if (const auto* plan = opponentPlanAt(t)) {
     model.plan = plan->second;
@@ -591,12 +542,10 @@ void NetPlayer::planNextTick(double now) {
   for (uint32_t u = in.firstTick; u <= t; ++u) in.actions.push_back(sent_[u]);
   in.plan = planToWire(controller_->plan(), t);
   in.command = commandToWire(controller_->command());
-  if (replica_) {  // what the opponent will have known of us, for its replica
-    ownPlans_[t] = controller_->plan();
-    while (ownPlans_.size() > 64) ownPlans_.erase(ownPlans_.begin());
-  }
   send(net::kInputChannel, in);
   ++stats_.inputsSent;
+  ++ticksPlanned_;
+  plannedTick_ = t;
   sent_.erase(sent_.begin(), sent_.lower_bound(k > 2 ? k - 2 : 0));
   ++nextTick_;
 }

@@ -8,6 +8,7 @@
 // sends the action tagged with that tick, with the previous few as redundancy and its
 // current plan. How far ahead it plans (the lead) adapts to what the server reports:
 // each input should arrive inputDelayTicks before it is needed.
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -19,7 +20,6 @@
 #include "game/content.h"
 #include "game/match_core.h"
 #include "game/net/net_common.h"
-#include "game/net/opponent_replica.h"
 #include "game/net/wire_commands.h"
 #include "net/client_handshake.h"
 #include "net/transport.h"
@@ -34,12 +34,9 @@ enum class OpponentPrediction {
   Hold,   // the opponent keeps the snapshot's targets
   Plan,   // it keeps them until its newest plan starts, then follows that plan
   Plans,  // each tick follows the newest plan made at or before it: earlier snapshots' plans fill the gap
-  // As Plans up to the newest plan; past it, a replica of the opponent's controller
-  // (opponent_replica.h) decides each tick from the predicted state.
-  Replica,
 };
 const char* opponentPredictionName(OpponentPrediction p);
-// Every model by its name (hold, plan, plans, replica): what command lines accept.
+// Every model by its name (hold, plan, plans): what command lines accept.
 const std::map<std::string, OpponentPrediction>& opponentPredictionsByName();
 
 struct NetPlayerOptions {
@@ -64,10 +61,6 @@ struct NetPlayerOptions {
   OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
   std::string password;                // for a private server's challenge (empty: none to give)
   int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
-  ReplicaOptions replica;              // with OpponentPrediction::Replica
-  // This player's controller draws its random numbers per tick (ControllerOptions::seedPerTick),
-  // and the replica assumes the opponent's does: then it repeats the opponent's search.
-  bool seedPerTick = false;
   bool recordPredictions = false;      // keep the state predicted for every planned tick (benches: what a player sees)
 };
 
@@ -82,10 +75,10 @@ struct NetPlayerStats {
   std::vector<double> ownError, opponentError;  // m: the same, over this player's and over the opponent's bodies
   std::vector<double> planSeconds;      // wall time of each controller tick
   std::vector<double> predictSeconds;   // wall time of each prediction from the newest snapshot to the planned tick
-  long replicaTicks = 0, replicaReused = 0;  // Replica: opponent ticks optimized, and reused unchanged
+  int commitTicks = 0;                  // the plan commitment's ticks, as the link set them last (0: not following it)
   std::map<uint32_t, WorldState> predictions;  // recordPredictions: the state predicted for each planned tick
   // recordPredictions: the opponent's targets predicted for the tick just past its newest
-  // plan, the first a model must guess (Replica: from its exact received warm start).
+  // plan, the first a model must guess (with the plan committed, the plan's own).
   std::map<uint32_t, std::vector<double>> opponentGuesses;
 };
 
@@ -124,6 +117,10 @@ class NetPlayer {
   const World& predicted() const { return predictor_.world(); }
   const BoxerController* controller() const { return controller_.get(); }
   int lead() const { return lead_; }
+  // Ticks planned and sent so far (it grows by one for each), and the last one's tick:
+  // predicted() is the world predicted for that tick.
+  uint64_t ticksPlanned() const { return ticksPlanned_; }
+  uint32_t plannedTick() const { return plannedTick_; }
   double roundTripMs() const { return linkOpen() ? link_->roundTripMs(link_->server()) : 0; }
   uint64_t bytesSent() const { return link_ ? link_->bytesSent() : 0; }
   uint64_t bytesReceived() const { return link_ ? link_->bytesReceived() : 0; }
@@ -138,10 +135,8 @@ class NetPlayer {
   void predictTo(uint32_t tick);
   // The opponent's plan that applies at `tick` under the chosen model (nullptr: hold).
   const std::pair<const uint32_t, TargetPlan>* opponentPlanAt(uint32_t tick) const;
-  // Replica: the opponent's targets at `tick`, past its newest plan, from the predicted state now.
-  std::span<const double> replicatedTargets(uint32_t tick);
-  void startReplicaPrediction(uint32_t snapshotTick);
   void recordPredictionError(const WorldState& predicted, const WorldState& truth);
+  void followLinkWithCommitment(uint32_t tick);
   void rememberOpponentPlan(const net::Snapshot& s);
   void send(net::Channel ch, const net::Message& m);
   void openConnection();
@@ -184,6 +179,7 @@ class NetPlayer {
   // server gives a handshake (ConnectionOptions::handshakeTimeout).
   static constexpr double kAttemptSeconds = 6;
   static constexpr int kAdjustEvery = 5, kMaxLead = 60;
+  static constexpr int kFollowLinkMargin = 3;  // ticks the commitment covers past the lag
   int maxLead() const;  // late inputs from slow planning must not grow the lead forever
   int lead_ = 3;
   int snapshotsSinceAdjust_ = 0;
@@ -194,20 +190,14 @@ class NetPlayer {
   double clockOffset_ = 0;  // server tick = now * ticksPerSecond() + clockOffset_
   double ticksPerSecond() const { return predictor_.tickHz() * (welcome_ ? welcome_->gameSpeed : 1.0); }
   uint32_t nextTick_ = 0;
+  uint64_t ticksPlanned_ = 0;
+  std::deque<int> recentLags_;  // ticks planned past the opponent's newest plan, lately
+  uint32_t plannedTick_ = 0;
   bool planning_ = false;
   std::map<uint32_t, std::vector<double>> sent_;   // recent actions, for prediction and redundancy
   std::map<uint32_t, double> sentAt_;
   std::map<uint32_t, WorldState> predictedAt_;    // the state predicted for a planned tick
   std::map<uint32_t, TargetPlan> opponentPlans_;  // received opponent plans by the tick each was made for
-  BoxerCommand opponentCommand_;                  // the command its newest plan was made for
-  std::map<uint32_t, TargetPlan> ownPlans_;       // this player's plans by the tick each was made for
-  std::unique_ptr<OpponentReplica> replica_;
-  struct ReplicaTick {
-    TargetPlan plan;
-    std::vector<double> targets;
-  };
-  std::map<uint32_t, ReplicaTick> replicated_;     // the replica's opponent ticks of the current prediction
-  uint32_t replicaSnapshot_ = UINT32_MAX, replicaFrom_ = UINT32_MAX;  // the snapshot and received plan they continue
   std::vector<std::map<uint32_t, std::vector<double>>> sentLog_;
   NetPlayerStats stats_;
 };
