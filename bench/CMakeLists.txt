@@ -5,6 +5,9 @@ add_executable(sparring-bench
   optimize.cpp
   control.cpp
   net.cpp
+  net_figures.cpp
+  proxy.cpp
+  commitment.cpp
   learning.cpp
 )
 set_source_files_properties(optimize.cpp PROPERTIES COMPILE_DEFINITIONS SPARRING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

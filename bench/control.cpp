@@ -6,6 +6,7 @@
 #include "cli/shared_options.h"
 #include "controllers/boxer_settings.h"
 #include "bench/common.h"
+#include "game/commitment_flags.h"
 #include "game/content_options.h"
 #include "game/scenarios.h"
 
@@ -20,6 +21,8 @@ struct ControlOptions {
   double speed = 0, planningRate = 0, duelSeconds = 60;
   uint64_t seed = 1;
   std::vector<int> sweep{15, 30, 60, 120, 240};
+  CommitmentFlags commitment;
+  CommanderKind commander = CommanderKind::Ai;
 };
 
 // "--budget 60" is evaluations per tick, "--budget 12ms" a wall-clock deadline.
@@ -49,6 +52,8 @@ ScenarioOptions makeConfig(const ControlOptions& o) {
   if (o.planningRate > 0) c.settings.planning.rateHz = o.planningRate;
   if (o.planningIterations > 0) c.settings.planning.solverIterations = o.planningIterations;
   c.settings.seed = o.seed;
+  c.settings.commitment = o.commitment.over(c.settings.commitment);
+  c.commander = o.commander;
   c.threads = o.threads;
   c.trials = o.trials;
   c.seed = o.seed;
@@ -66,7 +71,7 @@ std::string describe(const ScenarioOptions& c) {
   std::snprintf(buf, sizeof buf, "%s, population %d, %s, %d threads, planning %.0f Hz / %d iterations, seed %llu",
                 optimizerName(s.optimizer), s.population, budget.c_str(), c.threads, s.planning.rateHz,
                 s.planning.solverIterations, static_cast<unsigned long long>(c.seed));
-  return buf;
+  return buf + (", commitment " + describeCommitment(s.commitment));
 }
 
 nlohmann::json toJson(const ScenarioResult& r, const ScenarioOptions& c) {
@@ -115,6 +120,7 @@ void addCommon(CLI::App* cmd, const std::shared_ptr<ControlOptions>& o, bool tri
   cli::addSeed(*cmd, o->seed, "Seed");
   if (trials) cmd->add_option("--trials", o->trials, "Trials")->capture_default_str()->check(CLI::Range(1, 100000));
   addContentOptions(*cmd, o->content);
+  addCommitmentFlags(*cmd, o->commitment);
   cmd->add_option("--json", o->json, "Also write the results to this JSON file");
 }
 
@@ -137,8 +143,14 @@ void addControlCommands(CLI::App& app) {
     auto o = std::make_shared<ControlOptions>();
     auto* cmd = app.add_subcommand(e.name, e.help);
     addCommon(cmd, o, std::string(e.name) != "duel");
-    if (std::string(e.name) == "duel")
+    if (std::string(e.name) == "duel") {
       cmd->add_option("--seconds", o->duelSeconds, "Simulated seconds")->capture_default_str()->check(CLI::Range(1.0, 36000.0));
+      cmd->add_option("--commander", o->commander,
+                      "Who commands both boxers: ai (the sparring partner, commands that jump now and then) or drag "
+                      "(a person's mouse: smooth drags, jabs thrown as flicks)")
+          ->transform(CLI::CheckedTransformer(commandersByName()))
+          ->default_str(commanderName(o->commander));
+    }
     auto run = e.run;
     cmd->callback([o, run] {
       const ScenarioOptions c = makeConfig(*o);

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   sparring::bench::addOverheadCommand(app);
   sparring::bench::addControlCommands(app);
   sparring::bench::addNetCommands(app);
+  sparring::bench::addProxyCommand(app);
+  sparring::bench::addCommitmentCommand(app);
   sparring::bench::addLearningCommand(app);
   return sparring::runCommandLine(app, "sparring-bench", [&] { app.parse(argc, argv); });
 }

@@ -1,6 +1,7 @@
 #include "bench/net.h"
 
 #include "cli/shared_options.h"
+#include "game/commitment_flags.h"
 #include "game/content_options.h"
 #include "game/replay.h"
 
@@ -15,6 +16,7 @@
 #include "net/state_codec.h"
 #include "game/net/correction_smoother.h"
 #include "game/net/net_match_runner.h"
+#include "bench/net_figures.h"
 
 namespace sparring::bench {
 namespace {
@@ -25,49 +27,8 @@ struct NetOptions {
   bool verbose = false;
   std::string json;
   double smoothing = kDefaultSmoothingSeconds;  // of what the player sees
+  CommitmentFlags commitment;
 };
-
-double medianMm(const std::vector<double>& meters) { return meters.empty() ? 0.0 : median(meters) * 1e3; }
-
-// What a player sees of the opponent: each planned tick's prediction drawn through the
-// client's correction smoothing, against the server's state of that tick.
-struct SeenFigures {
-  std::vector<double> errorMeters;  // the drawn opponent's worst body vs the server's, per drawn tick
-  double correctionMetersPerSecond = 0;  // its jumps: what the drawing moves beyond its own velocities
-};
-
-SeenFigures whatThePlayerSees(const NetPlayerStats& p, const std::vector<WorldState>& truth, const SceneDef& scene, int player,
-                              double tickSeconds, double smoothing) {
-  SeenFigures f;
-  const size_t redBodies = scene.characters[0].def.bones.size();
-  const size_t first = player == 0 ? redBodies : 0, count = player == 0 ? scene.characters[1].def.bones.size() : redBodies;
-  CorrectionSmoother smoother(std::max(smoothing, 1e-9));
-  WorldState previous;
-  uint32_t previousTick = 0;
-  double jumps = 0, seconds = 0;
-  for (const auto& [tick, predicted] : p.predictions) {
-    if (tick >= truth.size()) break;
-    const double dt = previous.bodies.empty() ? tickSeconds : (tick - previousTick) * tickSeconds;
-    const WorldState shown = smoothing > 0 ? smoother.smooth(predicted, dt) : predicted;
-    double error = 0, jump = 0;
-    for (size_t b = first; b < first + count && b < shown.bodies.size(); ++b) {
-      double e = 0, j = 0;
-      for (int k = 0; k < 3; ++k) {
-        e += std::pow(shown.bodies[b].position[k] - truth[tick].bodies[b].position[k], 2);
-        if (!previous.bodies.empty()) {
-          const double heading = previous.bodies[b].position[k] + previous.bodies[b].linearVelocity[k] * dt;
-          j += std::pow(shown.bodies[b].position[k] - heading, 2);
-        }
-      }
-      error = std::max(error, std::sqrt(e)), jump = std::max(jump, std::sqrt(j));
-    }
-    f.errorMeters.push_back(error);
-    if (!previous.bodies.empty()) jumps += jump, seconds += dt;
-    previous = shown, previousTick = tick;
-  }
-  f.correctionMetersPerSecond = seconds > 0 ? jumps / seconds : 0;
-  return f;
-}
 
 // How well the model guessed the opponent's first unplanned action: the share guessed
 // exactly (as the wire carries it), and the median worst joint's miss in degrees.
@@ -95,7 +56,9 @@ double kbits(uint64_t bytes, double seconds) { return seconds > 0 ? bytes * 8.0 
 
 void runNetMatches(const NetOptions& o) {
   nlohmann::json out = nlohmann::json::array();
-  std::printf("opponent model: %s\n", opponentPredictionName(o.setup.bots.opponentPrediction));
+  const CommitmentOptions commitment = o.setup.commitment ? *o.setup.commitment : loadContent(o.setup.files, o.setup.assets).controller.commitment;
+  std::printf("opponent model: %s; commander: %s; commitment: %s\n", opponentPredictionName(o.setup.bots.opponentPrediction),
+              commanderName(o.setup.commander), describeCommitment(commitment).c_str());
   std::printf("%-8s %5s %-22s %6s %8s %9s %9s %8s %8s %8s %8s %7s %7s %8s %8s %8s %5s %6s %8s\n", "link", "done", "result", "ticks",
               "missing", "down kb/s", "up kb/s", "snap B", "srv us", "lat ms", "pred mm", "own mm", "opp mm", "pred ms", "seen mm",
               "corr m/s", "hits", "lead", "diverge");
@@ -138,12 +101,13 @@ void runNetMatches(const NetOptions& o) {
                      {"opponent_error_mm_p90", p.opponentError.empty() ? 0.0 : percentile(p.opponentError, 0.9) * 1e3},
                      {"predict_ms_p50", p.predictSeconds.empty() ? 0.0 : median(p.predictSeconds) * 1e3},
                      {"predict_ms_p90", p.predictSeconds.empty() ? 0.0 : percentile(p.predictSeconds, 0.9) * 1e3},
-                     {"replica_ticks", p.replicaTicks}, {"replica_reused", p.replicaReused},
                      {"guess_exact_share", guesses.exactShare}, {"guess_error_deg_p50", guesses.medianDegrees},
                      {"seen_error_mm_p50", medianMm(seen.errorMeters)},
                      {"seen_error_mm_p90", seen.errorMeters.empty() ? 0.0 : percentile(seen.errorMeters, 0.9) * 1e3},
                      {"seen_corrections_m_per_s", seen.correctionMetersPerSecond}, {"smoothing_s", o.smoothing},
                      {"opponent_model", opponentPredictionName(s.bots.opponentPrediction)}, {"landed", r.result.landed[c]},
+                     {"commander", commanderName(s.commander)}, {"commitment", describeCommitment(commitment)},
+                     {"commit_ticks", p.commitTicks},
                      {"rtt_ms", r.roundTripMs[c]}, {"lead", r.lead[c]}, {"divergences", p.divergences},
                      {"skipped_ticks", p.skippedTicks}, {"reconnects", p.reconnects},
                      {"plan_ms_p50", p.planSeconds.empty() ? 0.0 : median(p.planSeconds) * 1e3}, {"stale_snapshots", p.stale}, {"play_seconds", playSeconds}});
@@ -258,23 +222,9 @@ void addNetCommands(CLI::App& app) {
   bots.recordPredictions = true;  // for what the player sees
   cmd->add_option("--opponent-model", bots.opponentPrediction,
                   "How the bots predict the opponent's targets up to the tick they plan: hold (its current targets), "
-                  "plan (hold until its newest plan starts, then follow it), plans (each tick the newest plan made by then), "
-                  "replica (plans, then a replica of the opponent's controller past the newest plan)")
+                  "plan (hold until its newest plan starts, then follow it), plans (each tick the newest plan made by then)")
       ->transform(CLI::CheckedTransformer(opponentPredictionsByName()))
       ->default_str(opponentPredictionName(bots.opponentPrediction));
-  cmd->add_option("--replica-evaluations", bots.replica.evaluations, "With replica: rollouts per replicated opponent tick")
-      ->capture_default_str()->check(CLI::Range(1, 10000));
-  cmd->add_option("--replica-repredict", bots.replica.repredict,
-                  "With replica: optimize the replicated ticks again after each snapshot (false: keep them until the opponent's plans cover them)")
-      ->capture_default_str();
-  cmd->add_option("--replica-ticks", bots.replica.ticks,
-                  "With replica: optimize at most this many opponent ticks past its newest plan, then follow the last replicated plan (0: all)")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  cmd->add_option("--seed-per-tick", bots.seedPerTick,
-                  "The bots' controllers draw their random numbers per tick and boxer, so a replica can repeat them")
-      ->capture_default_str();
-  cmd->add_option("--replica-mean", bots.replica.mean,
-                  "With replica: predict the search's mean plan (false: its best candidate)")->capture_default_str();
   cmd->add_option("--opponent-plan-ticks", bots.opponentPlanTicks,
                   "With plan or plans: follow a plan this many ticks past its start, then hold (0: its whole horizon)")
       ->capture_default_str()->check(CLI::Range(0, 1000));
@@ -295,10 +245,17 @@ void addNetCommands(CLI::App& app) {
   cmd->add_option("--smoothing", o->smoothing,
                   "Seconds of the correction smoothing through which 'seen' draws each prediction, as the client does (0: none)")
       ->capture_default_str()->check(CLI::Range(0.0, 2.0));
+  cmd->add_option("--commander", o->setup.commander,
+                  "Who commands the bots' boxers: ai (the sparring partner, commands that jump now and then) or drag "
+                  "(a person's mouse: smooth drags, jabs thrown as flicks)")
+      ->transform(CLI::CheckedTransformer(commandersByName()))
+      ->default_str(commanderName(o->setup.commander));
+  addCommitmentFlags(*cmd, o->commitment);
   cmd->add_flag("--verbose", o->verbose, "Print the server's and bots' logs");
   cmd->add_option("--json", o->json, "Also write the figures to this JSON file");
   cmd->callback([o] {
     for (const auto& l : o->links) net::linkProfile(l);  // refuse unknown names before anything runs
+    if (o->commitment.any()) o->setup.commitment = o->commitment.over(loadContent(o->setup.files, o->setup.assets).controller.commitment);
     runNetMatches(*o);
   });
 }

@@ -26,7 +26,7 @@ add_executable(sparring-tests
   self_imitation_test.cpp
   fuzz_corpus_test.cpp
   server_options_test.cpp
-  opponent_replica_test.cpp
+  commitment_test.cpp
   test_data.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_scenarios sparring_envs sparring_server_options Catch2::Catch2 nlohmann_json::nlohmann_json)
@@ -67,6 +67,9 @@ add_test(NAME server_writes_replays_that_verify
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/server_replay_test.py
                  $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot> $<TARGET_FILE:sparring-bench>)
 set_tests_properties(server_writes_replays_that_verify PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME bench_proxy_forwards_and_impairs
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_proxy_test.py $<TARGET_FILE:sparring-bench>)
+set_tests_properties(bench_proxy_forwards_and_impairs PROPERTIES TIMEOUT 120)
 if(SPARRING_MPI)
   # Two ranks on two cores: alone, so that the ranks are not starved by other tests.
   add_test(NAME lab_mpi_job_trains_as_one_process
@@ -112,6 +115,10 @@ if(SPARRING_CLIENT)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_spectate_xvfb_test.py
                      $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot>)
     set_tests_properties(client_spectates_a_hosted_match PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+    add_test(NAME client_plays_through_a_wan_proxy
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/client_proxy_xvfb_test.py
+                     $<TARGET_FILE:sparring> $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot> $<TARGET_FILE:sparring-bench>)
+    set_tests_properties(client_plays_through_a_wan_proxy PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
   endif()
 endif()
 

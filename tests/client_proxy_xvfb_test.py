@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Playing over the internet as a person would, on one machine: a dedicated server, an AI
+bot that joins it directly, and the client that joins through `sparring-bench proxy
+--link wan` (100 +- 20 ms each way, 1 % loss) under Xvfb and drags a hand about. Asserts
+from the client's report that the link is as slow as the profile says, that the client
+compared what it drew of the opponent with the server's state of the same ticks, and
+that the drawn opponent stays near where the server has it; and from the screenshot
+that both boxers are drawn.
+Usage: client_proxy_xvfb_test.py SPARRING SERVER BOT BENCH"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from client_replay_xvfb_test import boxers_drawn  # noqa: E402
+from screen_tools import VirtualDisplay, free_udp_port  # noqa: E402
+
+SCRIPT = """# Wait for the countdown, then drag the left hand about (the boxer reaches), release,
+# drag the right hand, and hold until 200 ticks of the match are played.
+0 wait tick 1
+20 down left 0.45 0.45
+40 move 0.42 0.38
+60 move 0.47 0.36
+80 move 0.44 0.47
+100 up left
+120 down right 0.55 0.45
+140 move 0.57 0.38
+160 move 0.53 0.42
+180 up right
+200 wait tick 200
+"""
+
+
+def main():
+    client, server, bot, bench = sys.argv[1:5]
+    port, relay = free_udp_port(), free_udp_port()
+    with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as display:
+        env = display.env(XDG_CONFIG_HOME=tmp)
+        srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "30",
+                                "--rounds", "1", "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
+        proxy = subprocess.Popen([bench, "proxy", "--link", "wan", "--listen", str(relay), "--to", f"127.0.0.1:{port}",
+                                  "--report-every", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        opponent = subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", "robo", "--evaluations", "8", "--seed", "2"],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+        script, shot, report = (os.path.join(tmp, n) for n in ("wan.script", "wan.png", "report.json"))
+        with open(script, "w") as f:
+            f.write(SCRIPT)
+        try:
+            r = subprocess.run([client, "--width", "960", "--height", "540", "--join", f"127.0.0.1:{relay}", "--ready",
+                                "--name", "human", "--mute", "--no-shadows", "--input-script", script, "--frames", "260",
+                                "--screenshot", shot, "--report", report, "--no-save"],
+                               env=env, capture_output=True, text=True, timeout=600)
+        finally:
+            for p in (opponent, proxy, srv):
+                p.terminate()
+            for p in (opponent, proxy, srv):
+                try:
+                    p.communicate(timeout=20)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+        assert r.returncode == 0, (r.returncode, r.stderr)
+        state = json.load(open(report))
+        print("report:", {k: v for k, v in state.items() if k.startswith("net_")})
+        assert state["net_status"] == "playing" or state["net_match_over"], state["net_status"]
+        assert state["net_round_trip_ms"] >= 150, "the proxy did not delay the link"
+        assert state["net_seen_samples"] >= 100, "too few drawn ticks were compared with the server's"
+        # Through wan, the drawn opponent is off by a quarter metre without commitment
+        # (docs/netcode.md); with the opponent's plans committed, well under that.
+        assert 0 <= state["net_seen_error_mm"] < 150, state["net_seen_error_mm"]
+        boxers_drawn(shot)
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
