@@ -1,5 +1,6 @@
 #include "net/enet_host.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
@@ -22,7 +23,7 @@ void limit(ENetHost* host) {
 }
 }  // namespace
 
-HostPtr createServerHost(const std::string& bindAddress, uint16_t port, size_t peers) {
+HostPtr createServerHost(const std::string& bindAddress, uint16_t port, size_t peers, size_t peersPerHost) {
   ensureEnet();
   ENetAddress address;
   address.host = ENET_HOST_ANY;
@@ -34,6 +35,8 @@ HostPtr createServerHost(const std::string& bindAddress, uint16_t port, size_t p
     throw std::runtime_error("cannot listen on UDP " + (bindAddress.empty() ? std::string("*") : bindAddress) + ":" +
                              std::to_string(port) + " (port in use or not permitted?)");
   limit(host.get());
+  // Half-open connects count too: without this one host's CONNECT flood takes every slot.
+  host->duplicatePeers = std::max<size_t>(1, peersPerHost);
   return host;
 }
 

@@ -21,9 +21,11 @@ struct HostDeleter {
 };
 using HostPtr = std::unique_ptr<ENetHost, HostDeleter>;
 
-// A server on `port` (0: any free port) of `bindAddress` ("" or "0.0.0.0": all).
+// A server on `port` (0: any free port) of `bindAddress` ("" or "0.0.0.0": all), with
+// room for `peers` connections, at most `peersPerHost` of them (joined, joining or
+// half-open) from one IP address: ENet ignores a CONNECT past that.
 // Throws std::runtime_error naming the address if the port cannot be bound.
-HostPtr createServerHost(const std::string& bindAddress, uint16_t port, size_t peers);
+HostPtr createServerHost(const std::string& bindAddress, uint16_t port, size_t peers, size_t peersPerHost);
 HostPtr createClientHost();
 uint16_t boundPort(const ENetHost* host);
 

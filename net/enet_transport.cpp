@@ -23,9 +23,8 @@ void takePacket(ENetEvent& e, TransportEvent& event) {
 
 }  // namespace
 
-EnetServerTransport::EnetServerTransport(const std::string& bindAddress, uint16_t port, size_t peers,
-                                         double halfOpenSeconds)
-    : host_(createServerHost(bindAddress, port, peers)), halfOpenSeconds_(halfOpenSeconds) {
+EnetServerTransport::EnetServerTransport(const std::string& bindAddress, uint16_t port, const UdpLimits& limits)
+    : host_(createServerHost(bindAddress, port, limits.peers, limits.peersPerHost)), halfOpenSeconds_(limits.halfOpenSeconds) {
   host_->intercept = &EnetServerTransport::intercept;
 }
 
@@ -281,9 +280,8 @@ HostPort parseHostPort(const std::string& text, uint16_t defaultPort) {
   return hp;
 }
 
-std::unique_ptr<ServerTransport> listenUdp(const std::string& bindAddress, uint16_t port, size_t peers,
-                                           double halfOpenSeconds) {
-  return std::make_unique<EnetServerTransport>(bindAddress, port, peers, halfOpenSeconds);
+std::unique_ptr<ServerTransport> listenUdp(const std::string& bindAddress, uint16_t port, const UdpLimits& limits) {
+  return std::make_unique<EnetServerTransport>(bindAddress, port, limits);
 }
 
 std::unique_ptr<ClientTransport> connectUdp(const std::string& address, uint16_t defaultPort) {

@@ -10,9 +10,9 @@ namespace sparring::net {
 class EnetServerTransport : public ServerTransport {
  public:
   // Throws std::runtime_error naming the address if the port cannot be bound.
-  // Connections that stay half-open longer than halfOpenSeconds are reset: they take a
-  // peer slot with no event to us.
-  EnetServerTransport(const std::string& bindAddress, uint16_t port, size_t peers, double halfOpenSeconds);
+  // Connections that stay half-open longer than limits.halfOpenSeconds are reset: they
+  // take a peer slot with no event to us.
+  EnetServerTransport(const std::string& bindAddress, uint16_t port, const UdpLimits& limits);
   static constexpr double kCloseLingerSeconds = 0.5;  // for a closed peer's last packets to be acknowledged
   ~EnetServerTransport() override;
 

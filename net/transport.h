@@ -86,11 +86,17 @@ class ClientTransport : public Transport {
   virtual std::string serverAddress() const = 0;
 };
 
+// How many connections a UDP server holds, and for how long one may stay half-open.
+struct UdpLimits {
+  size_t peers = 0;             // connections at once, in every state
+  size_t peersPerHost = 0;      // of them from one IP address, half-open ones included
+  double halfOpenSeconds = 2;   // an ENet connect not completed by then is reset
+};
+
 // Real UDP (ENet, enet_transport.h), made without the caller including ENet.
-// The server's end on bindAddress:port (port 0: any free one) with room for `peers`
-// connections; throws std::runtime_error naming the address if it cannot be bound.
-std::unique_ptr<ServerTransport> listenUdp(const std::string& bindAddress, uint16_t port, size_t peers,
-                                           double halfOpenSeconds);
+// The server's end on bindAddress:port (port 0: any free one); throws
+// std::runtime_error naming the address if it cannot be bound.
+std::unique_ptr<ServerTransport> listenUdp(const std::string& bindAddress, uint16_t port, const UdpLimits& limits);
 // A client's end to "host[:port]"; throws std::invalid_argument if the address is bad.
 std::unique_ptr<ClientTransport> connectUdp(const std::string& address, uint16_t defaultPort = kDefaultPort);
 

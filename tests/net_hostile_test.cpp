@@ -75,6 +75,17 @@ struct RawPeer {
   }
 };
 
+// A client host on another loopback address: an attacker that is not the players' host.
+net::HostPtr hostOn(const char* ip, size_t peers) {
+  net::ensureEnet();
+  ENetAddress bind;
+  if (enet_address_set_host(&bind, ip) != 0) return nullptr;
+  bind.port = 0;
+  net::HostPtr h(enet_host_create(&bind, peers, net::kChannelCount, 0, 0));
+  if (h) h->checksum = enet_crc32;  // as every Sparring host, or the server drops its packets unread
+  return h;
+}
+
 template <class Done>
 bool pump(MatchServer& server, std::vector<RawPeer*> raws, std::vector<NetPlayer*> players, double seconds, Done done,
           std::function<void()> extra = {}) {
@@ -142,6 +153,7 @@ TEST_CASE("a real player gets in within 3 s through junk connects and garbage da
 TEST_CASE("half-open connects that fill every slot are cleared after the handshake timeout", "[net][udp][flood]") {
   ServerOptions o;
   o.handshakeTimeout = 2;
+  o.maxPeersPerHost = 200;  // the connects stand for many hosts here, all of them 127.0.0.1
   Setup s(o);
   std::vector<net::HostPtr> halfOpen;
   for (int i = 0; i < 120; ++i) {  // more than the server has peer slots
@@ -286,15 +298,14 @@ TEST_CASE("one socket sending bad Hellos at 50 per second cannot keep a player o
   // Refused peers that never acknowledge their Refuse used to keep their ENet slot for
   // ENet's disconnect timeout (4-12 s): at 50 a second the 74 slots filled within 2 s.
   Setup s;
-  net::HostPtr evil(enet_host_create(nullptr, 256, net::kChannelCount, 0, 0));
+  net::HostPtr evil = hostOn("127.0.0.2", 256);
   REQUIRE(evil);
-  evil->checksum = enet_crc32;  // as every Sparring host, or the server drops its packets unread
   net::Hello bad;
   bad.gameVersion = gameVersion();
   bad.contentHash = s.hash ^ 1;  // other content: refused at once
   bad.name = "mallory";
   const std::vector<uint8_t> badBytes = net::encode(bad, s.shape());
-  long sent = 0;
+  long sent = 0, attempts = 0;
   double nextConnect = now();
   auto flood = [&] {
     // One host, many connections: each connects, says its bad Hello, and then never
@@ -303,6 +314,7 @@ TEST_CASE("one socket sending bad Hellos at 50 per second cannot keep a player o
       nextConnect += 1.0 / 50;
       const ENetAddress a = s.address();
       enet_host_connect(evil.get(), &a, net::kChannelCount, 0);
+      ++attempts;
     }
     ENetEvent e;
     std::vector<ENetPeer*> greeted;
@@ -320,8 +332,10 @@ TEST_CASE("one socket sending bad Hellos at 50 per second cannot keep a player o
     for (ENetPeer* p : greeted) enet_peer_reset(p);
   };
   pump(*s.server, {}, {}, 3.0, [] { return false; }, flood);  // past the point where the slots used to run out
-  INFO(sent << " bad Hellos sent");
-  CHECK(sent >= 100);
+  // The per-host cap holds the connections that wait out their close: the rest are ignored.
+  INFO(attempts << " connects, " << sent << " bad Hellos sent");
+  CHECK(attempts >= 140);
+  CHECK(sent >= 20);
   auto red = s.player(), blue = s.player();
   red->connect(s.url(), now());
   blue->connect(s.url(), now());
@@ -329,5 +343,52 @@ TEST_CASE("one socket sending bad Hellos at 50 per second cannot keep a player o
   red->setReady(true);
   blue->setReady(true);
   REQUIRE(pump(*s.server, {}, {red.get(), blue.get()}, 5, [&] { return s.server->stats().ticks > 30; }, flood));
-  CHECK(s.server->connectionStats().refused >= 100);
+  CHECK(s.server->connectionStats().refused >= 20);
+}
+
+TEST_CASE("a CONNECT flood at 400 a second from one host keeps no one out and no one from reconnecting", "[net][udp][flood]") {
+  // Half-open ENet connects used to count against no per-host limit: from one socket
+  // they took all the server's slots until ENet timed them out.
+  ServerOptions o;
+  o.handshakeTimeout = 2;
+  Setup s(o);
+  net::HostPtr evil = hostOn("127.0.0.2", 64);
+  REQUIRE(evil);
+  long connects = 0;
+  const double floodFrom = now();
+  auto flood = [&] {
+    // A CONNECT, and never an answer to the server's verify: the peer is reset and
+    // its slot reused for the next one.
+    while (connects < 400 * (now() - floodFrom)) {
+      ENetPeer* p = &evil->peers[connects % evil->peerCount];
+      enet_peer_reset(p);
+      const ENetAddress a = s.address();
+      enet_host_connect(evil.get(), &a, net::kChannelCount, 0);
+      enet_host_flush(evil.get());
+      ++connects;
+    }
+  };
+  Content fast = s.content;
+  fast.controller.evaluationsPerTick = 4;
+  auto red = std::make_unique<NetPlayer>(fast, NetPlayerOptions{}, kQuiet);
+  red->connect(s.url(), now());
+  REQUIRE(pump(*s.server, {}, {red.get()}, 3, [&] { return red->slot() == 0; }));
+  pump(*s.server, {}, {red.get()}, 1.5, [] { return false; }, flood);
+  // A new player joins during the flood, and the match starts.
+  auto blue = std::make_unique<NetPlayer>(fast, NetPlayerOptions{}, kQuiet);
+  const double t0 = now();
+  blue->connect(s.url(), t0);
+  REQUIRE(pump(*s.server, {}, {red.get(), blue.get()}, 6, [&] { return s.server->core().tickCount() > 15; }, flood));
+  INFO("blue joined and played after " << now() - t0 << " s, " << connects << " CONNECTs");
+  // Red's client dies and comes back with its token, through the flood, within the grace.
+  const uint64_t token = red->token();
+  red.reset();
+  NetPlayerOptions back;
+  back.reconnectToken = token;
+  auto again = std::make_unique<NetPlayer>(fast, back, kQuiet);
+  again->connect(s.url(), now());
+  REQUIRE(pump(*s.server, {}, {again.get(), blue.get()}, 6, [&] { return again->status() == NetPlayer::Status::Playing; }, flood));
+  CHECK(again->slot() == 0);
+  CHECK(connects >= 1000);
+  CHECK(s.server->results().empty());  // nobody forfeited
 }

@@ -381,9 +381,9 @@ TEST_CASE("network set-up errors are clear exceptions", "[protocol]") {
   CHECK_THROWS_WITH(net::linkProfile("lan"), Catch::Contains("unknown link profile 'lan'") && Catch::Contains("perfect"));
   // A port already bound.
   net::ensureEnet();
-  net::HostPtr first = net::createServerHost("127.0.0.1", 0, 4);
+  net::HostPtr first = net::createServerHost("127.0.0.1", 0, 4, 4);
   const uint16_t taken = net::boundPort(first.get());
-  CHECK_THROWS_WITH(net::createServerHost("127.0.0.1", taken, 4), Catch::Contains(std::to_string(taken)));
+  CHECK_THROWS_WITH(net::createServerHost("127.0.0.1", taken, 4, 4), Catch::Contains(std::to_string(taken)));
   net::SimNetwork sim(net::linkProfile("perfect"), 1);
   auto server = sim.listen(7);
   CHECK_THROWS_WITH(sim.listen(7), Catch::Contains("port 7 is taken"));

@@ -17,6 +17,7 @@ namespace {
 
 constexpr int kMaxTicksAhead = 90;   // inputs further ahead than 3 s are junk
 constexpr int kMaxCatchUpTicks = 3;  // per update; further behind, the schedule slips
+constexpr double kHalfOpenSeconds = 2.0;  // an ENet connect completes in one round trip; a retry or two fits
 
 double cpuSeconds() {
   timespec t;
@@ -49,7 +50,10 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
   // Two players, the spectators, and spare slots so that junk connects cannot take
   // the last free one while we wait to time them out.
   const size_t peers = 2 + options_.maxSpectators + 64;
-  if (!transport) transport = net::listenUdp(options_.bindAddress, options_.port, peers, options_.handshakeTimeout);
+  // One more per host than the game's cap, so that the connection past the cap is told why.
+  if (!transport)
+    transport = net::listenUdp(options_.bindAddress, options_.port,
+                               {peers, static_cast<size_t>(options_.maxPeersPerHost) + 1, kHalfOpenSeconds});
   net::ConnectionOptions c;
   c.gameVersion = gameVersion();
   c.contentHash = contentHash_;
