@@ -11,6 +11,7 @@ add_library(sparring_net STATIC
   sim_transport.cpp
   status_query.cpp
   join_password.cpp
+  wire_text.cpp
   ban_list.cpp
   server_connections.cpp
   client_handshake.cpp

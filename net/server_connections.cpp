@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "net/wire_text.h"
+
 namespace sparring::net {
 namespace {
 
@@ -54,7 +56,8 @@ std::string ServerConnections::who(PeerId p) const {
   auto it = peers_.find(p);
   if (it == peers_.end()) return transport_ ? transport_->address(p) : "(gone)";
   const Peer& peer = it->second;
-  return peer.hello.name.empty() ? peer.address : "'" + peer.hello.name + "' (" + peer.address + ")";
+  // The address first, the name quoted after it: a name cannot pose as the address.
+  return peer.hello.name.empty() ? peer.address : peer.address + " " + quotedForLog(peer.hello.name);
 }
 
 std::string ServerConnections::address(PeerId p) const {

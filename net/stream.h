@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "net/wire_text.h"
+
 namespace sparring::net {
 
 class WriteStream {
@@ -22,7 +24,7 @@ class WriteStream {
     for (int i = 0; i < bytes; ++i) data_.push_back(static_cast<uint8_t>(v >> (8 * i)));
     return true;
   }
-  bool bytes(uint8_t* p, size_t n) {
+  bool bytes(const uint8_t* p, size_t n) {
     data_.insert(data_.end(), p, p + n);
     return true;
   }
@@ -131,18 +133,19 @@ constexpr double kAngleStep = 1e-4;
 template <class Stream>
 bool serializeAngle(Stream& s, double& v) { return serializeFixed16(s, v, kAngleStep); }
 
+// Text as wire_text.h says (clean UTF-8: it goes into logs and onto screens); the
+// writer cuts it at maxLength bytes on a whole code point.
 template <class Stream>
 bool serializeString(Stream& s, std::string& v, size_t maxLength) {
-  uint8_t n = static_cast<uint8_t>(std::min(v.size(), maxLength));
+  const std::string_view sent = truncateUtf8(v, maxLength);
+  uint8_t n = static_cast<uint8_t>(sent.size());
   if (!serializeUint(s, n, maxLength)) return false;
   if constexpr (Stream::kReading) {
     v.assign(n, '\0');
     if (!s.bytes(reinterpret_cast<uint8_t*>(v.data()), n)) return false;
-    for (char c : v)
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;  // printable only: it goes into logs
-    return true;
+    return isCleanWireText(v);
   } else {
-    return s.bytes(reinterpret_cast<uint8_t*>(v.data()), n);
+    return s.bytes(reinterpret_cast<const uint8_t*>(sent.data()), n);
   }
 }
 

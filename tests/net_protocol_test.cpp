@@ -14,6 +14,7 @@
 #include "net/join_password.h"
 #include "net/messages.h"
 #include "net/state_codec.h"
+#include "net/wire_text.h"
 #include "net_samples.h"
 #include "test_files.h"
 
@@ -312,6 +313,20 @@ TEST_CASE("out-of-range fields are refused", "[protocol]") {
     h.name = "evil\nname";
     CHECK_FALSE(net::decode(net::encode(h, shape), shape));
   }
+  SECTION("a name that is not clean UTF-8: invalid, overlong, a surrogate, C1, a bidi override") {
+    for (const char* bad : {"caf\xe9", "\xc0\xaf", "\xed\xa0\x80", "x\xc2\x85y", "abc\xe2\x80\xaegpj.exe", "\xe2\x81\xa6x"}) {
+      net::Hello h;
+      h.name = bad;
+      INFO("name bytes '" << bad << "'");
+      CHECK_FALSE(net::decode(net::encode(h, shape), shape));
+      CHECK_FALSE(net::isCleanWireText(bad));
+    }
+    net::Hello h;
+    h.name = "Zo\xc3\xab \xe6\x9d\xb1\xe4\xba\xac \xf0\x9f\xa5\x8a";  // Zoe with a diaeresis, Tokyo, a boxing glove
+    auto got = net::decode(net::encode(h, shape), shape);
+    REQUIRE(got);
+    CHECK(std::get<net::Hello>(*got).name == h.name);
+  }
   SECTION("a packet over the size limit") {
     std::vector<uint8_t> big(net::kMaxPacketBytes + 1, 0);
     std::string error;
@@ -486,4 +501,18 @@ TEST_CASE("password proofs hold only for their nonces, name, password and salt, 
   CHECK_THROWS_WITH(net::readPasswordFile((dir / "empty").string()), Catch::Contains("empty") || Catch::Contains("no password"));
   CHECK_THROWS_WITH(net::readPasswordFile((dir / "missing").string()), Catch::Contains("cannot read"));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a name is cut on a whole code point and quoted in logs so that it cannot forge a field", "[protocol]") {
+  const std::string glove = "\xf0\x9f\xa5\x8a";  // four bytes
+  std::string name(30, 'a');
+  name += glove;  // 34 bytes: the wire takes 32
+  net::Hello h;
+  h.name = name;
+  const net::Shape shape = ringSimulation(1).shape();
+  auto got = net::decode(net::encode(h, shape), shape);
+  REQUIRE(got);
+  CHECK(std::get<net::Hello>(*got).name == std::string(30, 'a'));
+  CHECK(net::quotedForLog("x\" (203.0.113.9:1") == "\"x\\\" (203.0.113.9:1\"");
+  CHECK(net::quotedForLog("back\\slash") == "\"back\\\\slash\"");
 }

@@ -15,6 +15,7 @@
 #include "game/net/net_player.h"
 #include "net/join_password.h"
 #include "game/stats.h"
+#include "game/name_flag.h"
 
 namespace sparring {
 namespace {
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
   auto* connect = app.add_option("--connect", o.server, "Join the server at host[:port] as an AI player");
   auto* local = app.add_flag("--local", o.local, "AI vs AI in this process under the match rules, with live stats");
   connect->excludes(local);
-  app.add_option("--name", o.name, "Player name")->capture_default_str();
+  app.add_option("--name", o.name, "Player name")->capture_default_str()->check(wireName());
   app.add_option("--password-file", o.passwordFile, "With --connect: a private server's password (this file's first line)")
       ->check(CLI::ExistingFile);
   app.add_flag("--spectate", o.spectate, "With --connect: join as a spectator");

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "game/name_flag.h"
+
 namespace sparring::client {
 
 namespace {
@@ -71,7 +73,7 @@ void declareClientOptions(CLI::App& app, ClientOptions& o) {
   app.add_option("--port", o.net.port, "UDP port to host on")->capture_default_str();
   app.add_option("--join", o.join, "Join a networked match at host[:port]");
   app.add_flag("--spectate", o.spectate, "With --join: watch the match from a spectator seat");
-  app.add_option("--name", player.name, "Your name in networked matches")->capture_default_str();
+  app.add_option("--name", player.name, "Your name in networked matches")->capture_default_str()->check(wireName());
   app.add_flag("--ready", player.autoReady, "Networked: be ready as soon as you are in the lobby");
   app.add_option("--opponent-model", player.opponentPrediction,
                  "Networked: how the opponent is predicted between the server's state and now (hold, plan, plans; "

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "net/join_password.h"
+#include "net/wire_text.h"
 
 namespace sparring {
 namespace {
@@ -106,7 +107,8 @@ std::string MatchServer::who(net::PeerId p) const {
   if (it == peers_.end()) return connections_ ? connections_->address(p) : "(gone)";
   const Peer& peer = it->second;
   std::string s = peer.address;
-  if (!peer.name.empty()) s = "'" + peer.name + "' (" + s + ")";
+  // The address first, the name quoted after it: a name cannot pose as the address.
+  if (!peer.name.empty()) s += " " + net::quotedForLog(peer.name);
   if (peer.slot >= 0) s = (peer.slot == 0 ? "red " : "blue ") + s;
   return s;
 }
@@ -166,7 +168,7 @@ void MatchServer::onLeft(net::PeerId p, double now) {
   if (it == peers_.end()) return;
   const Peer peer = it->second;
   peers_.erase(it);
-  log_(std::string(peer.state == Peer::State::Player ? "player " : "spectator ") + (peer.name.empty() ? peer.address : "'" + peer.name + "' (" + peer.address + ")") + " left");
+  log_(std::string(peer.state == Peer::State::Player ? "player " : "spectator ") + (peer.name.empty() ? peer.address : peer.address + " " + net::quotedForLog(peer.name)) + " left");
   if (peer.slot < 0) return;
   Slot& s = slots_[peer.slot];
   if (s.peer != p) return;  // its slot was already taken back by a reconnect
@@ -327,8 +329,8 @@ void MatchServer::startMatch(double now) {
   phase_ = net::Phase::Running;
   startAt_ = now + options_.countdown;
   nextTickAt_ = now;
-  log_("match " + std::to_string(results_.size() + 1) + " starts: red '" + slots_[0].name + "' vs blue '" +
-       slots_[1].name + "'");
+  log_("match " + std::to_string(results_.size() + 1) + " starts: red " + net::quotedForLog(slots_[0].name) +
+       " vs blue " + net::quotedForLog(slots_[1].name));
   broadcastLobby();
   broadcastSnapshot();  // tick 0, so the clients start planning
 }
@@ -396,7 +398,7 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   std::ostringstream text;
   text << "match " << results_.size() << " over after " << r.ticks << " ticks: ";
   if (r.winner < 0) text << "draw";
-  else text << (r.winner == 0 ? "red '" : "blue '") << slots_[r.winner].name << "' wins";
+  else text << (r.winner == 0 ? "red " : "blue ") << net::quotedForLog(slots_[r.winner].name) << " wins";
   text << (forfeit ? " by forfeit" : std::string(" by ") + outcomeName(r.outcome)) << "; health " << r.health[0]
        << " : " << r.health[1] << ", punches " << r.landed[0] << " : " << r.landed[1];
   log_(text.str());
