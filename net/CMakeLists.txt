@@ -12,6 +12,7 @@ add_library(sparring_net STATIC
   status_query.cpp
   join_password.cpp
   wire_text.cpp
+  host_log_limiter.cpp
   ban_list.cpp
   server_connections.cpp
   client_handshake.cpp

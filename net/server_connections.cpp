@@ -14,7 +14,7 @@ constexpr size_t kMaxGuessHosts = 4096;  // hosts with a wrong guess remembered;
 
 ServerConnections::ServerConnections(const Shape& shape, ConnectionOptions settings, LogLine log,
                                      std::unique_ptr<ServerTransport> transport)
-    : shape_(shape), settings_(std::move(settings)), log_(std::move(log)), transport_(std::move(transport)) {
+    : shape_(shape), settings_(std::move(settings)), log_(std::move(log)), hostLog_(log_), transport_(std::move(transport)) {
   if (!settings_.banFile.empty()) bans_ = BanList::load(settings_.banFile);
   if (!settings_.password.empty()) {
     salt_ = randomSalt();
@@ -37,6 +37,8 @@ bool ServerConnections::next(ConnectionEvent& event) {
 
 void ServerConnections::update(double now) {
   if (!transport_) return;
+  now_ = now;
+  hostLog_.sweep(now);
   TransportEvent e;
   // Bounded, so that a flood cannot keep update() from returning.
   for (int i = 0; i < 4096 && transport_ && transport_->poll(now, e); ++i) {
@@ -58,6 +60,11 @@ std::string ServerConnections::who(PeerId p) const {
   const Peer& peer = it->second;
   // The address first, the name quoted after it: a name cannot pose as the address.
   return peer.hello.name.empty() ? peer.address : peer.address + " " + quotedForLog(peer.hello.name);
+}
+
+std::string ServerConnections::hostOf(PeerId p) const {
+  auto it = peers_.find(p);
+  return it != peers_.end() ? it->second.host : addressHost(transport_ ? transport_->address(p) : std::string());
 }
 
 std::string ServerConnections::address(PeerId p) const {
@@ -215,7 +222,7 @@ void ServerConnections::sendBytes(PeerId p, Channel channel, std::span<const uin
 void ServerConnections::refuse(PeerId p, Reason reason, const std::string& text) {
   if (!transport_) return;
   ++stats_.refused;
-  log_("refused " + who(p) + ": " + text);
+  hostLog_.line(hostOf(p), "refused " + who(p) + ": " + text, now_);
   send(p, kControlChannel, Refuse{reason, text.substr(0, kMaxTextLength)});
   transport_->disconnect(p, static_cast<uint32_t>(reason), Transport::Close::AfterQueued);
   peers_.erase(p);
@@ -224,7 +231,7 @@ void ServerConnections::refuse(PeerId p, Reason reason, const std::string& text)
 void ServerConnections::kick(PeerId p, Reason reason, const std::string& why) {
   if (!transport_) return;
   ++stats_.kicked;
-  log_("dropping " + who(p) + ": " + why);
+  hostLog_.line(hostOf(p), "dropping " + who(p) + ": " + why, now_);
   const bool wasJoined = joined(p);
   peers_.erase(p);
   transport_->disconnect(p, static_cast<uint32_t>(reason), Transport::Close::Now);
@@ -242,7 +249,7 @@ void ServerConnections::dropLateHandshakes(double now) {
     if (peer.state != Peer::State::Joined && now - peer.connectedAt > settings_.handshakeTimeout) late.push_back(p);
   for (PeerId p : late) {
     ++stats_.handshakeTimeouts;
-    log_("dropping " + who(p) + ": no handshake within " + std::to_string(settings_.handshakeTimeout) + " s");
+    hostLog_.line(hostOf(p), "dropping " + who(p) + ": no handshake within " + std::to_string(settings_.handshakeTimeout) + " s", now);
     peers_.erase(p);
     transport_->disconnect(p, static_cast<uint32_t>(Reason::HandshakeTimeout), Transport::Close::Now);
   }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "net/ban_list.h"
+#include "net/host_log_limiter.h"
 #include "net/join_password.h"
 #include "net/messages.h"
 #include "net/transport.h"
@@ -83,6 +84,7 @@ class ServerConnections {
   // Peers connected at the transport, joined or not (bounded by the transport's slots).
   size_t peerCount() const { return peers_.size(); }
   size_t guessTableSize() const { return guesses_.size(); }
+  long logLinesHeldBack() const { return hostLog_.heldBack(); }
   // Re-reads the ban file and kicks joined peers it now bans (Left events follow) and
   // refuses joining ones. A bad file is logged and the old list kept; false then.
   bool reloadBans();
@@ -107,10 +109,13 @@ class ServerConnections {
   bool takeGuess(const std::string& host, double now, double* waitSeconds);
   void dropLateHandshakes(double now);
   std::string who(PeerId p) const;
+  std::string hostOf(PeerId p) const;
 
   Shape shape_;
   ConnectionOptions settings_;
   LogLine log_;
+  HostLogLimiter hostLog_;  // lines about one remote host (refusals, drops): rate-limited per host
+  double now_ = 0;          // of the last update, for the lines that have no time of their own
   std::unique_ptr<ServerTransport> transport_;
   std::map<PeerId, Peer> peers_;  // ordered: broadcasts go out in one order
   std::deque<ConnectionEvent> events_;

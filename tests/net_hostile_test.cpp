@@ -14,6 +14,7 @@
 #include "game/net/match_server.h"
 #include "game/net/net_player.h"
 #include "net/enet_host.h"
+#include "net/host_log_limiter.h"
 #include "net_test_support.h"
 
 using namespace sparring;
@@ -27,9 +28,9 @@ struct Setup {
   Content content = loadContent();
   uint64_t hash = content.hash;
   std::unique_ptr<MatchServer> server;
-  explicit Setup(ServerOptions o = {}) {
+  explicit Setup(ServerOptions o = {}, LogSink log = kQuiet) {
     o.port = 0;
-    server = std::make_unique<MatchServer>(content, o, kQuiet);
+    server = std::make_unique<MatchServer>(content, o, log);
   }
   ENetAddress address() const { return net::parseAddress("127.0.0.1", server->port()); }
   std::string url() const { return "127.0.0.1:" + std::to_string(server->port()); }
@@ -297,7 +298,8 @@ TEST_CASE("a banned address is refused at connect and a reloaded list takes effe
 TEST_CASE("one socket sending bad Hellos at 50 per second cannot keep a player out of a match", "[net][udp][flood]") {
   // Refused peers that never acknowledge their Refuse used to keep their ENet slot for
   // ENet's disconnect timeout (4-12 s): at 50 a second the 74 slots filled within 2 s.
-  Setup s;
+  std::vector<std::string> lines;
+  Setup s({}, [&](const std::string& l) { lines.push_back(l); });
   net::HostPtr evil = hostOn("127.0.0.2", 256);
   REQUIRE(evil);
   net::Hello bad;
@@ -344,6 +346,10 @@ TEST_CASE("one socket sending bad Hellos at 50 per second cannot keep a player o
   blue->setReady(true);
   REQUIRE(pump(*s.server, {}, {red.get(), blue.get()}, 5, [&] { return s.server->stats().ticks > 30; }, flood));
   CHECK(s.server->connectionStats().refused >= 20);
+  // Every refusal was a line; at most a burst of them and a summary reach the log.
+  const long aboutEvil = std::count_if(lines.begin(), lines.end(), [](const std::string& l) { return l.find("127.0.0.2") != std::string::npos; });
+  INFO(aboutEvil << " lines about the flooding host");
+  CHECK(aboutEvil <= 8);
 }
 
 TEST_CASE("a CONNECT flood at 400 a second from one host keeps no one out and no one from reconnecting", "[net][udp][flood]") {
@@ -391,4 +397,20 @@ TEST_CASE("a CONNECT flood at 400 a second from one host keeps no one out and no
   CHECK(again->slot() == 0);
   CHECK(connects >= 1000);
   CHECK(s.server->results().empty());  // nobody forfeited
+}
+
+TEST_CASE("log lines about one host are rate-limited, and what was held back is summed up", "[net][hostile]") {
+  std::vector<std::string> lines;
+  net::HostLogLimiter limiter([&](const std::string& l) { lines.push_back(l); }, 5, 10);
+  for (int i = 0; i < 1000; ++i) limiter.line("203.0.113.9", "refused 203.0.113.9:" + std::to_string(1000 + i) + ": junk", i * 1e-3);
+  limiter.line("198.51.100.7", "refused 198.51.100.7:5000: junk", 1.0);  // another host is not held back
+  CHECK(lines.size() == 6);
+  CHECK(limiter.heldBack() == 995);
+  limiter.sweep(5.0);
+  CHECK(lines.size() == 6);  // not yet due
+  limiter.sweep(10.5);
+  REQUIRE(lines.size() == 7);
+  CHECK_THAT(lines.back(), Catch::StartsWith("995 more line(s) about 203.0.113.9") && Catch::Contains("203.0.113.9:1999: junk"));
+  limiter.line("203.0.113.9", "refused 203.0.113.9:7: again", 20.0);  // its bucket refilled
+  CHECK(lines.back() == "refused 203.0.113.9:7: again");
 }
