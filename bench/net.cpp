@@ -159,7 +159,7 @@ void runSnapshotFigures(const SnapshotOptions& o) {
     if (t % 30 == 29) {
       auto a = local.world().clone();
       auto b = local.world().clone();
-      b->restore(net::quantizeState(exact, shape));
+      b->restore(net::quantizeState(exact, shape).value());
       for (int s = 0; s < 60; ++s) a->step(), b->step();
       drift.push_back(net::stateError(a->capture(), b->capture()).position);
     }

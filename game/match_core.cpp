@@ -1,6 +1,8 @@
 #include "game/match_core.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "net/state_codec.h"
@@ -31,22 +33,44 @@ MatchCore::MatchCore(const SceneDef& scene, const MatchRules& rules, Quantizatio
       quantization_(quantization),
       stepsPerTick_(physicsStepsPerTick(rules.tickHz, scene.timestep)),
       shape_(shapeOf(*world_)) {
-  settle();
+  if (!settle())
+    throw std::invalid_argument("the opening state of '" + scene.sourceFile + "' cannot be played: " + fault_);
 }
 
-void MatchCore::settle() {
-  state_ = world_->capture();
+namespace {
+bool finiteState(const WorldState& s) {
+  auto finite = [](const double* v, size_t n) { return std::all_of(v, v + n, [](double x) { return std::isfinite(x); }); };
+  for (const BodyState& b : s.bodies)
+    if (!finite(b.position, 3) || !finite(b.quaternion, 4) || !finite(b.linearVelocity, 3) || !finite(b.angularVelocity, 3))
+      return false;
+  return finite(s.targets.data(), s.targets.size());
+}
+}  // namespace
+
+bool MatchCore::settle() {
+  WorldState next = world_->capture();
   if (quantization_ == Quantization::On) {
-    state_ = net::quantizeState(state_, shape_);
-    world_->restore(state_);
+    std::optional<WorldState> sent = net::quantizeState(next, shape_);
+    if (!sent) fault_ = "the state after tick " + std::to_string(ticks_) + " does not encode (a value out of range)";
+    else next = std::move(*sent);
+  } else if (!finiteState(next)) {
+    fault_ = "the state after tick " + std::to_string(ticks_) + " is not finite";
   }
+  if (!fault_.empty()) {
+    if (!state_.bodies.empty()) world_->restore(state_);
+    return false;
+  }
+  if (quantization_ == Quantization::On) world_->restore(next);
+  state_ = std::move(next);
   checksum_ = hashState(state_);
+  return true;
 }
 
 const std::vector<Hit>& MatchCore::tick(std::span<const double> red, std::span<const double> blue) {
+  landed_.clear();
+  if (!fault_.empty()) return landed_;
   if (!red.empty()) world_->setTargets(0, red);
   if (!blue.empty()) world_->setTargets(1, blue);
-  landed_.clear();
   for (int s = 0; s < stepsPerTick_; ++s) {
     world_->step();
     for (const Hit& h : hits_.update(*world_)) {
@@ -68,6 +92,7 @@ void MatchCore::restart(const WorldState& opening) {
   hits_.reset();
   referee_.rematch();
   ticks_ = 0;
+  fault_.clear();
   settle();
 }
 
@@ -75,6 +100,7 @@ void MatchCore::restore(const WorldState& state, uint32_t tick) {
   world_->restore(state);
   hits_.reset();
   ticks_ = tick;
+  fault_.clear();
   settle();
 }
 

@@ -11,6 +11,7 @@
 // bit for bit (within one build). Practice matches run unquantized.
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/world.h"
@@ -35,8 +36,12 @@ class MatchCore {
 
   // One control tick. Each side's targets are clamped to its joint limits; an empty
   // span holds the targets that side had. Returns every punch that landed during it
-  // (the rules score them while the match runs).
+  // (the rules score them while the match runs). A tick whose state is not finite (or,
+  // quantized, does not encode) leaves the state at the last good one and fault() says
+  // why; later ticks do nothing until a rematch, restart or restore.
   const std::vector<Hit>& tick(std::span<const double> red, std::span<const double> blue);
+  // Empty while the match can go on.
+  const std::string& fault() const { return fault_; }
   // Back to the opening state of a fresh match.
   void rematch();
   // A fresh match from this state, which becomes the opening state of later rematches.
@@ -62,7 +67,9 @@ class MatchCore {
   net::MatchStatus status() const;
 
  private:
-  void settle();
+  // Takes the world's state as the match's (quantized if on); false, with fault_ set and
+  // the world back at the last good state, if it cannot be.
+  bool settle();
 
   MatchRules rules_;
   std::unique_ptr<World> world_;
@@ -76,6 +83,7 @@ class MatchCore {
   WorldState state_;
   uint64_t checksum_ = 0;
   std::vector<Hit> landed_;
+  std::string fault_;
 };
 
 }  // namespace sparring

@@ -101,7 +101,7 @@ template <class S>
 bool serialize(S& s, Snapshot& m, const Shape& shape) {
   if (!serializeUint(s, m.match) || !serializeUint(s, m.tick) || !serializeEnum(s, m.phase, 3) || !serializeStatus(s, m.status)) return false;
   for (int i = 0; i < 2; ++i)
-    if (!serializeUint(s, m.newestInput[i]) || !serializeInt32(s, m.inputSlack[i], -1000000, 1000000) ||
+    if (!serializeUint(s, m.newestInput[i]) || !serializeInt32(s, m.inputSlack[i], -kMaxInputSlack, kMaxInputSlack) ||
         !serializePlan(s, m.plans[i], shape.dofs[i]) || !serializeCommand(s, m.commands[i]))
       return false;
   return serializeState(s, m.state, shape) && serializeUint(s, m.checksum);

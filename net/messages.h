@@ -26,6 +26,7 @@ constexpr uint16_t kProtocolVersion = 4;
 constexpr int kMaxInputsPerPacket = 8;
 constexpr size_t kMaxNameLength = 32;
 constexpr size_t kMaxTextLength = 160;
+constexpr int32_t kMaxInputSlack = 1000000;  // ticks, either way
 constexpr size_t kMaxPacketBytes = 4096;     // anything larger is hostile
 constexpr size_t kSnapshotBudgetBytes = 1200;
 
@@ -157,7 +158,7 @@ struct Snapshot {
   Phase phase = Phase::Running;
   MatchStatus status;
   uint32_t newestInput[2] = {0, 0};   // newest input tick the server holds per player
-  int32_t inputSlack[2] = {0, 0};     // ticks that input arrived ahead of its use (negative: late)
+  int32_t inputSlack[2] = {0, 0};     // ticks that input arrived ahead of its use (negative: late), within +-kMaxInputSlack
   PlanWire plans[2];
   CommandWire commands[2];            // the command each plan was made for
   WorldState state;

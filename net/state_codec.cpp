@@ -85,8 +85,23 @@ bool serializeQuaternion(Stream& s, double q[4]) {
   return true;
 }
 
+bool finite(const double* v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+// What the writer refuses to send: the reader could not restore it.
+bool encodable(const BodyState& b) {
+  const double* q = b.quaternion;
+  return finite(b.position, 3) && finite(q, 4) && finite(b.linearVelocity, 3) && finite(b.angularVelocity, 3) &&
+         q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 1e-12;
+}
+
 template <class Stream>
 bool serializeBody(Stream& s, BodyState& b) {
+  if constexpr (!Stream::kReading)
+    if (!encodable(b)) return false;
   for (double& x : b.position)
     if (!serializeFloat(s, x)) return false;
   if (!serializeQuaternion(s, b.quaternion)) return false;
@@ -113,19 +128,21 @@ bool serializeState(Stream& s, WorldState& state, const Shape& shape) {
   if (static_cast<int>(state.bodies.size()) != shape.bodies) return false;
   for (BodyState& b : state.bodies)
     if (!serializeBody(s, b)) return false;
+  if constexpr (!Stream::kReading)
+    if (!finite(state.targets.data(), static_cast<int>(state.targets.size()))) return false;
   return serializeAngles(s, state.targets, shape.totalDofs());
 }
 
 template bool serializeState(WriteStream&, WorldState&, const Shape&);
 template bool serializeState(ReadStream&, WorldState&, const Shape&);
 
-WorldState quantizeState(const WorldState& exact, const Shape& shape) {
+std::optional<WorldState> quantizeState(const WorldState& exact, const Shape& shape) {
   WriteStream w;
   WorldState copy = exact;
-  serializeState(w, copy, shape);
+  if (!serializeState(w, copy, shape)) return std::nullopt;
   ReadStream r(w.data());
   WorldState out;
-  serializeState(r, out, shape);
+  if (!serializeState(r, out, shape)) return std::nullopt;
   return out;
 }
 

@@ -5,6 +5,8 @@
 // targets as angles (1e-4 rad). 31 bytes a body instead of 104 (or 200 with ODE's
 // rotation matrix). Decoding derives the rotation matrix from the quaternion the way
 // ODE does, so a decoded state is a complete, valid WorldState.
+#include <optional>
+
 #include "engine/world_state.h"
 #include "net/stream.h"
 
@@ -16,8 +18,9 @@ template <class Stream>
 bool serializeState(Stream& s, WorldState& state, const Shape& shape);
 
 // What a round trip through the wire does to a state (the server applies it to its
-// own state every tick).
-WorldState quantizeState(const WorldState& exact, const Shape& shape);
+// own state every tick); none if the state does not encode (a non-finite value, a
+// position beyond float range, a quaternion of length zero).
+std::optional<WorldState> quantizeState(const WorldState& exact, const Shape& shape);
 
 // Largest differences between two states of one scene: the resync error.
 struct StateError {

@@ -27,6 +27,7 @@ add_executable(sparring-tests
   fuzz_corpus_test.cpp
   server_options_test.cpp
   commitment_test.cpp
+  match_fault_test.cpp
   test_data.cpp
 )
 target_link_libraries(sparring-tests PRIVATE sparring_scenarios sparring_envs sparring_server_options Catch2::Catch2 nlohmann_json::nlohmann_json)

@@ -83,11 +83,13 @@ void checkMatch(const NetMatchOptions& setup, const NetMatchReport& r) {
 
 // A server on the in-process simulated network, driven in virtual time.
 struct Ring {
-  explicit Ring(ServerOptions o = {}, const std::string& link = "perfect", uint64_t seed = 5)
+  explicit Ring(ServerOptions o = {}, const std::string& link = "perfect", uint64_t seed = 5,
+                std::function<void(Content&)> edit = {})
       : network(net::linkProfile(link), seed) {
     Content content = loadContent();
     content.rules.rounds = 1;
     content.rules.roundSeconds = 5;
+    if (edit) edit(content);
     server = std::make_unique<MatchServer>(content, o, kQuiet, network.listen());
   }
   void join(NetPlayer& p) { p.connect(network.client(), clock); }
@@ -853,4 +855,22 @@ TEST_CASE("a connection attempt that stalls after connecting is started over, al
     CHECK(red->slot() == 0);
     CHECK(red->stats().reconnects >= 2);  // the stalled attempt, then the one that got back in
   }
+}
+
+TEST_CASE("a match whose state stops encoding ends without a result, and the server goes on", "[netsim]") {
+  // Gravity that throws the boxers past float range within a tick: the state no longer
+  // encodes, which used to throw out of MatchServer::update and end the process.
+  Ring s({}, "perfect", 5, [](Content& c) { c.scene.gravity = {0, 0, -1e43}; });
+  auto red = makePlayer(), blue = makePlayer();
+  s.join(*red);
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 10, [&] { return !s.server->results().empty(); }));
+  const MatchResult& r = s.server->results()[0];
+  CHECK_THAT(r.abandoned, Catch::Contains("does not encode"));
+  CHECK(r.winner == -1);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return red->matchOver().has_value(); }));
+  CHECK_THAT(red->matchOver()->text, Catch::Contains("abandoned"));
+  CHECK(red->matchOver()->status.winner == -1);
+  s.runUntil({red.get(), blue.get()}, 10, [] { return false; });  // rematches fail the same way; the server stays up
+  CHECK(s.server->results().size() >= 2);
 }

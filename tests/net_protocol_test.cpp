@@ -397,10 +397,10 @@ TEST_CASE("a quantized state restores bit for bit and stays close to the exact o
     world.step();
   }
   const WorldState exact = world.capture();
-  const WorldState q = net::quantizeState(exact, shape);
+  const WorldState q = net::quantizeState(exact, shape).value();
   world.restore(q);
   CHECK(hashState(world.capture()) == hashState(q));
-  CHECK(hashState(net::quantizeState(q, shape)) == hashState(q));  // quantizing twice changes nothing
+  CHECK(hashState(net::quantizeState(q, shape).value()) == hashState(q));  // quantizing twice changes nothing
   const net::StateError e = net::stateError(exact, q);
   CHECK(e.position < 1e-6);
   CHECK(e.orientation < 1e-4);
@@ -430,8 +430,8 @@ TEST_CASE("quantizing is idempotent even where two quaternion components tie", "
       const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
       for (int k = 0; k < 4; ++k) b.quaternion[k] = q[k] / n;
     }
-    const WorldState once = net::quantizeState(s, shape);
-    if (hashState(net::quantizeState(once, shape)) != hashState(once)) ++changed;
+    const WorldState once = net::quantizeState(s, shape).value();
+    if (hashState(net::quantizeState(once, shape).value()) != hashState(once)) ++changed;
     worst = std::max(worst, net::stateError(s, once).orientation);
   }
   CHECK(changed == 0);
@@ -463,7 +463,7 @@ TEST_CASE("a client that restores a snapshot hashes to the server's checksum at 
       for (double& x : b) x = angle(rng);
     }
     sim.tick(a, b);
-    client.restore(net::quantizeState(sim.state(), sim.shape()));  // encoded and decoded again, as sent
+    client.restore(net::quantizeState(sim.state(), sim.shape()).value());  // encoded and decoded again, as sent
     if (hashState(client.capture()) != sim.checksum()) ++mismatches;
     // Then it predicts ahead with its own guesses, as a client does between snapshots.
     client.setTargets(0, b);

@@ -368,11 +368,13 @@ void MatchServer::simulateTick() {
     } else {
       ++stats_.missingInputs[c];
     }
-    s.slack = static_cast<int32_t>(static_cast<int64_t>(s.newestInput) - t);
+    // Clamped to what the wire carries: a player silent for 9 hours is still only "late".
+    s.slack = static_cast<int32_t>(std::clamp<int64_t>(static_cast<int64_t>(s.newestInput) - t, -net::kMaxInputSlack, net::kMaxInputSlack));
     s.inputs.erase(s.inputs.begin(), s.inputs.upper_bound(t));
     if (options_.recordTicks) record.targets[c] = s.held;
   }
   core_.tick(slots_[0].held, slots_[1].held);
+  if (!core_.fault().empty()) return endMatch(lastNow_, false, -1, core_.fault());
   replay_.add(core_, slots_[0].held, slots_[1].held);
   record.checksum = core_.checksum();
   ++stats_.ticks;
@@ -382,12 +384,13 @@ void MatchServer::simulateTick() {
   if (core_.referee().over()) endMatch(lastNow_, false, -1);
 }
 
-void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
+void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner, const std::string& abandoned) {
   MatchResult r;
   const Referee& m = core_.referee();
   r.forfeit = forfeit;
-  r.outcome = forfeit ? MatchOutcome::Points : m.outcome();
-  r.winner = forfeit ? forfeitWinner : m.winner();
+  r.abandoned = abandoned;
+  r.outcome = forfeit ? MatchOutcome::Points : !abandoned.empty() ? MatchOutcome::Draw : m.outcome();
+  r.winner = forfeit ? forfeitWinner : !abandoned.empty() ? -1 : m.winner();
   for (int c = 0; c < 2; ++c) {
     r.health[c] = m.health(c);
     r.landed[c] = m.punchesLanded(c);
@@ -397,14 +400,20 @@ void MatchServer::endMatch(double now, bool forfeit, int forfeitWinner) {
   results_.push_back(r);
   std::ostringstream text;
   text << "match " << results_.size() << " over after " << r.ticks << " ticks: ";
-  if (r.winner < 0) text << "draw";
+  if (!abandoned.empty()) text << "abandoned, no result (" << abandoned << ")";
+  else if (r.winner < 0) text << "draw";
   else text << (r.winner == 0 ? "red " : "blue ") << net::quotedForLog(slots_[r.winner].name) << " wins";
-  text << (forfeit ? " by forfeit" : std::string(" by ") + outcomeName(r.outcome)) << "; health " << r.health[0]
-       << " : " << r.health[1] << ", punches " << r.landed[0] << " : " << r.landed[1];
+  if (abandoned.empty())
+    text << (forfeit ? " by forfeit" : std::string(" by ") + outcomeName(r.outcome));
+  text << "; health " << r.health[0] << " : " << r.health[1] << ", punches " << r.landed[0] << " : " << r.landed[1];
   log_(text.str());
   if (replay_.recording()) writeReplay(forfeit);
   net::MatchOver over;
   over.status = core_.status();
+  if (!abandoned.empty()) {
+    over.status.winner = -1;
+    over.status.outcome = static_cast<uint8_t>(MatchOutcome::Draw);
+  }
   if (forfeit) {
     over.status.winner = forfeitWinner;
     over.status.outcome = static_cast<uint8_t>(MatchOutcome::Points);

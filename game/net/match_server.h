@@ -86,6 +86,7 @@ struct MatchResult {
   int landed[2] = {0, 0};
   uint32_t ticks = 0;
   uint64_t finalChecksum = 0;
+  std::string abandoned;  // why the match ended without a result; empty if it has one
 };
 
 class MatchServer {
@@ -155,7 +156,8 @@ class MatchServer {
   void startMatch(double now);
   void runTicks(double now);
   void simulateTick();
-  void endMatch(double now, bool forfeit, int forfeitWinner);
+  // abandoned: why the match cannot go on (its state stopped encoding): no result.
+  void endMatch(double now, bool forfeit, int forfeitWinner, const std::string& abandoned = {});
   void broadcastLobby();
   void broadcastSnapshot();
   void send(net::PeerId p, net::Channel ch, const net::Message& m);
