@@ -10,7 +10,7 @@
 
 namespace sparring {
 
-inline CLI::Validator wireName() {
+inline CLI::Validator wireNameCheck() {
   return CLI::Validator(
       [](std::string& name) -> std::string {
         if (name.size() > net::kMaxNameLength)

@@ -12,13 +12,16 @@
 
 namespace sparring::net {
 
-// The longest prefix of `name` of at most kMaxNameLength bytes that ends on a whole
-// UTF-8 character, with control characters replaced: what the Hello carries.
+// What the Hello carries of `name`: at most kMaxNameLength bytes, cut on a whole code
+// point, each code point the wire refuses replaced by '?' (wire_text.h).
 std::string wireName(const std::string& name);
 
 class ClientHandshake {
  public:
-  explicit ClientHandshake(std::string password = {}) : password_(std::move(password)) {}
+  // joinOpen: with a password, still join a server that asks for none (otherwise a LAN
+  // impostor that says it is open would get the player).
+  explicit ClientHandshake(std::string password = {}, bool joinOpen = false)
+      : password_(std::move(password)), joinOpen_(joinOpen) {}
 
   // The Hello for a new connection attempt: `hello` with a fresh nonce and its wire name.
   Hello start(Hello hello);
@@ -26,13 +29,17 @@ class ClientHandshake {
     Reason reason;
     std::string text;
   };
-  // What to send back, or why not to join this server (then send nothing).
+  // What to send back, or why not to join this server (then send nothing). A second
+  // challenge within one attempt is refused.
   std::variant<Answer, Refusal> answer(const Challenge& challenge);
 
  private:
+  static constexpr size_t kMaxKeys = 4;
   std::string password_;
+  bool joinOpen_ = false;
+  bool challenged_ = false;  // in this attempt
   Hello hello_;
-  std::map<Salt, PasswordKey> keys_;  // by server salt: Argon2id once per server run
+  std::map<Salt, PasswordKey> keys_;  // by server salt: Argon2id once per server run, at most kMaxKeys
 };
 
 }  // namespace sparring::net

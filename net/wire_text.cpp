@@ -46,6 +46,21 @@ std::string wireTextProblem(std::string_view text) {
   return {};
 }
 
+std::string cleanedWireText(std::string_view text, size_t maxBytes) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    size_t n;
+    const char32_t cp = decodeAt(text, i, n);
+    const bool clean = n > 0 && !(cp < 0x20 || cp == 0x7f || (cp >= 0x80 && cp <= 0x9f)) && !reorders(cp);
+    const size_t length = clean ? n : 1;
+    if (out.size() + (clean ? n : 1) > maxBytes) break;
+    if (clean) out.append(text.substr(i, n));
+    else out += '?';
+    i += n > 0 ? n : length;
+  }
+  return out;
+}
+
 std::string_view truncateUtf8(std::string_view text, size_t maxBytes) {
   if (text.size() <= maxBytes) return text;
   size_t end = maxBytes;

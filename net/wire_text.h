@@ -15,6 +15,10 @@ inline bool isCleanWireText(std::string_view text) { return wireTextProblem(text
 // The longest prefix of at most maxBytes that ends on a whole code point.
 std::string_view truncateUtf8(std::string_view text, size_t maxBytes);
 
+// The text with each code point that is not clean replaced by '?' (an invalid byte
+// counts as one), cut at maxBytes on a whole code point: what a name becomes on the wire.
+std::string cleanedWireText(std::string_view text, size_t maxBytes);
+
 // For a log line: in double quotes, with '"' and '\' escaped, so that a name cannot
 // close its quotes and forge the fields after it.
 std::string quotedForLog(std::string_view text);

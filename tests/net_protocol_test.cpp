@@ -11,6 +11,7 @@
 #include "game/ai_commander.h"
 #include "game/match_core.h"
 #include "game/net/wire_commands.h"
+#include "net/client_handshake.h"
 #include "net/join_password.h"
 #include "net/messages.h"
 #include "net/state_codec.h"
@@ -515,4 +516,51 @@ TEST_CASE("a name is cut on a whole code point and quoted in logs so that it can
   CHECK(std::get<net::Hello>(*got).name == std::string(30, 'a'));
   CHECK(net::quotedForLog("x\" (203.0.113.9:1") == "\"x\\\" (203.0.113.9:1\"");
   CHECK(net::quotedForLog("back\\slash") == "\"back\\\\slash\"");
+}
+
+TEST_CASE("a client answers one challenge per attempt, and with a password refuses a server that asks for none", "[protocol][password]") {
+  const std::string password = "correct horse battery staple";
+  const net::Salt salt = net::randomSalt();
+  const net::PasswordKey key = net::passwordKey(password, salt);
+  auto challengeFor = [&](const net::Hello& hello) {
+    net::Challenge c;
+    c.serverNonce = net::randomNonce();
+    c.password = true;
+    c.salt = salt;
+    c.serverProof = net::serverProof(key, hello.clientNonce, c.serverNonce);
+    return c;
+  };
+  SECTION("a second challenge in one attempt is refused, a new attempt is answered") {
+    net::ClientHandshake h(password);
+    net::Hello hello = h.start({});
+    CHECK(std::holds_alternative<net::Answer>(h.answer(challengeFor(hello))));
+    auto again = h.answer(challengeFor(hello));
+    REQUIRE(std::holds_alternative<net::ClientHandshake::Refusal>(again));
+    CHECK_THAT(std::get<net::ClientHandshake::Refusal>(again).text, Catch::Contains("second challenge"));
+    hello = h.start({});
+    CHECK(std::holds_alternative<net::Answer>(h.answer(challengeFor(hello))));
+  }
+  SECTION("an open server: refused with a password unless asked, joined without one") {
+    net::Challenge open;
+    open.serverNonce = net::randomNonce();
+    net::ClientHandshake withPassword(password);
+    withPassword.start({});
+    auto reply = withPassword.answer(open);
+    REQUIRE(std::holds_alternative<net::ClientHandshake::Refusal>(reply));
+    CHECK_THAT(std::get<net::ClientHandshake::Refusal>(reply).text, Catch::Contains("--join-open"));
+    net::ClientHandshake anyway(password, /*joinOpen=*/true);
+    anyway.start({});
+    CHECK(std::holds_alternative<net::Answer>(anyway.answer(open)));
+    net::ClientHandshake none;
+    none.start({});
+    CHECK(std::holds_alternative<net::Answer>(none.answer(open)));
+  }
+  SECTION("the name the Hello carries is clean and cut on a code point") {
+    net::ClientHandshake h;
+    net::Hello hello;
+    hello.name = "a\xe2\x80\xae" "b\x01" "c\xff";  // a bidi override, a control, an invalid byte
+    CHECK(h.start(hello).name == "a?b?c?");
+    hello.name = std::string(31, 'x') + "\xc3\xab";
+    CHECK(h.start(hello).name == std::string(31, 'x'));
+  }
 }

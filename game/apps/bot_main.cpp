@@ -23,6 +23,7 @@ namespace {
 struct BotOptions {
   ContentOptions content;
   std::string server, name = "bot", passwordFile;
+  bool joinOpen = false;
   bool local = false, spectate = false;
   int evaluations = 30, matches = 1, threads = 1, rounds = 0;
   double difficulty = 0.8, connectSeconds = 10, roundSeconds = 0;
@@ -42,6 +43,7 @@ void playOnServer(const BotOptions& o) {
   po.threads = o.threads;
   po.connectSeconds = o.connectSeconds;
   if (!o.passwordFile.empty()) po.password = net::readPasswordFile(o.passwordFile);
+  po.joinOpen = o.joinOpen;
   NetPlayer player(content, po, stderrLog(o.name));
   std::unique_ptr<AiCommander> ai;
   const auto start = std::chrono::steady_clock::now();
@@ -114,9 +116,10 @@ int main(int argc, char** argv) {
   auto* connect = app.add_option("--connect", o.server, "Join the server at host[:port] as an AI player");
   auto* local = app.add_flag("--local", o.local, "AI vs AI in this process under the match rules, with live stats");
   connect->excludes(local);
-  app.add_option("--name", o.name, "Player name")->capture_default_str()->check(wireName());
+  app.add_option("--name", o.name, "Player name")->capture_default_str()->check(wireNameCheck());
   app.add_option("--password-file", o.passwordFile, "With --connect: a private server's password (this file's first line)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--join-open", o.joinOpen, "With --password-file: still join a server that asks for no password");
   app.add_flag("--spectate", o.spectate, "With --connect: join as a spectator");
   app.add_option("--matches", o.matches, "With --connect: matches to play before leaving")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--connect-timeout", o.connectSeconds, "With --connect: seconds to keep trying to reach the server")

@@ -10,7 +10,7 @@ void declareServerOptions(CLI::App& app, ServerCommand& c) {
   ServerOptions& o = c.server;
   app.add_option("--port", o.port, "UDP port")->capture_default_str();
   app.add_option("--bind", o.bindAddress, "Local address to listen on (default: all)");
-  app.add_option("--name", o.name, "Server name shown to players")->capture_default_str()->check(wireName());
+  app.add_option("--name", o.name, "Server name shown to players")->capture_default_str()->check(wireNameCheck());
   app.add_option("--speed", o.gameSpeed, "Game speed: simulated seconds per wall second")->capture_default_str()->check(CLI::Range(0.05, 4.0));
   addContentOptions(app, c.content);
   app.add_option("--rounds", c.rounds, "Override the rules' number of rounds")->check(CLI::Range(1, 99));

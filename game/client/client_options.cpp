@@ -73,7 +73,7 @@ void declareClientOptions(CLI::App& app, ClientOptions& o) {
   app.add_option("--port", o.net.port, "UDP port to host on")->capture_default_str();
   app.add_option("--join", o.join, "Join a networked match at host[:port]");
   app.add_flag("--spectate", o.spectate, "With --join: watch the match from a spectator seat");
-  app.add_option("--name", player.name, "Your name in networked matches")->capture_default_str()->check(wireName());
+  app.add_option("--name", player.name, "Your name in networked matches")->capture_default_str()->check(wireNameCheck());
   app.add_flag("--ready", player.autoReady, "Networked: be ready as soon as you are in the lobby");
   app.add_option("--opponent-model", player.opponentPrediction,
                  "Networked: how the opponent is predicted between the server's state and now (hold, plan, plans; "
@@ -83,6 +83,8 @@ void declareClientOptions(CLI::App& app, ClientOptions& o) {
   app.add_option("--password-file", o.passwordFile,
                  "Networked: the password (this file's first line) a private server asks for, or that your hosted match asks for")
       ->check(CLI::ExistingFile);
+  app.add_flag("--join-open", o.net.player.joinOpen,
+               "Networked: with a password, still join a server that asks for none (else refused: it may be an impostor)");
   app.add_option("--smoothing", o.net.smoothingSeconds,
                  "Networked: seconds over which a correction of the predicted boxers fades in on screen (0: show each jump)")
       ->capture_default_str()->check(CLI::Range(0.0, 2.0));

@@ -47,7 +47,7 @@ const char* statusName(NetPlayer::Status s) {
 NetPlayer::NetPlayer(const Content& content, NetPlayerOptions options, LogSink log)
     : content_(content), settings_(underRules(content.controller, content.rules)), options_(std::move(options)),
       log_(std::move(log)), predictor_(content.scene, content.rules, Quantization::Off),
-      shape_(predictor_.shape()), handshake_(options_.password) {
+      shape_(predictor_.shape()), handshake_(options_.password, options_.joinOpen) {
   options_.redundancy = std::clamp(options_.redundancy, 1, net::kMaxInputsPerPacket);
 }
 
@@ -438,7 +438,9 @@ void NetPlayer::predictTo(uint32_t tick) {
   predictor_.restore(s.state, s.tick);
   const int self = slot(), opp = 1 - self;
   std::vector<double> oppTargets(oppLo_.size());
-  for (uint32_t t = s.tick; t < tick; ++t) {
+  // Bounded whatever the ticks say: a server's clock and ticks can be made up.
+  const uint64_t until = std::min<uint64_t>(tick, uint64_t{s.tick} + kMaxLead + kMaxPredictBeyondLead);
+  for (uint32_t t = s.tick; t < until; ++t) {
     std::span<const double> targets[2];  // empty: that boxer holds its targets
     if (auto it = sent_.find(t); it != sent_.end()) targets[self] = it->second;
     const uint32_t newest = opponentPlans_.empty() ? 0 : opponentPlans_.rbegin()->first;

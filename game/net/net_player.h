@@ -60,6 +60,7 @@ struct NetPlayerOptions {
   double silenceSeconds = 3;
   OpponentPrediction opponentPrediction = OpponentPrediction::Plans;
   std::string password;                // for a private server's challenge (empty: none to give)
+  bool joinOpen = false;               // with a password, still join a server that asks for none
   int opponentPlanTicks = 0;           // follow a plan this many ticks past its start, then hold (0: its whole horizon)
   bool recordPredictions = false;      // keep the state predicted for every planned tick (benches: what a player sees)
 };
@@ -179,6 +180,7 @@ class NetPlayer {
   // server gives a handshake (ConnectionOptions::handshakeTimeout).
   static constexpr double kAttemptSeconds = 6;
   static constexpr int kAdjustEvery = 5, kMaxLead = 60;
+  static constexpr int kMaxPredictBeyondLead = 30;  // ticks a prediction may run past the newest snapshot, over the lead
   static constexpr int kFollowLinkMargin = 3;  // ticks the commitment covers past the lag
   int maxLead() const;  // late inputs from slow planning must not grow the lead forever
   int lead_ = 3;
