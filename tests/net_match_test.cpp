@@ -671,7 +671,7 @@ TEST_CASE("one host holds at most max-per-address connections and others still g
   CHECK(player->status() == NetPlayer::Status::Lobby);
 }
 
-TEST_CASE("a repeated Ready changes nothing: no log line, no broadcast", "[netsim]") {
+TEST_CASE("a repeated Ready changes nothing, and toggles draw on a budget: bounded log lines and broadcasts", "[netsim]") {
   std::vector<std::string> lines;
   net::SimNetwork network(net::linkProfile("perfect"), 5);
   Content content = loadContent();
@@ -704,6 +704,18 @@ TEST_CASE("a repeated Ready changes nothing: no log line, no broadcast", "[netsi
   CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) { return l.find("is ready") != std::string::npos; }) == 1);
   CHECK(lobbies() == before + 1);
   CHECK(server.stats().readyRepeats == 99);
+  // Toggles: a burst is taken, the rest ignored until the budget refills, then summed up.
+  const long lobbiesBefore = lobbies();
+  for (int i = 0; i < 100; ++i) link->sendMessage(link->server(), net::kControlChannel, net::Ready{i % 2 == 1}, shape);
+  run(t, 0.3);
+  CHECK(lobbies() - lobbiesBefore <= 4);
+  CHECK(server.stats().readyTogglesIgnored >= 45);  // half of them repeat the state that stuck
+  run(t, 2.5);
+  link->sendMessage(link->server(), net::kControlChannel, net::Ready{false}, shape);
+  link->sendMessage(link->server(), net::kControlChannel, net::Ready{true}, shape);
+  run(t, 0.3);
+  CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) { return l.find("toggled Ready too often") != std::string::npos; }) == 1);
+  CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) { return l.find("ready") != std::string::npos; }) <= 8);
 }
 
 TEST_CASE("the server's tick timings stay bounded however long it runs", "[protocol]") {

@@ -200,7 +200,18 @@ void MatchServer::onMessage(net::PeerId p, const net::Message& message, double n
       ++stats_.readyRepeats;  // nothing changed: nothing to log or broadcast
       return;
     }
+    slot.readyTokens = std::min(kReadyBurst, slot.readyTokens + (now - slot.readyRefilledAt) / kReadySeconds);
+    slot.readyRefilledAt = now;
+    if (slot.readyTokens < 1) {
+      ++stats_.readyTogglesIgnored;
+      ++slot.readyIgnored;
+      return;
+    }
+    slot.readyTokens -= 1;
     slot.ready = ready->ready;
+    if (slot.readyIgnored)
+      log_(who(p) + " toggled Ready too often: " + std::to_string(slot.readyIgnored) + " change(s) ignored");
+    slot.readyIgnored = 0;
     log_(who(p) + (slot.ready ? " is ready" : " is not ready"));
     broadcastLobby();
     // A server that plays a set number of matches starts no more while the last result goes out.

@@ -61,6 +61,7 @@ struct ServerStats {
   long unexpected = 0;                 // messages a joined peer may not send now
   long inputsStale = 0, inputsFuture = 0, inputsDuplicate = 0, inputsConflicting = 0;
   long readyRepeats = 0;               // Ready messages that changed nothing
+  long readyTogglesIgnored = 0;        // changes past a player's budget (kReadyBurst, then one per kReadySeconds)
   long ticks = 0, snapshotsSent = 0, snapshotBytes = 0;
   long missingInputs[2] = {0, 0};      // ticks a player's action was replaced
   // CPU seconds per simulated tick (simulation + snapshot encoding): the latest
@@ -145,7 +146,11 @@ class MatchServer {
     net::CommandWire command;  // the one its newest plan was made for
     uint32_t newestInput = 0;
     int32_t slack = 0;
+    // Ready changes: each is logged and broadcast, so they draw on a budget of their own.
+    double readyTokens = kReadyBurst, readyRefilledAt = 0;
+    long readyIgnored = 0;  // since the last change that was taken
   };
+  static constexpr double kReadyBurst = 4, kReadySeconds = 2;
 
   void service(double now);
   void onJoined(net::PeerId p, const net::Hello& hello);
