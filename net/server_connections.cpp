@@ -238,6 +238,15 @@ void ServerConnections::kick(PeerId p, Reason reason, const std::string& why) {
   if (wasJoined) events_.push_back({ConnectionEvent::Type::Left, p, {}, {}});
 }
 
+void ServerConnections::dismiss(PeerId p, Reason reason, const std::string& why) {
+  if (!transport_ || !joined(p)) return;
+  log_("dismissing " + who(p) + ": " + why);
+  send(p, kControlChannel, Refuse{reason, why.substr(0, kMaxTextLength)});
+  transport_->disconnect(p, static_cast<uint32_t>(reason), Transport::Close::AfterQueued);
+  peers_.erase(p);
+  events_.push_back({ConnectionEvent::Type::Left, p, {}, {}});
+}
+
 void ServerConnections::drop(PeerId p) {
   peers_.erase(p);
   if (transport_) transport_->disconnect(p, static_cast<uint32_t>(Reason::None), Transport::Close::Now);

@@ -69,6 +69,8 @@ class ServerConnections {
   void refuse(PeerId peer, Reason reason, const std::string& text);
   // Closes a joined peer at once; a Left event follows.
   void kick(PeerId peer, Reason reason, const std::string& why);
+  // Tells a joined peer why and closes after that; a Left event follows.
+  void dismiss(PeerId peer, Reason reason, const std::string& why);
   // Closes a joined peer at once without a word or a Left event (a stale connection replaced).
   void drop(PeerId peer);
   void flush() { if (transport_) transport_->flush(); }

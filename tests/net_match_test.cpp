@@ -886,3 +886,27 @@ TEST_CASE("a match whose state stops encoding ends without a result, and the ser
   s.runUntil({red.get(), blue.get()}, 10, [] { return false; });  // rematches fail the same way; the server stays up
   CHECK(s.server->results().size() >= 2);
 }
+
+TEST_CASE("a seated player who is not ready while the opponent waits gives the seat up after the lobby timeout", "[netsim]") {
+  ServerOptions o;
+  o.lobbyTimeout = 2;
+  Ring s(o);
+  NetPlayerOptions idle;
+  idle.autoReady = false;
+  auto red = makePlayer(), blue = makePlayer(idle);
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.runUntil({red.get()}, 3, [] { return false; });  // alone, red waits as long as it likes
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return blue->slot() == 1; }));
+  const double seated = s.clock;
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return blue->status() == NetPlayer::Status::Refused; }));
+  CHECK(s.clock - seated >= 2);
+  CHECK_THAT(blue->refusalText(), Catch::Contains("not ready within 2 s"));
+  REQUIRE(s.runUntil({red.get()}, 2, [&] { return s.server->playersConnected() == 1; }));
+  CHECK(red->slot() == 0);
+  // The seat is free: the next player sits down and the match starts.
+  auto next = makePlayer();
+  s.join(*next);
+  REQUIRE(s.runUntil({red.get(), next.get()}, 5, [&] { return next->status() == NetPlayer::Status::Playing; }));
+}

@@ -20,6 +20,9 @@ void declareServerOptions(CLI::App& app, ServerCommand& c) {
   app.add_option("--input-delay", o.inputDelayTicks, "Ticks clients keep their inputs ahead by")->capture_default_str()->check(CLI::Range(1, 30));
   app.add_option("--handshake-timeout", o.handshakeTimeout, "Seconds a new connection has to finish the handshake")->capture_default_str()->check(CLI::Range(0.2, 60.0));
   app.add_option("--reconnect-grace", o.reconnectGrace, "Seconds a dropped player may take the slot back")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+  app.add_option("--lobby-timeout", o.lobbyTimeout,
+                 "Seconds a seated player may stay not ready while the opponent is ready, before the seat is freed (0: for ever)")
+      ->capture_default_str()->check(CLI::Range(0.0, 86400.0));
   app.add_option("--password-file", c.passwordFile,
                  "Private match: joining needs the password on this file's first line (proven by challenge-response; "
                  "it never crosses the wire)")

@@ -118,6 +118,7 @@ void MatchServer::update(double now) {
   lastNow_ = now;
   service(now);
   forfeitAbsentPlayers(now);
+  dismissIdlePlayers(now);
   if (phase_ == net::Phase::Running) runTicks(now);
   // After the end, keep sending the final state at the tick rate: on a lossy link the
   // unreliable snapshots tell the result even while the reliable MatchOver is retried.
@@ -161,6 +162,30 @@ bool MatchServer::reloadBans() {
   const bool ok = connections_->reloadBans();
   service(lastNow_);  // the kicked players' Left events
   return ok;
+}
+
+// A seat held by someone who never says Ready while the opponent waits is given up,
+// so that one idle client (or one address holding both seats) cannot keep the ring.
+void MatchServer::dismissIdlePlayers(double now) {
+  bool dismissed = false;
+  for (int c = 0; c < 2; ++c) {
+    Slot& s = slots_[c];
+    const Slot& other = slots_[1 - c];
+    const bool idle = phase_ == net::Phase::Lobby && options_.lobbyTimeout > 0 && s.peer && !s.ready && other.peer && other.ready;
+    if (!idle) {
+      s.idleSince = -1;
+      continue;
+    }
+    if (s.idleSince < 0) s.idleSince = now;
+    if (now - s.idleSince < options_.lobbyTimeout) continue;
+    const net::PeerId p = s.peer;
+    s.idleSince = -1;
+    connections_->dismiss(p, net::Reason::None,
+                          "not ready within " + std::to_string(static_cast<int>(options_.lobbyTimeout)) +
+                              " s while the opponent waited: the seat is free for someone else");
+    dismissed = true;
+  }
+  if (dismissed) service(now);  // their Left events
 }
 
 void MatchServer::onLeft(net::PeerId p, double now) {

@@ -41,6 +41,7 @@ struct ServerOptions {
   int inputDelayTicks = 2;             // the margin clients aim their inputs ahead by
   double handshakeTimeout = 5.0;       // s: three legs (Hello, Challenge, Answer), each retried on a lossy link
   double reconnectGrace = 15.0;        // s
+  double lobbyTimeout = 60.0;          // s a seated player may stay not ready while the opponent is (0: for ever)
   double packetsPerSecond = 150;       // per peer; clients send ~31
   double overDuration = 2.0;           // s between the end of a match and the lobby
   double countdown = 1.0;              // s between the start and the first tick: clients fill their input queues
@@ -49,7 +50,7 @@ struct ServerOptions {
   std::string replayDir;               // write each match's replay here (game/replay.h); empty: none
   std::string password;                // joining needs it (net/join_password.h); empty: an open server
   std::string banFile;                 // addresses refused at connect (net/ban_list.h); empty: none
-  int maxPeersPerHost = 8;             // connections from one IP address
+  int maxPeersPerHost = 4;             // connections from one IP address: both seats and two spectators at most
   // Replays kept in replayDir (the oldest go first): at most this many files and bytes.
   int replayKeep = 500;
   uint64_t replayMaxBytes = 2ull << 30;
@@ -149,6 +150,7 @@ class MatchServer {
     // Ready changes: each is logged and broadcast, so they draw on a budget of their own.
     double readyTokens = kReadyBurst, readyRefilledAt = 0;
     long readyIgnored = 0;  // since the last change that was taken
+    double idleSince = -1;  // not ready while the opponent is, since then (-1: not idle)
   };
   static constexpr double kReadyBurst = 4, kReadySeconds = 2;
 
@@ -158,6 +160,7 @@ class MatchServer {
   void onMessage(net::PeerId p, const net::Message& message, double now);
   void onInput(Slot& slot, const net::Input& input);
   void forfeitAbsentPlayers(double now);
+  void dismissIdlePlayers(double now);
   void startMatch(double now);
   void runTicks(double now);
   void simulateTick();
