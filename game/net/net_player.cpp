@@ -462,6 +462,8 @@ void NetPlayer::predictTo(uint32_t tick) {
 // 90th percentile, so jitter and losses are covered): a peer on a like link predicts this
 // player's plans as far, so the commitment covers that and kFollowLinkMargin more (a
 // deviation cost lets the last committed ticks drift, and a knot past them moves them).
+// Never less than the settings' ticks: the peer's link may be slower than this one's
+// (a bot beside the server, a person across the internet).
 void NetPlayer::followLinkWithCommitment(uint32_t tick) {
   if (opponentPlans_.empty() || opponentPlans_.rbegin()->first > tick) return;
   recentLags_.push_back(static_cast<int>(std::min<uint32_t>(tick - opponentPlans_.rbegin()->first, 60)));
@@ -469,7 +471,7 @@ void NetPlayer::followLinkWithCommitment(uint32_t tick) {
   std::vector<int> sorted(recentLags_.begin(), recentLags_.end());
   const auto p90 = sorted.begin() + static_cast<long>(sorted.size() * 9 / 10);
   std::nth_element(sorted.begin(), p90, sorted.end());
-  stats_.commitTicks = *p90 + kFollowLinkMargin;
+  stats_.commitTicks = std::max(settings_.commitment.ticks, *p90 + kFollowLinkMargin);
   controller_->setCommitmentTicks(stats_.commitTicks);
 }
 
