@@ -38,7 +38,7 @@ def main():
     port, relay = free_udp_port(), free_udp_port()
     with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as display:
         env = display.env(XDG_CONFIG_HOME=tmp)
-        srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "1", "--round-seconds", "30",
+        srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "2", "--round-seconds", "30",
                                 "--rounds", "1", "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
         proxy = subprocess.Popen([bench, "proxy", "--link", "wan", "--listen", str(relay), "--to", f"127.0.0.1:{port}",
                                   "--report-every", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

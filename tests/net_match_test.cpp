@@ -624,6 +624,7 @@ TEST_CASE("a client gives no password proof to a server that cannot prove it kno
 TEST_CASE("wrong passwords from parallel connections of one host draw on one small bucket", "[netsim][password]") {
   ServerOptions o;
   o.password = "correct horse";
+  o.maxPeersPerHost = 8;  // all eight get their challenge: the bucket, not the cap, is what this tests
   Ring ring(o);
   std::vector<std::unique_ptr<RawSimClient>> raws;
   std::vector<RawSimClient*> all;
