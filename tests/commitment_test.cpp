@@ -117,7 +117,7 @@ TEST_CASE("a release is another type, hand or bone, or a target moved further th
 }
 
 TEST_CASE("the commitment settings are read from the controller file and bad ones name the field", "[controller][commitment][settings]") {
-  const CharacterDef& boxer = test::ringScene().characters[0].def;
+  const CharacterDef boxer = test::ringScene().characters[0].def;  // a copy: the scene is a temporary
   const test::TempDir dir;
   const std::string path = dir.file("controller.json");
   auto load = [&](const std::string& commitment) {
