@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 
 #include <cstdio>
@@ -22,7 +23,26 @@ namespace {
 
 constexpr char kMagic[] = "SPARRING-REPLAY";  // 15 bytes, no terminator in the file
 constexpr uint16_t kVersion = 1;
-constexpr uint32_t kMaxTicks = 30u * 60 * 60 * 4;  // four hours at 30 Hz: more is not a match
+constexpr uint32_t kMaxTicks = kMaxReplayTicks;
+constexpr double kMaxCoordinate = 1000;  // m and m/s, rad/s: no match state is anywhere near
+
+// Why ODE must not be given this state (a file's opening or keyframe); empty if it may.
+// serializeExact already refused NaN and infinities.
+std::string stateProblem(const WorldState& s) {
+  for (size_t i = 0; i < s.bodies.size(); ++i) {
+    const BodyState& b = s.bodies[i];
+    const double* q = b.quaternion;
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (std::abs(norm - 1) > 1e-6) return "body " + std::to_string(i) + " has a quaternion of length " + std::to_string(norm);
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(b.position[k]) > kMaxCoordinate || std::abs(b.linearVelocity[k]) > kMaxCoordinate ||
+          std::abs(b.angularVelocity[k]) > kMaxCoordinate)
+        return "body " + std::to_string(i) + " is placed or moving beyond " + std::to_string(static_cast<int>(kMaxCoordinate)) + " (m, m/s, rad/s)";
+  }
+  for (double t : s.targets)
+    if (std::abs(t) > 2 * M_PI) return "a target angle of " + std::to_string(t) + " rad";
+  return {};
+}
 constexpr int kMaxBodies = 256, kMaxDofs = 256;
 
 uint64_t fnv1a(const uint8_t* p, size_t n) {
@@ -92,10 +112,15 @@ void ReplayRecorder::begin(const MatchCore& core, uint64_t contentHash, uint32_t
   replay_.openingScore = core.status();
   replay_.final = replay_.openingScore;
   recording_ = true;
+  full_ = false;
 }
 
 void ReplayRecorder::add(const MatchCore& core, std::span<const double> red, std::span<const double> blue) {
-  if (!recording_) return;
+  if (!recording_ || full_) return;
+  if (replay_.ticks.size() >= kMaxReplayTicks) {
+    full_ = true;  // what a reader accepts; the replay ends here
+    return;
+  }
   ReplayTick t;
   t.targets[0].assign(red.begin(), red.end());
   t.targets[1].assign(blue.begin(), blue.end());
@@ -108,7 +133,7 @@ void ReplayRecorder::add(const MatchCore& core, std::span<const double> red, std
 }
 
 void ReplayRecorder::finish(const MatchCore& core, bool forfeit) {
-  replay_.final = core.status();
+  if (!full_) replay_.final = core.status();
   replay_.forfeit = forfeit;
   recording_ = false;
 }
@@ -248,6 +273,7 @@ Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) 
                         return h;
                       }();
   if (!serialize(s, r.opening, r.shape) || !serialize(s, r.openingScore)) fail(name, "truncated in the opening state");
+  if (const std::string why = stateProblem(r.opening); !why.empty()) fail(name, "the opening state cannot be played: " + why);
   uint32_t ticks = 0;
   if (!net::serializeUint(s, ticks, kMaxTicks)) fail(name, "truncated or malformed tick count");
   // Counts are checked against the bytes that are there before anything is allocated:
@@ -272,6 +298,8 @@ Replay decodeReplay(const std::vector<uint8_t>& bytes, const std::string& name) 
     ReplayKeyframe& k = r.keyframes[i];
     if (!net::serializeUint(s, k.tick, ticks) || !serialize(s, k.state, r.shape) || !serialize(s, k.status))
       fail(name, "truncated or corrupted in keyframe " + std::to_string(i) + " of " + std::to_string(keyframes));
+    if (const std::string why = stateProblem(k.state); !why.empty())
+      fail(name, "keyframe " + std::to_string(i) + " cannot be played: " + why);
     // A seek restores a keyframe as it is: it must be the recorded state of its tick.
     if (i > 0 && k.tick <= r.keyframes[i - 1].tick)
       fail(name, "keyframe " + std::to_string(i) + " (tick " + std::to_string(k.tick) + ") is out of order");

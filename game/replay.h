@@ -23,6 +23,9 @@ namespace sparring {
 
 class MatchCore;
 
+// The longest replay a reader accepts (four hours at 30 Hz); the recorder stops there.
+constexpr uint32_t kMaxReplayTicks = 30u * 60 * 60 * 4;
+
 struct ReplayTick {
   std::vector<double> targets[2];  // what each boxer's targets were set to; empty: it held its targets
   uint64_t checksum = 0;           // hashState of the state after the tick
@@ -56,6 +59,8 @@ void startReplay(MatchCore& core, const Replay& replay);
 
 // Builds a replay while a match runs: begin at its opening, add every tick after
 // MatchCore::tick, finish with the match's end (the replay is whole after every add).
+// Past kMaxReplayTicks it records nothing more: the replay ends there, as one saved
+// mid-match does.
 class ReplayRecorder {
  public:
   void begin(const MatchCore& core, uint64_t contentHash, uint32_t keyframeEvery = 150);
@@ -67,6 +72,7 @@ class ReplayRecorder {
  private:
   Replay replay_;
   bool recording_ = false;
+  bool full_ = false;
 };
 
 struct ReplayError : std::runtime_error {

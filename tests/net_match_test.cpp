@@ -719,6 +719,15 @@ TEST_CASE("a repeated Ready changes nothing, and toggles draw on a budget: bound
   CHECK(std::count_if(lines.begin(), lines.end(), [](const std::string& l) { return l.find("ready") != std::string::npos; }) <= 8);
 }
 
+TEST_CASE("a client's per-tick samples stay bounded however long it plays", "[protocol]") {
+  std::vector<double> samples;
+  const size_t n = 3 * NetPlayerStats::kMaxSamples;
+  for (size_t i = 0; i < n; ++i) NetPlayerStats::keep(samples, static_cast<double>(i));
+  CHECK(samples.size() <= NetPlayerStats::kMaxSamples);
+  CHECK(samples.size() >= NetPlayerStats::kMaxSamples * 3 / 4);
+  CHECK(samples.back() == static_cast<double>(n - 1));  // the newest kept
+}
+
 TEST_CASE("the server's tick timings stay bounded however long it runs", "[protocol]") {
   ServerStats stats;
   for (size_t i = 0; i < 3 * ServerStats::kTickCpuSamples; ++i) stats.addTickCpu(static_cast<double>(i));

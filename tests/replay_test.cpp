@@ -177,3 +177,26 @@ TEST_CASE("a server writes each match's replay and it verifies against the match
   CHECK(v.ok());
   CHECK(v.ticksChecked == r.result.ticks);
 }
+
+TEST_CASE("a replay's opening and keyframe states are checked before the physics sees them", "[replay]") {
+  const Content content = loadContent();
+  const Replay r = recordSwings(content, Quantization::Off, 30, 10);
+  Replay bent = r;
+  bent.opening.bodies[2].quaternion[0] *= 1.5;  // not a rotation
+  CHECK_THROWS_WITH(decodeReplay(encodeReplay(bent), "m.replay"),
+                    Catch::Contains("opening state cannot be played") && Catch::Contains("body 2 has a quaternion of length"));
+  Replay far = r;
+  far.keyframes[1].state.bodies[0].position[0] = 1e300;
+  CHECK_THROWS_WITH(decodeReplay(encodeReplay(far), "m.replay"), Catch::Contains("keyframe 1 cannot be played") && Catch::Contains("beyond 1000"));
+}
+
+TEST_CASE("the recorder stops at the longest replay a reader accepts", "[replay]") {
+  const Content content = loadContent();
+  MatchCore core(content.scene, content.rules, Quantization::Off);
+  ReplayRecorder recorder;
+  recorder.begin(core, content.hash, 1000000);
+  core.tick({}, {});  // tick 1: no keyframe falls due below a million
+  for (uint32_t t = 0; t < kMaxReplayTicks + 5; ++t) recorder.add(core, {}, {});  // the same state: only the count matters
+  recorder.finish(core);
+  CHECK(recorder.replay().ticks.size() == kMaxReplayTicks);
+}

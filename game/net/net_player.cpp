@@ -360,7 +360,7 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
   predictedAt_.erase(predictedAt_.begin(), predictedAt_.upper_bound(s.tick));
   rememberOpponentPlan(s);
   for (auto it = sentAt_.begin(); it != sentAt_.end() && it->first < s.tick;) {
-    stats_.inputLatency.push_back(now - it->second);
+    NetPlayerStats::keep(stats_.inputLatency, now - it->second);
     it = sentAt_.erase(it);
   }
   // Aim inputs to arrive inputDelayTicks early: move the lead by the worst slack the
@@ -414,8 +414,13 @@ const std::pair<const uint32_t, TargetPlan>* NetPlayer::opponentPlanAt(uint32_t 
   return it == opponentPlans_.begin() ? nullptr : &*std::prev(it);
 }
 
+void NetPlayerStats::keep(std::vector<double>& samples, double x) {
+  if (samples.size() >= kMaxSamples) samples.erase(samples.begin(), samples.begin() + kMaxSamples / 4);
+  samples.push_back(x);
+}
+
 void NetPlayer::recordPredictionError(const WorldState& predicted, const WorldState& truth) {
-  stats_.predictionError.push_back(net::stateError(predicted, truth).position);
+  NetPlayerStats::keep(stats_.predictionError, net::stateError(predicted, truth).position);
   // Bodies are red's bones, then blue's.
   const size_t redBodies = content_.scene.characters[0].def.bones.size();
   const size_t blueBodies = content_.scene.characters[1].def.bones.size();
@@ -429,8 +434,8 @@ void NetPlayer::recordPredictionError(const WorldState& predicted, const WorldSt
     return e;
   };
   const double red = worst(0, redBodies), blue = worst(redBodies, blueBodies);
-  stats_.ownError.push_back(slot() == 1 ? blue : red);
-  stats_.opponentError.push_back(slot() == 1 ? red : blue);
+  NetPlayerStats::keep(stats_.ownError, slot() == 1 ? blue : red);
+  NetPlayerStats::keep(stats_.opponentError, slot() == 1 ? red : blue);
 }
 
 void NetPlayer::predictTo(uint32_t tick) {
@@ -518,7 +523,7 @@ void NetPlayer::planNextTick(double now) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto p0 = std::chrono::steady_clock::now();
   predictTo(t);
-  stats_.predictSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count());
+  NetPlayerStats::keep(stats_.predictSeconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count());
   const WorldState predicted = predictor_.state();
   predictedAt_[t] = predicted;
   if (options_.recordPredictions) stats_.predictions[t] = predicted;
@@ -538,7 +543,7 @@ void NetPlayer::planNextTick(double now) {
   sentMatch_ = snapshot_->match;
   if (options_.recordActions && !sentLog_.empty()) sentLog_.back()[t] = quantized;
   sentAt_[t] = now;
-  stats_.planSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  NetPlayerStats::keep(stats_.planSeconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 
   net::Input in;
   in.firstTick = t;

@@ -68,7 +68,12 @@ struct NetPlayerOptions {
 // Decides the boxer's command for the tick being planned, from the predicted world.
 using CommandSource = std::function<BoxerCommand(const World& predicted, int self, double tickSeconds)>;
 
+// The per-tick samples keep the most recent kMaxSamples (ten minutes at 30 Hz): a client
+// plays for hours.
 struct NetPlayerStats {
+  static constexpr size_t kMaxSamples = 30 * 60 * 10;
+  // Appends, dropping the oldest quarter once full (amortized constant time).
+  static void keep(std::vector<double>& samples, double x);
   long snapshots = 0, stale = 0, malformed = 0, divergences = 0, skippedTicks = 0, inputsSent = 0, reconnects = 0;
   long snapshotsMissed = 0;             // ticks whose snapshot never arrived (gaps in the received ticks)
   std::vector<double> inputLatency;     // s: sending tick T's action -> the first snapshot past T
