@@ -19,7 +19,8 @@ TEST_CASE("the sample server config reads as written, and a bad key or value is 
   CHECK(c.server.replayDir == "/var/lib/sparring/replays");
   CHECK(c.server.replayKeep == 500);
   CHECK(c.replayMiB == 2048);
-  CHECK(c.server.maxPeersPerHost == 8);
+  CHECK(c.server.maxPeersPerHost == 4);
+  CHECK(c.server.lobbyTimeout == 60);
   CHECK(c.quiet);
   CHECK(c.rounds == 0);  // commented out: the rules' own
   // Whatever the file leaves out keeps the default of the struct that uses it.
