@@ -222,13 +222,12 @@ std::span<const double> BoxerController::tick(const WorldState& now, const Oppon
 
   // A plan to continue, made for what is still asked: the commitment holds.
   const CommitmentOptions& commitment = settings_.commitment;
-  const bool released = !planned_ || commandReleasesCommitment(lastCommand_, command_, commitment.releaseMeters);
+  const bool released = plan_.empty() || commandReleasesCommitment(lastCommand_, command_, commitment.releaseMeters);
   sinceRelease_ = released ? 0 : sinceRelease_ + 1;
   // A punch searches free for a landing plan for its first punchSearchTicks.
   const bool searching = command_.type == CommandType::Punch && sinceRelease_ < commitment.punchSearchTicks && !stats_.predictsHit;
-  const bool committed = commitment.on() && !plan_.empty() && !released && !searching;
+  const bool committed = commitment.on() && !released && !searching;
   lastCommand_ = command_;
-  planned_ = true;
   commitTo(shifted, committed);
 
   // Costs of other ticks do not compare: the best-so-far is always cleared. The learned

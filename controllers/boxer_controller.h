@@ -91,10 +91,7 @@ class BoxerController {
   }
   // How many ticks ahead the plan commitment covers (a networked player follows its link).
   void setCommitmentTicks(int ticks) { settings_.commitment.ticks = std::clamp(ticks, 1, 60); }
-  void forgetPlan() {
-    plan_ = TargetPlan{};
-    planned_ = false;
-  }
+  void forgetPlan() { plan_ = TargetPlan{}; }
 
   // One rollout (used by tick(), tests and analysis tools). Also returns, when
   // wanted, the commanded hand's positions at each tick (the predicted path).
@@ -134,7 +131,6 @@ class BoxerController {
   TargetPlan plan_;
   Eigen::VectorXd bestKnots_;  // best evaluated candidate of this tick
   BoxerCommand lastCommand_;   // the command of the last tick, against which a release is judged
-  bool planned_ = false;       // a tick has run since the plan was last forgotten
   int sinceRelease_ = 0;       // ticks since the commitment was last released
   // Within a committed tick: the continued plan's targets of ticks 1..K (Deviation, K x
   // dofs) and the number of knots held at the continued plan's (Freeze). Empty and 0

@@ -169,4 +169,14 @@ StateError stateError(const WorldState& a, const WorldState& b) {
   return e;
 }
 
+double worstPositionError(const WorldState& a, const WorldState& b, size_t first, size_t count) {
+  double worst = 0;
+  for (size_t i = first; i < first + count && i < a.bodies.size() && i < b.bodies.size(); ++i) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += std::pow(a.bodies[i].position[k] - b.bodies[i].position[k], 2);
+    worst = std::max(worst, std::sqrt(d));
+  }
+  return worst;
+}
+
 }  // namespace sparring::net

@@ -31,5 +31,8 @@ struct StateError {
   double target = 0;           // rad
 };
 StateError stateError(const WorldState& a, const WorldState& b);
+// The largest position difference (m) over bodies [first, first + count) that both hold:
+// one character's share of stateError().position.
+double worstPositionError(const WorldState& a, const WorldState& b, size_t first, size_t count);
 
 }  // namespace sparring::net

@@ -1,7 +1,8 @@
 #include "game/client/net_session.h"
 
 #include <algorithm>
-#include <cmath>
+
+#include "net/state_codec.h"
 
 namespace sparring::client {
 
@@ -91,13 +92,7 @@ void NetSession::compareDrawn(const net::Snapshot& s, View& v) {
     const auto& chars = hitWorld_->def().characters;
     const size_t redBodies = chars[0].def.bones.size();
     const size_t first = v.slot == 0 ? redBodies : 0, count = chars[v.slot == 0 ? 1 : 0].def.bones.size();
-    double worst = 0;
-    for (size_t b = first; b < first + count && b < it->second.bodies.size() && b < s.state.bodies.size(); ++b) {
-      double d = 0;
-      for (int k = 0; k < 3; ++k) d += std::pow(it->second.bodies[b].position[k] - s.state.bodies[b].position[k], 2);
-      worst = std::max(worst, std::sqrt(d));
-    }
-    seenErrors_.push_back(worst);
+    seenErrors_.push_back(net::worstPositionError(it->second, s.state, first, count));
     while (seenErrors_.size() > 300) seenErrors_.pop_front();
     std::vector<double> sorted(seenErrors_.begin(), seenErrors_.end());
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());

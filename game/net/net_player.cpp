@@ -424,16 +424,8 @@ void NetPlayer::recordPredictionError(const WorldState& predicted, const WorldSt
   // Bodies are red's bones, then blue's.
   const size_t redBodies = content_.scene.characters[0].def.bones.size();
   const size_t blueBodies = content_.scene.characters[1].def.bones.size();
-  const auto worst = [&](size_t first, size_t count) {
-    double e = 0;
-    for (size_t i = first; i < first + count && i < predicted.bodies.size() && i < truth.bodies.size(); ++i) {
-      double d = 0;
-      for (int k = 0; k < 3; ++k) d += std::pow(predicted.bodies[i].position[k] - truth.bodies[i].position[k], 2);
-      e = std::max(e, std::sqrt(d));
-    }
-    return e;
-  };
-  const double red = worst(0, redBodies), blue = worst(redBodies, blueBodies);
+  const double red = net::worstPositionError(predicted, truth, 0, redBodies);
+  const double blue = net::worstPositionError(predicted, truth, redBodies, blueBodies);
   NetPlayerStats::keep(stats_.ownError, slot() == 1 ? blue : red);
   NetPlayerStats::keep(stats_.opponentError, slot() == 1 ? red : blue);
 }
@@ -553,7 +545,6 @@ void NetPlayer::planNextTick(double now) {
   in.command = commandToWire(controller_->command());
   send(net::kInputChannel, in);
   ++stats_.inputsSent;
-  ++ticksPlanned_;
   plannedTick_ = t;
   sent_.erase(sent_.begin(), sent_.lower_bound(k > 2 ? k - 2 : 0));
   ++nextTick_;

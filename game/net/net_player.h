@@ -125,7 +125,7 @@ class NetPlayer {
   int lead() const { return lead_; }
   // Ticks planned and sent so far (it grows by one for each), and the last one's tick:
   // predicted() is the world predicted for that tick.
-  uint64_t ticksPlanned() const { return ticksPlanned_; }
+  uint64_t ticksPlanned() const { return static_cast<uint64_t>(stats_.inputsSent); }
   uint32_t plannedTick() const { return plannedTick_; }
   double roundTripMs() const { return linkOpen() ? link_->roundTripMs(link_->server()) : 0; }
   uint64_t bytesSent() const { return link_ ? link_->bytesSent() : 0; }
@@ -197,7 +197,6 @@ class NetPlayer {
   double clockOffset_ = 0;  // server tick = now * ticksPerSecond() + clockOffset_
   double ticksPerSecond() const { return predictor_.tickHz() * (welcome_ ? welcome_->gameSpeed : 1.0); }
   uint32_t nextTick_ = 0;
-  uint64_t ticksPlanned_ = 0;
   std::deque<int> recentLags_;  // ticks planned past the opponent's newest plan, lately
   uint32_t plannedTick_ = 0;
   bool planning_ = false;
