@@ -38,17 +38,26 @@ def main():
     port, relay = free_udp_port(), free_udp_port()
     with tempfile.TemporaryDirectory() as tmp, VirtualDisplay() as display:
         env = display.env(XDG_CONFIG_HOME=tmp)
+        # Health no punch can take: a knock-out before tick 200 (the bot's punches took the
+        # client's boxer out in 164 ticks one run in six) would end the match under the script.
+        rules = os.path.join(tmp, "rules.json")
+        with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "assets", "rules", "match.json")) as f:
+            spec = json.load(f)
+        spec["match"]["health"] = 1e6
+        with open(rules, "w") as f:
+            json.dump(spec, f)
         srv = subprocess.Popen([server, "--port", str(port), "--bind", "127.0.0.1", "--matches", "2", "--round-seconds", "30",
-                                "--rounds", "1", "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
+                                "--rounds", "1", "--rules", rules, "--quiet"], stderr=subprocess.PIPE, text=True, env=env)
         proxy = subprocess.Popen([bench, "proxy", "--link", "wan", "--listen", str(relay), "--to", f"127.0.0.1:{port}",
                                   "--report-every", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        opponent = subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", "robo", "--evaluations", "8", "--seed", "2"],
+        opponent = subprocess.Popen([bot, "--connect", f"127.0.0.1:{port}", "--name", "robo", "--evaluations", "8", "--seed", "2",
+                                     "--rules", rules],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
         script, shot, report = (os.path.join(tmp, n) for n in ("wan.script", "wan.png", "report.json"))
         with open(script, "w") as f:
             f.write(SCRIPT)
         try:
-            r = subprocess.run([client, "--width", "960", "--height", "540", "--join", f"127.0.0.1:{relay}", "--ready",
+            r = subprocess.run([client, "--width", "960", "--height", "540", "--join", f"127.0.0.1:{relay}", "--ready", "--rules", rules,
                                 "--name", "human", "--mute", "--no-shadows", "--input-script", script, "--frames", "260",
                                 "--screenshot", shot, "--report", report, "--no-save"],
                                env=env, capture_output=True, text=True, timeout=600)

@@ -137,7 +137,8 @@ int ClientApp::run() {
     if (!presentFrame(window_, o.screenshot, lastFrame ? frame_ + 1 : 0, frame_, in.view.width, in.view.height)) exitCode = 1;
     if (script_) script_->endFrame();
     if (script_ && script_->waitedTooLong()) {
-      std::fprintf(stderr, "sparring: the input script waited %.0f s for its tick; giving up\n", ScriptedInput::kWaitSeconds);
+      std::fprintf(stderr, "sparring: the input script waited %.0f s for tick %u (the match is at tick %u); giving up\n",
+                   ScriptedInput::kWaitSeconds, script_->waitingForTick(), script_->lastTickSeen());
       exitCode = 1;
       break;
     }

@@ -47,12 +47,14 @@ std::vector<ScriptEvent> loadInputScript(const std::string& path) {
 }
 
 void ScriptedInput::play(FrameInput& in, uint32_t ticksPlayed) {
+  lastTick_ = ticksPlayed;
   for (; next_ < events_.size() && events_[next_].frame <= frame_; ++next_) {
     const ScriptEvent& e = events_[next_];
     if (e.type == "wait") {
       if (ticksPlayed < static_cast<uint32_t>(e.x)) {
         if (!waiting_) waitStarted_ = std::chrono::steady_clock::now();
         waiting_ = true;
+        waitTick_ = static_cast<uint32_t>(e.x);
         break;
       }
       waiting_ = false;

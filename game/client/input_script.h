@@ -43,6 +43,9 @@ class ScriptedInput {
   long frame() const { return frame_; }
   bool waiting() const { return waiting_; }
   bool waitedTooLong() const;
+  // What the wait waits for, and how far the match got: for the message when it gives up.
+  uint32_t waitingForTick() const { return waitTick_; }
+  uint32_t lastTickSeen() const { return lastTick_; }
 
  private:
   std::vector<ScriptEvent> events_;
@@ -50,6 +53,7 @@ class ScriptedInput {
   long frame_ = 0;
   bool waiting_ = false;
   std::chrono::steady_clock::time_point waitStarted_;
+  uint32_t waitTick_ = 0, lastTick_ = 0;
   double x_ = 0, y_ = 0;
   bool down_[2] = {false, false}, guard_ = false;
 };
