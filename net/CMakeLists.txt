@@ -10,6 +10,7 @@ add_library(sparring_net STATIC
   enet_transport.cpp
   sim_transport.cpp
   status_query.cpp
+  cpace.cpp
   join_password.cpp
   wire_text.cpp
   host_log_limiter.cpp

@@ -10,7 +10,8 @@ Hello ClientHandshake::start(Hello hello) {
   hello.name = wireName(hello.name);
   hello.clientNonce = randomNonce();
   hello_ = hello;
-  challenged_ = false;
+  challenged_ = answered_ = confirmed_ = false;
+  pake_.reset();
   return hello_;
 }
 
@@ -26,6 +27,7 @@ std::variant<Answer, ClientHandshake::Refusal> ClientHandshake::answer(const Cha
       return Refusal{Reason::WrongPassword,
                      "the server asks for no password, but one was given: it may not be the server you meant "
                      "(join it anyway with --join-open)"};
+    answered_ = true;
     return a;
   }
   if (password_.empty()) return Refusal{Reason::WrongPassword, "the server is private: it needs a password"};
@@ -34,12 +36,21 @@ std::variant<Answer, ClientHandshake::Refusal> ClientHandshake::answer(const Cha
     if (keys_.size() >= kMaxKeys) keys_.clear();  // servers restarted again and again (or made to look so)
     it = keys_.emplace(c.salt, passwordKey(password_, c.salt)).first;
   }
-  const PasswordKey& key = it->second;
-  if (!sameProof(c.serverProof, serverProof(key, hello_.clientNonce, c.serverNonce)))
-    return Refusal{Reason::WrongPassword,
-                   "wrong password: the server could not prove that it knows this one (or it is not the server you meant)"};
-  a.proof = clientProof(key, c.serverNonce, hello_.clientNonce, hello_.name);
+  pake_.emplace(JoinPake::Side::Client, it->second, hello_.clientNonce, c.serverNonce, hello_.name);
+  if (!pake_->receive(c.share)) return Refusal{Reason::BadHandshake, "the server's password share is not valid"};
+  a.share = pake_->share();
+  a.tag = pake_->tag();
+  answered_ = true;
   return a;
+}
+
+std::optional<ClientHandshake::Refusal> ClientHandshake::confirm(const Confirm& c) {
+  if (!pake_ || !answered_ || confirmed_) return Refusal{Reason::BadHandshake, "the server confirmed a password it was not asked for"};
+  if (!pake_->confirms(c.tag))
+    return Refusal{Reason::WrongPassword,
+                   "the server could not prove that it knows this password (or it is not the server you meant)"};
+  confirmed_ = true;
+  return std::nullopt;
 }
 
 }  // namespace sparring::net

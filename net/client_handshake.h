@@ -1,7 +1,8 @@
 #pragma once
 // The client's side of joining (server_connections.h has the server's): a Hello with a
 // fresh nonce and a name cut to what the wire carries, then the Answer to the server's
-// Challenge, given only to a server that proved it knows the password.
+// Challenge (on a private server, this side of the CPace run, join_password.h), and on
+// a private server the check of the server's Confirm before a Welcome is taken.
 #include <map>
 #include <optional>
 #include <string>
@@ -32,13 +33,20 @@ class ClientHandshake {
   // What to send back, or why not to join this server (then send nothing). A second
   // challenge within one attempt is refused.
   std::variant<Answer, Refusal> answer(const Challenge& challenge);
+  // A private server's key confirmation: nullopt if it proves the server ran CPace with
+  // the same password, else why not to join.
+  std::optional<Refusal> confirm(const Confirm& confirm);
+  // Whether a Welcome may be taken in this attempt: the server was answered, and a
+  // private one confirmed the key.
+  bool mayJoin() const { return answered_ && (!pake_ || confirmed_); }
 
  private:
   static constexpr size_t kMaxKeys = 4;
   std::string password_;
   bool joinOpen_ = false;
-  bool challenged_ = false;  // in this attempt
+  bool challenged_ = false, answered_ = false, confirmed_ = false;  // in this attempt
   Hello hello_;
+  std::optional<JoinPake> pake_;  // this attempt's, on a private server
   std::map<Salt, PasswordKey> keys_;  // by server salt: Argon2id once per server run, at most kMaxKeys
 };
 

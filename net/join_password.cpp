@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "net/cpace.h"
+
 namespace sparring::net {
 namespace {
 
@@ -13,22 +15,12 @@ void ensureSodium() {
   if (!ready) throw std::runtime_error("libsodium could not be initialised");
 }
 
-// Keyed BLAKE2b over a role label and the parts, each prefixed by its length so that
-// no two different part lists hash the same bytes.
-Proof keyedProof(const PasswordKey& key, const char* role, std::initializer_list<std::pair<const void*, size_t>> parts) {
-  ensureSodium();
-  crypto_generichash_state state;
-  crypto_generichash_init(&state, key.data(), key.size(), Proof{}.size());
-  crypto_generichash_update(&state, reinterpret_cast<const unsigned char*>(role), std::char_traits<char>::length(role) + 1);
-  for (const auto& [data, size] : parts) {
-    const unsigned char length[2] = {static_cast<unsigned char>(size), static_cast<unsigned char>(size >> 8)};
-    crypto_generichash_update(&state, length, sizeof length);
-    crypto_generichash_update(&state, static_cast<const unsigned char*>(data), size);
-  }
-  Proof proof;
-  crypto_generichash_final(&state, proof.data(), proof.size());
-  return proof;
-}
+constexpr const char* kChannel = "sparring join";  // CI, with the protocol version
+constexpr const char* kServerRole = "sparring server";  // ADa
+
+cpace::View text(const std::string& s) { return {reinterpret_cast<const uint8_t*>(s.data()), s.size()}; }
+
+std::string channelIdentifier() { return std::string(kChannel) + " " + std::to_string(kProtocolVersion); }
 
 }  // namespace
 
@@ -43,18 +35,49 @@ PasswordKey passwordKey(const std::string& password, const Salt& salt) {
   return key;
 }
 
-Proof serverProof(const PasswordKey& key, const Nonce& clientNonce, const Nonce& serverNonce) {
-  return keyedProof(key, "sparring-join-v3 server",
-                    {{clientNonce.data(), clientNonce.size()}, {serverNonce.data(), serverNonce.size()}});
+JoinPake::JoinPake(Side side, const PasswordKey& key, const Nonce& clientNonce, const Nonce& serverNonce,
+                   const std::string& clientName)
+    : side_(side),
+      ownData_(side == Side::Server ? kServerRole : clientName),
+      theirData_(side == Side::Server ? clientName : kServerRole) {
+  std::copy(clientNonce.begin(), clientNonce.end(), sid_.begin());
+  std::copy(serverNonce.begin(), serverNonce.end(), sid_.begin() + clientNonce.size());
+  generator_ = cpace::calculateGenerator(key, text(channelIdentifier()), sid_);
+  scalar_ = cpace::sampleScalar();
+  share_ = *cpace::scalarMult(scalar_, generator_);  // a non-zero scalar times a generator is never the identity
 }
 
-Proof clientProof(const PasswordKey& key, const Nonce& serverNonce, const Nonce& clientNonce, const std::string& name) {
-  return keyedProof(key, "sparring-join-v3 client",
-                    {{serverNonce.data(), serverNonce.size()}, {clientNonce.data(), clientNonce.size()},
-                     {name.data(), name.size()}});
+JoinPake::~JoinPake() {
+  sodium_memzero(scalar_.data(), scalar_.size());
+  sodium_memzero(generator_.data(), generator_.size());
+  sodium_memzero(macKey_.data(), macKey_.size());
 }
 
-bool sameProof(const Proof& a, const Proof& b) { return sodium_memcmp(a.data(), b.data(), a.size()) == 0; }
+bool JoinPake::receive(const Share& theirs) {
+  received_ = false;
+  const auto K = cpace::scalarMultVfy(scalar_, theirs);
+  if (!K) return false;
+  theirs_ = theirs;
+  const Share& Ya = side_ == Side::Server ? share_ : theirs_;
+  const Share& Yb = side_ == Side::Server ? theirs_ : share_;
+  const std::string& ADa = side_ == Side::Server ? ownData_ : theirData_;
+  const std::string& ADb = side_ == Side::Server ? theirData_ : ownData_;
+  cpace::Key isk = cpace::intermediateKey(sid_, *K, Ya, text(ADa), Yb, text(ADb));
+  macKey_ = cpace::macKey(sid_, isk);
+  sodium_memzero(isk.data(), isk.size());
+  received_ = true;
+  return true;
+}
+
+Tag JoinPake::tag() const {
+  if (!received_) return Tag{};
+  return cpace::confirmationTag(macKey_, share_, text(ownData_));
+}
+
+bool JoinPake::confirms(const Tag& theirs) const {
+  if (!received_) return false;
+  return cpace::sameKey(theirs, cpace::confirmationTag(macKey_, theirs_, text(theirData_)));
+}
 
 Nonce randomNonce() {
   ensureSodium();
@@ -75,6 +98,12 @@ uint64_t randomToken() {
   uint64_t t = 0;
   while (t == 0) randombytes_buf(&t, sizeof t);
   return t;
+}
+
+void forgetPassword(std::string& password) {
+  if (!password.empty()) sodium_memzero(password.data(), password.size());
+  password.clear();
+  password.shrink_to_fit();
 }
 
 std::string readPasswordFile(const std::string& path) {

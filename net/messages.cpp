@@ -8,7 +8,7 @@
 namespace sparring::net {
 namespace {
 
-enum class Type : uint8_t { Hello = 1, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver, Challenge, Answer };
+enum class Type : uint8_t { Hello = 1, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver, Challenge, Answer, Confirm };
 
 template <class S, class E>
 bool serializeEnum(S& s, E& e, uint8_t count) {
@@ -53,13 +53,17 @@ bool serialize(S& s, Ready& m, const Shape&) { return serializeBool(s, m.ready);
 template <class S>
 bool serialize(S& s, Challenge& m, const Shape&) {
   return s.bytes(m.serverNonce.data(), m.serverNonce.size()) && serializeBool(s, m.password) &&
-         s.bytes(m.salt.data(), m.salt.size()) && s.bytes(m.serverProof.data(), m.serverProof.size());
+         s.bytes(m.salt.data(), m.salt.size()) && s.bytes(m.share.data(), m.share.size());
 }
 
 template <class S>
 bool serialize(S& s, Answer& m, const Shape&) {
-  return s.bytes(m.serverNonce.data(), m.serverNonce.size()) && s.bytes(m.proof.data(), m.proof.size());
+  return s.bytes(m.serverNonce.data(), m.serverNonce.size()) && s.bytes(m.share.data(), m.share.size()) &&
+         s.bytes(m.tag.data(), m.tag.size());
 }
+
+template <class S>
+bool serialize(S& s, Confirm& m, const Shape&) { return s.bytes(m.tag.data(), m.tag.size()); }
 
 template <class S>
 bool serializePlan(S& s, PlanWire& p, int dofs) {
@@ -123,6 +127,7 @@ template <> constexpr Type typeOf<Snapshot>() { return Type::Snapshot; }
 template <> constexpr Type typeOf<MatchOver>() { return Type::MatchOver; }
 template <> constexpr Type typeOf<Challenge>() { return Type::Challenge; }
 template <> constexpr Type typeOf<Answer>() { return Type::Answer; }
+template <> constexpr Type typeOf<Confirm>() { return Type::Confirm; }
 
 template <class T>
 std::optional<Message> read(ReadStream& r, const Shape& shape, std::string* error) {
@@ -196,6 +201,7 @@ std::optional<Message> decode(std::span<const uint8_t> bytes, const Shape& shape
     case Type::MatchOver: return read<MatchOver>(r, shape, error);
     case Type::Challenge: return read<Challenge>(r, shape, error);
     case Type::Answer: return read<Answer>(r, shape, error);
+    case Type::Confirm: return read<Confirm>(r, shape, error);
   }
   if (error) *error = "unknown message type " + std::to_string(type);
   return std::nullopt;

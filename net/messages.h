@@ -21,8 +21,9 @@ namespace sparring::net {
 
 constexpr uint32_t kProtocolMagic = 0x47525053;  // "SPRG"
 // 2: Challenge and Answer; 3: every join answers a challenge, salted mutual password proofs;
-// 4: inputs and snapshots carry each player's command
-constexpr uint16_t kProtocolVersion = 4;
+// 4: inputs and snapshots carry each player's command; 5: a private join is a CPace run
+// (a PAKE: shares in Challenge and Answer, key confirmation both ways, Confirm)
+constexpr uint16_t kProtocolVersion = 5;
 constexpr int kMaxInputsPerPacket = 8;
 constexpr size_t kMaxNameLength = 32;
 constexpr size_t kMaxTextLength = 160;
@@ -51,7 +52,8 @@ const char* reasonText(Reason r);
 
 using Nonce = std::array<uint8_t, 16>;
 using Salt = std::array<uint8_t, 16>;
-using Proof = std::array<uint8_t, 32>;
+using Share = std::array<uint8_t, 32>;  // a CPace share: a ristretto255 element (join_password.h)
+using Tag = std::array<uint8_t, 64>;    // a CPace key confirmation tag
 
 struct Hello {
   uint32_t magic = kProtocolMagic;
@@ -61,7 +63,7 @@ struct Hello {
   Role role = Role::Player;
   uint64_t reconnectToken = 0;   // from an earlier Welcome: take back that slot
   std::string name;              // at most kMaxNameLength bytes: the server sees no more
-  Nonce clientNonce{};           // fresh per connection: the server's password proof covers it
+  Nonce clientNonce{};           // fresh per connection: half of a private join's session id
 };
 
 struct Welcome {
@@ -80,18 +82,25 @@ struct Refuse {
 
 // The server's answer to every acceptable Hello. Echoing the nonce proves the client
 // receives at the address it sent from (no Welcome, and no snapshots, to a spoofed
-// one). A private server also sends its salt and proves first that it knows the
-// password (join_password.h), so that a client gives nothing to one that does not.
+// one). A private server also sends its salt and its CPace share (join_password.h); the
+// client answers with its own share and tag, and the server confirms a right one.
 struct Challenge {
   Nonce serverNonce{};
   bool password = false;
   Salt salt{};
-  Proof serverProof{};           // zeros on an open server
+  Share share{};                 // zeros on an open server
 };
 
 struct Answer {
   Nonce serverNonce{};           // the Challenge's, echoed
-  Proof proof{};                 // the client's password proof; zeros on an open server
+  Share share{};                 // the client's CPace share and tag; zeros on an open server
+  Tag tag{};
+};
+
+// A private server's key confirmation, before its Welcome: the client joins no server
+// that did not send a right one.
+struct Confirm {
+  Tag tag{};
 };
 
 struct LobbyStatus {
@@ -171,7 +180,7 @@ struct MatchOver {
   std::string text;
 };
 
-using Message = std::variant<Hello, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver, Challenge, Answer>;
+using Message = std::variant<Hello, Welcome, Refuse, LobbyStatus, Ready, Input, Snapshot, MatchOver, Challenge, Answer, Confirm>;
 
 std::vector<uint8_t> encode(const Message& m, const Shape& shape);
 // The message if `bytes` are exactly one valid message; else nullopt and why.

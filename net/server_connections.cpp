@@ -19,6 +19,7 @@ ServerConnections::ServerConnections(const Shape& shape, ConnectionOptions setti
   if (!settings_.password.empty()) {
     salt_ = randomSalt();
     key_ = passwordKey(settings_.password, salt_);
+    forgetPassword(settings_.password);  // this run's key is all the server keeps
   }
 }
 
@@ -164,7 +165,8 @@ void ServerConnections::onHello(PeerId p, Peer& peer, const Hello& hello) {
   if (key_) {
     c.password = true;
     c.salt = salt_;
-    c.serverProof = serverProof(*key_, hello.clientNonce, peer.serverNonce);
+    peer.pake.emplace(JoinPake::Side::Server, *key_, hello.clientNonce, peer.serverNonce, hello.name);
+    c.share = peer.pake->share();
   }
   send(p, kControlChannel, c);
 }
@@ -201,11 +203,14 @@ void ServerConnections::onAnswer(PeerId p, Peer& peer, const Answer& answer, dou
                     "too many wrong passwords from this address: try again in " +
                         std::to_string(static_cast<int>(std::ceil(wait))) + " s");
     }
-    if (!sameProof(answer.proof, clientProof(*key_, peer.serverNonce, peer.hello.clientNonce, peer.hello.name))) {
+    // A share that is no group element is a guess too: it is as wrong as any.
+    if (!peer.pake || !peer.pake->receive(answer.share) || !peer.pake->confirms(answer.tag)) {
       ++stats_.wrongPasswords;
       guesses_[peer.host].tokens -= 1;
       return refuse(p, Reason::WrongPassword, "wrong password");
     }
+    send(p, kControlChannel, Confirm{peer.pake->tag()});
+    peer.pake.reset();
   }
   peer.state = Peer::State::Joined;
   events_.push_back({ConnectionEvent::Type::Joined, p, peer.hello, {}});

@@ -4,8 +4,9 @@
 // Every join is Hello -> Challenge -> Answer. The Hello must match the protocol, the
 // game version and the content; the Answer must echo the Challenge's nonce (the peer
 // receives at its address: nothing is reflected at a spoofed one) and, on a private
-// server, prove the password (join_password.h), after the server proved it first. Only
-// then does the game hear of the peer (Joined), and then of each message it sends.
+// server, complete the CPace run with a right tag (join_password.h); the server's own
+// tag (Confirm) goes back at once. Only then does the game hear of the peer (Joined),
+// and then of each message it sends.
 //
 // Defences, all keyed by what a host controls least: bans and the per-host cap at
 // connect; a packet budget per peer; a handshake deadline; wrong passwords per host
@@ -100,6 +101,7 @@ class ServerConnections {
     long dropped = 0, malformed = 0;
     Hello hello;
     Nonce serverNonce{};
+    std::optional<JoinPake> pake;  // a private server's side of this join, until the Answer
   };
   struct Guesses { double tokens = 0, at = 0; };
 

@@ -11,6 +11,7 @@ add_executable(sparring-tests
   controller_test.cpp
   match_rules_test.cpp
   net_protocol_test.cpp
+  cpace_test.cpp
   net_match_test.cpp
   net_hostile_test.cpp
   net_status_test.cpp

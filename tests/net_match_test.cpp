@@ -187,7 +187,8 @@ TEST_CASE("peers with another protocol, game version or content are refused with
     REQUIRE(s.runUntil({p.get()}, 5, [&] { return p->status() == NetPlayer::Status::Refused; }));
     CHECK(p->refusal() == c.reason);
     CHECK_FALSE(p->refusalText().empty());
-    if (c.options.protocol == 3) CHECK_THAT(p->refusalText(), Catch::Contains("protocol 4") && Catch::Contains("3"));
+    if (c.options.protocol == 3)
+      CHECK_THAT(p->refusalText(), Catch::Contains("protocol " + std::to_string(net::kProtocolVersion)) && Catch::Contains("3"));
   }
   CHECK(s.server->playersConnected() == 0);
 }
@@ -491,11 +492,12 @@ TEST_CASE("a private server admits only players who prove its password", "[netsi
   CHECK(none->status() == NetPlayer::Status::Refused);
   CHECK(none->refusal() == net::Reason::WrongPassword);
   CHECK_THAT(none->refusalText(), Catch::Contains("needs a password"));
-  // A name longer than the Hello carries: the proof covers the name as sent (it used to
-  // cover the full name, and the server, seeing 32 bytes, refused the right password).
+  // A name longer than the Hello carries: the run covers the name as sent (a proof once
+  // covered the full name, and the server, seeing 32 bytes, refused the right password).
   auto longName = attempt("correct horse", std::string(40, 'x') + "\xc3\xa9");
   CHECK(longName->status() == NetPlayer::Status::Lobby);
-  CHECK(s.server->connectionStats().wrongPasswords == 0);  // no client gave a proof it could not back
+  // The wrong password was one online guess: its client cannot know before the server says so.
+  CHECK(s.server->connectionStats().wrongPasswords == 1);
 }
 
 namespace {
@@ -587,15 +589,19 @@ TEST_CASE("a Hello alone gets a challenge, never a Welcome or snapshots: a spoof
   CHECK(ring.server->spectators() == 1);
 }
 
-TEST_CASE("a client gives no password proof to a server that cannot prove it knows the password", "[netsim][password]") {
+TEST_CASE("a server that does not know the password gets one guess a connection and no player: the client joins only after a right Confirm", "[netsim][password]") {
+  const bool confirmsWithJunk = GENERATE(false, true);
   net::SimNetwork network(net::linkProfile("perfect"), 3);
-  auto rogue = network.listen();  // answers like a private server, without the password
+  auto rogue = network.listen();  // answers like a private server, with a guessed password
   NetPlayerOptions po;
   po.password = "correct horse";
   auto p = makePlayer(po);
   p->connect(network.client(), 0);
   const net::Shape shape = MatchCore::shapeOf(World(loadContent().scene));
-  int answers = 0;
+  const net::Salt salt = net::randomSalt();
+  const net::PasswordKey guess = net::passwordKey("correct horses", salt);
+  std::optional<net::JoinPake> pake;
+  int answers = 0, rightGuesses = 0;
   net::PeerId peer = 0;
   for (double t = 0; t < 3 && p->status() != NetPlayer::Status::Refused; t += 1e-3) {
     net::TransportEvent e;
@@ -604,21 +610,30 @@ TEST_CASE("a client gives no password proof to a server that cannot prove it kno
       if (e.type != net::TransportEvent::Type::Receive) continue;
       auto m = net::decode(e.bytes, shape);
       REQUIRE(m);
-      if (std::holds_alternative<net::Answer>(*m)) ++answers;
-      if (std::holds_alternative<net::Hello>(*m)) {
+      if (auto* hello = std::get_if<net::Hello>(&*m)) {
         net::Challenge c;
         c.serverNonce = net::randomNonce();
         c.password = true;
-        c.salt = net::randomSalt();
-        c.serverProof = net::Proof{1, 2, 3};  // not a proof of anything
+        c.salt = salt;
+        pake.emplace(net::JoinPake::Side::Server, guess, hello->clientNonce, c.serverNonce, hello->name);
+        c.share = pake->share();
         rogue->sendMessage(peer, net::kControlChannel, c, shape);
+      }
+      if (auto* a = std::get_if<net::Answer>(&*m)) {
+        ++answers;
+        if (pake->receive(a->share) && pake->confirms(a->tag)) ++rightGuesses;
+        // It cannot confirm the key: it sends a tag of its own making, or none, and welcomes.
+        if (confirmsWithJunk) rogue->sendMessage(peer, net::kControlChannel, net::Confirm{pake->tag()}, shape);
+        rogue->sendMessage(peer, net::kControlChannel, net::Welcome{0, 1, 30, 1.0, 2, "rogue"}, shape);
       }
     }
     p->update(t);
   }
   CHECK(p->status() == NetPlayer::Status::Refused);
-  CHECK_THAT(p->refusalText(), Catch::Contains("could not prove"));
-  CHECK(answers == 0);  // nothing to test guesses against
+  CHECK_FALSE(p->welcome().has_value());
+  CHECK_THAT(p->refusalText(), Catch::Contains(confirmsWithJunk ? "could not prove" : "before the handshake was done"));
+  CHECK(answers == 1);       // one online guess for this connection...
+  CHECK(rightGuesses == 0);  // ...and it was wrong
 }
 
 TEST_CASE("wrong passwords from parallel connections of one host draw on one small bucket", "[netsim][password]") {
@@ -638,7 +653,8 @@ TEST_CASE("wrong passwords from parallel connections of one host draw on one sma
     REQUIRE(r->last<net::Challenge>());
     net::Answer guess;
     guess.serverNonce = r->last<net::Challenge>()->serverNonce;
-    guess.proof = net::Proof{9};
+    guess.share = r->last<net::Challenge>()->share;  // a group element, of a run with some other password
+    guess.tag = net::Tag{9};
     r->say(guess);
   }
   runRaw(ring, all, 0.3);

@@ -474,20 +474,40 @@ TEST_CASE("a client that restores a snapshot hashes to the server's checksum at 
   CHECK(mismatches == 0);
 }
 
-TEST_CASE("password proofs hold only for their nonces, name, password and salt, and each side's is its own", "[protocol][password]") {
+TEST_CASE("a join's CPace run agrees only on one password, salt, session and name, and each side's tag is its own", "[protocol][password]") {
+  using Side = net::JoinPake::Side;
   const net::Salt salt = net::randomSalt(), otherSalt = net::randomSalt();
   const net::PasswordKey key = net::passwordKey("correct horse battery staple", salt);
   CHECK(key == net::passwordKey("correct horse battery staple", salt));  // the client derives the server's key
   CHECK(key != net::passwordKey("correct horse battery staple", otherSalt));  // another server run, another key
   CHECK(key != net::passwordKey("correct horse battery stapler", salt));
   const net::Nonce client = net::randomNonce(), server = net::randomNonce();
-  const net::Proof proof = net::clientProof(key, server, client, "ann");
-  CHECK(net::sameProof(proof, net::clientProof(key, server, client, "ann")));
-  CHECK_FALSE(net::sameProof(proof, net::clientProof(key, net::randomNonce(), client, "ann")));  // a new connection
-  CHECK_FALSE(net::sameProof(proof, net::clientProof(key, server, client, "bob")));
-  CHECK_FALSE(net::sameProof(proof, net::clientProof(net::passwordKey("correct horse battery stapler", salt), server, client, "ann")));
-  // The server's proof is not the client's: neither side can reflect the other's.
-  CHECK_FALSE(net::sameProof(net::serverProof(key, client, server), net::clientProof(key, server, client, "")));
+  // A run: the server's share in the Challenge, the client's share and tag back, the server's tag.
+  auto run = [&](const net::PasswordKey& clientKey, const net::Nonce& clientServerNonce, const std::string& clientName) {
+    net::JoinPake s(Side::Server, key, client, server, "ann");
+    net::JoinPake c(Side::Client, clientKey, client, clientServerNonce, clientName);
+    REQUIRE(c.receive(s.share()));
+    REQUIRE(s.receive(c.share()));
+    const bool serverTakes = s.confirms(c.tag()), clientTakes = c.confirms(s.tag());
+    CHECK(serverTakes == clientTakes);
+    // A side never takes its own tag back (no reflection).
+    CHECK_FALSE(s.confirms(s.tag()));
+    CHECK_FALSE(c.confirms(c.tag()));
+    return serverTakes;
+  };
+  CHECK(run(key, server, "ann"));
+  CHECK_FALSE(run(net::passwordKey("correct horse battery stapler", salt), server, "ann"));
+  CHECK_FALSE(run(net::passwordKey("correct horse battery staple", otherSalt), server, "ann"));
+  CHECK_FALSE(run(key, net::randomNonce(), "ann"));  // another session
+  CHECK_FALSE(run(key, server, "bob"));              // a name changed on the way
+  // Shares are fresh each run, and a share that is no group element ends the run.
+  net::JoinPake a(Side::Server, key, client, server, "ann"), b(Side::Server, key, client, server, "ann");
+  CHECK(a.share() != b.share());
+  net::Share junk{};
+  CHECK_FALSE(a.receive(junk));
+  junk.fill(0xff);
+  CHECK_FALSE(a.receive(junk));
+  CHECK_FALSE(a.confirms(net::Tag{}));
   CHECK(client != server);
   CHECK(net::randomToken() != net::randomToken());
   const auto dir = std::filesystem::temp_directory_path() / "sparring-password-test";
@@ -518,27 +538,67 @@ TEST_CASE("a name is cut on a whole code point and quoted in logs so that it can
   CHECK(net::quotedForLog("back\\slash") == "\"back\\\\slash\"");
 }
 
-TEST_CASE("a client answers one challenge per attempt, and with a password refuses a server that asks for none", "[protocol][password]") {
+TEST_CASE("a client answers one challenge per attempt, joins a private server only once it confirms the key, and with a password refuses a server that asks for none", "[protocol][password]") {
   const std::string password = "correct horse battery staple";
   const net::Salt salt = net::randomSalt();
   const net::PasswordKey key = net::passwordKey(password, salt);
-  auto challengeFor = [&](const net::Hello& hello) {
+  std::optional<net::JoinPake> server;
+  auto challengeFor = [&](const net::Hello& hello, const net::PasswordKey& serverKey) {
     net::Challenge c;
     c.serverNonce = net::randomNonce();
     c.password = true;
     c.salt = salt;
-    c.serverProof = net::serverProof(key, hello.clientNonce, c.serverNonce);
+    server.emplace(net::JoinPake::Side::Server, serverKey, hello.clientNonce, c.serverNonce, hello.name);
+    c.share = server->share();
     return c;
   };
   SECTION("a second challenge in one attempt is refused, a new attempt is answered") {
     net::ClientHandshake h(password);
     net::Hello hello = h.start({});
-    CHECK(std::holds_alternative<net::Answer>(h.answer(challengeFor(hello))));
-    auto again = h.answer(challengeFor(hello));
+    CHECK(std::holds_alternative<net::Answer>(h.answer(challengeFor(hello, key))));
+    auto again = h.answer(challengeFor(hello, key));
     REQUIRE(std::holds_alternative<net::ClientHandshake::Refusal>(again));
     CHECK_THAT(std::get<net::ClientHandshake::Refusal>(again).text, Catch::Contains("second challenge"));
     hello = h.start({});
-    CHECK(std::holds_alternative<net::Answer>(h.answer(challengeFor(hello))));
+    CHECK(std::holds_alternative<net::Answer>(h.answer(challengeFor(hello, key))));
+  }
+  SECTION("the server's tag is checked before a Welcome may be taken") {
+    net::ClientHandshake h(password);
+    net::Hello hello = h.start({});
+    hello.name = "ann";
+    hello = h.start(hello);
+    auto reply = h.answer(challengeFor(hello, key));
+    REQUIRE(std::holds_alternative<net::Answer>(reply));
+    CHECK_FALSE(h.mayJoin());  // no Welcome before the Confirm
+    const net::Answer& a = std::get<net::Answer>(reply);
+    REQUIRE(server->receive(a.share));
+    REQUIRE(server->confirms(a.tag));
+    CHECK(h.confirm(net::Confirm{net::Tag{}}).has_value());  // a made-up tag
+    CHECK_FALSE(h.mayJoin());
+    CHECK_FALSE(h.confirm(net::Confirm{server->tag()}).has_value());
+    CHECK(h.mayJoin());
+    CHECK(h.confirm(net::Confirm{server->tag()}).has_value());  // once only
+  }
+  SECTION("a server that does not know the password cannot confirm, and learns only that one guess was wrong") {
+    net::ClientHandshake h(password);
+    net::Hello hello = h.start({});
+    const net::PasswordKey guess = net::passwordKey("password1", salt);
+    auto reply = h.answer(challengeFor(hello, guess));
+    REQUIRE(std::holds_alternative<net::Answer>(reply));
+    const net::Answer& a = std::get<net::Answer>(reply);
+    REQUIRE(server->receive(a.share));
+    CHECK_FALSE(server->confirms(a.tag));
+    auto refusal = h.confirm(net::Confirm{server->tag()});
+    REQUIRE(refusal.has_value());
+    CHECK(refusal->reason == net::Reason::WrongPassword);
+    CHECK_FALSE(h.mayJoin());
+  }
+  SECTION("a server share that is no group element is refused") {
+    net::ClientHandshake h(password);
+    net::Hello hello = h.start({});
+    net::Challenge c = challengeFor(hello, key);
+    c.share.fill(0);
+    CHECK(std::holds_alternative<net::ClientHandshake::Refusal>(h.answer(c)));
   }
   SECTION("an open server: refused with a password unless asked, joined without one") {
     net::Challenge open;
@@ -553,7 +613,9 @@ TEST_CASE("a client answers one challenge per attempt, and with a password refus
     CHECK(std::holds_alternative<net::Answer>(anyway.answer(open)));
     net::ClientHandshake none;
     none.start({});
+    CHECK_FALSE(none.mayJoin());
     CHECK(std::holds_alternative<net::Answer>(none.answer(open)));
+    CHECK(none.mayJoin());  // an open server sends no Confirm
   }
   SECTION("the name the Hello carries is clean and cut on a code point") {
     net::ClientHandshake h;

@@ -73,12 +73,16 @@ inline std::vector<net::Message> sampleMessages(const MatchCore& sim) {
   for (size_t i = 0; i < c.serverNonce.size(); ++i) c.serverNonce[i] = static_cast<uint8_t>(3 * i + 5);
   c.password = true;
   for (size_t i = 0; i < c.salt.size(); ++i) c.salt[i] = static_cast<uint8_t>(11 * i);
-  for (size_t i = 0; i < c.serverProof.size(); ++i) c.serverProof[i] = static_cast<uint8_t>(13 * i + 2);
+  for (size_t i = 0; i < c.share.size(); ++i) c.share[i] = static_cast<uint8_t>(13 * i + 2);
   m.push_back(c);
   net::Answer a;
   a.serverNonce = c.serverNonce;
-  for (size_t i = 0; i < a.proof.size(); ++i) a.proof[i] = static_cast<uint8_t>(7 * i + 1);
+  for (size_t i = 0; i < a.share.size(); ++i) a.share[i] = static_cast<uint8_t>(7 * i + 1);
+  for (size_t i = 0; i < a.tag.size(); ++i) a.tag[i] = static_cast<uint8_t>(5 * i + 3);
   m.push_back(a);
+  net::Confirm k;
+  for (size_t i = 0; i < k.tag.size(); ++i) k.tag[i] = static_cast<uint8_t>(9 * i + 4);
+  m.push_back(k);
   return m;
 }
 

@@ -24,7 +24,7 @@ void declareServerOptions(CLI::App& app, ServerCommand& c) {
                  "Seconds a seated player may stay not ready while the opponent is ready, before the seat is freed (0: for ever)")
       ->capture_default_str()->check(CLI::Range(0.0, 86400.0));
   app.add_option("--password-file", c.passwordFile,
-                 "Private match: joining needs the password on this file's first line (proven by challenge-response; "
+                 "Private match: joining needs the password on this file's first line (proven by a PAKE, CPace; "
                  "it never crosses the wire)")
       ->check(CLI::ExistingFile);
   app.add_option("--ban-file", o.banFile, "Refuse connections from the IPv4 addresses in this file (one per line, # comments); "

@@ -59,6 +59,8 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
   c.gameVersion = gameVersion();
   c.contentHash = contentHash_;
   c.password = options_.password;
+  privateMatch_ = !options_.password.empty();
+  net::forgetPassword(options_.password);  // the connections keep this run's key, no one the password
   c.banFile = options_.banFile;
   c.handshakeTimeout = options_.handshakeTimeout;
   c.packetsPerSecond = options_.packetsPerSecond;
@@ -495,7 +497,7 @@ net::ServerStatus MatchServer::status() const {
   // A private server tells strangers whether a seat is free, not who sits in it.
   for (int c = 0; c < 2; ++c)
     if (slots_[c].occupied)
-      st.players[c] = !options_.password.empty() ? "(private)" : slots_[c].name.empty() ? "?" : slots_[c].name;
+      st.players[c] = privateMatch_ ? "(private)" : slots_[c].name.empty() ? "?" : slots_[c].name;
   st.spectators = static_cast<uint16_t>(spectators());
   st.maxSpectators = static_cast<uint16_t>(options_.maxSpectators);
   st.matchesPlayed = static_cast<uint16_t>(std::min<size_t>(results_.size(), 65535));

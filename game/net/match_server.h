@@ -172,6 +172,7 @@ class MatchServer {
   std::string who(net::PeerId p) const;
 
   ServerOptions options_;
+  bool privateMatch_ = false;
   LogSink log_;
   uint64_t contentHash_;
   MatchCore core_;

@@ -246,15 +246,24 @@ void NetPlayer::update(double now) {
   if (linkOpen()) link_->flush();
 }
 
+void NetPlayer::refuseServer(net::Reason reason, const std::string& text) {
+  status_ = Status::Refused;
+  refusal_ = reason;
+  refusalText_ = text;
+  log_("refused: " + refusalText_);
+  disconnect();
+}
+
 void NetPlayer::onMessage(const net::Message& m, double now) {
   if (auto* w = std::get_if<net::Welcome>(&m)) {
+    if (!handshake_.mayJoin()) {
+      refuseServer(net::Reason::BadHandshake, "the server welcomed this client before the handshake was done "
+                                              "(a private server must prove the password first)");
+      return;
+    }
     if (w->tickHz != predictor_.tickHz()) {  // the content hash covers the rules, so only a broken server gets here
-      status_ = Status::Refused;
-      refusal_ = net::Reason::ContentMismatch;
-      refusalText_ = "the server ticks at " + std::to_string(w->tickHz) + " Hz, this client's rules at " +
-                     std::to_string(predictor_.tickHz()) + " Hz";
-      log_("refused: " + refusalText_);
-      disconnect();
+      refuseServer(net::Reason::ContentMismatch, "the server ticks at " + std::to_string(w->tickHz) +
+                                                     " Hz, this client's rules at " + std::to_string(predictor_.tickHz()) + " Hz");
       return;
     }
     welcome_ = *w;
@@ -277,14 +286,13 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
     if (status_ != Status::Handshake && status_ != Status::Reconnecting) return;
     auto reply = handshake_.answer(*c);
     if (auto* refusal = std::get_if<net::ClientHandshake::Refusal>(&reply)) {
-      status_ = Status::Refused;
-      refusal_ = refusal->reason;
-      refusalText_ = refusal->text;
-      log_("refused: " + refusalText_);
-      disconnect();
+      refuseServer(refusal->reason, refusal->text);
       return;
     }
     send(net::kControlChannel, std::get<net::Answer>(reply));
+  } else if (auto* k = std::get_if<net::Confirm>(&m)) {
+    if (status_ != Status::Handshake && status_ != Status::Reconnecting) return;
+    if (auto refusal = handshake_.confirm(*k)) refuseServer(refusal->reason, refusal->text);
   } else if (auto* r = std::get_if<net::Refuse>(&m)) {
     status_ = Status::Refused;
     refusal_ = r->reason;

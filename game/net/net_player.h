@@ -152,6 +152,8 @@ class NetPlayer {
   void startOver(const std::string& why, double secondsLeft);  // a fresh attempt, logged with why
   void giveUp(const std::string& why);
   std::string noAnswerText(double now) const;
+  // Gives up on this server: a refusal of ours, told to the user as the server's would be.
+  void refuseServer(net::Reason reason, const std::string& text);
 
   Content content_;
   ControllerOptions settings_;
