@@ -35,6 +35,13 @@ PasswordKey passwordKey(const std::string& password, const Salt& salt) {
   return key;
 }
 
+JoinSecret JoinSecret::derive(const std::string& password) {
+  JoinSecret s;
+  s.salt = randomSalt();
+  s.key = passwordKey(password, s.salt);
+  return s;
+}
+
 JoinPake::JoinPake(Side side, const PasswordKey& key, const Nonce& clientNonce, const Nonce& serverNonce,
                    const std::string& clientName)
     : side_(side),

@@ -23,6 +23,14 @@ using PasswordKey = std::array<uint8_t, 32>;
 // Throws std::runtime_error if libsodium cannot allocate Argon2id's memory.
 PasswordKey passwordKey(const std::string& password, const Salt& salt);
 
+// What a private server keeps of its password for a run: the salt and the key.
+struct JoinSecret {
+  Salt salt{};
+  PasswordKey key{};
+  // A fresh salt, and the password's key with it (Argon2id: 64 MiB, a tenth of a second).
+  static JoinSecret derive(const std::string& password);
+};
+
 // One side of one join's CPace run.
 class JoinPake {
  public:

@@ -16,11 +16,6 @@ ServerConnections::ServerConnections(const Shape& shape, ConnectionOptions setti
                                      std::unique_ptr<ServerTransport> transport)
     : shape_(shape), settings_(std::move(settings)), log_(std::move(log)), hostLog_(log_), transport_(std::move(transport)) {
   if (!settings_.banFile.empty()) bans_ = BanList::load(settings_.banFile);
-  if (!settings_.password.empty()) {
-    salt_ = randomSalt();
-    key_ = passwordKey(settings_.password, salt_);
-    forgetPassword(settings_.password);  // this run's key is all the server keeps
-  }
 }
 
 ServerConnections::~ServerConnections() = default;
@@ -162,10 +157,10 @@ void ServerConnections::onHello(PeerId p, Peer& peer, const Hello& hello) {
   peer.state = Peer::State::Challenged;
   Challenge c;
   c.serverNonce = peer.serverNonce;
-  if (key_) {
+  if (settings_.secret) {
     c.password = true;
-    c.salt = salt_;
-    peer.pake.emplace(JoinPake::Side::Server, *key_, hello.clientNonce, peer.serverNonce, hello.name);
+    c.salt = settings_.secret->salt;
+    peer.pake.emplace(JoinPake::Side::Server, settings_.secret->key, hello.clientNonce, peer.serverNonce, hello.name);
     c.share = peer.pake->share();
   }
   send(p, kControlChannel, c);
@@ -193,7 +188,7 @@ void ServerConnections::onAnswer(PeerId p, Peer& peer, const Answer& answer, dou
     ++stats_.badEchoes;
     return refuse(p, Reason::BadHandshake, "the answer does not echo the challenge");
   }
-  if (key_) {
+  if (settings_.secret) {
     // Every answer passes the host's bucket before it is checked: parallel connections
     // share it, and an empty bucket refuses right and wrong alike (no oracle).
     double wait = 0;

@@ -31,7 +31,7 @@ namespace sparring::net {
 struct ConnectionOptions {
   std::string gameVersion;        // what a Hello must carry
   uint64_t contentHash = 0;
-  std::string password;           // empty: an open server
+  std::optional<JoinSecret> secret;  // a private server's (join_password.h); none: an open server
   std::string banFile;            // empty: none
   double handshakeTimeout = 5.0;  // s from connect to a valid Answer (three legs, retried on a lossy link)
   double packetsPerSecond = 150;  // per peer, sustained (twice that in a burst); clients send ~31
@@ -124,8 +124,6 @@ class ServerConnections {
   std::map<PeerId, Peer> peers_;  // ordered: broadcasts go out in one order
   std::deque<ConnectionEvent> events_;
   BanList bans_;
-  Salt salt_{};
-  std::optional<PasswordKey> key_;
   std::map<std::string, Guesses> guesses_;
   ConnectionStats stats_;
 };

@@ -127,7 +127,7 @@ endif()
 # Every parser of outside bytes has a fuzz target (fuzz/*_fuzzer.cpp): a libFuzzer
 # binary in a clang build with -DSPARRING_FUZZ=ON (docs/hosting.md); in every
 # other build the same code replays its seed corpus (data/fuzz/NAME) under CTest.
-set(SPARRING_FUZZ_TARGETS decode status replay ban_list files server server_config)
+set(SPARRING_FUZZ_TARGETS decode status replay ban_list files server server_config client)
 foreach(name ${SPARRING_FUZZ_TARGETS})
   add_executable(sparring-fuzz-${name} fuzz/${name}_fuzzer.cpp)
   target_link_libraries(sparring-fuzz-${name} PRIVATE sparring_game sparring_envs sparring_server_options)

@@ -624,7 +624,10 @@ TEST_CASE("a server that does not know the password gets one guess a connection 
         if (pake->receive(a->share) && pake->confirms(a->tag)) ++rightGuesses;
         // It cannot confirm the key: it sends a tag of its own making, or none, and welcomes.
         if (confirmsWithJunk) rogue->sendMessage(peer, net::kControlChannel, net::Confirm{pake->tag()}, shape);
-        rogue->sendMessage(peer, net::kControlChannel, net::Welcome{0, 1, 30, 1.0, 2, "rogue"}, shape);
+        net::Welcome w;
+        w.slot = 0;
+        w.tickHz = 30;
+        rogue->sendMessage(peer, net::kControlChannel, w, shape);
       }
     }
     p->update(t);

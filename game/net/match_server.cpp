@@ -58,8 +58,9 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
   net::ConnectionOptions c;
   c.gameVersion = gameVersion();
   c.contentHash = contentHash_;
-  c.password = options_.password;
-  privateMatch_ = !options_.password.empty();
+  if (options_.joinSecret) c.secret = options_.joinSecret;
+  else if (!options_.password.empty()) c.secret = net::JoinSecret::derive(options_.password);
+  privateMatch_ = c.secret.has_value();
   net::forgetPassword(options_.password);  // the connections keep this run's key, no one the password
   c.banFile = options_.banFile;
   c.handshakeTimeout = options_.handshakeTimeout;

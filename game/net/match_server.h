@@ -27,6 +27,7 @@
 #include "game/match_core.h"
 #include "game/replay.h"
 #include "game/net/net_common.h"
+#include "net/join_password.h"
 #include "net/server_connections.h"
 #include "net/transport.h"
 
@@ -49,6 +50,9 @@ struct ServerOptions {
   bool recordTicks = false;            // keep every applied action (tests)
   std::string replayDir;               // write each match's replay here (game/replay.h); empty: none
   std::string password;                // joining needs it (net/join_password.h); empty: an open server
+  // Instead of `password`, one derived already: the fuzzer and tests, which cannot spend
+  // Argon2id's tenth of a second and 64 MiB on every server they make.
+  std::optional<net::JoinSecret> joinSecret;
   std::string banFile;                 // addresses refused at connect (net/ban_list.h); empty: none
   int maxPeersPerHost = 4;             // connections from one IP address: both seats and two spectators at most
   // Replays kept in replayDir (the oldest go first): at most this many files and bytes.

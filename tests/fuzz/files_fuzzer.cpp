@@ -17,6 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       case 1: sparring::loadPolicy(file.path()); break;
       case 2: sparring::loadExploration(file.path()); break;
     }
+    sparring::fuzz::accepted();
   } catch (const std::exception&) {
   }
   return 0;

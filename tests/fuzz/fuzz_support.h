@@ -16,6 +16,16 @@
 
 namespace sparring::fuzz {
 
+// Inputs the parser under test took as valid (a decoded message, a loaded file, a peer
+// that joined). The corpus replay checks it per file: a seed named seed-* must be
+// taken and one named bad-* refused, so that a format change that leaves the seeds
+// behind fails CTest instead of fuzzing nothing but the error paths.
+inline long& acceptedInputs() {
+  static long n = 0;
+  return n;
+}
+inline void accepted() { ++acceptedInputs(); }
+
 inline const net::Shape& ringShape() {
   static const net::Shape shape = [] {
     World world(loadScene(assetPath("scenes/ring.json")));
