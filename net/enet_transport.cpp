@@ -1,5 +1,9 @@
 #include "net/enet_transport.h"
 
+#include <algorithm>
+#include <cstddef>
+#include <cstring>
+#include <optional>
 #include <stdexcept>
 
 namespace sparring::net {
@@ -14,6 +18,22 @@ bool send(ENetPeer* peer, Channel channel, std::span<const uint8_t> bytes) {
     return false;
   }
   return true;
+}
+
+// The data field of the ENet CONNECT a datagram carries first, if it carries one. Read
+// with ENet's own protocol structs: the header (2 bytes, 4 with the sent time), the
+// checksum every Sparring host adds, then the command.
+std::optional<uint32_t> connectData(std::span<const uint8_t> d, bool checksums) {
+  if (d.size() < 2) return std::nullopt;
+  const uint16_t peerId = static_cast<uint16_t>(d[0] << 8 | d[1]);
+  if (peerId & ENET_PROTOCOL_HEADER_FLAG_COMPRESSED) return std::nullopt;
+  size_t at = peerId & ENET_PROTOCOL_HEADER_FLAG_SENT_TIME ? sizeof(ENetProtocolHeader) : offsetof(ENetProtocolHeader, sentTime);
+  if (checksums) at += sizeof(enet_uint32);
+  ENetProtocolConnect connect;
+  if (d.size() < at + sizeof connect) return std::nullopt;
+  std::memcpy(&connect, d.data() + at, sizeof connect);
+  if ((connect.header.command & ENET_PROTOCOL_COMMAND_MASK) != ENET_PROTOCOL_COMMAND_CONNECT) return std::nullopt;
+  return ENET_NET_TO_HOST_32(connect.data);
 }
 
 void takePacket(ENetEvent& e, TransportEvent& event) {
@@ -44,8 +64,20 @@ int ENET_CALLBACK EnetServerTransport::intercept(ENetHost*, ENetEvent*) {
   return servicing ? servicing->interceptDatagram() : 0;
 }
 
+bool EnetServerTransport::holdOffConnect(std::span<const uint8_t> datagram) {
+  if (reservedSlots_ == 0) return false;
+  const auto tag = connectData(datagram, host_->checksum != nullptr);
+  if (!tag) return false;
+  size_t free = 0;
+  for (size_t i = 0; i < host_->peerCount; ++i) free += host_->peers[i].state == ENET_PEER_STATE_DISCONNECTED;
+  if (free > reservedSlots_ || (*tag && std::count(seatTags_.begin(), seatTags_.end(), *tag))) return false;
+  ++connectsHeldOff_;
+  return true;
+}
+
 int EnetServerTransport::interceptDatagram() {
   const std::span<const uint8_t> datagram(host_->receivedData, host_->receivedDataLength);
+  if (holdOffConnect(datagram)) return 1;
   if (!looksLikeStatusDatagram(datagram)) return 0;
   const auto nonce = decodeStatusQuery(datagram);
   if (nonce && status_ && statusLimiter_.allow(host_->receivedAddress.host, now_)) {
@@ -200,7 +232,7 @@ EnetClientTransport::~EnetClientTransport() { close(); }
 void EnetClientTransport::open(double) {
   close();
   host_ = createClientHost();
-  peer_ = enet_host_connect(host_.get(), &server_, kChannelCount, 0);
+  peer_ = enet_host_connect(host_.get(), &server_, kChannelCount, seatTag_);
   if (!peer_) throw std::runtime_error("cannot start a connection to " + addressText(server_));
 }
 

@@ -30,8 +30,15 @@ class EnetServerTransport : public ServerTransport {
   void shutdown(uint32_t reason) override;
   void answerStatusQueries(std::function<ServerStatus()> status) override { status_ = std::move(status); }
   long statusQueriesRefused() const override { return statusLimiter_.refused(); }
+  void reserveSlots(size_t slots, std::vector<uint32_t> seatTags) override {
+    reservedSlots_ = slots, seatTags_ = std::move(seatTags);
+  }
+  long connectsHeldOff() const override { return connectsHeldOff_; }
 
  private:
+  // Whether a connect (the datagram's ENet CONNECT, if it is one) must be dropped: only
+  // reserved slots are free, and it carries no seat's tag.
+  bool holdOffConnect(std::span<const uint8_t> datagram);
   ENetPeer* find(PeerId id) const;
   void dropHalfOpen(double now);
   // ENet's intercept hook: our status datagrams are answered (or dropped) here, the rest go to ENet.
@@ -54,6 +61,9 @@ class EnetServerTransport : public ServerTransport {
   std::function<ServerStatus()> status_;
   StatusLimiter statusLimiter_;
   double now_ = 0;
+  size_t reservedSlots_ = 0;
+  std::vector<uint32_t> seatTags_;
+  long connectsHeldOff_ = 0;
 };
 
 class EnetClientTransport : public ClientTransport {
@@ -66,6 +76,7 @@ class EnetClientTransport : public ClientTransport {
   bool isOpen() const override { return host_ != nullptr; }
   PeerId server() const override { return connected_ ? 1 : 0; }
   void ping() override;
+  void setSeatTag(uint32_t tag) override { seatTag_ = tag; }
   std::string serverAddress() const override { return addressText(server_); }
 
   bool poll(double now, TransportEvent& event) override;
@@ -83,6 +94,7 @@ class EnetClientTransport : public ClientTransport {
   HostPtr host_;
   ENetPeer* peer_ = nullptr;
   bool connected_ = false;
+  uint32_t seatTag_ = 0;
   uint64_t closedSent_ = 0, closedReceived_ = 0;  // of connections already closed
 };
 

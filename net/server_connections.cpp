@@ -47,6 +47,7 @@ void ServerConnections::update(double now) {
   }
   if (!transport_) return;
   stats_.halfOpenDropped = transport_->halfOpenDropped();
+  stats_.connectsHeldOff = transport_->connectsHeldOff();
   dropLateHandshakes(now);
 }
 

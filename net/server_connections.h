@@ -43,6 +43,7 @@ struct ConnectionOptions {
 struct ConnectionStats {
   long packets = 0, malformed = 0, outOfPlace = 0, rateLimited = 0;
   long handshakeTimeouts = 0, halfOpenDropped = 0, refused = 0, kicked = 0;
+  long connectsHeldOff = 0;  // connects dropped while only the slots kept for returning players were free
   long wrongPasswords = 0, guessesRefused = 0, banned = 0, hostLimited = 0, badEchoes = 0;
 };
 
@@ -83,6 +84,11 @@ class ServerConnections {
   uint16_t port() const { return transport_ ? transport_->port() : 0; }
   void answerStatusQueries(std::function<ServerStatus()> status);
   long statusQueriesRefused() const { return transport_ ? transport_->statusQueriesRefused() : 0; }
+  // ServerTransport::reserveSlots: the last slots kept for these seats' returning players.
+  void reserveSlots(size_t slots, std::vector<uint32_t> seatTags) {
+    if (transport_) transport_->reserveSlots(slots, std::move(seatTags));
+  }
+
   const ConnectionStats& stats() const { return stats_; }
   // Peers connected at the transport, joined or not (bounded by the transport's slots).
   size_t peerCount() const { return peers_.size(); }

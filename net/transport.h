@@ -69,6 +69,13 @@ class ServerTransport : public Transport {
   virtual void answerStatusQueries(std::function<ServerStatus()> status) { (void)status; }
   // Status queries left unanswered by the rate limit so far.
   virtual long statusQueriesRefused() const { return 0; }
+  // Keep the last `slots` connection slots for connects that carry one of `seatTags`
+  // (seatTag() of a seat's reconnect token): a flood of connects from many hosts then
+  // cannot keep a dropped player from taking its seat back. Transports whose slots do
+  // not run out (the simulated one) ignore it.
+  virtual void reserveSlots(size_t slots, std::vector<uint32_t> seatTags) { (void)slots, (void)seatTags; }
+  // Connects refused because only reserved slots were left.
+  virtual long connectsHeldOff() const { return 0; }
 };
 
 // A client's end: one connection attempt at a time to one server.
@@ -83,8 +90,15 @@ class ClientTransport : public Transport {
   virtual PeerId server() const = 0;
   // Ask for a round-trip measurement (ENet learns RTT only from acknowledged packets).
   virtual void ping() {}
+  // The next attempts' connect carries this tag (seatTag() of the reconnect token; 0:
+  // none), which may use a slot the server keeps for returning players.
+  virtual void setSeatTag(uint32_t tag) { (void)tag; }
   virtual std::string serverAddress() const = 0;
 };
+
+// What a connect carries of a reconnect token, in the 32 bits ENet's connect has for
+// data: never 0 (none).
+inline uint32_t seatTag(uint64_t token) { return token ? static_cast<uint32_t>(token ^ (token >> 32)) | 1u : 0u; }
 
 // How many connections a UDP server holds, and for how long one may stay half-open.
 struct UdpLimits {

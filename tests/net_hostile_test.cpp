@@ -399,6 +399,58 @@ TEST_CASE("a CONNECT flood at 400 a second from one host keeps no one out and no
   CHECK(s.server->results().empty());  // nobody forfeited
 }
 
+TEST_CASE("a CONNECT flood that fills every slot still lets a dropped player take its seat back", "[net][udp][flood]") {
+  // Many hosts (one here, allowed as many: maxPeersPerHost) keep every connection slot
+  // half-open. The last two are kept for connects that carry a seat's token.
+  ServerOptions o;
+  o.handshakeTimeout = 2;
+  o.maxSpectators = 0;
+  o.maxPeersPerHost = 200;
+  Setup s(o);
+  net::HostPtr evil = hostOn("127.0.0.2", 256);
+  REQUIRE(evil);
+  long connects = 0;
+  const double floodFrom = now();
+  auto flood = [&] {
+    while (connects < 3000 * (now() - floodFrom)) {
+      ENetPeer* p = &evil->peers[connects % evil->peerCount];
+      enet_peer_reset(p);
+      const ENetAddress a = s.address();
+      enet_host_connect(evil.get(), &a, net::kChannelCount, 0);
+      enet_host_flush(evil.get());
+      ++connects;
+    }
+  };
+  Content fast = s.content;
+  fast.controller.evaluationsPerTick = 4;
+  auto red = std::make_unique<NetPlayer>(fast, NetPlayerOptions{}, kQuiet);
+  auto blue = std::make_unique<NetPlayer>(fast, NetPlayerOptions{}, kQuiet);
+  red->connect(s.url(), now());
+  blue->connect(s.url(), now());
+  REQUIRE(pump(*s.server, {}, {red.get(), blue.get()}, 6, [&] { return s.server->core().tickCount() > 15; }));
+  pump(*s.server, {}, {red.get(), blue.get()}, 1.5, [] { return false; }, flood);
+  const long heldOffBefore = s.server->connectionStats().connectsHeldOff;
+  CHECK(heldOffBefore > 0);  // the flood has every slot but the reserved ones
+  // A newcomer without a token waits behind the flood...
+  auto newcomer = std::make_unique<NetPlayer>(fast, NetPlayerOptions{}, kQuiet);
+  newcomer->connect(s.url(), now());
+  // ...while red's client dies and comes back with its token, within the grace.
+  const uint64_t token = red->token();
+  red.reset();
+  NetPlayerOptions back;
+  back.reconnectToken = token;
+  auto again = std::make_unique<NetPlayer>(fast, back, kQuiet);
+  const double t0 = now();
+  again->connect(s.url(), t0);
+  REQUIRE(pump(*s.server, {}, {again.get(), blue.get(), newcomer.get()}, 8,
+               [&] { return again->status() == NetPlayer::Status::Playing; }, flood));
+  CHECK(again->slot() == 0);
+  CHECK(s.server->results().empty());  // nobody forfeited
+  INFO(connects << " CONNECTs, " << s.server->connectionStats().connectsHeldOff << " held off; red back after "
+                << now() - t0 << " s");
+  CHECK(s.server->connectionStats().connectsHeldOff > heldOffBefore);
+}
+
 TEST_CASE("log lines about one host are rate-limited, and what was held back is summed up", "[net][hostile]") {
   std::vector<std::string> lines;
   net::HostLogLimiter limiter([&](const std::string& l) { lines.push_back(l); }, 5, 10);

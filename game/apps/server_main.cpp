@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
         " unexpected, " + std::to_string(s.rateLimited) + " over the rate limit; " + std::to_string(s.refused) +
         " refused (" + std::to_string(s.wrongPasswords + s.guessesRefused) + " wrong or throttled passwords, " +
         std::to_string(s.banned) + " banned, " + std::to_string(s.hostLimited) + " over the per-address limit), " +
-        std::to_string(s.handshakeTimeouts + s.halfOpenDropped) + " timed out in the handshake");
+        std::to_string(s.handshakeTimeouts + s.halfOpenDropped) + " timed out in the handshake, " +
+        std::to_string(s.connectsHeldOff) + " connects held off the slots kept for returning players");
   });
 }

@@ -18,6 +18,7 @@ namespace {
 
 constexpr int kMaxTicksAhead = 90;   // inputs further ahead than 3 s are junk
 constexpr int kMaxCatchUpTicks = 3;  // per update; further behind, the schedule slips
+constexpr size_t kSlotsReservedForSeats = 2;  // connection slots only a seat's returning player may take
 constexpr double kHalfOpenSeconds = 2.0;  // an ENet connect completes in one round trip; a retry or two fits
 
 double cpuSeconds() {
@@ -116,9 +117,18 @@ std::string MatchServer::who(net::PeerId p) const {
   return s;
 }
 
+void MatchServer::reserveSlotsForSeats() {
+  // Both seats' players: one whose link blipped may be back before we notice it left.
+  std::vector<uint32_t> tags;
+  for (const Slot& s : slots_)
+    if (s.occupied && s.token) tags.push_back(net::seatTag(s.token));
+  connections_->reserveSlots(kSlotsReservedForSeats, std::move(tags));
+}
+
 void MatchServer::update(double now) {
   if (!connections_) return;
   lastNow_ = now;
+  reserveSlotsForSeats();
   service(now);
   forfeitAbsentPlayers(now);
   dismissIdlePlayers(now);

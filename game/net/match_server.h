@@ -163,6 +163,7 @@ class MatchServer {
   void onLeft(net::PeerId p, double now);
   void onMessage(net::PeerId p, const net::Message& message, double now);
   void onInput(Slot& slot, const net::Input& input);
+  void reserveSlotsForSeats();
   void forfeitAbsentPlayers(double now);
   void dismissIdlePlayers(double now);
   void startMatch(double now);

@@ -70,6 +70,7 @@ void NetPlayer::openConnection() {
   connected_ = false;
   ++attempts_;
   attemptStartedAt_ = lastUpdate_;
+  link_->setSeatTag(options_.role == net::Role::Player ? net::seatTag(options_.reconnectToken) : 0);
   link_->open(lastUpdate_);
   if (status_ != Status::Reconnecting) status_ = Status::Connecting;
 }
