@@ -69,6 +69,11 @@ add_test(NAME server_writes_replays_that_verify
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/server_replay_test.py
                  $<TARGET_FILE:sparring-server> $<TARGET_FILE:sparring-bot> $<TARGET_FILE:sparring-bench>)
 set_tests_properties(server_writes_replays_that_verify PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# The host's chaos: the server killed and restarted, stopped 10 s, its replay folder
+# full, a player killed (scripts/chaos.py; full-disk is skipped where no tmpfs mounts).
+add_test(NAME chaos_server_killed_stopped_full_and_a_client_killed
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/chaos.py --bin $<TARGET_FILE_DIR:sparring-server>)
+set_tests_properties(chaos_server_killed_stopped_full_and_a_client_killed PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME bench_proxy_forwards_and_impairs
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_proxy_test.py $<TARGET_FILE:sparring-bench>)
 set_tests_properties(bench_proxy_forwards_and_impairs PROPERTIES TIMEOUT 120)

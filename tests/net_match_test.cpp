@@ -318,6 +318,53 @@ TEST_CASE("a player whose link dies takes its slot back by itself and the match 
   REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return red->matchOver() && blue->matchOver(); }));
 }
 
+TEST_CASE("players of a server that died mid-match join the restarted one and play its match to the end", "[netsim]") {
+  // Once, a client back from a dead server kept the old match's snapshot: a Running
+  // phase that hid the new server's lobby, so it never said Ready (scripts/chaos.py kill).
+  Ring s;
+  auto red = makePlayer(), blue = makePlayer();
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 10, [&] { return s.server->core().tickCount() > 60; }));
+  // kill -9: both links go silent, and a new server process comes up on the port.
+  s.network.sever(0, s.clock);
+  s.network.sever(1, s.clock);
+  s.server.reset();
+  Content content = loadContent();
+  content.rules.rounds = 1;
+  content.rules.roundSeconds = 5;
+  s.server = std::make_unique<MatchServer>(content, ServerOptions{}, kQuiet, s.network.listen());
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 40, [&] { return !s.server->results().empty(); }));
+  CHECK(s.server->results()[0].ticks >= 100);  // a whole match (or a knock-out in it), not a leftover
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 5, [&] { return red->matchOver() && blue->matchOver(); }));
+  CHECK(red->stats().divergences == 0);
+  CHECK(blue->stats().divergences == 0);
+}
+
+TEST_CASE("a player who came while the seats were taken sits down when one frees, and plays", "[netsim]") {
+  // Once, whoever came in the seconds after a forfeit stayed a spectator for good
+  // (scripts/chaos.py dead-client): the dead player's seat freed only after it sat down.
+  ServerOptions o;
+  o.reconnectGrace = 1;
+  Ring s(o);
+  auto red = makePlayer(), blue = makePlayer(), third = makePlayer();
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 10, [&] { return s.server->core().tickCount() > 20; }));
+  s.join(*third);
+  REQUIRE(s.runUntil({red.get(), blue.get(), third.get()}, 5, [&] { return third->status() == NetPlayer::Status::Spectating; }));
+  s.network.sever(0, s.clock);  // red is gone for good
+  red.reset();
+  REQUIRE(s.runUntil({blue.get(), third.get()}, 20, [&] { return !s.server->results().empty(); }));
+  CHECK(s.server->results()[0].forfeit);
+  REQUIRE(s.runUntil({blue.get(), third.get()}, 30, [&] { return s.server->results().size() == 2; }));
+  CHECK(third->slot() == 0);
+  CHECK_FALSE(s.server->results()[1].forfeit);
+  REQUIRE(s.runUntil({blue.get(), third.get()}, 5, [&] { return third->matchOver(); }));
+}
+
 TEST_CASE("a player who comes back after the match ended still learns the result", "[netsim]") {
   Ring s;
   auto red = makePlayer(), blue = makePlayer();

@@ -152,6 +152,7 @@ void MatchServer::update(double now) {
       s.newestInput = 0;
       s.held = readyTargets(core_.world(), c);
     }
+    seatWaitingPlayers();
     broadcastLobby();
   }
   connections_->flush();
@@ -219,6 +220,7 @@ void MatchServer::onLeft(net::PeerId p, double now) {
   } else {
     s = Slot{};
     s.held = readyTargets(core_.world(), peer.slot);
+    seatWaitingPlayers();
   }
   broadcastLobby();
 }
@@ -293,12 +295,9 @@ void MatchServer::onJoined(net::PeerId p, const net::Hello& hello) {
                                 hello.role == net::Role::Player
                                     ? "both player slots are taken and the spectator seats are full"
                                     : "the spectator seats are full");
-  net::Welcome w;
-  w.slot = slot;
-  w.gameSpeed = options_.gameSpeed;
-  w.tickHz = static_cast<uint16_t>(core_.tickHz());
-  w.inputDelayTicks = static_cast<uint16_t>(options_.inputDelayTicks);
-  w.serverName = options_.name.substr(0, net::kMaxNameLength);
+  net::Welcome w = welcomeFor(slot);
+  peer.wantsSeat = hello.role == net::Role::Player;
+  peer.arrival = ++arrivals_;
   peers_[p] = peer;
   Peer& joined = peers_[p];
   if (slot >= 0) {
@@ -325,6 +324,42 @@ void MatchServer::onJoined(net::PeerId p, const net::Hello& hello) {
       (hello.reconnectToken == lastMatchTokens_[0] || hello.reconnectToken == lastMatchTokens_[1]))
     send(p, net::kControlChannel, *lastOver_);
   broadcastLobby();
+}
+
+net::Welcome MatchServer::welcomeFor(int slot) const {
+  net::Welcome w;
+  w.slot = slot;
+  w.gameSpeed = options_.gameSpeed;
+  w.tickHz = static_cast<uint16_t>(core_.tickHz());
+  w.inputDelayTicks = static_cast<uint16_t>(options_.inputDelayTicks);
+  w.serverName = options_.name.substr(0, net::kMaxNameLength);
+  return w;
+}
+
+void MatchServer::seatWaitingPlayers() {
+  if (phase_ != net::Phase::Lobby) return;
+  for (int c = 0; c < 2; ++c) {
+    if (slots_[c].occupied) continue;
+    net::PeerId next = 0;
+    uint64_t earliest = UINT64_MAX;
+    for (const auto& [p, peer] : peers_)
+      if (peer.state == Peer::State::Spectator && peer.wantsSeat && peer.arrival < earliest) next = p, earliest = peer.arrival;
+    if (!next) return;
+    Peer& peer = peers_[next];
+    Slot& s = slots_[c];
+    s = Slot{};
+    s.held = readyTargets(core_.world(), c);
+    s.occupied = true;
+    s.peer = next;
+    s.token = net::randomToken();
+    s.name = peer.name;
+    peer.state = Peer::State::Player;
+    peer.slot = c;
+    net::Welcome w = welcomeFor(c);
+    w.token = s.token;
+    send(next, net::kControlChannel, w);
+    log_(who(next) + " takes the free seat");
+  }
 }
 
 void MatchServer::onInput(Slot& slot, const net::Input& input) {
@@ -496,7 +531,7 @@ void MatchServer::writeReplay(bool forfeit) {
       log_("removed " + std::to_string(removed.size()) + " old replay(s), keeping at most " +
            std::to_string(options_.replayKeep) + " files and " + std::to_string(options_.replayMaxBytes >> 20) + " MiB");
   } catch (const std::exception& e) {  // a full disk must not stop the server
-    log_(std::string("cannot write the replay: ") + e.what());
+    log_("match " + std::to_string(results_.size()) + " has no replay: " + e.what());
   }
 }
 

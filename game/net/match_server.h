@@ -137,6 +137,8 @@ class MatchServer {
     enum class State { Player, Spectator } state = State::Spectator;
     int slot = -1;
     std::string address, name;
+    bool wantsSeat = false;  // a spectator who asked for a player's seat
+    uint64_t arrival = 0;    // order of joining: who waited longest sits down first
   };
   struct Slot {
     bool occupied = false;
@@ -164,6 +166,9 @@ class MatchServer {
   void onMessage(net::PeerId p, const net::Message& message, double now);
   void onInput(Slot& slot, const net::Input& input);
   void reserveSlotsForSeats();
+  // In the lobby, a free seat goes to the spectator who asked for one and waited longest.
+  void seatWaitingPlayers();
+  net::Welcome welcomeFor(int slot) const;
   void forfeitAbsentPlayers(double now);
   void dismissIdlePlayers(double now);
   void startMatch(double now);
@@ -177,6 +182,7 @@ class MatchServer {
   std::string who(net::PeerId p) const;
 
   ServerOptions options_;
+  uint64_t arrivals_ = 0;
   bool privateMatch_ = false;
   LogSink log_;
   uint64_t contentHash_;

@@ -267,6 +267,15 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
                                                      " Hz, this client's rules at " + std::to_string(predictor_.tickHz()) + " Hz");
       return;
     }
+    // A seat of another token is another server run (a restarted server) or another
+    // seat: what this client knew of the last match (its snapshot, its result, its
+    // plans) is not of this one, and would hide the new server's lobby and ticks.
+    if (!welcome_ || welcome_->token != w->token || welcome_->slot != w->slot) {
+      snapshot_.reset();
+      over_.reset();
+      clockValid_ = false;
+      forgetPlanning();
+    }
     welcome_ = *w;
     status_ = w->slot >= 0 ? Status::Lobby : Status::Spectating;
     log_(w->slot >= 0 ? std::string("joined '") + w->serverName + "' as " + (w->slot == 0 ? "red" : "blue")
@@ -323,6 +332,14 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
   }
 }
 
+void NetPlayer::forgetPlanning() {
+  planning_ = false;
+  sent_.clear();
+  sentAt_.clear();
+  predictedAt_.clear();
+  opponentPlans_.clear();
+}
+
 void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
   if (snapshot_) {
     const bool newMatch = s.match != snapshot_->match;
@@ -340,13 +357,7 @@ void NetPlayer::onSnapshot(const net::Snapshot& s, double now) {
       ++stats_.stale;
       return;
     }
-    if (newMatch) {
-      planning_ = false;
-      sent_.clear();
-      sentAt_.clear();
-      predictedAt_.clear();
-      opponentPlans_.clear();
-    }
+    if (newMatch) forgetPlanning();
   }
   ++stats_.snapshots;
   // The server sends one snapshot per tick: a gap in the ticks is snapshots the link lost.

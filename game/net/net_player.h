@@ -154,6 +154,8 @@ class NetPlayer {
   std::string noAnswerText(double now) const;
   // Gives up on this server: a refusal of ours, told to the user as the server's would be.
   void refuseServer(net::Reason reason, const std::string& text);
+  // Drops what planning kept of the ticks (sent inputs, predictions, opponent plans).
+  void forgetPlanning();
 
   Content content_;
   ControllerOptions settings_;
