@@ -140,7 +140,10 @@ def main():
     server_log = open(tmp / "server.log", "w")
     server = subprocess.Popen([a.server, "--port", str(port), "--bind", "127.0.0.1", "--rounds", "1",
                                "--round-seconds", str(a.round_seconds), "--replays", str(tmp / "replays"),
-                               "--replay-keep", "10", "--name", "soak"], stderr=server_log, env=env)
+                               "--replay-keep", "10", "--name", "soak",
+                               # Everything comes from 127.0.0.1 here, standing for many hosts: the bots
+                               # (through the proxy), the spectator and the bad Hellos.
+                               "--max-per-address", "64"], stderr=server_log, env=env)
     time.sleep(1.5)
     proxy = StressProxy(port)
     proxy.start()

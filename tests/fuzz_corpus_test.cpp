@@ -42,6 +42,26 @@ TEST_CASE("write the fuzz seed corpora", "[.corpus]") {
   for (int t = 0; t < 5; ++t) sim.tick(swing, swing);
   int i = 0;
   for (const net::Message& m : test::sampleMessages(sim)) writeSeed("decode", "seed-" + std::to_string(i++), net::encode(m, sim.shape()));
+  // More snapshots, the largest and most common message: without plans, in the countdown,
+  // at the end, with a punch command and a plan far ahead.
+  for (const net::Message& m : test::sampleMessages(sim)) {
+    const auto* snap = std::get_if<net::Snapshot>(&m);
+    if (!snap) continue;
+    net::Snapshot bare = *snap;
+    bare.plans[0] = bare.plans[1] = {};
+    writeSeed("decode", "seed-snapshot-bare", net::encode(bare, sim.shape()));
+    net::Snapshot countdown = bare;
+    countdown.tick = 0;
+    countdown.phase = net::Phase::Lobby;
+    writeSeed("decode", "seed-snapshot-countdown", net::encode(countdown, sim.shape()));
+    net::Snapshot over = *snap;
+    over.phase = net::Phase::Over;
+    over.status.outcome = 1;
+    over.status.winner = 1;
+    over.commands[0] = {2, 1, 3, {100, -200, 300}};
+    over.plans[1].tick = 4000000;
+    writeSeed("decode", "seed-snapshot-over", net::encode(over, sim.shape()));
+  }
 
   writeSeed("status", "seed-query", net::encodeStatusQuery(0x01020304));
   net::ServerStatus st;

@@ -11,7 +11,7 @@
 //   3 Snapshot of a real match (byte, byte: tick; arg: match number, plans on bit 3)
 //   4 MatchOver (arg: forfeit)            5 Refuse (arg: reason)
 //   6 raw packet (byte: length, bytes; arg: channel)
-//   7 advance time (byte: ms x 4)         8 Confirm (a tag of the input's bytes)
+//   7 advance time (byte: ms x 2)         8 Confirm (a tag of the input's bytes)
 //   9 the server closes the link          10 Snapshot with the plan ticks the input gives
 //   11 Challenge of a private server (the client has no password: it must refuse)
 #include <memory>
@@ -32,6 +32,7 @@ const Content& content() {
     Content c = loadContent();
     c.controller.evaluationsPerTick = 2;  // the client plans once a tick it plays: keep it cheap
     c.controller.population = 2;
+    c.controller.horizon = 0.1;
     c.controller.deadlineSeconds = 0;
     return c;
   }();
@@ -150,7 +151,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         at += n;
         break;
       }
-      case 7: pump(next() * 4e-3); break;
+      case 7: pump(next() * 2e-3); break;
       case 8: {
         net::Confirm k;
         for (size_t i = 0; i < k.tag.size(); ++i) k.tag[i] = next();
@@ -172,7 +173,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     pump(2e-3);
   }
-  pump(0.2);
+  pump(0.05);
   if (tookWelcome) fuzz::accepted();  // it joined the server at some point
   const NetPlayerStats& st = player.stats();
   if (st.predictionError.size() > NetPlayerStats::kMaxSamples || st.planSeconds.size() > NetPlayerStats::kMaxSamples) std::abort();
