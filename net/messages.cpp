@@ -29,7 +29,8 @@ template <class S>
 bool serialize(S& s, Welcome& m, const Shape&) {
   return serializeInt32(s, m.slot, -1, 1) && serializeUint(s, m.token) && serializeUint(s, m.tickHz, 240) &&
          serializeFloat(s, m.gameSpeed) && m.gameSpeed > 0 && m.gameSpeed <= 10 &&
-         serializeUint(s, m.inputDelayTicks, 60) && serializeString(s, m.serverName, kMaxNameLength);
+         serializeUint(s, m.inputDelayTicks, 60) && serializeString(s, m.serverName, kMaxNameLength) &&
+         serializeUint(s, m.serverRun);
 }
 
 template <class S>

@@ -73,6 +73,7 @@ struct Welcome {
   double gameSpeed = 1.0;
   uint16_t inputDelayTicks = 2;
   std::string serverName;
+  uint64_t serverRun = 0;        // drawn when the server starts: a client back after a restart knows it
 };
 
 struct Refuse {

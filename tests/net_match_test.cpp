@@ -381,6 +381,40 @@ TEST_CASE("a player who comes back after the match ended still learns the result
   CHECK(red->slot() == 0);
 }
 
+TEST_CASE("a player who reconnects after a match it heard the end of does not hear a second one", "[netsim]") {
+  // The server sends the last result again to a player of it who comes back; a client
+  // that forgot it had heard it would count it twice (sparring-bot --matches, the soak's
+  // result counts). Only another server run makes a client forget the last match.
+  ServerOptions o;
+  o.overDuration = 0.5;
+  Ring s(o);
+  auto red = makePlayer(), blue = makePlayer();
+  s.join(*red);
+  REQUIRE(s.runUntil({red.get()}, 5, [&] { return red->slot() == 0; }));
+  s.join(*blue);
+  int heard = 0;
+  bool wasOver = false;
+  auto count = [&] {
+    const bool over = red->matchOver().has_value();
+    if (over && !wasOver) ++heard;
+    wasOver = over;
+  };
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 20, [&] { count(); return red->matchOver().has_value(); }));
+  REQUIRE(s.runUntil({red.get(), blue.get()}, 2, [&] { count(); return s.server->phase() == net::Phase::Lobby; }));
+  const uint64_t seatToken = red->token();
+  s.network.sever(0, s.clock);  // red's link dies in the lobby, and it comes back...
+  s.runUntil({blue.get()}, 3, [] { return false; });  // ...after the server gave its seat up (a new token)
+  bool reconnected = false;
+  s.runUntil({red.get(), blue.get()}, 10, [&] {
+    count();
+    reconnected = reconnected || red->status() == NetPlayer::Status::Reconnecting;
+    return reconnected && s.server->phase() == net::Phase::Running && s.server->core().tickCount() > 10;
+  });
+  CHECK(reconnected);
+  CHECK(red->token() != seatToken);  // a new seat, and the result sent again
+  CHECK(heard == 1);
+}
+
 TEST_CASE("after a match the server returns to the lobby, plays a rematch and counts its matches", "[netsim]") {
   ServerOptions o;
   o.matches = 2;

@@ -333,6 +333,7 @@ net::Welcome MatchServer::welcomeFor(int slot) const {
   w.tickHz = static_cast<uint16_t>(core_.tickHz());
   w.inputDelayTicks = static_cast<uint16_t>(options_.inputDelayTicks);
   w.serverName = options_.name.substr(0, net::kMaxNameLength);
+  w.serverRun = serverRun_;
   return w;
 }
 

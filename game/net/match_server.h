@@ -183,6 +183,7 @@ class MatchServer {
 
   ServerOptions options_;
   uint64_t arrivals_ = 0;
+  const uint64_t serverRun_ = net::randomToken();  // Welcome::serverRun
   bool privateMatch_ = false;
   LogSink log_;
   uint64_t contentHash_;

@@ -267,10 +267,11 @@ void NetPlayer::onMessage(const net::Message& m, double now) {
                                                      " Hz, this client's rules at " + std::to_string(predictor_.tickHz()) + " Hz");
       return;
     }
-    // A seat of another token is another server run (a restarted server) or another
-    // seat: what this client knew of the last match (its snapshot, its result, its
-    // plans) is not of this one, and would hide the new server's lobby and ticks.
-    if (!welcome_ || welcome_->token != w->token || welcome_->slot != w->slot) {
+    // Another server run (a restarted server): what this client knew of the last match
+    // (its snapshot, its result, its plans) is not of this server, and would hide its
+    // lobby and ticks. The same run keeps it, so that a result sent again after a
+    // reconnect is not heard as a second one.
+    if (!welcome_ || welcome_->serverRun != w->serverRun) {
       snapshot_.reset();
       over_.reset();
       clockValid_ = false;
