@@ -13,16 +13,14 @@ static_assert(crypto_hash_sha512_BYTES == 64 && crypto_auth_hmacsha512_BYTES == 
 
 constexpr size_t kSha512BlockBytes = 128;
 
+void append(Bytes& out, View data) { out.insert(out.end(), data.begin(), data.end()); }
+
+}  // namespace
+
 void ensureSodium() {
   static const bool ready = sodium_init() >= 0;
   if (!ready) throw std::runtime_error("libsodium could not be initialised");
 }
-
-View text(std::string_view s) { return {reinterpret_cast<const uint8_t*>(s.data()), s.size()}; }
-
-void append(Bytes& out, View data) { out.insert(out.end(), data.begin(), data.end()); }
-
-}  // namespace
 
 Bytes prependLen(View data) {
   Bytes out;
@@ -49,7 +47,7 @@ Bytes generatorString(View dsi, View prs, View ci, View sid) {
 
 Point calculateGenerator(View prs, View ci, View sid) {
   ensureSodium();
-  const Bytes s = generatorString(text(kDsi), prs, ci, sid);
+  const Bytes s = generatorString(bytesOf(kDsi), prs, ci, sid);
   uint8_t hash[crypto_hash_sha512_BYTES];
   crypto_hash_sha512(hash, s.data(), s.size());
   Point g;
@@ -81,8 +79,8 @@ std::optional<Point> scalarMultVfy(const Scalar& y, const Point& X) {
 Key intermediateKey(View sid, const Point& K, const Point& Ya, View ADa, const Point& Yb, View ADb) {
   ensureSodium();
   Bytes dsi;
-  append(dsi, text(kDsi));
-  append(dsi, text("_ISK"));
+  append(dsi, bytesOf(kDsi));
+  append(dsi, bytesOf("_ISK"));
   Bytes m = lvCat({dsi, sid, K});
   append(m, lvCat({Ya, ADa}));
   append(m, lvCat({Yb, ADb}));
@@ -96,7 +94,7 @@ Key macKey(View sid, const Key& isk) {
   ensureSodium();
   crypto_hash_sha512_state state;
   crypto_hash_sha512_init(&state);
-  const View label = text("CPaceMac");
+  const View label = bytesOf("CPaceMac");
   crypto_hash_sha512_update(&state, label.data(), label.size());
   crypto_hash_sha512_update(&state, sid.data(), sid.size());
   crypto_hash_sha512_update(&state, isk.data(), isk.size());

@@ -13,6 +13,7 @@
 #include <initializer_list>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace sparring::net::cpace {
@@ -24,6 +25,11 @@ using Scalar = std::array<uint8_t, 32>;  // little endian
 using Key = std::array<uint8_t, 64>;     // SHA-512 sized: ISK, the MAC key, a MAC tag
 
 constexpr const char* kDsi = "CPaceRistretto255";
+
+// libsodium ready for use (once a process); throws std::runtime_error if it cannot be.
+void ensureSodium();
+// A string's bytes, for the functions below.
+inline View bytesOf(std::string_view s) { return {reinterpret_cast<const uint8_t*>(s.data()), s.size()}; }
 
 // The draft's string utilities: LEB128 length before the bytes, and that for each part.
 Bytes prependLen(View data);

@@ -1,6 +1,5 @@
 #include "net/enet_transport.h"
 
-#include <algorithm>
 #include <cstddef>
 #include <cstring>
 #include <optional>
@@ -70,7 +69,7 @@ bool EnetServerTransport::holdOffConnect(std::span<const uint8_t> datagram) {
   if (!tag) return false;
   size_t free = 0;
   for (size_t i = 0; i < host_->peerCount; ++i) free += host_->peers[i].state == ENET_PEER_STATE_DISCONNECTED;
-  if (free > reservedSlots_ || (*tag && std::count(seatTags_.begin(), seatTags_.end(), *tag))) return false;
+  if (free > reservedSlots_ || (*tag && holdsSeat_ && holdsSeat_(*tag))) return false;
   ++connectsHeldOff_;
   return true;
 }

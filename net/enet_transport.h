@@ -30,8 +30,8 @@ class EnetServerTransport : public ServerTransport {
   void shutdown(uint32_t reason) override;
   void answerStatusQueries(std::function<ServerStatus()> status) override { status_ = std::move(status); }
   long statusQueriesRefused() const override { return statusLimiter_.refused(); }
-  void reserveSlots(size_t slots, std::vector<uint32_t> seatTags) override {
-    reservedSlots_ = slots, seatTags_ = std::move(seatTags);
+  void reserveSlots(size_t slots, std::function<bool(uint32_t)> holdsSeat) override {
+    reservedSlots_ = slots, holdsSeat_ = std::move(holdsSeat);
   }
   long connectsHeldOff() const override { return connectsHeldOff_; }
 
@@ -62,7 +62,7 @@ class EnetServerTransport : public ServerTransport {
   StatusLimiter statusLimiter_;
   double now_ = 0;
   size_t reservedSlots_ = 0;
-  std::vector<uint32_t> seatTags_;
+  std::function<bool(uint32_t)> holdsSeat_;
   long connectsHeldOff_ = 0;
 };
 

@@ -10,17 +10,13 @@
 namespace sparring::net {
 namespace {
 
-void ensureSodium() {
-  static const bool ready = sodium_init() >= 0;
-  if (!ready) throw std::runtime_error("libsodium could not be initialised");
-}
-
 constexpr const char* kChannel = "sparring join";  // CI, with the protocol version
 constexpr const char* kServerRole = "sparring server";  // ADa
 
-cpace::View text(const std::string& s) { return {reinterpret_cast<const uint8_t*>(s.data()), s.size()}; }
-
 std::string channelIdentifier() { return std::string(kChannel) + " " + std::to_string(kProtocolVersion); }
+
+using cpace::bytesOf;
+using cpace::ensureSodium;
 
 }  // namespace
 
@@ -49,14 +45,13 @@ JoinPake::JoinPake(Side side, const PasswordKey& key, const Nonce& clientNonce, 
       theirData_(side == Side::Server ? clientName : kServerRole) {
   std::copy(clientNonce.begin(), clientNonce.end(), sid_.begin());
   std::copy(serverNonce.begin(), serverNonce.end(), sid_.begin() + clientNonce.size());
-  generator_ = cpace::calculateGenerator(key, text(channelIdentifier()), sid_);
+  const cpace::Point generator = cpace::calculateGenerator(key, bytesOf(channelIdentifier()), sid_);
   scalar_ = cpace::sampleScalar();
-  share_ = *cpace::scalarMult(scalar_, generator_);  // a non-zero scalar times a generator is never the identity
+  share_ = *cpace::scalarMult(scalar_, generator);  // a non-zero scalar times a generator is never the identity
 }
 
 JoinPake::~JoinPake() {
   sodium_memzero(scalar_.data(), scalar_.size());
-  sodium_memzero(generator_.data(), generator_.size());
   sodium_memzero(macKey_.data(), macKey_.size());
 }
 
@@ -69,7 +64,7 @@ bool JoinPake::receive(const Share& theirs) {
   const Share& Yb = side_ == Side::Server ? theirs_ : share_;
   const std::string& ADa = side_ == Side::Server ? ownData_ : theirData_;
   const std::string& ADb = side_ == Side::Server ? theirData_ : ownData_;
-  cpace::Key isk = cpace::intermediateKey(sid_, *K, Ya, text(ADa), Yb, text(ADb));
+  cpace::Key isk = cpace::intermediateKey(sid_, *K, Ya, bytesOf(ADa), Yb, bytesOf(ADb));
   macKey_ = cpace::macKey(sid_, isk);
   sodium_memzero(isk.data(), isk.size());
   received_ = true;
@@ -78,12 +73,12 @@ bool JoinPake::receive(const Share& theirs) {
 
 Tag JoinPake::tag() const {
   if (!received_) return Tag{};
-  return cpace::confirmationTag(macKey_, share_, text(ownData_));
+  return cpace::confirmationTag(macKey_, share_, bytesOf(ownData_));
 }
 
 bool JoinPake::confirms(const Tag& theirs) const {
   if (!received_) return false;
-  return cpace::sameKey(theirs, cpace::confirmationTag(macKey_, theirs_, text(theirData_)));
+  return cpace::sameKey(theirs, cpace::confirmationTag(macKey_, theirs_, bytesOf(theirData_)));
 }
 
 Nonce randomNonce() {

@@ -52,7 +52,6 @@ class JoinPake {
  private:
   Side side_;
   std::array<uint8_t, 32> scalar_{};
-  std::array<uint8_t, 32> generator_{};
   Share share_{}, theirs_{};
   std::array<uint8_t, 2 * sizeof(Nonce)> sid_{};
   std::string ownData_, theirData_;  // CPace's associated data: the server's role, the client's name

@@ -85,8 +85,8 @@ class ServerConnections {
   void answerStatusQueries(std::function<ServerStatus()> status);
   long statusQueriesRefused() const { return transport_ ? transport_->statusQueriesRefused() : 0; }
   // ServerTransport::reserveSlots: the last slots kept for these seats' returning players.
-  void reserveSlots(size_t slots, std::vector<uint32_t> seatTags) {
-    if (transport_) transport_->reserveSlots(slots, std::move(seatTags));
+  void reserveSlots(size_t slots, std::function<bool(uint32_t)> holdsSeat) {
+    if (transport_) transport_->reserveSlots(slots, std::move(holdsSeat));
   }
 
   const ConnectionStats& stats() const { return stats_; }

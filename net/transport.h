@@ -69,11 +69,11 @@ class ServerTransport : public Transport {
   virtual void answerStatusQueries(std::function<ServerStatus()> status) { (void)status; }
   // Status queries left unanswered by the rate limit so far.
   virtual long statusQueriesRefused() const { return 0; }
-  // Keep the last `slots` connection slots for connects that carry one of `seatTags`
-  // (seatTag() of a seat's reconnect token): a flood of connects from many hosts then
-  // cannot keep a dropped player from taking its seat back. Transports whose slots do
-  // not run out (the simulated one) ignore it.
-  virtual void reserveSlots(size_t slots, std::vector<uint32_t> seatTags) { (void)slots, (void)seatTags; }
+  // Keep the last `slots` connection slots for connects whose tag `holdsSeat` (seatTag()
+  // of a seat's reconnect token), asked only while no more are free: a flood of connects
+  // from many hosts then cannot keep a dropped player from taking its seat back.
+  // Transports whose slots do not run out (the simulated one) ignore it.
+  virtual void reserveSlots(size_t slots, std::function<bool(uint32_t tag)> holdsSeat) { (void)slots, (void)holdsSeat; }
   // Connects refused because only reserved slots were left.
   virtual long connectsHeldOff() const { return 0; }
 };

@@ -22,22 +22,13 @@ Exit status 0 when every scenario that ran held.
 import argparse
 import json
 import pathlib
-import re
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import time
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
-SANITIZER = re.compile(r"ERROR: AddressSanitizer|ERROR: LeakSanitizer|runtime error:|UndefinedBehaviorSanitizer")
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from soak import ROOT, SANITIZER, free_udp_port  # scripts/ is on the path when run as a script
 
 
 class Run:

@@ -69,6 +69,11 @@ MatchServer::MatchServer(const Content& content, ServerOptions options, LogSink 
   c.maxPeersPerHost = options_.maxPeersPerHost;
   connections_ = std::make_unique<net::ServerConnections>(core_.shape(), c, log_, std::move(transport));
   connections_->answerStatusQueries([this] { return status(); });
+  // Both seats' players: one whose link blipped may be back before we notice it left.
+  connections_->reserveSlots(kSlotsReservedForSeats, [this](uint32_t tag) {
+    return std::any_of(std::begin(slots_), std::end(slots_),
+                       [&](const Slot& s) { return s.occupied && s.token && net::seatTag(s.token) == tag; });
+  });
   for (int c = 0; c < 2; ++c) slots_[c].held = readyTargets(core_.world(), c);
   char speed[32];
   std::snprintf(speed, sizeof speed, "%g", options_.gameSpeed);
@@ -117,18 +122,9 @@ std::string MatchServer::who(net::PeerId p) const {
   return s;
 }
 
-void MatchServer::reserveSlotsForSeats() {
-  // Both seats' players: one whose link blipped may be back before we notice it left.
-  std::vector<uint32_t> tags;
-  for (const Slot& s : slots_)
-    if (s.occupied && s.token) tags.push_back(net::seatTag(s.token));
-  connections_->reserveSlots(kSlotsReservedForSeats, std::move(tags));
-}
-
 void MatchServer::update(double now) {
   if (!connections_) return;
   lastNow_ = now;
-  reserveSlotsForSeats();
   service(now);
   forfeitAbsentPlayers(now);
   dismissIdlePlayers(now);

@@ -165,7 +165,6 @@ class MatchServer {
   void onLeft(net::PeerId p, double now);
   void onMessage(net::PeerId p, const net::Message& message, double now);
   void onInput(Slot& slot, const net::Input& input);
-  void reserveSlotsForSeats();
   // In the lobby, a free seat goes to the spectator who asked for one and waited longest.
   void seatWaitingPlayers();
   net::Welcome welcomeFor(int slot) const;
